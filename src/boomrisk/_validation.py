@@ -1,0 +1,55 @@
+"""Range checks that name the parameter, the offending value and the allowed range."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["ParameterError", "check_range"]
+
+
+class ParameterError(ValueError):
+    """A parameter outside its allowed range, or of the wrong kind."""
+
+
+def _interval(low, high, low_open, high_open) -> str:
+    left = "(" if low_open or low == -np.inf else "["
+    right = ")" if high_open or high == np.inf else "]"
+    fmt = lambda v: "inf" if v == np.inf else ("-inf" if v == -np.inf else f"{v:g}")  # noqa: E731
+    return f"{left}{fmt(low)}, {fmt(high)}{right}"
+
+
+def check_range(
+    name,
+    values,
+    low=-np.inf,
+    high=np.inf,
+    *,
+    low_open=False,
+    high_open=False,
+    allow_nan=False,
+):
+    """Raise :class:`ParameterError` unless every value lies in the interval.
+
+    Non-finite values are refused (NaN only where ``allow_nan``), whatever the
+    interval. Returns the values as a float array.
+    """
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be numeric, got {values!r}") from None
+    finite = np.isfinite(arr)
+    bad = ~finite
+    if allow_nan:
+        bad &= ~np.isnan(arr)
+    inside = finite & (arr > low if low_open else arr >= low) & (arr < high if high_open else arr <= high)
+    bad |= finite & ~inside
+    if np.any(bad):
+        first = arr[bad].flat[0]
+        count = int(np.count_nonzero(bad))
+        extra = f" ({count} values outside)" if count > 1 else ""
+        nan_note = ", or NaN" if allow_nan else ""
+        raise ParameterError(
+            f"{name} = {first:g} is outside the allowed range "
+            f"{_interval(low, high, low_open, high_open)}{nan_note}{extra}"
+        )
+    return arr

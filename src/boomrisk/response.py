@@ -1,0 +1,725 @@
+"""Exact response of the damped SDOF window to piecewise-linear loads, and its DMF.
+
+The window obeys X'' + 2 delta omega X' + omega^2 X = omega^2 p(t), X(0) = X'(0) = 0
+(eq 1, normalised by the static displacement x_s = p0 / K). The load is linear
+between breakpoints, so the state is propagated across each segment in closed form
+(spec section 7) and the extrema of X inside each segment are found without
+sampling:
+
+* on a segment p = a + b t, X(t) = q + b t + R e^(-alpha t) cos(omega_d t - psi)
+  with q = a - 2 delta b / omega, alpha = delta omega;
+* X'(t) = b + R omega e^(-alpha t) cos(omega_d t - psi + beta), beta = pi/2 + asin(delta);
+* X' is monotone between consecutive zeros of X'' (the "lattice", spaced pi / omega_d),
+  so each lattice interval holds at most one stationary point of X: a sign test
+  at its ends, then a bracketed Newton iteration;
+* |X - (q + b t)| <= R e^(-alpha t) and the bounds q + b t +- R e^(-alpha t) are
+  convex/concave, so only the lattice intervals at the two ends of a segment whose
+  bound still beats the running extremes need looking at.
+
+After the load, successive extrema of free motion shrink, so the free supremum
+is the larger of |X(t_end)| and |X| at the first stationary point after t_end,
+in closed form.
+
+References
+----------
+.. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms",
+   J. Sound Vib. 9(3), 454-468, 1969, eq 1-3.
+.. [2] boomrisk model spec, ``shared/spec/model.md``, sections 1, 3, 4 and 7.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from boomrisk._validation import check_range
+from boomrisk.signatures import MAX_SEGMENTS, Signature, nwave_segments
+
+__all__ = ["DMF", "dmf", "dmf_signature", "response_history", "PARAMETER_RANGES", "CHUNK"]
+
+#: Cases handed to the compiled kernel per call; bounds the memory of broadcasting.
+CHUNK = 1 << 18
+
+#: Allowed range of each parameter of :func:`dmf`: (low, high, low_open, high_open, allow_nan).
+PARAMETER_RANGES = {
+    "nu": (0.0, np.inf, True, False, False),
+    "s": (1.0, np.inf, False, False, False),
+    "r": (0.0, np.inf, False, False, False),
+    "u": (0.0, 1.0, False, True, False),
+    "h": (0.0, 1.0, False, False, False),
+    "delay": (0.0, np.inf, False, False, True),
+    "amp": (0.0, np.inf, False, False, False),
+    "damping": (0.0, 1.0, False, True, False),
+}
+
+# Newton steps (in phase, rad) below which the stationary point is accepted.
+# X at the root is taken as X - X' * step / 2, exact to third order in the
+# step: about amplitude * step^3, so 2e-4 rad gives errors near 1e-11, well
+# below the 1e-9 target on the DMF.
+_ACCEPT_STEP = 2e-4
+# Above this amplitude R of the free part (relative to a unit load), q + b t + R cos(...)
+# cancels badly (rounding ~ 1e-16 R); such segments are steep short ramps and go the
+# cancellation-free way (_state_at, _search_steep). Below it, rounding stays under 1e-11.
+_STEEP = 1e4
+_INV_PI = 1.0 / math.pi
+_MAX_ITER = 60
+
+
+@njit(cache=True, inline="always")
+def _coefficients(x0, v0, a, b, om, omd, alpha):
+    """q, C, D of X(t) = q + b t + e^(-alpha t) (C cos omd t + D sin omd t) (spec 7)."""
+    q = a - 2.0 * alpha / (om * om) * b
+    C = x0 - q
+    D = (v0 - b + alpha * C) * (1.0 / omd)
+    return q, C, D
+
+
+@njit(cache=True)
+def _phi12(z):
+    """phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2 for complex z, to full precision.
+
+    Taylor series for |z| < 1/2 (18 terms: remainder below 1e-22), closed form otherwise.
+    """
+    if abs(z) < 0.5:
+        p1 = 0j
+        p2 = 0j
+        zn = 1.0 + 0j
+        f1 = 1.0
+        f2 = 0.5
+        for n in range(18):
+            p1 += zn * f1
+            p2 += zn * f2
+            zn *= z
+            f1 /= n + 2
+            f2 /= n + 3
+        return p1, p2
+    p1 = (cmath.exp(z) - 1.0) / z
+    return p1, (p1 - 1.0) / z
+
+
+@njit(cache=True)
+def _state_at(x0, v0, a, b, t, om, omd, alpha):
+    """(X, X') at local time t on a segment p = a + b t, in a form free of cancellation.
+
+    Duhamel's integral (eq 2) with the Green's function G(u) = (omega^2/omega_d)
+    e^(-alpha u) sin(omega_d u): the load contributes a int_0^t G + b int_0^t G(u)(t-u) du,
+    which are (omega^2/omega_d) Im[t phi_1(lambda t)] and Im[t^2 phi_2(lambda t)],
+    lambda = -alpha + i omega_d. Unlike q + b t + ..., no term grows like b / omega_d,
+    so steep short ramps (a rise time far below a period) stay exact.
+    """
+    e = math.exp(-alpha * t)
+    c = math.cos(omd * t)
+    sn = math.sin(omd * t)
+    k = alpha / omd
+    g = om * om / omd
+    p1, p2 = _phi12(complex(-alpha * t, omd * t))
+    step = g * t * p1.imag
+    ramp = g * t * t * p2.imag
+    x = e * (x0 * (c + k * sn) + v0 * sn / omd) + a * step + b * ramp
+    v = e * (v0 * (c - k * sn) - x0 * g * sn) + a * g * e * sn + b * step
+    return x, v
+
+
+@njit(cache=True)
+def _search_steep(x0, v0, a, b, L, xL, vL, om, alpha, omd, fmax, fmin, signed):
+    """The search of :func:`_search` for a steep, short segment (L below pi / omd).
+
+    Uses only :func:`_state_at`. X'' = omega^2 (p - X) - 2 alpha X' has at most
+    one zero here; it splits the segment into at most two pieces with X' monotone,
+    each holding at most one stationary point, found by bisection on X'.
+    """
+    nodes_t = np.empty(3)
+    nodes_x = np.empty(3)
+    nodes_v = np.empty(3)
+    nodes_t[0], nodes_x[0], nodes_v[0] = 0.0, x0, v0
+    n = 1
+    acc_0 = om * om * (a - x0) - 2.0 * alpha * v0
+    acc_L = om * om * (a + b * L - xL) - 2.0 * alpha * vL
+    if acc_0 * acc_L < 0.0:
+        lo, hi = 0.0, L
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:
+                break
+            xm, vm = _state_at(x0, v0, a, b, mid, om, omd, alpha)
+            if (om * om * (a + b * mid - xm) - 2.0 * alpha * vm) * acc_0 > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        xm, vm = _state_at(x0, v0, a, b, lo, om, omd, alpha)
+        nodes_t[1], nodes_x[1], nodes_v[1] = lo, xm, vm
+        n = 2
+        fmax, fmin = _update(fmax, fmin, xm, signed)
+    nodes_t[n], nodes_x[n], nodes_v[n] = L, xL, vL
+    for k in range(n):
+        tA, vA = nodes_t[k], nodes_v[k]
+        tB, vB = nodes_t[k + 1], nodes_v[k + 1]
+        if vA * vB >= 0.0:
+            continue
+        if not _apex_beats(tA, nodes_x[k], vA, tB, nodes_x[k + 1], vB, fmax, fmin if signed else -fmax):
+            continue
+        lo, hi = tA, tB
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:
+                break
+            xm, vm = _state_at(x0, v0, a, b, mid, om, omd, alpha)
+            if vm * vA > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        xm, vm = _state_at(x0, v0, a, b, 0.5 * (lo + hi), om, omd, alpha)
+        fmax, fmin = _update(fmax, fmin, xm, signed)
+    return fmax, fmin
+
+
+@njit(cache=True, inline="always")
+def _update(fmax, fmin, x, signed):
+    """Running extremes: (max X, min X) if signed, else (max |X|, unused)."""
+    if signed:
+        return max(fmax, x), min(fmin, x)
+    return max(fmax, abs(x)), fmin
+
+
+@njit(cache=True, inline="always")
+def _propagate(x0, v0, a, b, L, c, sn, om, omd, alpha):
+    """Across a segment p = a + b t of length L from the state (x0, v0) (spec 7).
+
+    ``c, sn`` are cos(omd L) and sin(omd L). Returns (X(L), X'(L), e^(-alpha L),
+    bound), where bound >= max |X| on the segment: |X| <= |q + b t| + R e^(-alpha t),
+    a convex function of t, so its maximum is at an end.
+    """
+    q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
+    e = math.exp(-alpha * L)
+    R = math.sqrt(C * C + D * D)
+    bound = max(abs(q) + R, abs(q + b * L) + R * e)
+    if R > _STEEP:
+        xL, vL = _state_at(x0, v0, a, b, L, om, omd, alpha)
+        return xL, vL, e, bound
+    hc = C * c + D * sn
+    hs = D * c - C * sn
+    return q + b * L + e * hc, b + e * (-alpha * hc + omd * hs), e, bound
+
+
+@njit(cache=True, inline="always")
+def _stationary_value(tA, tB, vA, q, b, R, psi, om, omd, alpha, beta, cos_b, sin_b):
+    """X at the single zero of X' in (tA, tB), where X' is monotone and changes sign.
+
+    Newton's method in the closed form X' = b + R omega e^(-alpha t) cos(xi),
+    xi = omd t - psi + beta, kept inside the bracket (bisection otherwise),
+    started from the undamped root cos(xi) = -b / (R omega e^(-alpha t_mid)),
+    which is exact when delta = 0. The value is X at the last iterate minus
+    X' * step / 2, which is X at the root to third order in the step.
+    """
+    amp = R * om
+    w = -b / (amp * math.exp(-alpha * 0.5 * (tA + tB)))
+    w = min(1.0, max(-1.0, w))
+    xi_a = omd * tA - psi + beta
+    xi_b = omd * tB - psi + beta
+    j = math.floor(0.5 * (xi_a + xi_b) * _INV_PI)
+    if j % 2 == 0:
+        xi = j * math.pi + math.acos(w)
+    else:
+        xi = (j + 1) * math.pi - math.acos(w)
+    t = (xi + psi - beta) * (1.0 / omd)
+    lo, hi = tA, tB
+    rising = vA < 0.0
+    if not (lo < t < hi):
+        t = 0.5 * (lo + hi)
+    x = 0.0
+    for _ in range(_MAX_ITER):
+        e = math.exp(-alpha * t)
+        xi = omd * t - psi + beta
+        c = math.cos(xi)
+        sn = math.sin(xi)
+        f = b + amp * e * c
+        x = q + b * t + R * e * (c * cos_b + sn * sin_b)
+        df = amp * e * (-alpha * c - omd * sn)
+        if (f < 0.0) == rising:
+            lo = t
+        else:
+            hi = t
+        step = f / df if df != 0.0 else 0.0
+        t_new = t - step
+        if lo < t_new < hi or step == 0.0:
+            if abs(step) * omd < _ACCEPT_STEP:
+                return x - 0.5 * f * step
+        else:
+            t_new = 0.5 * (lo + hi)
+        t = t_new
+    return x
+
+
+@njit(cache=True, inline="always")
+def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rho, fmax, fmin, signed):
+    """Update the running extremes with the stationary points of X inside a segment.
+
+    ``signed``: track max X and min X; otherwise ``fmax`` is the running max |X|.
+    Seeds must already hold the segment's end values. Spec section 7.
+    """
+    q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
+    R = math.sqrt(C * C + D * D)
+    if R > _STEEP and L * omd < math.pi:
+        return _search_steep(x0, v0, a, b, L, xL, vL, om, alpha, omd, fmax, fmin, signed)
+    lin_L = q + b * L
+    if signed:
+        if max(q + R, lin_L + R * e_L) <= fmax and min(q - R, lin_L - R * e_L) >= fmin:
+            return fmax, fmin
+    elif max(abs(q) + R, abs(lin_L) + R * e_L) <= fmax:
+        return fmax, fmin
+
+    half = math.pi * (1.0 / omd)
+    if L < half:
+        # Shorter than the lattice spacing: X'' (a damped sinusoid whose zeros
+        # are pi / omd apart) keeps its sign iff it has the same sign at both
+        # ends. Then X' is monotone: no sign change, no stationary point; else
+        # the end tangents bound the one there is.
+        acc_0 = om * om * (a - x0) - 2.0 * alpha * v0
+        acc_L = om * om * (a + b * L - xL) - 2.0 * alpha * vL
+        if acc_0 * acc_L > 0.0:
+            if v0 * vL >= 0.0 or not _apex_beats(0.0, x0, v0, L, xL, vL, fmax, fmin if signed else -fmax):
+                return fmax, fmin
+
+    psi = math.atan2(D, C)
+    sin_2b = 2.0 * sin_b * cos_b
+    # Lattice (zeros of X''): omd t - psi = pi/2 - 2 beta + m pi, spaced pi / omd.
+    kappa = 0.5 * math.pi - 2.0 * beta
+    m0 = math.floor((-psi - kappa) * _INV_PI) + 1
+    t_first = (kappa + m0 * math.pi + psi) * (1.0 / omd)
+    n_lat = 0
+    if t_first < L:
+        n_lat = int(math.floor((L - t_first) * (omd * _INV_PI))) + 1
+        if t_first + (n_lat - 1) * half >= L:
+            n_lat -= 1
+    sign0 = 1.0 - 2.0 * (m0 & 1)
+
+    # Nodes -1 .. n_lat are the segment start, the lattice points and the segment
+    # end; interval k lies between nodes k - 1 and k. Scan from the left while an
+    # interval's bound can beat the running extremes, then from the right: the
+    # bounds are convex, so nothing in between can.
+    k_stop = n_lat + 1
+    tA, xA, vA, eA = 0.0, x0, v0, 1.0
+    e_node = 1.0
+    for k in range(n_lat + 1):
+        if k == n_lat:
+            tB, xB, vB, eB = L, xL, vL, e_L
+        else:
+            tB = t_first + k * half
+            e_node = math.exp(-alpha * tB) if k == 0 else e_node * rho
+            eB = e_node
+            sg = sign0 if k % 2 == 0 else -sign0
+            xB = q + b * tB + R * eB * sg * sin_2b
+            vB = b + R * om * eB * sg * sin_b
+        live, fmax, fmin = _interval(tA, xA, vA, eA, tB, xB, vB, eB, q, b, R, psi,
+                                     om, omd, alpha, beta, cos_b, sin_b, fmax, fmin, signed)
+        if not live:
+            k_stop = k
+            break
+        tA, xA, vA, eA = tB, xB, vB, eB
+    if k_stop > n_lat:
+        return fmax, fmin
+    tB, xB, vB, eB = L, xL, vL, e_L
+    for k in range(n_lat, k_stop, -1):
+        tA = t_first + (k - 1) * half
+        e_node = math.exp(-alpha * tA) if k == n_lat else e_node * (1.0 / rho)
+        eA = e_node
+        sg = sign0 if (k - 1) % 2 == 0 else -sign0
+        xA = q + b * tA + R * eA * sg * sin_2b
+        vA = b + R * om * eA * sg * sin_b
+        live, fmax, fmin = _interval(tA, xA, vA, eA, tB, xB, vB, eB, q, b, R, psi,
+                                     om, omd, alpha, beta, cos_b, sin_b, fmax, fmin, signed)
+        if not live:
+            break
+        tB, xB, vB, eB = tA, xA, vA, eA
+    return fmax, fmin
+
+
+@njit(cache=True, inline="always")
+def _interval(tA, xA, vA, eA, tB, xB, vB, eB, q, b, R, psi, om, omd, alpha, beta, cos_b, sin_b,
+              fmax, fmin, signed):
+    """Examine one lattice interval if its bound can beat the running extremes.
+
+    Returns (examined, fmax, fmin).
+    """
+    lin_A = q + b * tA
+    lin_B = q + b * tB
+    if signed:
+        live = max(lin_A + R * eA, lin_B + R * eB) > fmax or min(lin_A - R * eA, lin_B - R * eB) < fmin
+    else:
+        live = max(abs(lin_A) + R * eA, abs(lin_B) + R * eB) > fmax
+    if not live:
+        return False, fmax, fmin
+    if signed:
+        fmax = max(fmax, xA, xB)
+        fmin = min(fmin, xA, xB)
+    else:
+        fmax = max(fmax, abs(xA), abs(xB))
+    if (vA > 0.0 and vB < 0.0) or (vA < 0.0 and vB > 0.0):
+        if _apex_beats(tA, xA, vA, tB, xB, vB, fmax, fmin if signed else -fmax):
+            x = _stationary_value(tA, tB, vA, q, b, R, psi, om, omd, alpha, beta, cos_b, sin_b)
+            if not signed:
+                fmax = max(fmax, abs(x))
+            elif vA > 0.0:
+                fmax = max(fmax, x)
+            else:
+                fmin = min(fmin, x)
+    return True, fmax, fmin
+
+
+@njit(cache=True, inline="always")
+def _apex_beats(tA, xA, vA, tB, xB, vB, fmax, fmin):
+    """Can the stationary point between A and B beat the running extremes?
+
+    X' is monotone between A and B and changes sign once, so X lies below
+    (for a maximum; above for a minimum) both tangent lines at A and B, and
+    the point where they cross bounds the extremum.
+    """
+    t_cross = (xB - xA + vA * tA - vB * tB) / (vA - vB)
+    apex = xA + vA * (t_cross - tA)
+    return apex > fmax if vA > 0.0 else apex < fmin
+
+
+@njit(cache=True, inline="always")
+def _free_supremum(x, v, om, omd, alpha, beta, sin_b):
+    """sup |X(t)| after the load, from the state (X, X') at its end (spec 7)."""
+    if alpha == 0.0:
+        return math.sqrt(x * x + (v / om) ** 2)
+    C = x
+    D = (v + alpha * x) * (1.0 / omd)
+    R = math.sqrt(C * C + D * D)
+    psi = math.atan2(D, C)
+    # First zero of X' after t_end: omd t - psi + beta = pi/2 + k pi.
+    base = 0.5 * math.pi - beta
+    k = math.ceil((-psi - base) * _INV_PI)
+    t1 = (base + k * math.pi + psi) * (1.0 / omd)
+    return max(abs(x), R * sin_b * math.exp(-alpha * max(t1, 0.0)))
+
+
+#: Most segments of a two-wave load (two segment lists merged).
+_MAX_MERGED = 2 * MAX_SEGMENTS
+
+
+@njit(cache=True)
+def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, cis):
+    """Extremes of X for a load and, optionally, its delayed copy.
+
+    The load is the segments (seg_t, seg_p, seg_b)[:n1] (start, value, slope)
+    plus, unless ``delay`` is NaN or ``amp`` is 0, the same load delayed by
+    ``delay`` and scaled by ``amp`` (spec 2.4). Returns (max X, min X) during
+    forcing if ``signed``, else (max |X|, -max |X|), and sup |X| after the
+    load. ``rows`` (one per merged segment, 9 columns) and ``cis`` (n1 rows,
+    2 columns) are scratch space.
+
+    Two passes: the first propagates the state across every segment (spec 7)
+    and seeds the running extremes with all segment ends; the second searches
+    inside the segments whose bound on |X| can still beat the running max.
+    The rotation of each segment, (cos, sin)(omd L), is the ratio of the unit
+    phasors at its ends; those of the delayed copy are the first ones times
+    the delay's phasor, so a repeated wave costs no extra sine or cosine.
+    """
+    sin_b = math.sqrt(1.0 - damping * damping)
+    cos_b = -damping
+    om = omd / sin_b
+    alpha = damping * om
+    beta = 0.5 * math.pi + math.asin(damping)
+    rho = math.exp(-alpha * math.pi * (1.0 / omd))
+    two = not (math.isnan(delay) or amp == 0.0)
+    c_delay = math.cos(omd * delay) if two else 1.0
+    s_delay = math.sin(omd * delay) if two else 0.0
+    x = 0.0
+    v = 0.0
+    fmax = 0.0
+    fmin = 0.0
+    n_rows = 0
+    i = 0
+    j = -1
+    t_cur = seg_t[0]
+    c_cur = math.cos(omd * t_cur)
+    s_cur = math.sin(omd * t_cur)
+    cis[0, 0] = c_cur
+    cis[0, 1] = s_cur
+    while True:
+        next_1 = seg_t[i + 1] if i + 1 < n1 else np.inf
+        next_2 = seg_t[j + 1] + delay if two and j + 1 < n1 else np.inf
+        t_next = min(next_1, next_2)
+        if t_next == np.inf:
+            break
+        value = seg_p[i] + seg_b[i] * (t_cur - seg_t[i])
+        slope = seg_b[i]
+        if j >= 0:
+            value += amp * (seg_p[j] + seg_b[j] * (t_cur - (seg_t[j] + delay)))
+            slope += amp * seg_b[j]
+        if next_1 <= next_2:
+            c_next = math.cos(omd * t_next)
+            s_next = math.sin(omd * t_next)
+            cis[i + 1, 0] = c_next
+            cis[i + 1, 1] = s_next
+        else:
+            c_next = cis[j + 1, 0] * c_delay - cis[j + 1, 1] * s_delay
+            s_next = cis[j + 1, 1] * c_delay + cis[j + 1, 0] * s_delay
+        L = t_next - t_cur
+        if L > 0.0:
+            c = c_next * c_cur + s_next * s_cur
+            sn = s_next * c_cur - c_next * s_cur
+            xL, vL, e_L, bound = _propagate(x, v, value, slope, L, c, sn, om, omd, alpha)
+            row = rows[n_rows]
+            row[0], row[1], row[2], row[3], row[4] = x, v, value, slope, L
+            row[5], row[6], row[7], row[8] = xL, vL, e_L, bound
+            n_rows += 1
+            fmax, fmin = _update(fmax, fmin, xL, signed)
+            x, v = xL, vL
+        if next_1 == t_next:
+            i += 1
+        if next_2 == t_next:
+            j += 1
+        t_cur = t_next
+        c_cur = c_next
+        s_cur = s_next
+    free = _free_supremum(x, v, om, omd, alpha, beta, sin_b)
+    for k in range(n_rows):
+        row = rows[k]
+        if not signed and row[8] <= fmax:
+            continue
+        fmax, fmin = _search(row[0], row[1], row[2], row[3], row[4], row[5], row[6], row[7],
+                             om, omd, alpha, beta, cos_b, sin_b, rho, fmax, fmin, signed)
+    if not signed:
+        fmin = -fmax
+    return fmax, fmin, free
+
+
+@njit(cache=True, inline="always")
+def _pick(a, k):
+    return a[k] if a.size > 1 else a[0]
+
+
+@njit(parallel=True, cache=True)
+def _nwave_kernel(nu, s, r, u, h, delay, amp, damping, signed, out_max, out_min, out_free):
+    n = out_max.size
+    block = 256
+    for blk in prange((n + block - 1) // block):
+        seg_t = np.empty(MAX_SEGMENTS)
+        seg_p = np.empty(MAX_SEGMENTS)
+        seg_b = np.empty(MAX_SEGMENTS)
+        rows = np.empty((_MAX_MERGED, 9))
+        cis = np.empty((MAX_SEGMENTS, 2))
+        for k in range(blk * block, min(n, (blk + 1) * block)):
+            rk = _pick(r, k)
+            n_seg = nwave_segments(_pick(s, k), rk, _pick(u, k), _pick(h, k), seg_t, seg_p, seg_b)
+            omd = 2.0 * math.pi * _pick(nu, k) / (1.0 + rk)
+            out_max[k], out_min[k], out_free[k] = _extremes(
+                seg_t, seg_p, seg_b, n_seg, _pick(delay, k), _pick(amp, k), omd, _pick(damping, k),
+                signed, rows, cis,
+            )
+
+
+@njit(parallel=True, cache=True)
+def _load_kernel(seg_t, seg_p, seg_b, omd, damping, signed, out_max, out_min, out_free):
+    n = out_max.size
+    n_seg = seg_t.size
+    for k in prange(n):
+        rows = np.empty((n_seg, 9))
+        cis = np.empty((n_seg, 2))
+        out_max[k], out_min[k], out_free[k] = _extremes(
+            seg_t, seg_p, seg_b, n_seg, np.nan, 0.0, _pick(omd, k), _pick(damping, k), signed, rows, cis
+        )
+
+
+@njit(cache=True)
+def _history(seg_t, seg_p, seg_b, omd, damping, times, out):
+    """X at sorted ``times`` for one load and one (omd, damping), exactly (spec 7, eq 2)."""
+    om = omd / math.sqrt(1.0 - damping * damping)
+    alpha = damping * om
+    x = 0.0
+    v = 0.0
+    k = 0
+    while k < times.size and times[k] < seg_t[0]:
+        out[k] = 0.0
+        k += 1
+    for i in range(seg_t.size):
+        t_next = seg_t[i + 1] if i + 1 < seg_t.size else np.inf
+        while k < times.size and times[k] < t_next:
+            out[k] = _state_at(x, v, seg_p[i], seg_b[i], times[k] - seg_t[i], om, omd, alpha)[0]
+            k += 1
+        if t_next < np.inf:
+            x, v = _state_at(x, v, seg_p[i], seg_b[i], t_next - seg_t[i], om, omd, alpha)
+
+
+@dataclass(frozen=True)
+class DMF:
+    """Dynamic magnification factors (spec section 4), arrays of one broadcast shape.
+
+    Attributes
+    ----------
+    forced : ndarray
+        max |X| during forcing, 0 <= t <= t_end. [-]
+    free : ndarray
+        sup |X| after the load, t >= t_end. [-]
+    total : ndarray
+        max(forced, free) = sup |X| over all time: the DMF. [-]
+    forced_max : ndarray or None
+        Greatest (signed) maximum of X during forcing (the paper's first curve);
+        None unless asked for with ``extremes=True``. [-]
+    forced_min : ndarray or None
+        Greatest minimum of X during forcing as a magnitude, -min X (the paper's
+        second curve); None unless asked for. [-]
+    """
+
+    forced: np.ndarray
+    free: np.ndarray
+    total: np.ndarray
+    forced_max: np.ndarray
+    forced_min: np.ndarray
+
+
+def _make_result(fmax, fmin, free, shape, extremes):
+    fmin = 0.0 - fmin  # as a magnitude; 0.0 - x avoids a negative zero
+    forced = np.maximum(fmax, fmin)
+    total = np.maximum(forced, free)
+    arrays = [a.reshape(shape) for a in (forced, free, total, fmax, fmin)]
+    if shape == ():
+        arrays = [a[()] for a in arrays]
+    if not extremes:
+        arrays[3:] = [None, None]
+    return DMF(*arrays)
+
+
+def _flat_chunk(arr, shape, lo, hi):
+    if arr.size == 1:
+        return arr.reshape(1)
+    if arr.shape == shape and arr.flags.c_contiguous:
+        return arr.reshape(-1)[lo:hi]
+    return np.ascontiguousarray(np.broadcast_to(arr, shape).flat[lo:hi])
+
+
+def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, extremes=False) -> DMF:
+    """DMF of the SDOF window under the combined boom signature, exactly.
+
+    All arguments broadcast against each other (numpy rules).
+
+    Parameters
+    ----------
+    nu : array_like
+        Non-dimensional frequency f_d * tau', tau' = (1 + r) tau, nu > 0 (spec 3). [-]
+    s : array_like
+        Total to positive duration ratio, s >= 1 (eq 4). [-]
+    r : array_like
+        Rise time over tau, r >= 0 (eq 16). [-]
+    u : array_like
+        Reflection spike duration over tau, 0 <= u < 1; 0 means no spikes (eq 23). [-]
+    h : array_like
+        Share of the peak in the spikes, 0 <= h <= 1 (spec 2.2; the paper's 0.5). [-]
+    delay : array_like
+        Start of the repeated wave after the first, >= 0; NaN means none (section 7). [tau]
+    amp : array_like
+        Amplitude of the repeated wave relative to the first, >= 0. [-]
+    damping : array_like
+        Viscous damping ratio delta, 0 <= delta < 1 (eq 3). [-]
+    extremes : bool
+        Also compute the signed extremes of forced motion (the paper's greatest
+        maximum and greatest minimum); about twice the work. Otherwise
+        ``forced_max`` and ``forced_min`` are None.
+
+    Returns
+    -------
+    DMF
+        ``forced``, ``free``, ``total`` (and the signed ``forced_max``, ``forced_min``).
+
+    Raises
+    ------
+    ParameterError
+        A value outside its range, naming the parameter, the value and the range.
+
+    References
+    ----------
+    .. [1] Crocker & Hudson 1969, eq 1-4, 16, 23, section 7; spec sections 2-4, 7.
+    """
+    params = {"nu": nu, "s": s, "r": r, "u": u, "h": h, "delay": delay, "amp": amp, "damping": damping}
+    arrays = {}
+    for name, value in params.items():
+        low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
+        arrays[name] = check_range(
+            name, value, low, high, low_open=low_open, high_open=high_open, allow_nan=allow_nan
+        )
+    shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    n = int(np.prod(shape))
+    fmax = np.empty(n)
+    fmin = np.empty(n)
+    free = np.empty(n)
+    order = ("nu", "s", "r", "u", "h", "delay", "amp", "damping")
+    for lo in range(0, n, CHUNK):
+        hi = min(n, lo + CHUNK)
+        chunk = [_flat_chunk(arrays[name], shape, lo, hi) for name in order]
+        _nwave_kernel(*chunk, extremes, fmax[lo:hi], fmin[lo:hi], free[lo:hi])
+    return _make_result(fmax, fmin, free, shape, extremes)
+
+
+def _normalised_segments(signature):
+    seg_t, seg_p, seg_b = signature.segments
+    return tuple(np.ascontiguousarray(a) for a in (seg_t, seg_p / signature.peak, seg_b / signature.peak))
+
+
+def dmf_signature(signature: Signature, nu, damping=0.0, *, extremes=False) -> DMF:
+    """DMF of the SDOF window under any piecewise-linear load, exactly.
+
+    Parameters
+    ----------
+    signature : Signature
+        The load; its ``positive_duration`` defines nu and its ``peak`` the static
+        reference x_s = peak / K.
+    nu : array_like
+        f_d * positive_duration, > 0. [-]
+    damping : array_like
+        Viscous damping ratio, 0 <= delta < 1. [-]
+    extremes : bool
+        Also compute the signed forced extremes, as in :func:`dmf`.
+
+    References
+    ----------
+    .. [1] spec sections 1, 3, 4 and 7.
+    """
+    nu = check_range("nu", nu, 0.0, low_open=True)
+    damping = check_range("damping", damping, 0.0, 1.0, high_open=True)
+    nu, damping = np.broadcast_arrays(nu, damping)
+    shape = nu.shape
+    omd = np.ascontiguousarray(2.0 * np.pi * nu / signature.positive_duration).reshape(-1)
+    damping = np.ascontiguousarray(damping).reshape(-1)
+    seg_t, seg_p, seg_b = _normalised_segments(signature)
+    n = omd.size
+    fmax, fmin, free = np.empty(n), np.empty(n), np.empty(n)
+    _load_kernel(seg_t, seg_p, seg_b, omd, damping, extremes, fmax, fmin, free)
+    return _make_result(fmax, fmin, free, shape, extremes)
+
+
+def response_history(signature: Signature, nu: float, damping: float, times) -> np.ndarray:
+    """Normalised displacement X(t) = x(t) / x_s at the given times, exactly.
+
+    Parameters
+    ----------
+    signature : Signature
+        The load (times in its own unit).
+    nu : float
+        f_d * positive_duration. [-]
+    damping : float
+        Viscous damping ratio. [-]
+    times : array_like
+        Times at which to evaluate X, in the signature's unit.
+
+    References
+    ----------
+    .. [1] eq 1-2 of Crocker & Hudson 1969, in the closed form of spec section 7.
+    """
+    check_range("nu", nu, 0.0, low_open=True)
+    check_range("damping", damping, 0.0, 1.0, high_open=True)
+    times = np.asarray(times, dtype=float)
+    order = np.argsort(times.ravel(), kind="stable")
+    sorted_t = np.ascontiguousarray(times.ravel()[order])
+    out = np.empty_like(sorted_t)
+    omd = 2.0 * np.pi * float(nu) / signature.positive_duration
+    _history(*_normalised_segments(signature), omd, float(damping), sorted_t, out)
+    result = np.empty_like(out)
+    result[order] = out
+    return result.reshape(times.shape)

@@ -1,0 +1,340 @@
+"""Boom signatures as piecewise-linear loads with jumps.
+
+A signature is stored two ways:
+
+* **breakpoints**: times ``t_k`` (non-decreasing) and pressures ``p_k``, the
+  load being linear between consecutive breakpoints; a repeated time is a jump
+  (left value, then right value). Zero before the first breakpoint and after the
+  last. This is the form a user gives and the form that is plotted.
+* **segments**: start times ``t_k`` with the value ``p_k`` just after ``t_k``
+  and the slope ``b_k``, so that p(t) = p_k + b_k (t - t_k) until the next
+  start; the last segment (p = 0, b = 0) marks the end of the load. Values and
+  slopes are stored, not their changes, so a steep ramp (a short rise time)
+  leaves no rounding behind it. The solver walks the segments of the first
+  wave and of its delayed copy side by side and adds them.
+
+Times of the built-in N-wave family are in units of tau, the positive-phase
+parameter of the sharp wave, and pressures in units of p0, the peak
+overpressure of the first wave (model spec, section 2).
+
+References
+----------
+.. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms",
+   J. Sound Vib. 9(3), 454-468, 1969.
+.. [2] boomrisk model spec, ``shared/spec/model.md``, section 2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from boomrisk._validation import check_range
+
+__all__ = [
+    "Signature",
+    "n_wave",
+    "sine_pulse",
+    "from_breakpoints",
+    "MAX_SEGMENTS",
+]
+
+#: Upper bound on the number of segments of one N-wave signature (spec 2.1-2.3:
+#: four sharp breakpoints, each jump split into two by a rise time, is six).
+MAX_SEGMENTS = 8
+
+
+@njit(cache=True)
+def nwave_segments(s, r, u, h, out_t, out_p, out_b):
+    """Segments of the N wave with spikes and rise time (spec 2.1-2.3; eq 4, 16, 23).
+
+    Writes ``n <= MAX_SEGMENTS`` segments (start time, value, slope) into the
+    output arrays and returns n. Allocates nothing, so the solver can call it
+    once per case.
+
+    The sharp signature (2.1 with the spikes of 2.2, share ``h``) has the
+    breakpoints (sigma, value before, value after, slope after) below; each
+    jump is replaced by a ramp of duration ``r`` and all that follows is
+    delayed by ``r`` (2.3). ``u == 0`` means no spikes, whatever ``h``.
+    """
+    spikes = u > 0.0 and h > 0.0
+    n_sharp = 4 if spikes else 2
+    n = 0
+    shift = 0.0
+    for k in range(n_sharp):
+        if spikes:
+            if k == 0:
+                sigma, before, after, slope = 0.0, 0.0, 1.0, -(1.0 - h) - h / u
+            elif k == 1:
+                sigma, before, after, slope = u, (1.0 - h) * (1.0 - u), (1.0 - h) * (1.0 - u), -(1.0 - h)
+            elif k == 2:
+                sigma, before, after, slope = s, (1.0 - h) * (1.0 - s), h, -h / u
+            else:
+                sigma, before, after, slope = s + u, 0.0, 0.0, 0.0
+        elif k == 0:
+            sigma, before, after, slope = 0.0, 0.0, 1.0, -1.0
+        else:
+            sigma, before, after, slope = s, 1.0 - s, 0.0, 0.0
+        t = sigma + shift
+        if r > 0.0 and after != before:
+            out_t[n], out_p[n], out_b[n] = t, before, (after - before) / r
+            n += 1
+            t += r
+            shift += r
+        out_t[n], out_p[n], out_b[n] = t, after, slope
+        n += 1
+    return n
+
+
+def segments_from_breakpoints(times, pressures):
+    """Segments (start, value, slope) of a load given by breakpoints; zero after the last."""
+    times = np.asarray(times, dtype=float)
+    pressures = np.asarray(pressures, dtype=float)
+    starts, values, slopes = [], [], []
+    for k in range(times.size - 1):
+        dt = times[k + 1] - times[k]
+        if dt > 0:
+            starts.append(times[k])
+            values.append(pressures[k])
+            slopes.append((pressures[k + 1] - pressures[k]) / dt)
+    starts.append(times[-1])
+    values.append(0.0)
+    slopes.append(0.0)
+    return np.array(starts), np.array(values), np.array(slopes)
+
+
+def breakpoints_from_segments(seg_t, seg_p, seg_b):
+    """Breakpoints of a load given by segments (a jump gives its time twice)."""
+    times, pressures = [], []
+    for k in range(seg_t.size):
+        if k > 0:
+            end_value = seg_p[k - 1] + seg_b[k - 1] * (seg_t[k] - seg_t[k - 1])
+            times.append(seg_t[k])
+            pressures.append(end_value)
+            if seg_p[k] != end_value:
+                times.append(seg_t[k])
+                pressures.append(seg_p[k])
+        elif seg_p[0] != 0.0:
+            times += [seg_t[0], seg_t[0]]
+            pressures += [0.0, seg_p[0]]
+        else:
+            times.append(seg_t[0])
+            pressures.append(0.0)
+    pressures = np.array(pressures)
+    pressures[np.abs(pressures) < 1e-14] = 0.0
+    return np.array(times), pressures
+
+
+def _segment_value(segments, t):
+    """Load and slope at times t (right-continuous) from segments."""
+    seg_t, seg_p, seg_b = segments
+    k = np.searchsorted(seg_t, t, side="right") - 1
+    inside = k >= 0
+    k = np.maximum(k, 0)
+    return np.where(inside, seg_p[k] + seg_b[k] * (t - seg_t[k]), 0.0), np.where(inside, seg_b[k], 0.0)
+
+
+def sum_segments(first, second):
+    """Segments of the sum of two loads."""
+    starts = np.union1d(first[0], second[0])
+    starts = starts[starts <= max(first[0][-1], second[0][-1])]
+    v1, b1 = _segment_value(first, starts)
+    v2, b2 = _segment_value(second, starts)
+    return starts, v1 + v2, b1 + b2
+
+
+@dataclass(frozen=True)
+class Signature:
+    """A piecewise-linear pressure load with jumps.
+
+    Parameters
+    ----------
+    times : array of float
+        Breakpoint times, non-decreasing; a repeated time is a jump. [tau, or s]
+    pressures : array of float
+        Pressure at each breakpoint, left value first at a jump. [p0]
+    positive_duration : float, optional
+        The duration tau' that defines the non-dimensional frequency
+        nu = f_d * tau' (spec section 3). Default: from the first rise to the
+        first zero crossing of the load. [same unit as times]
+    peak : float, optional
+        The static reference pressure p0 of the DMF (spec section 1). Default:
+        the largest |pressure|. [same unit as pressures]
+    label : str
+        A name for legends and tables.
+    """
+
+    times: np.ndarray
+    pressures: np.ndarray
+    positive_duration: float = None
+    peak: float = None
+    label: str = ""
+    segments: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        times = np.array(self.times, dtype=float).ravel()
+        pressures = np.array(self.pressures, dtype=float).ravel()
+        if times.size != pressures.size or times.size < 2:
+            raise ValueError(
+                f"times and pressures must have the same length, at least 2 "
+                f"(got {times.size} and {pressures.size})"
+            )
+        check_range("times", times)
+        check_range("pressures", pressures)
+        if np.any(np.diff(times) < 0):
+            raise ValueError("times must be non-decreasing (a repeated time is a jump)")
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "pressures", pressures)
+        if self.positive_duration is None:
+            object.__setattr__(self, "positive_duration", _positive_phase(times, pressures))
+        check_range("positive_duration", self.positive_duration, low=0.0, low_open=True)
+        if self.peak is None:
+            object.__setattr__(self, "peak", float(np.max(np.abs(pressures))))
+        check_range("peak", self.peak, low=0.0, low_open=True)
+        object.__setattr__(self, "segments", segments_from_breakpoints(times, pressures))
+
+    @property
+    def start_time(self) -> float:
+        """Time of the first breakpoint."""
+        return float(self.times[0])
+
+    @property
+    def end_time(self) -> float:
+        """Time of the last breakpoint: forced motion ends here (spec section 4)."""
+        return float(self.times[-1])
+
+    def pressure(self, t):
+        """Load at times ``t`` (right-continuous at jumps). [p0]"""
+        return _segment_value(self.segments, np.asarray(t, dtype=float))[0]
+
+    def impulse(self, positive_only=True) -> float:
+        """Time integral of the load (of its positive part if asked). [p0 * time]"""
+        t, p = self.times, self.pressures
+        total = 0.0
+        for k in range(t.size - 1):
+            dt = t[k + 1] - t[k]
+            if dt == 0:
+                continue
+            p0, p1 = p[k], p[k + 1]
+            if not positive_only:
+                total += 0.5 * dt * (p0 + p1)
+            elif p0 >= 0 and p1 >= 0:
+                total += 0.5 * dt * (p0 + p1)
+            elif p0 > 0 or p1 > 0:
+                top = max(p0, p1)
+                total += 0.5 * top * dt * top / (abs(p0) + abs(p1))
+        return total
+
+    def __add__(self, other: "Signature") -> "Signature":
+        t, p = breakpoints_from_segments(*sum_segments(self.segments, other.segments))
+        return Signature(t, p, self.positive_duration, self.peak, f"{self.label}+{other.label}")
+
+    def shifted(self, delay: float, amp: float = 1.0) -> "Signature":
+        """The same load delayed by ``delay`` and scaled by ``amp`` (spec 2.4)."""
+        return Signature(
+            self.times + delay, amp * self.pressures, self.positive_duration, self.peak, self.label
+        )
+
+    def plot(self, ax=None, **kwargs):
+        """Draw the load against time on a matplotlib axis; returns the axis."""
+        import matplotlib.pyplot as plt
+
+        ax = ax or plt.gca()
+        t = np.concatenate([[self.times[0]], self.times, [self.times[-1]]])
+        p = np.concatenate([[0.0], self.pressures, [0.0]])
+        ax.plot(t, p, label=kwargs.pop("label", self.label or None), **kwargs)
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.set_xlabel("time t / tau")
+        ax.set_ylabel("pressure p / p0")
+        return ax
+
+
+def _positive_phase(times, pressures) -> float:
+    """Duration from the first rise to the first zero crossing after it."""
+    t0 = None
+    for k in range(times.size):
+        if t0 is None:
+            if pressures[k] > 0 or (k + 1 < times.size and pressures[k + 1] > 0):
+                t0 = times[k]
+            continue
+        if pressures[k] <= 0:
+            p_prev, p_now = pressures[k - 1], pressures[k]
+            if times[k] == times[k - 1] or p_prev == p_now:
+                return float(times[k] - t0)
+            return float(times[k - 1] + (times[k] - times[k - 1]) * p_prev / (p_prev - p_now) - t0)
+    if t0 is None:
+        raise ValueError("the load has no positive phase; give positive_duration explicitly")
+    return float(times[-1] - t0)
+
+
+def n_wave(s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0) -> Signature:
+    """The combined boom signature of the spec (2.1 N wave, 2.2 spikes, 2.3 rise, 2.4 repeat).
+
+    Parameters
+    ----------
+    s : float
+        Total to positive duration ratio of the sharp wave, s >= 1 (eq 4). [-]
+    r : float
+        Rise time of each shock over tau, r >= 0 (eq 16). [-]
+    u : float
+        Reflection spike duration over tau, 0 <= u < 1 (eq 23). [-]
+    h : float
+        Share of the peak carried by the spikes, 0 <= h <= 1 (spec 2.2). [-]
+    delay : float
+        Delay of the repeated wave, >= 0, or NaN for none (section 7). [tau]
+    amp : float
+        Amplitude of the repeated wave relative to the first, >= 0. [-]
+
+    Returns
+    -------
+    Signature
+        Times in tau, pressures in p0, positive_duration = (1 + r) tau.
+
+    References
+    ----------
+    .. [1] Crocker & Hudson 1969, eq 4, 16, 23 and section 7; spec section 2.
+    """
+    for name, value, low, high, high_open in (
+        ("s", s, 1.0, np.inf, False),
+        ("r", r, 0.0, np.inf, False),
+        ("u", u, 0.0, 1.0, True),
+        ("h", h, 0.0, 1.0, False),
+        ("amp", amp, 0.0, np.inf, False),
+    ):
+        check_range(name, value, low=low, high=high, high_open=high_open)
+    check_range("delay", delay, low=0.0, allow_nan=True)
+    out = [np.empty(MAX_SEGMENTS) for _ in range(3)]
+    n = nwave_segments(float(s), float(r), float(u), float(h), *out)
+    segments = tuple(a[:n].copy() for a in out)
+    if np.isfinite(delay) and amp != 0:
+        segments = sum_segments(segments, (segments[0] + delay, amp * segments[1], amp * segments[2]))
+    t, p = breakpoints_from_segments(*segments)
+    label = f"s={s:g}, r={r:g}, u={u:g}" + (f", delay={delay:g}, amp={amp:g}" if np.isfinite(delay) else "")
+    return Signature(t, p, positive_duration=1.0 + r, peak=1.0, label=label)
+
+
+def sine_pulse(cycles=1.0, segments_per_cycle=2048) -> Signature:
+    """A sine pulse sin(2 pi t / T), t in [0, cycles * T], as a piecewise-linear load.
+
+    Time unit: the positive half-period T/2, so positive_duration = 1. The
+    chord error of the linear interpolation is at most (pi/segments_per_cycle)^2 / 2
+    of the peak (about 1.2e-6 at the default), and the DMF error is smaller,
+    since the response integrates the load.
+
+    References
+    ----------
+    .. [1] Crocker & Hudson 1969, section 4 (sine pulse, citing Jacobsen & Ayre 1958).
+    """
+    check_range("cycles", cycles, low=0.0, low_open=True)
+    n = int(np.ceil(cycles * segments_per_cycle))
+    t = np.linspace(0.0, 2.0 * cycles, n + 1)
+    p = np.sin(np.pi * t)
+    p[np.abs(p) < 1e-15] = 0.0
+    return Signature(t, p, positive_duration=1.0, peak=1.0, label=f"sine pulse ({cycles:g} cycle)")
+
+
+def from_breakpoints(times, pressures, positive_duration=None, peak=None, label="") -> Signature:
+    """A user load from breakpoint times and pressures (repeat a time for a jump)."""
+    return Signature(times, pressures, positive_duration, peak, label)

@@ -1,0 +1,289 @@
+"""The exact solver against the paper's closed forms (spec section 5) and independent references.
+
+Tolerances:
+* closed forms: 1e-11 absolute. Both sides are double-precision evaluations of
+  the same exact solution; the solver's stationary points are accepted at a
+  Newton step below 2e-4 rad with a third-order value correction (about 1e-11),
+  and rounding across a few segments adds ~1e-14.
+* the brute-force reference (tests/reference.py, Duhamel superposition on a
+  256-points-per-period grid with golden-section refinement): 1e-9, the
+  accuracy target of the solver over its whole domain.
+* the ODE cross-check (DOP853, rtol 1e-12, atol 1e-13): 1e-8, set by the
+  integrator's global error over up to ~100 periods.
+"""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+import boomrisk as br
+from boomrisk.signatures import n_wave
+
+import reference
+
+CLOSED = 1e-11
+
+
+def omega_tau(nu, r=0.0):
+    return 2 * np.pi * nu / (1 + r)
+
+
+def eq9(t, Om):
+    """Eq 9: forced response of the undamped system to the sharp N wave (t in tau)."""
+    return 1 - t - np.cos(Om * t) + np.sin(Om * t) / Om
+
+
+def eq14(t, Om, s):
+    """Eq 14: free response after the sharp N wave (t in tau, t >= s)."""
+    return (1 - s) * np.cos(Om * (s - t)) + np.sin(Om * (s - t)) / Om - np.cos(Om * t) + np.sin(Om * t) / Om
+
+
+def free_amplitude(Om, s):
+    """Amplitude of eq 14 written as A cos(Om t) + B sin(Om t)."""
+    A = (1 - s) * np.cos(Om * s) + np.sin(Om * s) / Om - 1
+    B = (1 - s) * np.sin(Om * s) - np.cos(Om * s) / Om + 1 / Om
+    return np.hypot(A, B)
+
+
+@pytest.mark.parametrize("s", [1.6, 2.0, 2.2, 2.5])
+def test_time_history_matches_eq9_and_eq14(s):
+    nu = 1.37
+    Om = omega_tau(nu)
+    t_forced = np.linspace(0, s, 301)
+    t_free = np.linspace(s, s + 5, 301)
+    sig = n_wave(s)
+    assert_allclose(br.response_history(sig, nu, 0.0, t_forced), eq9(t_forced, Om), atol=CLOSED)
+    assert_allclose(br.response_history(sig, nu, 0.0, t_free), eq14(t_free, Om, s), atol=CLOSED)
+
+
+@pytest.mark.parametrize("s", [1.6, 2.0, 2.2, 2.5])
+def test_forced_extremes_match_eq12_and_eq13(s):
+    nu = np.geomspace(0.02, 8.0, 400)
+    Om = omega_tau(nu)
+    res = br.dmf(nu, s=s, extremes=True)
+    end_value = eq9(s, Om)
+    # eq 10 and 12: the greatest maximum at Om t = 2 arctan(Om), if it falls before s.
+    t_max = 2 * np.arctan(Om) / Om
+    eq12 = np.where(t_max <= s, 2 * (1 - np.arctan(Om) / Om), -np.inf)
+    assert_allclose(res.forced_max, np.maximum.reduce([eq12, end_value, np.zeros_like(Om)]), atol=CLOSED)
+    # eq 11 and 13: minima -2 pi n / Om at Om t = 2 pi n, largest n with 2 pi n / Om <= s.
+    n = np.floor(s * Om / (2 * np.pi))
+    eq13 = 2 * np.pi * n / Om
+    assert_allclose(res.forced_min, np.maximum.reduce([eq13, -end_value, np.zeros_like(Om)]), atol=CLOSED)
+
+
+@pytest.mark.parametrize("s", [1.6, 2.0, 2.2, 2.5])
+def test_free_motion_matches_eq14_amplitude(s):
+    nu = np.geomspace(0.02, 8.0, 400)
+    res = br.dmf(nu, s=s)
+    assert_allclose(res.free, free_amplitude(omega_tau(nu), s), atol=CLOSED)
+
+
+def test_symmetric_wave_free_nulls_where_tan_equals_argument():
+    # tan(Omega) = Omega: exact nulls of free motion for s = 2 (section 3.5).
+    roots = [brentq(lambda x: np.tan(x) - x, (k + 0.5) * np.pi - 1.2, (k + 0.5) * np.pi - 1e-9) for k in (1, 2, 3)]
+    nu = np.array(roots) / (2 * np.pi)
+    assert_allclose(nu, [0.71515, 1.22951, 1.73544], atol=5e-6)
+    assert np.all(br.dmf(nu).free < 1e-12)
+    # The paper's approximation f tau = (2n + 1)/4 improves with n.
+    assert np.all(np.abs(nu - (2 * np.arange(1, 4) + 1) / 4) < [0.04, 0.025, 0.02])
+
+
+def test_rise_time_one_maximum_near_2_68():
+    # Figure 9: greatest DMF about 2.68 near f tau' = 0.5-0.6. The paper gives three
+    # figures read off a plot, so 0.015 on the value and the band on nu.
+    nu = np.linspace(0.3, 1.0, 7001)
+    total = br.dmf(nu, r=1.0).total
+    peak = total.argmax()
+    assert abs(total[peak] - 2.68) < 0.015
+    assert 0.5 <= nu[peak] <= 0.65
+
+
+@pytest.mark.parametrize("delay", [0.0, 0.7, 2.5, 3.3, 9.1])
+@pytest.mark.parametrize("amp", [0.3, 1.0, 1.7])
+def test_two_wave_free_factor_B(delay, amp):
+    # Section 7: free amplitude of two equal-shape waves is B times the single wave's,
+    # B = sqrt(1 + A^2 + 2 A cos(omega delta)), exactly (undamped).
+    nu = np.geomspace(0.05, 6.0, 200)
+    kw = dict(s=2.2, r=0.25, u=0.15)
+    single = br.dmf(nu, **kw).free
+    double = br.dmf(nu, delay=delay, amp=amp, **kw).free
+    B = np.sqrt(1 + amp**2 + 2 * amp * np.cos(omega_tau(nu, kw["r"]) * delay))
+    assert_allclose(double, B * single, atol=CLOSED)
+
+
+def test_coincident_repeat_is_linear_scaling():
+    nu = np.geomspace(0.05, 6.0, 100)
+    kw = dict(s=1.8, r=0.3, u=0.2, h=0.4, damping=0.05)
+    single = br.dmf(nu, **kw)
+    double = br.dmf(nu, delay=0.0, amp=1.5, **kw)
+    assert_allclose(double.total, 2.5 * single.total, rtol=1e-12)
+    assert_allclose(double.forced, 2.5 * single.forced, rtol=1e-12)
+
+
+def test_superposition_of_histories():
+    nu, damping = 1.3, 0.04
+    first = n_wave(2.1, 0.2, 0.1)
+    second = first.shifted(1.7, 0.6)
+    t = np.linspace(0, 8, 500)
+    combined = br.response_history(first + second, nu, damping, t)
+    parts = br.response_history(first, nu, damping, t) + br.response_history(second, nu, damping, t)
+    assert_allclose(combined, parts, atol=1e-12)
+
+
+def test_continuity_in_r_damping_and_h():
+    nu = np.geomspace(0.05, 5.0, 300)
+    base = br.dmf(nu, s=2.1, u=0.1, h=0.5, delay=1.3, amp=0.7, damping=0.02).total
+    # r -> 0: the ramps shrink to jumps and the DMF moves by O(r) (|dDMF/dr| < 50
+    # here). Ramps of slope 1e12 test the cancellation-free path for steep segments.
+    for r in (1e-12, 1e-9, 1e-6):
+        near = br.dmf(nu, s=2.1, r=r, u=0.1, h=0.5, delay=1.3, amp=0.7, damping=0.02).total
+        assert np.max(np.abs(near - base)) < 50 * r + 1e-10
+    # damping -> 0
+    d0 = br.dmf(nu, s=2.1, u=0.1, delay=1.3, amp=0.7, damping=0.0).total
+    d_small = br.dmf(nu, s=2.1, u=0.1, delay=1.3, amp=0.7, damping=1e-10).total
+    assert np.max(np.abs(d_small - d0)) < 1e-7
+    # h -> 0 is the plain N wave whatever u (spec 2.2); u -> 0 at h = 1/2 is not.
+    plain = br.dmf(nu, s=2.1).total
+    assert np.max(np.abs(br.dmf(nu, s=2.1, u=0.3, h=1e-12).total - plain)) < 1e-9
+    assert np.max(np.abs(br.dmf(nu, s=2.1, u=0.3, h=0.0).total - plain)) == 0.0
+
+
+def test_vanishing_spike_halves_the_low_frequency_dmf():
+    # Spec 2.2: u -> 0+ at h = 1/2 keeps the peak but loses half the impulse;
+    # at low nu the DMF is impulse-driven, so it tends to half the plain wave's.
+    nu = np.array([0.02, 0.04])
+    ratio = br.dmf(nu, u=1e-7).total / br.dmf(nu).total
+    assert_allclose(ratio, 0.5, atol=0.01)
+
+
+def test_broadcasting_matches_elementwise():
+    nu = np.array([0.3, 0.9, 2.4, 7.0])[None, :]
+    s = np.array([1.6, 2.0, 2.7])[:, None]
+    res = br.dmf(nu, s=s, r=0.2, u=0.1, damping=0.03)
+    assert res.total.shape == (3, 4)
+    for i in range(3):
+        for j in range(4):
+            one = br.dmf(nu[0, j], s=s[i, 0], r=0.2, u=0.1, damping=0.03)
+            assert np.ndim(one.total) == 0
+            assert res.total[i, j] == one.total
+            assert res.forced[i, j] == one.forced
+            assert res.free[i, j] == one.free
+
+
+def test_signed_and_unsigned_modes_agree():
+    rng = np.random.default_rng(7)
+    n = 3000
+    kw = dict(
+        s=rng.uniform(1, 3, n), r=rng.uniform(0, 1, n), u=rng.uniform(0, 0.5, n), h=rng.uniform(0, 1, n),
+        delay=np.where(rng.random(n) < 0.5, rng.uniform(0, 10, n), np.nan), amp=rng.uniform(0, 2, n),
+        damping=rng.uniform(0, 0.3, n),
+    )
+    nu = np.exp(rng.uniform(np.log(0.005), np.log(10), n))
+    fast = br.dmf(nu, **kw)
+    full = br.dmf(nu, extremes=True, **kw)
+    assert_allclose(fast.forced, np.maximum(full.forced_max, full.forced_min), atol=1e-11)
+    assert_allclose(fast.total, full.total, atol=1e-11)
+
+
+def _random_case(rng):
+    return dict(
+        s=rng.uniform(1, 3),
+        r=rng.uniform(0, 1) if rng.random() < 0.7 else 0.0,
+        u=rng.uniform(0, 0.5) if rng.random() < 0.7 else 0.0,
+        h=rng.uniform(0, 1),
+        delay=rng.uniform(0, 10) if rng.random() < 0.6 else np.nan,
+        amp=rng.uniform(0, 2),
+        damping=rng.uniform(0, 0.3) if rng.random() < 0.8 else 0.0,
+    ), float(np.exp(rng.uniform(np.log(0.005), np.log(10))))
+
+
+def test_against_brute_force_reference_over_the_domain():
+    rng = np.random.default_rng(2026)
+    worst = 0.0
+    for _ in range(60):
+        kw, nu = _random_case(rng)
+        res = br.dmf(nu, extremes=True, **kw)
+        fmax, fmin, free = reference.extremes(n_wave(**{k: kw[k] for k in ("s", "r", "u", "h", "delay", "amp")}).segments,
+                                              omega_tau(nu, kw["r"]), kw["damping"])
+        err = max(abs(res.forced_max - fmax), abs(res.forced_min + fmin), abs(res.free - free),
+                  abs(res.total - max(fmax, -fmin, free)))
+        worst = max(worst, err)
+    assert worst < 1e-9
+
+
+def test_against_ode_integration():
+    rng = np.random.default_rng(11)
+    for _ in range(6):
+        kw, nu = _random_case(rng)
+        nu = min(nu, 3.0)
+        sig = n_wave(**{k: kw[k] for k in ("s", "r", "u", "h", "delay", "amp")})
+        damping = kw["damping"]
+        omd = omega_tau(nu, kw["r"])
+        om = omd / np.sqrt(1 - damping**2)
+
+        def rhs(t, y):
+            return [y[1], om**2 * (sig.pressure(np.array(t)) - y[0]) - 2 * damping * om * y[1]]
+
+        # Integrate piece by piece so that no step straddles a kink of the load.
+        t_end = sig.end_time + 2 * np.pi / omd * 1.5
+        knots = np.unique(np.concatenate([sig.times, [t_end]]))
+        y = [0.0, 0.0]
+        times, values = [], []
+        for a, b in zip(knots[:-1], knots[1:]):
+            t_eval = np.linspace(a, b, 50)
+            sol = solve_ivp(rhs, (a, b), y, method="DOP853", rtol=1e-12, atol=1e-13, t_eval=t_eval)
+            times.append(sol.t)
+            values.append(sol.y[0])
+            y = sol.y[:, -1]
+        t = np.concatenate(times)
+        assert_allclose(br.response_history(sig, nu, damping, t), np.concatenate(values), atol=1e-8)
+
+
+def test_explicit_load_equals_parametric_signature():
+    nu = np.geomspace(0.05, 5, 50)
+    sig = n_wave(2.2, 0.3, 0.2, 0.5, 2.0, 0.8)
+    user = br.from_breakpoints(sig.times, sig.pressures, positive_duration=1.3)
+    a = br.dmf(nu, s=2.2, r=0.3, u=0.2, h=0.5, delay=2.0, amp=0.8, damping=0.03)
+    b = br.dmf_signature(user, nu, damping=0.03)
+    assert_allclose(b.total, a.total, atol=1e-12)
+    assert_allclose(b.forced, a.forced, atol=1e-12)
+
+
+def test_sine_pulse_maximum_3_25_and_ratio_1_22():
+    # Section 4 (citing Jacobsen & Ayre): full-cycle sine pulse max DMF 3.25 near
+    # f T = 0.5; against the r = 1 N wave the ratio is 1.22 (impulses 1.27 : 1).
+    nu = np.linspace(0.3, 0.9, 3001)
+    sine = br.dmf_signature(br.sine_pulse(), nu).total
+    nwave = br.dmf(nu, r=1.0).total
+    assert abs(sine.max() - 3.25) < 0.01
+    assert 0.5 <= nu[sine.argmax()] <= 0.6
+    assert abs(sine.max() / nwave.max() - 1.22) < 0.005
+    per_duration = lambda sig: sig.impulse() / sig.positive_duration  # noqa: E731
+    assert abs(per_duration(br.sine_pulse()) / per_duration(n_wave(r=1.0)) - 1.27) < 0.005
+
+
+BAD_INPUTS = [
+    ("damping", 1.0, "[0, 1)"),
+    ("damping", -0.1, "[0, 1)"),
+    ("s", 0.9, "[1, inf)"),
+    ("u", 1.0, "[0, 1)"),
+    ("r", -0.5, "[0, inf)"),
+    ("h", 1.5, "[0, 1]"),
+    ("amp", np.inf, "[0, inf)"),
+    ("delay", -1.0, "[0, inf)"),
+    ("nu", 0.0, "(0, inf)"),
+    ("nu", np.nan, "(0, inf)"),
+]
+
+
+@pytest.mark.parametrize("name,value,interval", BAD_INPUTS)
+def test_bad_input_names_parameter_value_and_range(name, value, interval):
+    kwargs = {"nu": 1.0, name: value}
+    with pytest.raises(br.ParameterError) as info:
+        br.dmf(kwargs.pop("nu"), **kwargs)
+    message = str(info.value)
+    assert message.startswith(f"{name} = ")
+    assert interval in message
