@@ -112,8 +112,10 @@ def breakpoints_from_segments(seg_t, seg_p, seg_b):
         if k > 0:
             end_value = seg_p[k - 1] + seg_b[k - 1] * (seg_t[k] - seg_t[k - 1])
             times.append(seg_t[k])
-            pressures.append(end_value)
-            if seg_p[k] != end_value:
+            if abs(seg_p[k] - end_value) <= 1e-12 * (1.0 + abs(end_value)):
+                pressures.append(seg_p[k])  # continuous here; keep the exact value
+            else:
+                pressures.append(end_value)
                 times.append(seg_t[k])
                 pressures.append(seg_p[k])
         elif seg_p[0] != 0.0:
