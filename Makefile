@@ -15,8 +15,13 @@ $(STAMP): pyproject.toml constraints.txt
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test]"
 	touch $(STAMP)
 
+# SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml.
+SMK_CONFIG := $(if $(SCENARIO),--config 'scenarios=["$(SCENARIO)"]' paper=False)
+
 run: install
-	$(BIN)/boomrisk spectrum --s 2.2 --r 0.5 --u 0.2 --damping 0.02 --nu-max 3 -o results/demo/spectrum.csv --plot results/demo/spectrum.png
+	PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/snakemake --cores $(CORES) $(SMK_CONFIG)
+	PATH="$(CURDIR)/$(BIN):$$PATH" PYTHONWARNINGS=ignore::RuntimeWarning $(BIN)/snakemake --cores $(CORES) $(SMK_CONFIG) --report results/report.html
+	@echo "results: results/<scenario>/{summary.json,tables,figures}, results/paper, report: results/report.html"
 
 test: install
 	$(BIN)/python -m pytest

@@ -111,6 +111,93 @@ def _cmd_spectrum(args):
     print(f"# max DMF {table['dmf'][i]:.6f} at nu = {nu[i]:.5g}", file=sys.stderr)
 
 
+def _cmd_validate(args):
+    from boomrisk.scenario import load_scenario
+
+    for path in args.scenarios:
+        sc = load_scenario(path)
+        rows = sc.samples * (sc.nu_grid.size if sc.mode == "spectrum" else 1)
+        print(f"{path}: valid ({sc.name}, {sc.mode} mode, {sc.design} design, {sc.samples} samples, "
+              f"{rows} rows in {sc.shards} shards, sha256 {sc.sha256()[:12]})")
+
+
+def _cmd_sample(args):
+    from boomrisk.scenario import load_scenario
+    from boomrisk.shards import write_design
+
+    rows = write_design(load_scenario(args.scenario), args.shard, args.output)
+    print(f"wrote {rows} design rows to {args.output}")
+
+
+def _cmd_solve(args):
+    import time
+
+    from boomrisk.scenario import load_scenario
+    from boomrisk.shards import solve_design
+
+    start = time.perf_counter()
+    rows = solve_design(load_scenario(args.scenario), args.design, args.output)
+    seconds = time.perf_counter() - start
+    print(f"solved {rows} rows in {seconds:.2f} s ({rows / max(seconds, 1e-9):,.0f} rows/s incl. I/O): {args.output}")
+
+
+def _cmd_aggregate(args):
+    from boomrisk.aggregation import write_aggregates
+    from boomrisk.scenario import load_scenario
+
+    summary = write_aggregates(load_scenario(args.scenario), args.shards, args.tables, args.summary)
+    p = summary["p_exceed"]
+    print(f"{summary['scenario']}: P(DMF > envelope) = {p['p']:.4g} [{p['ci_low']:.4g}, {p['ci_high']:.4g}] "
+          f"(k = {p['k']} of n = {p['n']})")
+    for warning in summary["warnings"]:
+        print(f"warning: {warning}", file=sys.stderr)
+
+
+def _cmd_plot(args):
+    from boomrisk.plots import plot_study
+    from boomrisk.scenario import load_scenario
+
+    plot_study(load_scenario(args.scenario), args.tables, args.shards, args.figures)
+
+
+def _cmd_compare(args):
+    import json
+
+    from boomrisk.io import write_table
+    from boomrisk.plots import plot_comparison
+
+    summaries = [json.loads(open(path).read()) for path in args.summaries]
+    rows = []
+    for s in summaries:
+        row = {"scenario": s["scenario"], "mode": s["mode"], "design": s["design"], "samples": s["samples"]}
+        for key in ("p_exceed", "p_dmf_gt_2.0", "p_dmf_gt_2.5"):
+            row.update({f"{key}_{k}": s[key][k] for k in ("k", "n", "p", "ci_low", "ci_high")})
+        rows.append(row)
+    write_table(pd.DataFrame(rows), args.table)
+    plot_comparison(summaries, args.figure)
+
+
+def _cmd_envelope(args):
+    from boomrisk.envelope import fig20_header, load_envelope, reconstruct_fig20, write_envelope
+
+    if args.action == "fig20":
+        knots, values, info = reconstruct_fig20()
+        write_envelope(knots, values, args.output, fig20_header(info))
+        print(f"wrote {knots.size} points to {args.output} (plateau from nu = {info['nu_plateau']:.2f})")
+    else:
+        env = load_envelope(args.path)
+        print(f"{args.path}: valid envelope, {env.nu.size} points, nu in [{env.nu[0]:g}, {env.nu[-1]:g}], "
+              f"max {env.dmf.max():g} at nu = {env.nu[env.dmf.argmax()]:g}")
+
+
+def _cmd_paper(args):
+    from boomrisk.paper import reproduce
+
+    checks = reproduce(args.out_dir, quick=args.quick)
+    failed = checks[~checks["agrees"]]
+    print(f"wrote {args.out_dir}: {len(checks)} checks, {len(failed)} outside their tolerance")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="boomrisk",
@@ -133,6 +220,55 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", help="write the curve to this table instead of stdout")
     p.add_argument("--plot", help="save a figure of the curve (.png, .svg or .pdf)")
     p.set_defaults(func=_cmd_spectrum)
+
+    p = sub.add_parser("validate", help="validate scenario files (schema, physics, design, envelope)")
+    p.add_argument("scenarios", nargs="+")
+    p.set_defaults(func=_cmd_validate)
+
+    p = sub.add_parser("sample", help="sample one shard of a scenario's design")
+    p.add_argument("scenario")
+    p.add_argument("--shard", type=int, required=True)
+    p.add_argument("-o", "--output", required=True)
+    p.set_defaults(func=_cmd_sample)
+
+    p = sub.add_parser("solve", help="solve a design shard: DMF, envelope, exceedance")
+    p.add_argument("scenario")
+    p.add_argument("design")
+    p.add_argument("-o", "--output", required=True)
+    p.set_defaults(func=_cmd_solve)
+
+    p = sub.add_parser("aggregate", help="exceedance probabilities, curves, drivers, convergence, summary")
+    p.add_argument("scenario")
+    p.add_argument("shards", nargs="+")
+    p.add_argument("--tables", required=True, help="output folder of the aggregate tables")
+    p.add_argument("--summary", required=True, help="output summary JSON")
+    p.set_defaults(func=_cmd_aggregate)
+
+    p = sub.add_parser("plot", help="the figures of a study")
+    p.add_argument("scenario")
+    p.add_argument("shards", nargs="+")
+    p.add_argument("--tables", required=True)
+    p.add_argument("--figures", required=True)
+    p.set_defaults(func=_cmd_plot)
+
+    p = sub.add_parser("compare", help="compare the summaries of several studies")
+    p.add_argument("summaries", nargs="+")
+    p.add_argument("--table", required=True)
+    p.add_argument("--figure", required=True)
+    p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("envelope", help="regenerate the Figure 20 reconstruction, or check an envelope file")
+    env = p.add_subparsers(dest="action", required=True)
+    q = env.add_parser("fig20", help="write the reconstructed Figure 20 envelope")
+    q.add_argument("-o", "--output", required=True)
+    q = env.add_parser("check", help="validate an envelope file")
+    q.add_argument("path")
+    p.set_defaults(func=_cmd_envelope)
+
+    p = sub.add_parser("paper", help="reproduce the paper's figures and checks")
+    p.add_argument("--out-dir", default="results/paper")
+    p.add_argument("--quick", action="store_true", help="coarse grids (for tests)")
+    p.set_defaults(func=_cmd_paper)
     return parser
 
 

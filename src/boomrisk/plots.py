@@ -50,3 +50,159 @@ def plot_spectrum(table, params, path, title=None, ax=None):
     if own:
         save_figure(fig, path)
     return ax
+
+
+def _band(ax, x, table, color, label):
+    ax.fill_between(x, table["ci_low"], table["ci_high"], color=color, alpha=0.25, lw=0, label=f"{label} interval")
+
+
+def plot_dmf_density(data_nu, data_dmf, quantiles, envelope, title, path):
+    """DMF against nu as a 2-D histogram, with the envelope and the quantile curves."""
+    import numpy as np
+    from matplotlib.colors import LogNorm
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    nu_hi = float(np.quantile(data_nu, 0.999))
+    h = ax.hist2d(data_nu, data_dmf, bins=[np.linspace(0, nu_hi, 160), np.linspace(0, max(3.0, data_dmf.max()), 120)],
+                  cmap="Greys", norm=LogNorm(), rasterized=True)
+    fig.colorbar(h[3], ax=ax, label="samples per cell")
+    x = np.linspace(0, nu_hi, 500)
+    ax.plot(x, envelope(x), color="C3", lw=2, label="envelope")
+    for column, style in (("q50", ":"), ("q90", "-."), ("q99", "--"), ("q99.9", "-")):
+        if column in quantiles:
+            ax.plot(quantiles["nu"], quantiles[column], ls=style, color="C0", lw=1.2, label=f"{column[1:]}% quantile")
+    ax.set_xlim(0, nu_hi)
+    ax.set_xlabel(NU_LABEL)
+    ax.set_ylabel("DMF")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
+    save_figure(fig, path)
+
+
+def plot_exceedance_vs_nu(table, title, path):
+    """P(DMF > envelope) against nu, with its interval band."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    _band(ax, table["nu"], table, "C0", "95%")
+    ax.plot(table["nu"], table["p"], "o-", ms=3, color="C0", label="estimate")
+    ax.set_xlabel(NU_LABEL)
+    ax.set_ylabel("P(DMF > envelope)")
+    ax.set_yscale("symlog", linthresh=1e-5)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
+    save_figure(fig, path)
+
+
+def plot_exceedance_curve(table, title, path):
+    """P(DMF > x) and P(DMF / envelope > x) with intervals, log scale."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, quantity, marks in ((axes[0], "dmf", (2.0, 2.5)), (axes[1], "dmf / envelope", (1.0,))):
+        part = table[(table["quantity"] == quantity) & (table["n"] > 0)]
+        ax.fill_between(part["x"], part["ci_low"], part["ci_high"], color="C0", alpha=0.25, lw=0, label="95% interval")
+        ax.step(part["x"], part["p"], where="post", color="C0", label="estimate")
+        for m in marks:
+            ax.axvline(m, color="C3", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.set_ylim(max(1e-7, 0.3 / part["n"].max()), 1.5)
+        ax.set_xlabel(quantity if quantity != "dmf" else "DMF level x")
+        ax.set_ylabel(f"P({quantity.upper() if quantity == 'dmf' else 'DMF / envelope'} > x)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    fig.suptitle(title, fontsize=9)
+    save_figure(fig, path)
+
+
+def plot_drivers(conditional, ranks, title, path):
+    """Exceedance probability by decile of each parameter, and rank correlations."""
+    import numpy as np
+
+    names = list(dict.fromkeys(conditional["parameter"]))
+    cols = 3
+    rows = int(np.ceil((len(names) + 1) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(11, 2.8 * rows), squeeze=False)
+    for ax, name in zip(axes.flat, names):
+        part = conditional[conditional["parameter"] == name]
+        centre = 0.5 * (part["bin_low"] + part["bin_high"])
+        ax.errorbar(centre, part["p"], yerr=[part["p"] - part["ci_low"], part["ci_high"] - part["p"]],
+                    fmt="o-", ms=3, capsize=2)
+        ax.set_title(name, fontsize=9)
+        ax.set_ylabel("P(exceed | bin)", fontsize=8)
+        ax.grid(alpha=0.3)
+    ax = axes.flat[len(names)]
+    ax.barh(ranks["parameter"], ranks["spearman_ratio"], color="C1")
+    ax.axvline(0, color="k", lw=0.5)
+    ax.set_title("Spearman rank corr. with DMF / envelope", fontsize=9)
+    for extra in list(axes.flat)[len(names) + 1:]:
+        extra.axis("off")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def plot_convergence(table, title, path, warnings=()):
+    """Running estimate of P(exceed) with its interval against the number of samples."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.fill_between(table["samples"], table["ci_low"], table["ci_high"], color="C0", alpha=0.25, lw=0,
+                    label="95% interval")
+    ax.plot(table["samples"], table["p"], "o-", ms=3, color="C0", label="running estimate")
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("samples (in design order)")
+    ax.set_ylabel("P(exceed)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    if warnings:
+        ax.text(0.02, 0.97, "WARNING: " + warnings[0], transform=ax.transAxes, fontsize=7, va="top", color="C3",
+                wrap=True)
+    ax.set_title(title, fontsize=9)
+    save_figure(fig, path)
+
+
+def plot_comparison(summaries, path):
+    """Headline exceedance probabilities of several scenarios, with intervals."""
+    import numpy as np
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 0.6 * len(summaries) + 2.2))
+    names = [s["scenario"] for s in summaries]
+    y = np.arange(len(names))
+    for ax, key, label in ((axes[0], "p_exceed", "P(DMF > envelope)"), (axes[1], "p_dmf_gt_2.5", "P(DMF > 2.5)")):
+        p = np.array([s[key]["p"] for s in summaries])
+        lo = np.array([s[key]["ci_low"] for s in summaries])
+        hi = np.array([s[key]["ci_high"] for s in summaries])
+        ax.errorbar(np.maximum(p, 1e-9), y, xerr=[np.maximum(p, 1e-9) - np.maximum(lo, 1e-9), hi - p], fmt="o",
+                    capsize=3)
+        for yi, pi, ki in zip(y, p, [s[key]["k"] for s in summaries]):
+            ax.annotate(f"{pi:.2e} (k={ki})", (max(pi, 1e-9), yi), textcoords="offset points", xytext=(5, 6), fontsize=7)
+        ax.set_xscale("log")
+        ax.set_yticks(y, names if ax is axes[0] else [""] * len(names))
+        ax.set_xlabel(label)
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle("Scenario comparison (95% intervals; points at 1e-9 mean no exceedance seen)", fontsize=9)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+STUDY_FIGURES = ("dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence")
+
+
+def plot_study(scenario, tables_dir, shard_paths, figures_dir):
+    """Every figure of a study from its aggregate tables (and the shards, for the density)."""
+    import json
+
+    import pandas as pd
+
+    from boomrisk.shards import read_columns
+
+    tables_dir, figures_dir = Path(tables_dir), Path(figures_dir)
+    table = lambda name: pd.read_parquet(tables_dir / f"{name}.parquet")  # noqa: E731
+    summary = json.loads((tables_dir.parent / "summary.json").read_text())
+    p = summary["p_exceed"]
+    head = (f"{scenario.name}: {scenario.samples:,} samples ({scenario.design}), "
+            f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")
+    data = read_columns(shard_paths, ["nu", "dmf"])
+    plot_dmf_density(data["nu"], data["dmf"], table("quantiles"), scenario.envelope(), head,
+                     figures_dir / "dmf_density.png")
+    plot_exceedance_vs_nu(table("exceedance_nu"), head, figures_dir / "exceedance_vs_nu.png")
+    plot_exceedance_curve(table("exceedance_curve"), head, figures_dir / "exceedance_curve.png")
+    plot_drivers(table("drivers"), table("rank_correlation"), head, figures_dir / "drivers.png")
+    plot_convergence(table("convergence"), head, figures_dir / "convergence.png", summary["warnings"])

@@ -1,0 +1,299 @@
+"""Aggregates of a study: exceedance probabilities with binomial intervals, curves, drivers.
+
+Every estimate is a count k of exceedances in n trials, reported with a 95%
+(configurable) interval that behaves at k = 0 and k = n: Wilson's score
+interval by default, Clopper-Pearson's exact interval on request. Counts are
+integers and quantiles are taken over the full columns in sample order, so
+the aggregates do not depend on the shard count.
+
+The binomial intervals are exact (Clopper-Pearson) or near-nominal (Wilson)
+for the random design. For Latin hypercube and Sobol designs the samples are
+not independent; the same intervals are then usually conservative.
+
+References
+----------
+.. [1] E. B. Wilson, "Probable inference, the law of succession, and statistical
+   inference", J. Am. Stat. Assoc. 22, 209-212, 1927.
+.. [2] C. J. Clopper and E. S. Pearson, "The use of confidence or fiducial limits
+   illustrated in the case of the binomial", Biometrika 26, 404-413, 1934.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from boomrisk.sampling import COLUMNS, design_dimensions
+from boomrisk.scenario import Scenario
+from boomrisk.shards import read_columns
+
+__all__ = [
+    "binomial_interval",
+    "proportion_table",
+    "exceedance_groups",
+    "exceedance_curve",
+    "quantile_curves",
+    "drivers",
+    "convergence",
+    "aggregate",
+    "write_aggregates",
+    "AGGREGATE_TABLES",
+    "QUANTILES",
+]
+
+AGGREGATE_TABLES = ("exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation",
+                    "convergence")
+
+QUANTILES = (0.5, 0.9, 0.99, 0.999)
+
+
+def binomial_interval(k, n, confidence=0.95, method="wilson"):
+    """Two-sided interval for a binomial proportion k / n.
+
+    Parameters
+    ----------
+    k, n : array_like of int
+        Successes and trials, 0 <= k <= n, n >= 1.
+    confidence : float
+        Coverage of the interval, e.g. 0.95.
+    method : {'wilson', 'clopper-pearson'}
+
+    Returns
+    -------
+    low, high : ndarray
+        At k = 0 the lower limit is 0 and the upper limit is about z^2 / n
+        (Wilson) or 1 - (alpha/2)^(1/n) (Clopper-Pearson).
+    """
+    k = np.asarray(k, dtype=float)
+    n = np.asarray(n, dtype=float)
+    if np.any(n < 1) or np.any(k < 0) or np.any(k > n):
+        raise ValueError("binomial_interval needs 0 <= k <= n and n >= 1")
+    alpha = 1.0 - confidence
+    if method == "wilson":
+        z = stats.norm.ppf(1 - alpha / 2)
+        centre = (k + z * z / 2) / (n + z * z)
+        half = z * np.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
+        return np.clip(centre - half, 0.0, 1.0), np.clip(centre + half, 0.0, 1.0)
+    if method == "clopper-pearson":
+        low = np.where(k > 0, stats.beta.ppf(alpha / 2, k, n - k + 1), 0.0)
+        high = np.where(k < n, stats.beta.ppf(1 - alpha / 2, k + 1, n - k), 1.0)
+        return low, high
+    raise ValueError(f"method = {method!r} is not one of wilson, clopper-pearson")
+
+
+def proportion_table(labels, k, n, analysis) -> pd.DataFrame:
+    """Rows of (label, n, k, p, ci_low, ci_high, method, confidence); empty groups dropped."""
+    k = np.asarray(k, dtype=np.int64)
+    n = np.asarray(n, dtype=np.int64)
+    keep = n > 0
+    low, high = binomial_interval(k[keep], n[keep], analysis["confidence"], analysis["interval"])
+    return pd.DataFrame({
+        "label": np.asarray(labels, dtype=object)[keep],
+        "n": n[keep],
+        "k": k[keep],
+        "p": k[keep] / n[keep],
+        "ci_low": low,
+        "ci_high": high,
+        "method": analysis["interval"],
+        "confidence": analysis["confidence"],
+    })
+
+
+def _band_labels(edges, name):
+    fmt = lambda v: "inf" if v >= 1e8 else f"{v:g}"  # noqa: E731
+    return [f"{fmt(a)} <= {name} < {fmt(b)}" for a, b in zip(edges[:-1], edges[1:])]
+
+
+def _by_bins(values, exceeds, edges):
+    index = np.digitize(values, edges) - 1
+    inside = (index >= 0) & (index < len(edges) - 1)
+    n = np.bincount(index[inside], minlength=len(edges) - 1)
+    k = np.bincount(index[inside], weights=exceeds[inside], minlength=len(edges) - 1).astype(np.int64)
+    return k, n
+
+
+def exceedance_groups(data, analysis) -> pd.DataFrame:
+    """P(DMF > envelope) overall, by nu band, by effect group and by damping band."""
+    exceeds = data["exceeds"]
+    tables = [proportion_table(["all"], [exceeds.sum()], [exceeds.size], analysis).assign(grouping="overall")]
+    for name, column in (("nu", "nu"), ("damping", "damping")):
+        edges = analysis[f"{name}_bands"]
+        k, n = _by_bins(data[column], exceeds, edges)
+        tables.append(proportion_table(_band_labels(edges, name), k, n, analysis).assign(grouping=f"{name} band"))
+    peaked, repeated = data["peaked"], data["repeated"]
+    groups = {
+        "plain": ~peaked & ~repeated,
+        "peaked": peaked & ~repeated,
+        "repeated": ~peaked & repeated,
+        "peaked and repeated": peaked & repeated,
+    }
+    tables.append(proportion_table(list(groups), [exceeds[m].sum() for m in groups.values()],
+                                   [m.sum() for m in groups.values()], analysis).assign(grouping="effect group"))
+    table = pd.concat(tables, ignore_index=True)
+    return table[["grouping"] + [c for c in table.columns if c != "grouping"]]
+
+
+def exceedance_curve(values, levels, analysis, quantity) -> pd.DataFrame:
+    """P(value > x) over levels x, with intervals (the complementary CDF)."""
+    ordered = np.sort(values)
+    n = ordered.size
+    k = n - np.searchsorted(ordered, levels, side="right")
+    table = proportion_table(np.asarray(levels, float), k, np.full(len(levels), n), analysis)
+    return table.rename(columns={"label": "x"}).assign(quantity=quantity, x=lambda t: t["x"].astype(float))
+
+
+def quantile_curves(nu, values, edges=None, grid=None) -> pd.DataFrame:
+    """DMF quantiles (50, 90, 99, 99.9%) against nu: per grid point, or per nu bin."""
+    rows = []
+    if grid is not None:
+        index = np.searchsorted(grid, nu)
+        centres = grid
+    else:
+        index = np.digitize(nu, edges) - 1
+        centres = np.sqrt(edges[:-1] * edges[1:])
+    order = np.argsort(index, kind="stable")
+    sorted_index = index[order]
+    bounds = np.searchsorted(sorted_index, np.arange(len(centres) + 1))
+    for j, centre in enumerate(centres):
+        chunk = values[order[bounds[j]:bounds[j + 1]]]
+        if chunk.size == 0:
+            continue
+        q = np.quantile(chunk, QUANTILES)
+        rows.append({"nu": float(centre), "n": int(chunk.size), **{f"q{100 * p:g}": v for p, v in zip(QUANTILES, q)},
+                     "max": float(chunk.max())})
+    return pd.DataFrame(rows)
+
+
+def drivers(data, parameters, analysis, bins=10):
+    """Which parameters drive exceedance.
+
+    Returns two tables: the exceedance probability conditional on deciles of
+    each parameter (with intervals), and Spearman's rank correlation of each
+    parameter with the DMF and with DMF / envelope.
+    """
+    exceeds = data["exceeds"]
+    ratio = data["dmf"] / data["envelope"]
+    conditional, ranks = [], []
+    for name in parameters:
+        values = data[name]
+        finite = np.isfinite(values)
+        if np.unique(values[finite]).size < 2:
+            continue
+        edges = np.unique(np.quantile(values[finite], np.linspace(0, 1, bins + 1)))
+        edges[-1] = np.nextafter(edges[-1], np.inf)
+        k, n = _by_bins(values[finite], exceeds[finite], edges)
+        table = proportion_table([f"[{a:.4g}, {b:.4g})" for a, b in zip(edges[:-1], edges[1:])], k, n, analysis)
+        table.insert(0, "parameter", name)
+        table.insert(1, "bin_low", edges[:-1][n > 0])
+        table.insert(2, "bin_high", edges[1:][n > 0])
+        conditional.append(table)
+        ranks.append({
+            "parameter": name,
+            "n": int(finite.sum()),
+            "spearman_dmf": float(stats.spearmanr(values[finite], data["dmf"][finite]).statistic),
+            "spearman_ratio": float(stats.spearmanr(values[finite], ratio[finite]).statistic),
+        })
+    return pd.concat(conditional, ignore_index=True), pd.DataFrame(ranks)
+
+
+def convergence(indicator, analysis) -> pd.DataFrame:
+    """Running estimate of P(exceed) and its interval at n = 64, 128, ... and the full n (sample order)."""
+    n_total = indicator.size
+    checkpoints = [2**j for j in range(6, int(np.log2(max(n_total, 1))) + 1) if 2**j < n_total] + [n_total]
+    counts = np.cumsum(indicator, dtype=np.int64)[np.array(checkpoints) - 1]
+    table = proportion_table(np.array(checkpoints), counts, np.array(checkpoints), analysis)
+    table = table.rename(columns={"label": "samples"}).astype({"samples": np.int64})
+    table["relative_half_width"] = np.where(table["p"] > 0, (table["ci_high"] - table["ci_low"]) / 2 / table["p"], np.inf)
+    return table
+
+
+def aggregate(scenario: Scenario, shard_paths) -> dict:
+    """Every aggregate table of a study, and the headline numbers for its summary."""
+    analysis = scenario.analysis
+    sampled = [COLUMNS[f] for f in design_dimensions(scenario) if not f.startswith("present:")]
+    columns = ["sample", "nu", "dmf", "envelope", "exceeds", "damping", "peaked", "repeated"]
+    data = read_columns(shard_paths, list(dict.fromkeys(columns + sampled)))
+    n_rows = data["dmf"].size
+    expected = scenario.samples * (scenario.nu_grid.size if scenario.mode == "spectrum" else 1)
+    if n_rows != expected:
+        raise ValueError(f"the shards hold {n_rows} rows, the scenario {expected}")
+    out = {"exceedance": exceedance_groups(data, analysis)}
+    if scenario.mode == "spectrum":
+        grid = scenario.nu_grid
+        k = data["exceeds"].reshape(-1, grid.size).sum(axis=0)
+        out["exceedance_nu"] = proportion_table(grid, k, np.full(grid.size, scenario.samples), analysis).rename(
+            columns={"label": "nu"}).astype({"nu": float})
+        per_boom = data["exceeds"].reshape(-1, grid.size).any(axis=1)
+        out["quantiles"] = quantile_curves(data["nu"], data["dmf"], grid=grid)
+    else:
+        edges = np.geomspace(max(data["nu"].min(), 1e-3) * 0.999, data["nu"].max() * 1.001, 41)
+        k, n = _by_bins(data["nu"], data["exceeds"], edges)
+        centres = np.sqrt(edges[:-1] * edges[1:])
+        out["exceedance_nu"] = proportion_table(centres, k, n, analysis).rename(columns={"label": "nu"}).astype(
+            {"nu": float})
+        per_boom = data["exceeds"]
+        out["quantiles"] = quantile_curves(data["nu"], data["dmf"], edges=edges)
+    levels = np.round(np.arange(0.0, max(4.0, float(data["dmf"].max()) + 0.05), 0.01), 2)
+    ratio = data["dmf"] / data["envelope"]
+    out["exceedance_curve"] = pd.concat([
+        exceedance_curve(data["dmf"], levels, analysis, "dmf"),
+        exceedance_curve(ratio, np.round(np.arange(0.5, 1.5001, 0.005), 3), analysis, "dmf / envelope"),
+    ], ignore_index=True)
+    out["drivers"], out["rank_correlation"] = drivers(data, sampled + (["nu"] if scenario.mode == "population" else []),
+                                                     analysis)
+    out["convergence"] = convergence(per_boom, analysis)
+
+    overall = out["exceedance"].iloc[0]
+    curve = out["exceedance_curve"]
+    warnings = []
+    k_boom = int(per_boom.sum())
+    if k_boom < analysis["min_exceedances"]:
+        warnings.append(
+            f"only {k_boom} exceedance(s) in {per_boom.size} samples (fewer than {analysis['min_exceedances']}): "
+            f"the estimate means little beyond its upper bound; run more samples"
+        )
+    last = out["convergence"].iloc[-1]
+
+    def level(x):
+        row = curve[(curve["quantity"] == "dmf") & np.isclose(curve["x"], x)].iloc[0]
+        return {k: (int(row[k]) if k in ("k", "n") else float(row[k])) for k in ("k", "n", "p", "ci_low", "ci_high")}
+
+    summary = {
+        "scenario": scenario.name,
+        "description": scenario.config.get("description", ""),
+        "mode": scenario.mode,
+        "design": scenario.design,
+        "samples": scenario.samples,
+        "rows": int(n_rows),
+        "p_exceed": {k: (int(overall[k]) if k in ("k", "n") else float(overall[k]))
+                     for k in ("k", "n", "p", "ci_low", "ci_high")},
+        "interval": {"method": analysis["interval"], "confidence": analysis["confidence"]},
+        "p_dmf_gt_2.0": level(2.0),
+        "p_dmf_gt_2.5": level(2.5),
+        "dmf_quantiles": {f"q{100 * q:g}": float(v) for q, v in zip(QUANTILES, np.quantile(data["dmf"], QUANTILES))},
+        "dmf_max": float(data["dmf"].max()),
+        "relative_half_width": float(last["relative_half_width"]),
+        "warnings": warnings,
+    }
+    if scenario.mode == "spectrum":
+        summary["p_curve_crosses_envelope"] = {k: (int(last[k]) if k in ("k", "n") else float(last[k]))
+                                               for k in ("k", "n", "p", "ci_low", "ci_high")}
+    return {"tables": out, "summary": summary}
+
+
+def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path) -> dict:
+    """Compute the aggregates and write them (Parquet tables, summary JSON), with provenance."""
+    import pyarrow as pa
+
+    from boomrisk.io import write_json, write_parquet
+    from boomrisk.shards import provenance
+
+    result = aggregate(scenario, shard_paths)
+    meta = provenance(scenario)
+    for name in AGGREGATE_TABLES:
+        table = pa.Table.from_pandas(result["tables"][name], preserve_index=False)
+        write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet", meta)
+    summary = {**result["summary"], "provenance": meta}
+    write_json(summary, summary_path)
+    return summary

@@ -1,0 +1,278 @@
+"""Reproduction of Crocker & Hudson (1969): their figures as computed curves, and a checks table.
+
+:func:`reproduce` writes ``figures/*.png`` (and ``.svg``), ``checks.csv`` (every
+number the paper states that can be recomputed: the paper's value, ours, the
+difference and the tolerance it is held to) and ``computed_envelope.csv``
+(the true upper bound of DMF over the paper's own parameter box).
+
+References
+----------
+.. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms",
+   J. Sound Vib. 9(3), 454-468, 1969.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq, minimize_scalar
+
+from boomrisk.envelope import FIG20, computed_envelope, fig20_single_effect_curves, load_envelope
+from boomrisk.io import write_table
+from boomrisk.response import dmf, dmf_signature, response_history
+from boomrisk.signatures import n_wave, sine_pulse
+
+__all__ = ["FIGURES", "spectrum", "checks_table", "reproduce"]
+
+FIG20_FILE = "config/envelopes/crocker_hudson_1969_fig20.csv"
+
+#: The paper's parameter studies: figure label -> list of (panel label, dmf keyword arguments).
+FIGURES = {
+    "fig03-06_asymmetry": ("Figures 3-6: asymmetry s (undamped)",
+                           [(f"s = {s}", {"s": s}) for s in (1.6, 2.0, 2.2, 2.5)]),
+    "fig07-10_rise_time": ("Figures 7-10: rise time r (undamped, s = 2)",
+                           [(f"r = {r}", {"r": r}) for r in (0.25, 0.5, 1.0)]),
+    "fig12-15_damping": ("Figures 12-15: damping (s = 2)",
+                         [(f"damping = {d}", {"damping": d}) for d in (0.01, 0.02, 0.05, 0.1)]),
+    "fig16-19_spikes": ("Figures 16-19: reflection spikes u (undamped, s = 2, h = 0.5)",
+                        [(f"u = {u}", {"u": u}) for u in (0.1, 0.2, 0.3)]),
+    "section7_two_waves": ("Section 7: two equal N waves (undamped, s = 2), delay in tau",
+                           [(f"delay = {d}", {"delay": d, "amp": 1.0}) for d in (0.5, 1.0, 2.0, 4.0)]),
+}
+
+
+def spectrum(nu, **kwargs) -> pd.DataFrame:
+    """The paper's three curves (and the overall DMF) against nu for one signature."""
+    res = dmf(nu, extremes=True, **kwargs)
+    return pd.DataFrame({"nu": nu, "forced_max": res.forced_max, "forced_min": res.forced_min,
+                         "dmf_free": res.free, "dmf": res.total})
+
+
+def _null_positions(count=3):
+    """Roots of tan(Omega) = Omega (free-motion nulls of the symmetric wave), as nu = Omega / 2 pi."""
+    return np.array([brentq(lambda x: np.tan(x) - x, (k + 0.5) * np.pi - 1.2, (k + 0.5) * np.pi - 1e-9)
+                     for k in range(1, count + 1)]) / (2 * np.pi)
+
+
+def _argmax(fn, lo, hi):
+    res = minimize_scalar(lambda x: -fn(x), bounds=(lo, hi), method="bounded", options={"xatol": 1e-7})
+    return float(res.x), float(-res.fun)
+
+
+def _grid_argmax(fn, lo, hi, n=2001):
+    """Global maximum on [lo, hi]: the best of a fine grid, then polished in its neighbourhood."""
+    x = np.linspace(lo, hi, n)
+    k = int(np.argmax(fn(x)))
+    h = (hi - lo) / (n - 1)
+    return _argmax(lambda v: float(fn(np.array([v]))[0]), max(lo, x[k] - h), min(hi, x[k] + h))
+
+
+def checks_table(envelope_path=FIG20_FILE, computed=None) -> pd.DataFrame:
+    """Every number the paper states that can be recomputed, against ours.
+
+    ``kind`` is ``check`` (ours must agree within ``tolerance``) or ``finding``
+    (a number of ours the paper did not compute, shown beside the one it states).
+    """
+    rows = []
+
+    def add(check, paper, ours, tolerance, source, kind="check"):
+        diff = ours - paper
+        rows.append({"check": check, "paper": paper, "ours": ours, "difference": diff, "tolerance": tolerance,
+                     "agrees": bool(abs(diff) <= tolerance) if kind == "check" else None, "kind": kind,
+                     "source": source})
+
+    for nu in (0.25, 0.5, 1.0):
+        om = 2 * np.pi * nu
+        add(f"eq 12 greatest forced maximum, s = 2, Omega = {om:.4f}", 2 * (1 - np.arctan(om) / om),
+            float(dmf(nu, extremes=True).forced_max), 1e-10, "eq 10, 12 (closed form)")
+    for nu in (0.6, 1.2, 2.3):
+        om = 2 * np.pi * nu
+        n = np.floor(2.0 * om / (2 * np.pi))
+        add(f"eq 13 greatest forced minimum, s = 2, Omega = {om:.4f} (n = {n:g})", 2 * np.pi * n / om,
+            float(dmf(nu, extremes=True).forced_min), 1e-10, "eq 11, 13 (closed form)")
+    exact = _null_positions()
+    for k, root in enumerate(exact, start=1):
+        found, _ = _argmax(lambda x: -float(dmf(x).free) ** 2, root - 0.02, root + 0.02)
+        add(f"free-motion null {k}, s = 2: nu where tan(Omega) = Omega", root, found, 1e-5,
+            "section 3.5 (exact condition)")
+        add(f"free-motion null {k}: the paper's approximation (2n + 1)/4", (2 * k + 1) / 4, found, 0.04,
+            "section 3.5, p.458 ('progressively better as n increases')")
+        add(f"free motion at null {k} (at the exact root)", 0.0, float(dmf(root).free), 1e-9, "section 3.5")
+    r1 = lambda x: dmf(x, r=1.0).total  # noqa: E731
+    nu_r1, peak_r1 = _grid_argmax(r1, 0.3, 1.0)
+    add("r = 1.0: greatest DMF (Figure 9)", 2.68, peak_r1, 0.015, "section 4, p.460 (read off a figure, 3 digits)")
+    add("r = 1.0: nu of the greatest DMF", 0.55, nu_r1, 0.05, "section 4: 'at f tau' ~ 0.5' (Figure 9: 0.5-0.6)")
+    pulse = sine_pulse()
+    sine = lambda x: dmf_signature(pulse, x).total  # noqa: E731
+    nu_sine, peak_sine = _grid_argmax(sine, 0.3, 0.9, 1201)
+    add("full-cycle sine pulse: greatest DMF", 3.25, peak_sine, 0.01, "section 4 (Jacobsen & Ayre)")
+    add("full-cycle sine pulse: f T at the greatest DMF", 0.5, nu_sine, 0.1, "section 4: 'at f T ~ 0.5'")
+    add("ratio of greatest DMFs, sine pulse : N wave r = 1", 1.22, peak_sine / peak_r1, 0.005, "section 4")
+    impulse = (pulse.impulse() / pulse.positive_duration) / (n_wave(r=1.0).impulse() / n_wave(r=1.0).positive_duration)
+    add("ratio of positive impulses, sine pulse : N wave r = 1", 1.27, impulse, 0.005, "section 4")
+    for label, phase, expected in (("B = 2 at omega delay = 2 pi", 2 * np.pi, 2.0), ("B = 0 at omega delay = pi", np.pi, 0.0),
+                                   ("B = 2 at omega delay = 0", 0.0, 2.0)):
+        nu = 0.8
+        delay = phase / (2 * np.pi * nu)
+        ratio = float(dmf(nu, s=2.2, delay=delay).free / dmf(nu, s=2.2).free)
+        add(f"two waves, A = 1, s = 2.2: free-motion factor {label}", expected, ratio, 1e-9, "section 7, eq 30")
+    env = load_envelope(envelope_path)
+    add("Figure 20 reconstruction: maximum", FIG20["peak_dmf"], float(env.dmf.max()), 0.0, "section 8, p.467")
+    add("Figure 20 reconstruction: nu of the maximum", FIG20["peak_nu"], float(env.nu[env.dmf.argmax()]), 0.0,
+        "section 8, p.467")
+    add("Figure 20 reconstruction: value at high nu (nu = 3 and beyond)", FIG20["plateau_dmf"], float(env(10.0)), 0.0,
+        "section 8, p.467")
+    nu = np.linspace(0.001, FIG20["nu_max"], 3001)
+    curves = fig20_single_effect_curves(nu).drop(columns="nu").to_numpy().max(axis=1)
+    add("Figure 20 reconstruction encloses s = 2.2, r = 0.5, u = 0.2 at damping 0.02 (least margin)", 0.0,
+        float((env(nu) - curves).min()), np.inf, "section 8; spec section 6 (margin must be >= 0)")
+    rows[-1]["agrees"] = bool(rows[-1]["ours"] >= 0)
+    if computed is not None:
+        at = computed.iloc[int(np.argmin(np.abs(computed["nu"] - FIG20["peak_nu"])))]
+        add(f"computed envelope at nu = {at['nu']:.3f} (s, r, u combined, damping 0.02)", FIG20["peak_dmf"],
+            float(at["dmf"]), np.nan, "beyond the paper: the true bound over its own box", kind="finding")
+        worst = computed.iloc[int(np.argmax(computed["dmf"] - env(computed["nu"])))]
+        add(f"largest excess of the computed envelope over Figure 20 (at nu = {worst['nu']:.3f})",
+            float(env(worst["nu"])), float(worst["dmf"]), np.nan, "beyond the paper", kind="finding")
+    return pd.DataFrame(rows)
+
+
+def _plot_study(key, nu, figures_dir):
+    import matplotlib.pyplot as plt
+
+    from boomrisk.plots import plot_spectrum, save_figure
+
+    title, panels = FIGURES[key]
+    fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4.2 * (len(panels) + 1), 3.8), squeeze=False)
+    for ax, (label, kwargs) in zip(axes[0], panels):
+        plot_spectrum(spectrum(nu, **kwargs), kwargs, None, title=label, ax=ax)
+    ax = axes[0, -1]
+    for label, kwargs in panels:
+        ax.plot(nu, dmf(nu, **kwargs).total, label=label, lw=1.2)
+    ax.set_title("comparison: overall DMF", fontsize=9)
+    ax.set_xlabel("nu = f_d tau'")
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    save_figure(fig, figures_dir / f"{key}.png", formats=("svg",))
+
+
+def _plot_time_history(figures_dir):
+    import matplotlib.pyplot as plt
+
+    from boomrisk.plots import save_figure
+
+    sig = n_wave(2.0)
+    t = np.linspace(-0.2, 6.0, 3000)
+    x = response_history(sig, 2.0, 0.1, t)
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+    top.plot(t, x, color="C0")
+    top.axhline(0, color="0.6", lw=0.5)
+    top.axvline(sig.end_time, color="0.5", ls=":", lw=1)
+    top.text(sig.end_time + 0.05, x.max() * 0.9, "end of load: free motion", fontsize=8)
+    top.set_ylabel("X = x / x_s")
+    top.set_title("Figure 11: response of the damped system (damping 0.1, Q = 5) to the symmetric N wave, "
+                  "f_d tau = 2.0", fontsize=9)
+    sig.plot(ax=bottom, color="k")
+    bottom.set_xlabel("time t / tau")
+    fig.tight_layout()
+    save_figure(fig, figures_dir / "fig11_time_history.png", formats=("svg",))
+
+
+def _plot_two_wave_factor(figures_dir):
+    import matplotlib.pyplot as plt
+
+    from boomrisk.plots import save_figure
+
+    nu = 0.8
+    phase = np.linspace(0, 4 * np.pi, 400)
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    for amp in (0.5, 1.0):
+        delay = phase / (2 * np.pi * nu)
+        ratio = dmf(nu, s=2.2, delay=delay, amp=amp).free / dmf(nu, s=2.2).free
+        ax.plot(phase / np.pi, ratio, lw=2, label=f"computed, A = {amp}")
+        ax.plot(phase / np.pi, np.sqrt(1 + amp**2 + 2 * amp * np.cos(phase)), "k--", lw=0.8,
+                label="B = sqrt(1 + A^2 + 2A cos(omega delay))" if amp == 1.0 else None)
+    ax.set_xlabel("omega * delay / pi")
+    ax.set_ylabel("free motion: two waves / one wave")
+    ax.set_title("Section 7: free-motion factor of a repeated wave (s = 2.2, undamped, nu = 0.8)", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save_figure(fig, figures_dir / "section7_free_factor.png", formats=("svg",))
+
+
+def _plot_sine_pulse(nu, figures_dir):
+    import matplotlib.pyplot as plt
+
+    from boomrisk.plots import save_figure
+
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    ax.plot(nu, dmf_signature(sine_pulse(), nu).total, label="full-cycle sine pulse (f T, T its positive half)")
+    ax.plot(nu, dmf(nu, r=1.0).total, label="N wave, r = 1.0 (f tau')")
+    ax.axhline(3.25, color="C0", ls=":", lw=0.8)
+    ax.axhline(2.68, color="C1", ls=":", lw=0.8)
+    ax.set_xlabel("non-dimensional frequency (f x positive-phase duration)")
+    ax.set_ylabel("DMF")
+    ax.set_title("Section 4: sine pulse (paper: max 3.25) against the r = 1 N wave (paper: 2.68)", fontsize=9)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save_figure(fig, figures_dir / "section4_sine_pulse.png", formats=("svg",))
+
+
+def _plot_fig20(nu, computed, envelope, figures_dir):
+    import matplotlib.pyplot as plt
+
+    from boomrisk.plots import save_figure
+
+    fig, (ax, conv) = plt.subplots(1, 2, figsize=(12, 4.4), gridspec_kw={"width_ratios": [2, 1]})
+    curves = fig20_single_effect_curves(nu)
+    for column in curves.columns[1:]:
+        ax.plot(nu, curves[column], lw=0.9, label=f"{column}, damping 0.02")
+    ax.plot(envelope.nu, envelope.dmf, "k", lw=2, label="Figure 20 (reconstruction)")
+    ax.plot(computed["nu"], computed["dmf"], color="C3", lw=1.6, label="computed bound over the box (combined)")
+    over = computed["dmf"] > envelope(computed["nu"])
+    ax.fill_between(computed["nu"], envelope(computed["nu"]), computed["dmf"], where=over, color="C3", alpha=0.25,
+                    label="where Figure 20 falls short")
+    ax.set_xlim(0, FIG20["nu_max"])
+    ax.set_ylim(0, 3)
+    ax.set_xlabel("nu = f_d tau'")
+    ax.set_ylabel("DMF")
+    ax.set_title("Figure 20: envelope for s <= 2.2, r <= 0.5, u <= 0.2, damping 0.02", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+    levels = [c for c in computed.columns if c.startswith("grid_")]
+    m = [int(c.split("_")[1]) for c in levels]
+    gap = [float((computed["dmf"] - computed[c]).max()) for c in levels]
+    conv.semilogy(m, np.maximum(gap, 1e-16), "o-")
+    conv.set_xlabel("grid points per axis (s, r, u)")
+    conv.set_ylabel("max over nu of (polished - grid)")
+    conv.set_title("convergence of the computed bound", fontsize=9)
+    conv.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    save_figure(fig, figures_dir / "fig20_envelope.png", formats=("svg",))
+
+
+def reproduce(out_dir, quick=False, envelope_path=FIG20_FILE) -> pd.DataFrame:
+    """Write the paper reproduction to ``out_dir``; returns the checks table."""
+    out_dir = Path(out_dir)
+    figures_dir = out_dir / "figures"
+    nu = np.linspace(0.005, 2.5, 80 if quick else 600)
+    for key in FIGURES:
+        _plot_study(key, nu, figures_dir)
+    _plot_time_history(figures_dir)
+    _plot_two_wave_factor(figures_dir)
+    _plot_sine_pulse(np.linspace(0.02, 2.0, 60 if quick else 500), figures_dir)
+    levels = (3, 5) if quick else (5, 9, 17, 33)
+    grid = np.linspace(0.02, FIG20["nu_max"], 10 if quick else 150)
+    computed = computed_envelope(grid, levels=levels, polish_starts=1 if quick else 4)
+    write_table(computed, out_dir / "computed_envelope.csv")
+    envelope = load_envelope(envelope_path)
+    _plot_fig20(nu, computed, envelope, figures_dir)
+    checks = checks_table(envelope_path, computed)
+    write_table(checks, out_dir / "checks.csv")
+    return checks[checks["kind"] == "check"].assign(agrees=lambda t: t["agrees"].astype(bool))

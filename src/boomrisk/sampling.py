@@ -1,0 +1,130 @@
+"""Sampling designs (random, Latin hypercube, scrambled Sobol) and the sample tables of a shard.
+
+Reproducibility: every random number is drawn from a stream keyed by the root
+seed and a fixed tag (numpy SeedSequence spawn keys), in blocks of sample ids,
+never by shard. A shard [lo, hi) takes exactly the rows [lo, hi) of the one
+design of all ``samples`` rows, so the tables do not depend on how many shards
+or cores produce them.
+
+* random: uniforms from block streams ``(seed, spawn_key=(0, block))``.
+* lhs: x_ij = (pi_j(i) + U_ij) / n, a permutation per dimension from stream
+  ``(seed, (1, j))`` and jitter from block streams ``(seed, (2, block))``.
+* sobol: scipy.stats.qmc.Sobol, scrambled from stream ``(seed, (3,))``,
+  fast-forwarded to ``lo`` (n must be a power of two for its balance properties).
+
+Each sampled parameter takes one dimension, in the order of
+:data:`boomrisk.scenario.PARAMETER_DOMAINS`, then each optional effect takes one
+more for its presence (U < probability means present).
+
+References
+----------
+.. [1] numpy, "Parallel random number generation" (SeedSequence spawning).
+.. [2] A. B. Owen, "Scrambling Sobol' and Niederreiter-Xing points", J. Complexity 14, 1998.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from scipy.stats import qmc
+
+from boomrisk.scenario import OPTIONAL_EFFECTS, Scenario
+
+__all__ = ["BLOCK", "design_dimensions", "unit_design", "sample_shard"]
+
+#: Samples per random block: the unit of the random streams.
+BLOCK = 8192
+
+# Uniforms are kept inside (0, 1) so that inverse CDFs stay finite.
+_EPS = 2.0**-53
+
+COLUMNS = {  # sample-table column of each scenario field
+    "boom.s": "s",
+    "boom.r": "r",
+    "boom.u": "u",
+    "boom.h": "h",
+    "boom.delay": "delay",
+    "boom.amp": "amp",
+    "boom.positive_duration_s": "positive_duration_s",
+    "window.damping": "damping",
+    "window.frequency_hz": "frequency_hz",
+}
+
+
+def design_dimensions(scenario: Scenario) -> list[str]:
+    """The design's dimensions: sampled fields, then ``present:<field>`` per optional effect."""
+    dims = [f for f, p in scenario.parameters.items() if p.sampled]
+    dims += [f"present:{f}" for f, p in scenario.parameters.items() if f in OPTIONAL_EFFECTS and p.probability < 1]
+    return dims
+
+
+def _block_uniforms(seed, tag, lo, hi, d):
+    out = np.empty((hi - lo, d))
+    for block in range(lo // BLOCK, (hi - 1) // BLOCK + 1):
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(tag, block)))
+        values = rng.random((BLOCK, d))
+        start, stop = max(lo, block * BLOCK), min(hi, (block + 1) * BLOCK)
+        out[start - lo : stop - lo] = values[start - block * BLOCK : stop - block * BLOCK]
+    return out
+
+
+def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int) -> np.ndarray:
+    """Rows [lo, hi) of an n-point design in [0, 1)^d.
+
+    Parameters
+    ----------
+    design : {'random', 'lhs', 'sobol'}
+    seed : int
+        Root seed.
+    n : int
+        Points in the whole design.
+    d : int
+        Dimensions.
+    lo, hi : int
+        The rows wanted.
+    """
+    if d == 0:
+        return np.empty((hi - lo, 0))
+    if design == "random":
+        u = _block_uniforms(seed, 0, lo, hi, d)
+    elif design == "lhs":
+        jitter = _block_uniforms(seed, 2, lo, hi, d)
+        u = np.empty((hi - lo, d))
+        for j in range(d):
+            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1, j))).permutation(n)
+            u[:, j] = (perm[lo:hi] + jitter[:, j]) / n
+    elif design == "sobol":
+        engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(3,))))
+        if lo:
+            engine.fast_forward(lo)
+        u = engine.random(hi - lo)
+    else:
+        raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
+    return np.clip(u, _EPS, 1.0 - _EPS)
+
+
+def sample_shard(scenario: Scenario, shard: int) -> pd.DataFrame:
+    """The sampled inputs of one shard: a row per sample (population mode: with nu).
+
+    Columns: ``sample`` (global id), one per signature/window parameter,
+    ``peaked`` and ``repeated`` (effect present), and in population mode
+    ``nu = f_n sqrt(1 - delta^2) tau'`` (spec section 3).
+    """
+    lo, hi = scenario.shard_range(shard)
+    dims = design_dimensions(scenario)
+    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi)
+    column_of = {name: k for k, name in enumerate(dims)}
+    table = {"sample": np.arange(lo, hi, dtype=np.int64)}
+    for field, parameter in scenario.parameters.items():
+        values = parameter.ppf(u[:, column_of[field]]) if parameter.sampled else parameter.ppf(np.empty(hi - lo))
+        presence = column_of.get(f"present:{field}")
+        if presence is not None:
+            values = np.where(u[:, presence] < parameter.probability, values, OPTIONAL_EFFECTS[field])
+        table[COLUMNS[field]] = values.astype(float)
+    frame = pd.DataFrame(table)
+    frame["peaked"] = (frame["u"] > 0) & (frame["h"] > 0)
+    frame["repeated"] = np.isfinite(frame["delay"]) & (frame["amp"] > 0)
+    if scenario.mode == "population":
+        f_damped = frame["frequency_hz"] * np.sqrt(1.0 - frame["damping"] ** 2)
+        frame["nu"] = f_damped * frame["positive_duration_s"]
+    return frame

@@ -1,0 +1,35 @@
+rule aggregate:
+    """Exceedance probabilities with intervals, curves, quantiles, drivers, convergence, summary."""
+    input:
+        scenario=scenario_file,
+        shards=shard_files("samples"),
+    output:
+        tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
+        summary="results/{scenario}/summary.json",
+    log:
+        "logs/{scenario}/aggregate.log",
+    benchmark:
+        "results/{scenario}/benchmarks/aggregate.tsv"
+    params:
+        version=VERSION,
+        tables="results/{scenario}/tables",
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    shell:
+        "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
+        "--summary {output.summary:q} > {log:q} 2>&1"
+
+
+rule compare:
+    """One table and figure comparing the headline probabilities of every configured scenario."""
+    input:
+        expand("results/{scenario}/summary.json", scenario=list(SCENARIOS)),
+    output:
+        table="results/comparison/comparison.csv",
+        figure=report("results/comparison/comparison.png", caption="../report/comparison.rst",
+                      category="Scenario comparison"),
+    log:
+        "logs/comparison.log",
+    shell:
+        "boomrisk compare {input:q} --table {output.table:q} --figure {output.figure:q} > {log:q} 2>&1"

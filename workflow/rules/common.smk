@@ -1,0 +1,64 @@
+# Configuration, validation and file names. Every scenario is validated in full here,
+# before any job runs: a bad field stops the workflow with a message naming it.
+import sys
+
+import boomrisk
+from boomrisk.scenario import ScenarioError, load_scenario, schema_path
+from snakemake.utils import validate
+
+validate(config, schema="../schemas/config.schema.yaml")
+
+SCENARIOS = {}
+for _path in config["scenarios"]:
+    try:
+        _scenario = load_scenario(_path)
+        validate(_scenario.config, schema=schema_path())
+    except ScenarioError as _error:
+        sys.exit(f"boomrisk: invalid scenario: {_error}")
+    if _scenario.name in SCENARIOS:
+        sys.exit(f"boomrisk: two scenarios are named {_scenario.name!r}: {SCENARIOS[_scenario.name][0]} and {_path}")
+    SCENARIOS[_scenario.name] = (_path, _scenario)
+
+VERSION = boomrisk.__version__
+
+
+wildcard_constraints:
+    scenario="|".join(SCENARIOS) or "none",
+    shard=r"\d{4}",
+
+
+def scenario_file(wildcards):
+    return SCENARIOS[wildcards.scenario][0]
+
+
+def scenario_envelope(wildcards):
+    return SCENARIOS[wildcards.scenario][1].config["envelope"]
+
+
+def scenario_hash(wildcards):
+    return SCENARIOS[wildcards.scenario][1].sha256()
+
+
+def shard_files(kind):
+    def files(wildcards):
+        scenario = SCENARIOS[wildcards.scenario][1]
+        return [f"results/{wildcards.scenario}/{kind}/shard-{i:04d}.parquet" for i in range(scenario.shards)]
+
+    return files
+
+
+STUDY_TABLES = ["exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation",
+                "convergence"]
+STUDY_FIGURES = ["dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence"]
+
+
+def final_targets():
+    targets = []
+    for name in SCENARIOS:
+        targets.append(f"results/{name}/summary.json")
+        targets += [f"results/{name}/figures/{fig}.png" for fig in STUDY_FIGURES]
+    if len(SCENARIOS) > 1:
+        targets.append("results/comparison/comparison.png")
+    if config.get("paper", False):
+        targets.append("results/paper/checks.csv")
+    return targets

@@ -1,0 +1,18 @@
+rule paper:
+    """Reproduce the paper's figures, the checks table and the computed Figure 20 envelope."""
+    input:
+        envelope="config/envelopes/crocker_hudson_1969_fig20.csv",
+    output:
+        checks=report("results/paper/checks.csv", caption="../report/paper_checks.rst", category="Paper reproduction"),
+        figures=report(directory("results/paper/figures"), patterns=["{name}.png"],
+                       caption="../report/paper.rst", category="Paper reproduction"),
+    log:
+        "logs/paper.log",
+    params:
+        version=VERSION,
+        quick="--quick" if config.get("paper_quick", False) else "",
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    shell:
+        "boomrisk paper --out-dir results/paper {params.quick} > {log:q} 2>&1"

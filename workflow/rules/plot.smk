@@ -1,0 +1,24 @@
+rule plot:
+    """The figures of one study."""
+    input:
+        scenario=scenario_file,
+        shards=shard_files("samples"),
+        tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
+        summary="results/{scenario}/summary.json",
+    output:
+        **{
+            fig: report(f"results/{{scenario}}/figures/{fig}.png", caption=f"../report/{fig}.rst",
+                        category="{scenario}", labels={"scenario": "{scenario}", "figure": fig})
+            for fig in STUDY_FIGURES
+        },
+    log:
+        "logs/{scenario}/plot.log",
+    params:
+        tables="results/{scenario}/tables",
+        figures="results/{scenario}/figures",
+    resources:
+        mem_mb=1000,
+        runtime=20,
+    shell:
+        "boomrisk plot {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
+        "--figures {params.figures:q} > {log:q} 2>&1"
