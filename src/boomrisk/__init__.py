@@ -3,8 +3,27 @@
 __version__ = "0.1.0"
 
 from boomrisk._validation import ParameterError
-from boomrisk.response import DMF, dmf, dmf_signature, response_history
-from boomrisk.signatures import Signature, from_breakpoints, n_wave, sine_pulse
+
+# The solver and signatures are compiled with numba on first use; import them lazily so
+# that commands which do not solve anything (sample, aggregate, plot) start quickly.
+_LAZY = {
+    "DMF": "boomrisk.response",
+    "dmf": "boomrisk.response",
+    "dmf_signature": "boomrisk.response",
+    "response_history": "boomrisk.response",
+    "Signature": "boomrisk.signatures",
+    "from_breakpoints": "boomrisk.signatures",
+    "n_wave": "boomrisk.signatures",
+    "sine_pulse": "boomrisk.signatures",
+}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'boomrisk' has no attribute {name!r}")
 
 __all__ = [
     "__version__",

@@ -4,7 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ParameterError", "check_range"]
+__all__ = ["ParameterError", "check_range", "PARAMETER_RANGES"]
+
+#: Allowed range of each parameter of :func:`boomrisk.dmf`: (low, high, low_open, high_open, allow_nan).
+PARAMETER_RANGES = {
+    "nu": (0.0, np.inf, True, False, False),
+    "s": (1.0, np.inf, False, False, False),
+    "r": (0.0, np.inf, False, False, False),
+    "u": (0.0, 1.0, False, True, False),
+    "h": (0.0, 1.0, False, False, False),
+    "delay": (0.0, np.inf, False, False, True),
+    "amp": (0.0, np.inf, False, False, False),
+    "damping": (0.0, 1.0, False, True, False),
+}
 
 
 class ParameterError(ValueError):

@@ -47,6 +47,10 @@ AGGREGATE_TABLES = ("exceedance", "exceedance_nu", "exceedance_curve", "quantile
 
 QUANTILES = (0.5, 0.9, 0.99, 0.999)
 
+#: Rank correlations use at most this many rows (the first, in design order), which
+#: bounds the aggregation's memory; Spearman's rho then has a standard error near 5e-4.
+RANK_ROWS = 1 << 22
+
 
 def binomial_interval(k, n, confidence=0.95, method="wilson"):
     """Two-sided interval for a binomial proportion k / n.
@@ -106,11 +110,12 @@ def _band_labels(edges, name):
 
 
 def _by_bins(values, exceeds, edges):
-    index = np.digitize(values, edges) - 1
-    inside = (index >= 0) & (index < len(edges) - 1)
-    n = np.bincount(index[inside], minlength=len(edges) - 1)
-    k = np.bincount(index[inside], weights=exceeds[inside], minlength=len(edges) - 1).astype(np.int64)
-    return k, n
+    """Exceedances k and trials n in each bin [edges[i], edges[i+1]) (integer counts)."""
+    bins = len(edges) - 1
+    index = np.digitize(values, edges)  # 0: below the first edge, bins + 1: above the last
+    n = np.bincount(index, minlength=bins + 2)[1:bins + 1]
+    k = np.bincount(index[exceeds], minlength=bins + 2)[1:bins + 1]
+    return k.astype(np.int64), n.astype(np.int64)
 
 
 def exceedance_groups(data, analysis) -> pd.DataFrame:
@@ -165,18 +170,30 @@ def quantile_curves(nu, values, edges=None, grid=None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def drivers(data, parameters, analysis, bins=10):
+def _rank_correlation(rank_a, rank_b) -> float:
+    """Pearson correlation of two rank arrays, by dot products (no centred copies)."""
+    n = rank_a.size
+    mean_a, mean_b = rank_a.mean(), rank_b.mean()
+    cov = np.dot(rank_a, rank_b) / n - mean_a * mean_b
+    var_a = np.dot(rank_a, rank_a) / n - mean_a * mean_a
+    var_b = np.dot(rank_b, rank_b) / n - mean_b * mean_b
+    return float(cov / np.sqrt(var_a * var_b))
+
+
+def drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis, bins=10):
     """Which parameters drive exceedance.
 
-    Returns two tables: the exceedance probability conditional on deciles of
-    each parameter (with intervals), and Spearman's rank correlation of each
-    parameter with the DMF and with DMF / envelope.
+    ``column(name)`` returns one parameter's values (read one at a time, to bound
+    memory); ``rank_dmf`` and ``rank_ratio`` are the average ranks of the DMF and
+    of DMF / envelope. Returns two tables: the exceedance probability conditional
+    on deciles of each parameter (with intervals), and Spearman's rank
+    correlation of each parameter with the DMF and with DMF / envelope, over the
+    rows where the parameter is defined (delay: repeated booms only) among the
+    rows that ``rank_dmf`` covers (the first :data:`RANK_ROWS`).
     """
-    exceeds = data["exceeds"]
-    ratio = data["dmf"] / data["envelope"]
     conditional, ranks = [], []
-    for name in parameters:
-        values = data[name]
+    for name in names:
+        values = column(name)
         finite = np.isfinite(values)
         if np.unique(values[finite]).size < 2:
             continue
@@ -188,12 +205,21 @@ def drivers(data, parameters, analysis, bins=10):
         table.insert(1, "bin_low", edges[:-1][n > 0])
         table.insert(2, "bin_high", edges[1:][n > 0])
         conditional.append(table)
+        values = values[: rank_dmf.size]
+        finite = finite[: rank_dmf.size]
+        everywhere = bool(finite.all())
+        rank_values = stats.rankdata(values if everywhere else values[finite])
+        del values
+        # Ranks within a subset: ranking the global ranks keeps their order and ties.
+        sub_dmf = rank_dmf if everywhere else stats.rankdata(rank_dmf[finite])
+        sub_ratio = rank_ratio if everywhere else stats.rankdata(rank_ratio[finite])
         ranks.append({
             "parameter": name,
             "n": int(finite.sum()),
-            "spearman_dmf": float(stats.spearmanr(values[finite], data["dmf"][finite]).statistic),
-            "spearman_ratio": float(stats.spearmanr(values[finite], ratio[finite]).statistic),
+            "spearman_dmf": _rank_correlation(rank_values, sub_dmf),
+            "spearman_ratio": _rank_correlation(rank_values, sub_ratio),
         })
+        del rank_values, sub_dmf, sub_ratio
     return pd.concat(conditional, ignore_index=True), pd.DataFrame(ranks)
 
 
@@ -204,7 +230,9 @@ def convergence(indicator, analysis) -> pd.DataFrame:
     counts = np.cumsum(indicator, dtype=np.int64)[np.array(checkpoints) - 1]
     table = proportion_table(np.array(checkpoints), counts, np.array(checkpoints), analysis)
     table = table.rename(columns={"label": "samples"}).astype({"samples": np.int64})
-    table["relative_half_width"] = np.where(table["p"] > 0, (table["ci_high"] - table["ci_low"]) / 2 / table["p"], np.inf)
+    half = (table["ci_high"] - table["ci_low"]).to_numpy() / 2
+    p = table["p"].to_numpy()
+    table["relative_half_width"] = np.divide(half, p, out=np.full_like(p, np.inf), where=p > 0)
     return table
 
 
@@ -212,36 +240,47 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
     """Every aggregate table of a study, and the headline numbers for its summary."""
     analysis = scenario.analysis
     sampled = [COLUMNS[f] for f in design_dimensions(scenario) if not f.startswith("present:")]
-    columns = ["sample", "nu", "dmf", "envelope", "exceeds", "damping", "peaked", "repeated"]
-    data = read_columns(shard_paths, list(dict.fromkeys(columns + sampled)))
-    n_rows = data["dmf"].size
+    # Whole columns are read a few at a time and dropped when done, so that a study of
+    # 10 million rows aggregates in under 1 GB.
+    data = read_columns(shard_paths, ["nu", "exceeds", "damping", "peaked", "repeated"])
+    n_rows = data["exceeds"].size
     expected = scenario.samples * (scenario.nu_grid.size if scenario.mode == "spectrum" else 1)
     if n_rows != expected:
         raise ValueError(f"the shards hold {n_rows} rows, the scenario {expected}")
     out = {"exceedance": exceedance_groups(data, analysis)}
+    nu, exceeds = data["nu"], data["exceeds"]
+    del data
+    dmf = read_columns(shard_paths, ["dmf"])["dmf"]
     if scenario.mode == "spectrum":
         grid = scenario.nu_grid
-        k = data["exceeds"].reshape(-1, grid.size).sum(axis=0)
+        k = exceeds.reshape(-1, grid.size).sum(axis=0)
         out["exceedance_nu"] = proportion_table(grid, k, np.full(grid.size, scenario.samples), analysis).rename(
             columns={"label": "nu"}).astype({"nu": float})
-        per_boom = data["exceeds"].reshape(-1, grid.size).any(axis=1)
-        out["quantiles"] = quantile_curves(data["nu"], data["dmf"], grid=grid)
+        per_boom = exceeds.reshape(-1, grid.size).any(axis=1)
+        out["quantiles"] = quantile_curves(nu, dmf, grid=grid)
     else:
-        edges = np.geomspace(max(data["nu"].min(), 1e-3) * 0.999, data["nu"].max() * 1.001, 41)
-        k, n = _by_bins(data["nu"], data["exceeds"], edges)
+        edges = np.geomspace(max(nu.min(), 1e-3) * 0.999, nu.max() * 1.001, 41)
+        k, n = _by_bins(nu, exceeds, edges)
         centres = np.sqrt(edges[:-1] * edges[1:])
         out["exceedance_nu"] = proportion_table(centres, k, n, analysis).rename(columns={"label": "nu"}).astype(
             {"nu": float})
-        per_boom = data["exceeds"]
-        out["quantiles"] = quantile_curves(data["nu"], data["dmf"], edges=edges)
-    levels = np.round(np.arange(0.0, max(4.0, float(data["dmf"].max()) + 0.05), 0.01), 2)
-    ratio = data["dmf"] / data["envelope"]
+        per_boom = exceeds
+        out["quantiles"] = quantile_curves(nu, dmf, edges=edges)
+    del nu
+    ratio = dmf / read_columns(shard_paths, ["envelope"])["envelope"]
+    levels = np.round(np.arange(0.0, max(4.0, float(dmf.max()) + 0.05), 0.01), 2)
     out["exceedance_curve"] = pd.concat([
-        exceedance_curve(data["dmf"], levels, analysis, "dmf"),
+        exceedance_curve(dmf, levels, analysis, "dmf"),
         exceedance_curve(ratio, np.round(np.arange(0.5, 1.5001, 0.005), 3), analysis, "dmf / envelope"),
     ], ignore_index=True)
-    out["drivers"], out["rank_correlation"] = drivers(data, sampled + (["nu"] if scenario.mode == "population" else []),
-                                                     analysis)
+    dmf_quantiles = np.quantile(dmf, QUANTILES)
+    dmf_max = float(dmf.max())
+    rank_dmf = stats.rankdata(dmf[:RANK_ROWS])
+    rank_ratio = stats.rankdata(ratio[:RANK_ROWS])
+    del dmf, ratio
+    names = sampled + (["nu"] if scenario.mode == "population" else [])
+    column = lambda name: read_columns(shard_paths, [name])[name]  # noqa: E731
+    out["drivers"], out["rank_correlation"] = drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis)
     out["convergence"] = convergence(per_boom, analysis)
 
     overall = out["exceedance"].iloc[0]
@@ -255,9 +294,11 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
         )
     last = out["convergence"].iloc[-1]
 
+    def estimate(row):
+        return {"k": int(row["k"]), "n": int(row["n"]), **{k: float(row[k]) for k in ("p", "ci_low", "ci_high")}}
+
     def level(x):
-        row = curve[(curve["quantity"] == "dmf") & np.isclose(curve["x"], x)].iloc[0]
-        return {k: (int(row[k]) if k in ("k", "n") else float(row[k])) for k in ("k", "n", "p", "ci_low", "ci_high")}
+        return estimate(curve[(curve["quantity"] == "dmf") & np.isclose(curve["x"], x)].iloc[0])
 
     summary = {
         "scenario": scenario.name,
@@ -266,19 +307,17 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
         "design": scenario.design,
         "samples": scenario.samples,
         "rows": int(n_rows),
-        "p_exceed": {k: (int(overall[k]) if k in ("k", "n") else float(overall[k]))
-                     for k in ("k", "n", "p", "ci_low", "ci_high")},
+        "p_exceed": estimate(overall),
         "interval": {"method": analysis["interval"], "confidence": analysis["confidence"]},
         "p_dmf_gt_2.0": level(2.0),
         "p_dmf_gt_2.5": level(2.5),
-        "dmf_quantiles": {f"q{100 * q:g}": float(v) for q, v in zip(QUANTILES, np.quantile(data["dmf"], QUANTILES))},
-        "dmf_max": float(data["dmf"].max()),
-        "relative_half_width": float(last["relative_half_width"]),
+        "dmf_quantiles": {f"q{100 * q:g}": float(v) for q, v in zip(QUANTILES, dmf_quantiles)},
+        "dmf_max": dmf_max,
+        "relative_half_width": float(last["relative_half_width"]) if last["p"] > 0 else None,
         "warnings": warnings,
     }
     if scenario.mode == "spectrum":
-        summary["p_curve_crosses_envelope"] = {k: (int(last[k]) if k in ("k", "n") else float(last[k]))
-                                               for k in ("k", "n", "p", "ci_low", "ci_high")}
+        summary["p_curve_crosses_envelope"] = estimate(last)
     return {"tables": out, "summary": summary}
 
 

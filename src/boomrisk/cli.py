@@ -13,8 +13,8 @@ import numpy as np
 import pandas as pd
 
 from boomrisk import __version__
+from boomrisk._validation import PARAMETER_RANGES
 from boomrisk.io import read_table, write_table
-from boomrisk.response import PARAMETER_RANGES, dmf
 
 __all__ = ["main"]
 
@@ -53,6 +53,8 @@ def dmf_table(frame: pd.DataFrame, source: str = "input") -> pd.DataFrame:
     nu = pd.to_numeric(frame["nu"], errors="coerce")
     if nu.isna().any():
         raise CommandError(f"column 'nu' has an empty or non-numeric value (row {int(nu.isna().idxmax())})")
+    from boomrisk.response import dmf
+
     result = dmf(nu.to_numpy(dtype=float), **kwargs)
     out = frame.copy()
     out["dmf_forced"] = result.forced
@@ -86,6 +88,8 @@ def _cmd_spectrum(args):
     if not (0 < args.nu_min < args.nu_max):
         raise CommandError(f"need 0 < --nu-min < --nu-max (got {args.nu_min:g}, {args.nu_max:g})")
     nu = grid(args.nu_min, args.nu_max, args.num)
+    from boomrisk.response import dmf
+
     params = {name: getattr(args, name) for name in COLUMN_DEFAULTS}
     result = dmf(nu, extremes=True, **params)
     table = pd.DataFrame(

@@ -19,11 +19,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import minimize
 
 from boomrisk import __version__
 from boomrisk.io import atomic_path
-from boomrisk.response import dmf
 
 __all__ = [
     "Envelope",
@@ -112,6 +110,8 @@ def write_envelope(nu, values, path, header_lines) -> None:
 
 def fig20_single_effect_curves(nu, damping=FIG20["damping"]) -> pd.DataFrame:
     """DMF of the single-effect cases Figure 20 was drawn from (s = 2.2, r = 0.5, u = 0.2)."""
+    from boomrisk.response import dmf
+
     out = {"nu": np.asarray(nu, float)}
     for label, kwargs in FIG20["single_effects"].items():
         out[label] = dmf(nu, damping=damping, **kwargs).total
@@ -210,6 +210,10 @@ def computed_envelope(nu, box=None, damping=FIG20["damping"], levels=(5, 9, 17, 
         nu, one column ``grid_<m>`` per level, ``dmf`` (polished maximum) and the
         arg-max ``s, r, u``.
     """
+    from scipy.optimize import minimize
+
+    from boomrisk.response import dmf
+
     box = box or FIG20["box"]
     nu = np.asarray(nu, float)
     names = ("s", "r", "u")

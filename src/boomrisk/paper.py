@@ -272,7 +272,7 @@ def reproduce(out_dir, quick=False, envelope_path=FIG20_FILE) -> pd.DataFrame:
     computed = computed_envelope(grid, levels=levels, polish_starts=1 if quick else 4)
     write_table(computed, out_dir / "computed_envelope.csv")
     envelope = load_envelope(envelope_path)
-    _plot_fig20(nu, computed, envelope, figures_dir)
+    _plot_fig20(np.linspace(0.005, FIG20["nu_max"], 80 if quick else 600), computed, envelope, figures_dir)
     checks = checks_table(envelope_path, computed)
     write_table(checks, out_dir / "checks.csv")
     return checks[checks["kind"] == "check"].assign(agrees=lambda t: t["agrees"].astype(bool))

@@ -56,27 +56,42 @@ def _band(ax, x, table, color, label):
     ax.fill_between(x, table["ci_low"], table["ci_high"], color=color, alpha=0.25, lw=0, label=f"{label} interval")
 
 
-def plot_dmf_density(data_nu, data_dmf, quantiles, envelope, title, path):
-    """DMF against nu as a 2-D histogram, with the envelope and the quantile curves."""
+def plot_dmf_density(nu_edges, dmf_edges, counts, quantiles, envelope, title, path):
+    """DMF against nu as a 2-D histogram (counts per cell), with the envelope and the quantile curves."""
     import numpy as np
     from matplotlib.colors import LogNorm
 
     fig, ax = plt.subplots(figsize=(7.5, 4.6))
-    nu_hi = float(np.quantile(data_nu, 0.999))
-    h = ax.hist2d(data_nu, data_dmf, bins=[np.linspace(0, nu_hi, 160), np.linspace(0, max(3.0, data_dmf.max()), 120)],
-                  cmap="Greys", norm=LogNorm(), rasterized=True)
-    fig.colorbar(h[3], ax=ax, label="samples per cell")
-    x = np.linspace(0, nu_hi, 500)
+    shown = np.ma.masked_equal(counts.T, 0)
+    mesh = ax.pcolormesh(nu_edges, dmf_edges, shown, cmap="Greys", norm=LogNorm(vmin=1, vmax=max(counts.max(), 2)),
+                         rasterized=True)
+    fig.colorbar(mesh, ax=ax, label="samples per cell")
+    x = np.linspace(0, nu_edges[-1], 500)
     ax.plot(x, envelope(x), color="C3", lw=2, label="envelope")
     for column, style in (("q50", ":"), ("q90", "-."), ("q99", "--"), ("q99.9", "-")):
         if column in quantiles:
             ax.plot(quantiles["nu"], quantiles[column], ls=style, color="C0", lw=1.2, label=f"{column[1:]}% quantile")
-    ax.set_xlim(0, nu_hi)
+    ax.set_xlim(0, nu_edges[-1])
     ax.set_xlabel(NU_LABEL)
     ax.set_ylabel("DMF")
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
     save_figure(fig, path)
+
+
+def dmf_histogram(shard_paths, nu_max, dmf_max, bins=(160, 120)):
+    """Counts of (nu, DMF) per cell, summed shard by shard (exact; memory of one shard)."""
+    import numpy as np
+
+    from boomrisk.shards import read_columns
+
+    nu_edges = np.linspace(0.0, nu_max, bins[0] + 1)
+    dmf_edges = np.linspace(0.0, max(3.0, dmf_max * 1.02), bins[1] + 1)
+    counts = np.zeros(bins)
+    for path in shard_paths:
+        data = read_columns([path], ["nu", "dmf"])
+        counts += np.histogram2d(data["nu"], data["dmf"], bins=[nu_edges, dmf_edges])[0]
+    return nu_edges, dmf_edges, counts
 
 
 def plot_exceedance_vs_nu(table, title, path):
@@ -199,9 +214,11 @@ def plot_study(scenario, tables_dir, shard_paths, figures_dir):
     p = summary["p_exceed"]
     head = (f"{scenario.name}: {scenario.samples:,} samples ({scenario.design}), "
             f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")
-    data = read_columns(shard_paths, ["nu", "dmf"])
-    plot_dmf_density(data["nu"], data["dmf"], table("quantiles"), scenario.envelope(), head,
-                     figures_dir / "dmf_density.png")
+    import numpy as np
+
+    nu_max = float(np.quantile(read_columns(shard_paths, ["nu"])["nu"], 0.999))
+    histogram = dmf_histogram(shard_paths, nu_max, summary["dmf_max"])
+    plot_dmf_density(*histogram, table("quantiles"), scenario.envelope(), head, figures_dir / "dmf_density.png")
     plot_exceedance_vs_nu(table("exceedance_nu"), head, figures_dir / "exceedance_vs_nu.png")
     plot_exceedance_curve(table("exceedance_curve"), head, figures_dir / "exceedance_curve.png")
     plot_drivers(table("drivers"), table("rank_correlation"), head, figures_dir / "drivers.png")

@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from boomrisk._validation import check_range
+from boomrisk._validation import PARAMETER_RANGES, check_range
 from boomrisk.signatures import MAX_SEGMENTS, Signature, nwave_segments
 
 __all__ = ["DMF", "dmf", "dmf_signature", "response_history", "PARAMETER_RANGES", "CHUNK"]
@@ -44,17 +44,6 @@ __all__ = ["DMF", "dmf", "dmf_signature", "response_history", "PARAMETER_RANGES"
 #: Cases handed to the compiled kernel per call; bounds the memory of broadcasting.
 CHUNK = 1 << 18
 
-#: Allowed range of each parameter of :func:`dmf`: (low, high, low_open, high_open, allow_nan).
-PARAMETER_RANGES = {
-    "nu": (0.0, np.inf, True, False, False),
-    "s": (1.0, np.inf, False, False, False),
-    "r": (0.0, np.inf, False, False, False),
-    "u": (0.0, 1.0, False, True, False),
-    "h": (0.0, 1.0, False, False, False),
-    "delay": (0.0, np.inf, False, False, True),
-    "amp": (0.0, np.inf, False, False, False),
-    "damping": (0.0, 1.0, False, True, False),
-}
 
 # Newton steps (in phase, rad) below which the stationary point is accepted.
 # X at the root is taken as X - X' * step / 2, exact to third order in the

@@ -14,7 +14,6 @@ import pyarrow.parquet as pq
 
 from boomrisk import __version__
 from boomrisk.io import read_parquet_metadata, write_parquet
-from boomrisk.response import dmf
 from boomrisk.sampling import sample_shard
 from boomrisk.scenario import Scenario
 
@@ -99,6 +98,8 @@ def write_design(scenario: Scenario, shard: int, path) -> int:
 
 def solve_design(scenario: Scenario, design_path, path) -> int:
     """Solve a design shard (every row, or every row at every grid nu) and write the results."""
+    from boomrisk.response import dmf
+
     meta = read_parquet_metadata(design_path)
     if meta.get("scenario_sha256") != scenario.sha256():
         raise ValueError(f"{design_path} was sampled from another scenario (hash {meta.get('scenario_sha256')})")
@@ -122,10 +123,23 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
 
 
 def read_columns(paths, columns) -> dict:
-    """Named columns of all shards, concatenated in shard order, as numpy arrays."""
-    parts = {c: [] for c in columns}
-    for path in paths:
+    """Named columns of all shards, concatenated in shard order, as numpy arrays.
+
+    Each column is filled into one preallocated array, shard by shard, so
+    reading costs little more memory than the result.
+    """
+    paths = list(paths)
+    sizes = [pq.ParquetFile(p).metadata.num_rows for p in paths]
+    schema = pq.read_schema(paths[0]) if paths else None
+    out = {}
+    for c in columns:
+        dtype = schema.field(c).type.to_pandas_dtype() if schema is not None else float
+        out[c] = np.empty(sum(sizes), dtype=dtype)
+    start = 0
+    for path, size in zip(paths, sizes):
         table = pq.read_table(path, columns=list(columns))
         for c in columns:
-            parts[c].append(table.column(c).to_numpy())
-    return {c: np.concatenate(v) if v else np.empty(0) for c, v in parts.items()}
+            out[c][start:start + size] = table.column(c).to_numpy()
+        start += size
+        del table
+    return out

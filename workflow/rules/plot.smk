@@ -13,6 +13,8 @@ rule plot:
         },
     log:
         "logs/{scenario}/plot.log",
+    benchmark:
+        "results/{scenario}/benchmarks/plot.tsv"
     params:
         tables="results/{scenario}/tables",
         figures="results/{scenario}/figures",

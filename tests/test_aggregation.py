@@ -1,0 +1,72 @@
+"""Binomial intervals against exact coverage and scipy, and the aggregate tables."""
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from boomrisk.aggregation import binomial_interval, convergence, exceedance_curve, quantile_curves
+
+ANALYSIS = {"confidence": 0.95, "interval": "wilson"}
+
+
+def coverage(n, method):
+    k = np.arange(n + 1)
+    low, high = binomial_interval(k, np.full(n + 1, n), 0.95, method)
+    ps = np.linspace(0.001, 0.999, 999)
+    return np.array([stats.binom.pmf(k, n, p)[(low <= p) & (p <= high)].sum() for p in ps])
+
+
+@pytest.mark.parametrize("n", [20, 100, 1000])
+def test_clopper_pearson_covers_at_least_nominal(n):
+    assert coverage(n, "clopper-pearson").min() >= 0.95 - 1e-9
+
+
+@pytest.mark.parametrize("n", [20, 100, 1000])
+def test_wilson_covers_nominal_on_average(n):
+    # Wilson's interval is not conservative everywhere, but its coverage averaged over p is
+    # within half a percent of nominal (Brown, Cai & DasGupta 2001).
+    assert abs(coverage(n, "wilson").mean() - 0.95) < 0.005
+
+
+@pytest.mark.parametrize("k,n", [(0, 10), (0, 1000000), (3, 50), (50, 50), (1234, 262144)])
+@pytest.mark.parametrize("method,scipy_name", [("wilson", "wilson"), ("clopper-pearson", "exact")])
+def test_intervals_match_scipy(k, n, method, scipy_name):
+    expected = stats.binomtest(k, n).proportion_ci(0.95, method=scipy_name)
+    low, high = binomial_interval(k, n, 0.95, method)
+    assert low == pytest.approx(expected.low, abs=1e-12)
+    assert high == pytest.approx(expected.high, rel=1e-9)
+
+
+def test_zero_exceedances_give_a_finite_upper_bound():
+    low, high = binomial_interval(0, 3000, 0.95, "clopper-pearson")
+    assert low == 0.0 and high == pytest.approx(1 - 0.025 ** (1 / 3000))  # about 3.7 / n
+    low, high = binomial_interval(0, 3000)
+    assert low == 0.0 and 0 < high < 2e-3
+
+
+def test_bad_counts_are_refused():
+    with pytest.raises(ValueError):
+        binomial_interval(5, 3)
+
+
+def test_exceedance_curve_counts_strictly_greater():
+    values = np.array([1.0, 2.0, 2.0, 3.0])
+    table = exceedance_curve(values, np.array([0.5, 2.0, 2.5, 3.0]), ANALYSIS, "dmf")
+    assert table["k"].tolist() == [4, 1, 1, 0]
+    assert table["p"].tolist() == [1.0, 0.25, 0.25, 0.0]
+
+
+def test_convergence_is_cumulative_in_sample_order():
+    indicator = np.zeros(1000, dtype=bool)
+    indicator[[10, 100, 500]] = True
+    table = convergence(indicator, ANALYSIS)
+    assert table["samples"].tolist() == [64, 128, 256, 512, 1000]
+    assert table["k"].tolist() == [1, 2, 2, 3, 3]
+
+
+def test_quantiles_per_grid_point():
+    nu = np.tile([0.5, 1.0], 1000)
+    values = np.concatenate([np.arange(1000.0), np.arange(1000.0) + 5000])[np.argsort(np.tile([0, 1], 1000), kind="stable").argsort()]
+    table = quantile_curves(nu, values, grid=np.array([0.5, 1.0]))
+    assert table["n"].tolist() == [1000, 1000]
+    assert table["q50"].iloc[0] == pytest.approx(np.quantile(values[nu == 0.5], 0.5))

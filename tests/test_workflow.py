@@ -1,0 +1,151 @@
+"""The Snakemake workflow end to end on tiny scenarios, in temporary directories."""
+
+import filecmp
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from boomrisk.io import read_parquet_metadata
+
+from conftest import REPO, write_yaml
+
+BIN = Path(sys.executable).parent
+TABLES = ["exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation", "convergence"]
+
+
+def tiny(example_config, **changes):
+    config = {**example_config, "name": "tiny", "samples": 4096, "shards": 2, **changes}
+    return config
+
+
+def workdir(tmp_path, *scenarios):
+    (tmp_path / "config" / "envelopes").mkdir(parents=True)
+    shutil.copy(REPO / "config/envelopes/crocker_hudson_1969_fig20.csv", tmp_path / "config/envelopes")
+    paths = []
+    for sc in scenarios:
+        paths.append(f"config/{sc['name']}.yaml")
+        write_yaml(tmp_path / paths[-1], sc)
+    write_yaml(tmp_path / "config/config.yaml", {"scenarios": paths, "paper": False})
+    return tmp_path
+
+
+def snakemake(directory, *args, cores=2, check=True):
+    env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
+    cmd = [str(BIN / "snakemake"), "-s", str(REPO / "Snakefile"), "--directory", str(directory), "--cores",
+           str(cores), *args]
+    result = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    if check and result.returncode != 0:
+        raise AssertionError(f"snakemake failed:\n{result.stdout[-3000:]}\n{result.stderr[-3000:]}")
+    return result
+
+
+def job_stats(log):
+    """The 'Job stats' table of a snakemake log as {rule: count}."""
+    lines = log.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("Job stats"))
+    stats = {}
+    for line in lines[start + 3:]:
+        parts = line.split()
+        if len(parts) != 2 or not parts[1].isdigit():
+            break
+        stats[parts[0]] = int(parts[1])
+    return stats
+
+
+def test_tiny_scenario_end_to_end(tmp_path, example_config):
+    wd = workdir(tmp_path, tiny(example_config))
+    snakemake(wd)
+    out = wd / "results" / "tiny"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["samples"] == 4096 and summary["p_exceed"]["n"] == 4096
+    assert 0 <= summary["p_exceed"]["ci_low"] <= summary["p_exceed"]["p"] <= summary["p_exceed"]["ci_high"] <= 1
+    assert summary["provenance"]["seed"] == example_config["seed"]
+    for name in TABLES:
+        assert (out / "tables" / f"{name}.parquet").is_file()
+    for fig in ("dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence"):
+        assert (out / "figures" / f"{fig}.png").stat().st_size > 5000
+    shard = out / "samples" / "shard-0001.parquet"
+    meta = read_parquet_metadata(shard)
+    assert meta["boomrisk_version"] and meta["scenario_sha256"] == summary["provenance"]["scenario_sha256"]
+    assert meta["shard"] == 1 and meta["sample_range"] == [2048, 4096]
+    columns = pq.read_schema(shard).names
+    for name in ("s", "r", "u", "h", "delay", "amp", "damping", "frequency_hz", "nu", "dmf_forced", "dmf_free",
+                 "dmf", "envelope", "exceeds"):
+        assert name in columns
+    # The envelope comparison: exceeds is dmf > envelope(nu), with the scenario's envelope file,
+    # and the DMFs are the solver's.
+    import numpy as np
+    import pandas as pd
+
+    import boomrisk as br
+    from boomrisk.envelope import load_envelope
+
+    rows = pd.read_parquet(shard)
+    envelope = load_envelope(wd / "config/envelopes/crocker_hudson_1969_fig20.csv")
+    assert np.array_equal(rows["envelope"], envelope(rows["nu"].to_numpy()))
+    assert np.array_equal(rows["exceeds"], rows["dmf"] > rows["envelope"])
+    again = br.dmf(rows["nu"].to_numpy(), **{k: rows[k].to_numpy() for k in ("s", "r", "u", "h", "delay", "amp",
+                                                                             "damping")})
+    assert np.array_equal(rows["dmf"], again.total)
+    counts = pd.read_parquet(out / "tables" / "exceedance.parquet").iloc[0]
+    total = sum(int(pd.read_parquet(p, columns=["exceeds"])["exceeds"].sum()) for p in (out / "samples").iterdir())
+    assert counts["label"] == "all" and counts["k"] == total == summary["p_exceed"]["k"]
+    # An interrupted run (one shard solved, nothing aggregated) resumes without recomputing it.
+    kept = out / "samples" / "shard-0000.parquet"
+    stamps = {p: p.stat().st_mtime_ns for p in (kept, *sorted((out / "design").iterdir()))}
+    shard.unlink()
+    shutil.rmtree(out / "tables")
+    shutil.rmtree(out / "figures")
+    (out / "summary.json").unlink()
+    result = snakemake(wd)
+    assert shard.is_file() and (out / "summary.json").is_file()
+    assert all(p.stat().st_mtime_ns == t for p, t in stamps.items())
+    stats = job_stats(result.stderr)
+    assert stats.get("solve") == 1 and "sample" not in stats, stats
+
+
+@pytest.mark.parametrize("design", ["sobol", "lhs"])
+def test_tables_are_identical_whatever_shards_and_cores(tmp_path, example_config, design):
+    one = workdir(tmp_path / "one", tiny(example_config, shards=1, design=design))
+    three = workdir(tmp_path / "three", tiny(example_config, shards=3, design=design))
+    snakemake(one, "results/tiny/summary.json", cores=1)
+    snakemake(three, "results/tiny/summary.json", cores=2)
+    for name in TABLES:
+        a, b = (d / "results/tiny/tables" / f"{name}.parquet" for d in (one, three))
+        assert filecmp.cmp(a, b, shallow=False), name
+    assert filecmp.cmp(one / "results/tiny/summary.json", three / "results/tiny/summary.json", shallow=False)
+    whole = pq.read_table(one / "results/tiny/samples/shard-0000.parquet").replace_schema_metadata({})
+    parts = [pq.read_table(three / f"results/tiny/samples/shard-{k:04d}.parquet").replace_schema_metadata({})
+             for k in range(3)]
+    import pyarrow as pa
+
+    assert whole.equals(pa.concat_tables(parts))
+
+
+def test_invalid_scenario_stops_before_any_job(tmp_path, example_config):
+    bad = tiny(example_config)
+    bad["window"]["damping"] = {"dist": "uniform", "loc": 0.5, "scale": 1.0}
+    wd = workdir(tmp_path, bad)
+    result = snakemake(wd, check=False)
+    assert result.returncode != 0
+    assert "window.damping: uniform takes values in [0.5, 1.5], outside the allowed range [0, 1)" in (
+        result.stdout + result.stderr)
+    assert not (wd / "results").exists()
+
+
+def test_cluster_executor_runs_jobs_as_separate_processes(tmp_path, example_config):
+    # The non-local path: the cluster-generic executor plugin with a local submit command
+    # (tests/local_submit.sh) standing in for sbatch/qsub; jobs are separate processes
+    # that report back through the plugin's job-finished markers.
+    wd = workdir(tmp_path, tiny(example_config, samples=2048, shards=1))
+    result = snakemake(wd, "results/tiny/summary.json", "--executor", "cluster-generic",
+                       "--cluster-generic-submit-cmd", str(REPO / "tests" / "local_submit.sh"), "--jobs", "4", "--seconds-between-status-checks", "1",
+                       "--latency-wait", "10")
+    assert "Submitted job" in result.stderr + result.stdout
+    assert json.loads((wd / "results/tiny/summary.json").read_text())["samples"] == 2048
