@@ -142,17 +142,17 @@ def checks_table(envelope_path=FIG20_FILE, computed=None) -> pd.DataFrame:
 def _plot_study(key, nu, figures_dir):
     import matplotlib.pyplot as plt
 
-    from boomrisk.plots import plot_spectrum, save_figure
+    from boomrisk.plots import NU_SHORT, plot_spectrum, save_figure
 
     title, panels = FIGURES[key]
     fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4.2 * (len(panels) + 1), 3.8), squeeze=False)
     for ax, (label, kwargs) in zip(axes[0], panels):
-        plot_spectrum(spectrum(nu, **kwargs), kwargs, None, title=label, ax=ax)
+        plot_spectrum(spectrum(nu, **kwargs), kwargs, None, title=label, ax=ax, xlabel=NU_SHORT)
     ax = axes[0, -1]
     for label, kwargs in panels:
         ax.plot(nu, dmf(nu, **kwargs).total, label=label, lw=1.2)
     ax.set_title("comparison: overall DMF", fontsize=9)
-    ax.set_xlabel("nu = f_d tau'")
+    ax.set_xlabel(NU_SHORT)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)

@@ -14,6 +14,7 @@ from boomrisk.io import atomic_path  # noqa: E402
 __all__ = ["save_figure", "plot_spectrum", "NU_LABEL"]
 
 NU_LABEL = r"$\nu = f_d\,\tau'$  (damped natural frequency $\times$ positive-phase duration)"
+NU_SHORT = r"$\nu = f_d\,\tau'$"
 CURVE_STYLE = {
     "forced_max": dict(label="greatest maximum, forced", color="C0", lw=1.4),
     "forced_min": dict(label="greatest minimum (magnitude), forced", color="C1", lw=1.2, ls="--"),
@@ -31,7 +32,7 @@ def save_figure(fig, path, formats=()):
     plt.close(fig)
 
 
-def plot_spectrum(table, params, path, title=None, ax=None):
+def plot_spectrum(table, params, path, title=None, ax=None, xlabel=NU_LABEL):
     """The paper's three DMF curves against nu (Figures 3-19 style)."""
     own = ax is None
     if own:
@@ -39,7 +40,7 @@ def plot_spectrum(table, params, path, title=None, ax=None):
     for column, style in CURVE_STYLE.items():
         if column in table:
             ax.plot(table["nu"], table[column], **style)
-    ax.set_xlabel(NU_LABEL)
+    ax.set_xlabel(xlabel)
     ax.set_ylabel("dynamic magnification factor")
     ax.set_xlim(0, table["nu"].max())
     ax.set_ylim(bottom=0)
