@@ -12,7 +12,7 @@ rule aggregate:
         "results/{scenario}/benchmarks/aggregate.tsv"
     params:
         version=VERSION,
-        tables="results/{scenario}/tables",
+        tables=tables_folder,
     resources:
         mem_mb=1000,
         runtime=30,

@@ -1,6 +1,7 @@
 # Configuration, validation and file names. Every scenario is validated in full here,
 # before any job runs: a bad field stops the workflow with a message naming it.
 import sys
+from pathlib import Path
 
 import boomrisk
 from boomrisk.scenario import ScenarioError, load_scenario, schema_path
@@ -45,6 +46,18 @@ def shard_files(kind):
         return [f"results/{wildcards.scenario}/{kind}/shard-{i:04d}.parquet" for i in range(scenario.shards)]
 
     return files
+
+
+def tables_folder(wildcards, output):
+    return str(Path(output.tables[0]).parent)
+
+
+def input_tables_folder(wildcards, input):
+    return str(Path(input.tables[0]).parent)
+
+
+def figures_folder(wildcards, output):
+    return str(Path(output[0]).parent)
 
 
 STUDY_TABLES = ["exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation",

@@ -16,8 +16,8 @@ rule plot:
     benchmark:
         "results/{scenario}/benchmarks/plot.tsv"
     params:
-        tables="results/{scenario}/tables",
-        figures="results/{scenario}/figures",
+        tables=input_tables_folder,
+        figures=figures_folder,
     resources:
         mem_mb=1000,
         runtime=20,
