@@ -12,11 +12,11 @@ import pyarrow.parquet as pq
 import pytest
 
 from boomrisk.io import read_parquet_metadata
+from boomrisk.layout import FIGURES, TABLES
 
 from conftest import REPO, write_yaml
 
 BIN = Path(sys.executable).parent
-TABLES = ["exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation", "convergence"]
 
 
 def tiny(example_config, **changes):
@@ -68,7 +68,7 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config):
     assert summary["provenance"]["seed"] == example_config["seed"]
     for name in TABLES:
         assert (out / "tables" / f"{name}.parquet").is_file()
-    for fig in ("dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence"):
+    for fig in FIGURES:
         assert (out / "figures" / f"{fig}.png").stat().st_size > 5000
     shard = out / "samples" / "shard-0001.parquet"
     meta = read_parquet_metadata(shard)

@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from boomrisk.layout import TABLES
 from boomrisk.sampling import COLUMNS, design_dimensions
 from boomrisk.scenario import Scenario
 from boomrisk.shards import read_columns
@@ -38,12 +39,8 @@ __all__ = [
     "convergence",
     "aggregate",
     "write_aggregates",
-    "AGGREGATE_TABLES",
     "QUANTILES",
 ]
-
-AGGREGATE_TABLES = ("exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation",
-                    "convergence")
 
 QUANTILES = (0.5, 0.9, 0.99, 0.999)
 
@@ -330,7 +327,7 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path) 
 
     result = aggregate(scenario, shard_paths)
     meta = provenance(scenario)
-    for name in AGGREGATE_TABLES:
+    for name in TABLES:
         table = pa.Table.from_pandas(result["tables"][name], preserve_index=False)
         write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet", meta)
     summary = {**result["summary"], "provenance": meta}

@@ -198,8 +198,6 @@ def plot_comparison(summaries, path):
     save_figure(fig, path)
 
 
-STUDY_FIGURES = ("dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence")
-
 
 def plot_study(scenario, tables_dir, shard_paths, figures_dir):
     """Every figure of a study from its aggregate tables (and the shards, for the density)."""

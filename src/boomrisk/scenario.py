@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import copy
 import hashlib
-import inspect
 import json
 from dataclasses import dataclass
 from importlib import resources
@@ -336,8 +335,3 @@ def load_scenario(path) -> Scenario:
     except yaml.YAMLError as exc:
         raise ScenarioError(f"{path}: not valid YAML: {exc}") from None
     return validate_config(config, source=str(path))
-
-
-def distribution_names() -> list[str]:
-    """Names of the scipy.stats continuous distributions a scenario may use."""
-    return sorted(n for n, obj in inspect.getmembers(stats) if isinstance(obj, stats.rv_continuous))

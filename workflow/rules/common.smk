@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 import boomrisk
+from boomrisk.layout import FIGURES, TABLES, shard_file
 from boomrisk.scenario import ScenarioError, load_scenario, schema_path
 from snakemake.utils import validate
 
@@ -43,7 +44,7 @@ def scenario_hash(wildcards):
 def shard_files(kind):
     def files(wildcards):
         scenario = SCENARIOS[wildcards.scenario][1]
-        return [f"results/{wildcards.scenario}/{kind}/shard-{i:04d}.parquet" for i in range(scenario.shards)]
+        return [f"results/{wildcards.scenario}/{kind}/{shard_file(i)}" for i in range(scenario.shards)]
 
     return files
 
@@ -60,9 +61,8 @@ def figures_folder(wildcards, output):
     return str(Path(output[0]).parent)
 
 
-STUDY_TABLES = ["exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation",
-                "convergence"]
-STUDY_FIGURES = ["dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence"]
+STUDY_TABLES = list(TABLES)
+STUDY_FIGURES = list(FIGURES)
 
 
 def final_targets():
