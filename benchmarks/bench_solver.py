@@ -203,7 +203,7 @@ def main():
         print(f"{'':<34} relative error: median {np.median(rel):.2%}, worst {rel.max():.2%}")
         sampled = sample_groups(groups, spp)
         t_only, _ = median_time(lambda: filter_groups(sampled), max(1, repeats // 3))
-        row(f"  the same, filtering only", t_only, exact.size, np.max(np.abs(approx - exact)), ours_rate)
+        row("  the same, filtering only", t_only, exact.size, np.max(np.abs(approx - exact)), ours_rate)
 
     n_slow = 20 if args.quick else 60
     for name, method in (("scipy.signal.lsim per case", lsim_case), ("solve_ivp DOP853 per case", ode_case)):
