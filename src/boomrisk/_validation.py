@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ParameterError", "check_range", "PARAMETER_RANGES"]
+__all__ = ["ParameterError", "check_range", "PARAMETER_RANGES", "PARAMETER_DEFAULTS"]
+
+#: Defaults of the signature and window parameters of :func:`boomrisk.dmf` (delay NaN: no second wave).
+PARAMETER_DEFAULTS = {"s": 2.0, "r": 0.0, "u": 0.0, "h": 0.5, "delay": np.nan, "amp": 1.0, "damping": 0.0}
 
 #: Allowed range of each parameter of :func:`boomrisk.dmf`: (low, high, low_open, high_open, allow_nan).
 PARAMETER_RANGES = {

@@ -13,13 +13,13 @@ import numpy as np
 import pandas as pd
 
 from boomrisk import __version__
-from boomrisk._validation import PARAMETER_RANGES
+from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
 from boomrisk.io import read_table, write_table
 
 __all__ = ["main"]
 
 #: Default value of each signature/window column of ``boomrisk dmf`` (``nu`` has none).
-COLUMN_DEFAULTS = {"s": 2.0, "r": 0.0, "u": 0.0, "h": 0.5, "delay": np.nan, "amp": 1.0, "damping": 0.0}
+COLUMN_DEFAULTS = PARAMETER_DEFAULTS
 
 
 class CommandError(Exception):

@@ -77,11 +77,12 @@ def checks_table(envelope_path=FIG20_FILE, computed=None) -> pd.DataFrame:
     """
     rows = []
 
-    def add(check, paper, ours, tolerance, source, kind="check"):
+    def add(check, paper, ours, tolerance, source, kind="check", at_least=False):
+        """``at_least``: ours must not fall below the paper's value (tolerance then unused)."""
         diff = ours - paper
+        agrees = (diff >= 0 if at_least else abs(diff) <= tolerance) if kind == "check" else None
         rows.append({"check": check, "paper": paper, "ours": ours, "difference": diff, "tolerance": tolerance,
-                     "agrees": bool(abs(diff) <= tolerance) if kind == "check" else None, "kind": kind,
-                     "source": source})
+                     "agrees": None if agrees is None else bool(agrees), "kind": kind, "source": source})
 
     for nu in (0.25, 0.5, 1.0):
         om = 2 * np.pi * nu
@@ -127,8 +128,7 @@ def checks_table(envelope_path=FIG20_FILE, computed=None) -> pd.DataFrame:
     nu = np.linspace(0.001, FIG20["nu_max"], 3001)
     curves = fig20_single_effect_curves(nu).drop(columns="nu").to_numpy().max(axis=1)
     add("Figure 20 reconstruction encloses s = 2.2, r = 0.5, u = 0.2 at damping 0.02 (least margin)", 0.0,
-        float((env(nu) - curves).min()), np.inf, "section 8; spec section 6 (margin must be >= 0)")
-    rows[-1]["agrees"] = bool(rows[-1]["ours"] >= 0)
+        float((env(nu) - curves).min()), np.nan, "section 8; spec section 6 (margin must be >= 0)", at_least=True)
     if computed is not None:
         at = computed.iloc[int(np.argmin(np.abs(computed["nu"] - FIG20["peak_nu"])))]
         add(f"computed envelope at nu = {at['nu']:.3f} (s, r, u combined, damping 0.02)", FIG20["peak_dmf"],

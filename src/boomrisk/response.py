@@ -255,10 +255,8 @@ def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rh
     if R > _STEEP and L * omd < math.pi:
         return _search_steep(x0, v0, a, b, L, xL, vL, om, alpha, omd, fmax, fmin, signed)
     lin_L = q + b * L
-    if signed:
-        if max(q + R, lin_L + R * e_L) <= fmax and min(q - R, lin_L - R * e_L) >= fmin:
-            return fmax, fmin
-    elif max(abs(q) + R, abs(lin_L) + R * e_L) <= fmax:
+    # Unsigned, the caller has already skipped segments whose bound on |X| cannot win.
+    if signed and max(q + R, lin_L + R * e_L) <= fmax and min(q - R, lin_L - R * e_L) >= fmin:
         return fmax, fmin
 
     half = math.pi * (1.0 / omd)

@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 from scipy import stats
 
+from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
 from boomrisk.envelope import EnvelopeError, load_envelope
 
 __all__ = [
@@ -38,20 +39,16 @@ class ScenarioError(ValueError):
 
 
 #: Allowed values of each sampled parameter: (low, high, low_open, high_open).
+#: The solver's own parameters take the solver's ranges; the order is the sampling order.
 PARAMETER_DOMAINS = {
-    "boom.s": (1.0, np.inf, False, False),
-    "boom.r": (0.0, np.inf, False, False),
-    "boom.u": (0.0, 1.0, False, True),
-    "boom.h": (0.0, 1.0, False, False),
-    "boom.delay": (0.0, np.inf, False, False),
-    "boom.amp": (0.0, np.inf, False, False),
+    **{f"boom.{k}": PARAMETER_RANGES[k][:4] for k in ("s", "r", "u", "h", "delay", "amp")},
     "boom.positive_duration_s": (0.0, np.inf, True, False),
-    "window.damping": (0.0, 1.0, False, True),
+    "window.damping": PARAMETER_RANGES["damping"][:4],
     "window.frequency_hz": (0.0, np.inf, True, False),
 }
 
 #: Defaults of the signature parameters a scenario may leave out (delay: no second wave).
-DEFAULTS = {"boom.s": 2.0, "boom.r": 0.0, "boom.u": 0.0, "boom.h": 0.5, "boom.delay": np.nan, "boom.amp": 1.0}
+DEFAULTS = {f"boom.{k}": v for k, v in PARAMETER_DEFAULTS.items() if k != "damping"}
 
 #: Effects that a ``probability`` may switch off, and their value when absent.
 OPTIONAL_EFFECTS = {"boom.u": 0.0, "boom.delay": np.nan}
