@@ -266,16 +266,23 @@ def test_sine_pulse_maximum_3_25_and_ratio_1_22():
 
 
 BAD_INPUTS = [
-    ("damping", 1.0, "[0, 1)"),
-    ("damping", -0.1, "[0, 1)"),
-    ("s", 0.9, "[1, inf)"),
+    ("damping", 1.0, "[0, 0.99]"),
+    ("damping", 0.99 + 1e-12, "[0, 0.99]"),
+    ("damping", -0.1, "[0, 0.99]"),
+    ("s", 0.9, "[1, 1000]"),
+    ("s", 1000.5, "[1, 1000]"),
     ("u", 1.0, "[0, 1)"),
-    ("r", -0.5, "[0, inf)"),
+    ("r", -0.5, "[0, 1000]"),
+    ("r", 1e300, "[0, 1000]"),
     ("h", 1.5, "[0, 1]"),
-    ("amp", np.inf, "[0, inf)"),
-    ("delay", -1.0, "[0, inf)"),
-    ("nu", 0.0, "(0, inf)"),
-    ("nu", np.nan, "(0, inf)"),
+    ("amp", np.inf, "[0, 1000]"),
+    ("amp", 1e300, "[0, 1000]"),
+    ("delay", -1.0, "[0, 1e+06]"),
+    ("delay", 1e20, "[0, 1e+06]"),
+    ("nu", 0.0, "(0, 1e+06]"),
+    ("nu", -5e-324, "(0, 1e+06]"),
+    ("nu", 1e19, "(0, 1e+06]"),
+    ("nu", np.nan, "(0, 1e+06]"),
 ]
 
 
@@ -287,3 +294,123 @@ def test_bad_input_names_parameter_value_and_range(name, value, interval):
     message = str(info.value)
     assert message.startswith(f"{name} = ")
     assert interval in message
+
+
+# The corners of the documented domain (boomrisk._validation.PARAMETER_RANGES): every value
+# there is solved without an exception, and against a closed form or the reference.
+
+def _sharp_moments(s):
+    """max |P2| over the sharp N wave and its impulse P1(s) (P1, P2: single, double integrals of p)."""
+    t = np.linspace(0.0, s, 200001)
+    p2 = t**2 / 2 - t**3 / 6
+    return np.max(np.abs(p2)), s - s**2 / 2
+
+
+@pytest.mark.parametrize("nu", [5e-324, 1e-310, 1e-300, 1e-200, 1e-155, 1e-100, 1e-30, 1e-22])
+@pytest.mark.parametrize("s", [1.6, 2.0, 2.5])
+def test_tiny_nu_is_the_impulsive_limit(nu, s):
+    # omega -> 0: X = omega^2 P2(t) (eq 2), free amplitude sqrt(x^2 + (X'/omega)^2) = omega |P1(s)| + O(omega^2).
+    # Relative tolerance 1e-9 (the grid maximum of P2); where the exact value is below the
+    # smallest normal double the result carries only the precision of subnormal numbers.
+    om = 2 * np.pi * nu
+    p2_max, p1_end = _sharp_moments(s)
+    res = br.dmf(nu, s=s)
+    forced = om * (om * p2_max)
+    free = np.hypot(om * (om * (s**2 / 2 - s**3 / 6)), om * p1_end)
+    atol = 2 * 5e-324 / 1e-9 * 1e-9 if om < 2.3e-308 else 0.0
+    assert_allclose(res.forced, forced, rtol=1e-9, atol=atol + 5e-324)
+    assert_allclose(res.free, free, rtol=1e-9, atol=atol + 5e-324)
+    assert np.isfinite(res.total) and res.total >= 0.0
+
+
+def test_impulsive_limit_joins_the_exact_solution():
+    # Across the switch at omega_d T = 1e-20 the DMF scales as nu (free, with net impulse) or
+    # nu^2 (forced): the scaled values on both sides agree to rounding (1e-12 relative).
+    from boomrisk.response import _TINY_PHASE
+
+    for kw in (dict(s=1.6), dict(s=1.8, r=0.1, u=0.1, damping=0.05),
+               dict(s=2.2, r=0.3, u=0.2, delay=1.5, amp=0.7, damping=0.3), dict(s=1.7, damping=0.99)):
+        sig = n_wave(**{k: v for k, v in kw.items() if k != "damping"})
+        nu_switch = _TINY_PHASE / (sig.end_time - sig.times[0]) * (1 + kw.get("r", 0.0)) / (2 * np.pi)
+        below = br.dmf(nu_switch * (1 - 1e-6), extremes=True, **kw)
+        above = br.dmf(nu_switch * (1 + 1e-6), extremes=True, **kw)
+        assert_allclose(below.forced_max / (1 - 1e-6) ** 2, above.forced_max / (1 + 1e-6) ** 2, rtol=1e-12)
+        assert_allclose(below.free / (1 - 1e-6), above.free / (1 + 1e-6), rtol=1e-12)
+
+
+def test_large_nu_matches_the_closed_forms_up_to_the_bound():
+    # eq 12/13 and the eq 14 amplitude at nu up to the bound 1e6. Tolerance 1e-9: the phase
+    # omega t of a double is good to about 1e-16 * omega t = 1e-9 at the bound.
+    nu = np.geomspace(8.0, 1e6, 200)
+    Om = omega_tau(nu)
+    s = 1.8
+    res = br.dmf(nu, s=s, extremes=True)
+    eq12 = 2 * (1 - np.arctan(Om) / Om)
+    assert_allclose(res.forced_max, np.maximum(eq12, eq9(s, Om)), atol=1e-9)
+    assert_allclose(res.free, free_amplitude(Om, s), atol=1e-9)
+    assert abs(br.dmf(1e6).total - 2.0) < 1e-9
+
+
+@pytest.mark.parametrize("damping", [0.5, 0.9, 0.99])
+def test_heavy_damping_up_to_the_bound_against_the_reference(damping):
+    for nu in (0.05, 0.5, 3.0):
+        kw = dict(s=1.8, r=0.1, u=0.1)
+        res = br.dmf(nu, extremes=True, damping=damping, **kw)
+        fmax, fmin, free = reference.extremes(n_wave(**kw).segments, omega_tau(nu, 0.1), damping)
+        assert abs(res.forced_max - fmax) < 1e-9 and abs(res.forced_min + fmin) < 1e-9 and abs(res.free - free) < 1e-9
+
+
+@pytest.mark.parametrize("kw", [dict(s=1000.0), dict(r=1000.0), dict(delay=1000.0, amp=1000.0),
+                                dict(u=1 - 2**-53), dict(u=0.999999, h=1.0)])
+def test_parameter_corners_against_the_reference(kw):
+    nu = 0.5
+    res = br.dmf(nu, extremes=True, **kw)
+    fmax, fmin, free = reference.extremes(n_wave(**kw).segments, omega_tau(nu, kw.get("r", 0.0)), 0.0)
+    scale = max(1.0, abs(fmin), fmax)
+    assert abs(res.forced_max - fmax) < 1e-9 * scale and abs(res.forced_min + fmin) < 1e-9 * scale
+    assert abs(res.free - free) < 1e-9 * scale
+
+
+@pytest.mark.parametrize("tiny", [5e-324, 1e-310, 1e-200, 0.99e-100])
+def test_vanishing_rise_time_and_spike_are_their_limits(tiny):
+    # Below NEGLIGIBLE_DURATION a ramp is a jump and a spike has no duration (the wave scaled by
+    # 1 - h); the solver's own continuity test holds r = 1e-12 against r = 0 to 5e-12.
+    nu = np.geomspace(0.05, 5.0, 40)
+    assert np.array_equal(br.dmf(nu, r=tiny, damping=0.02).total, br.dmf(nu, damping=0.02).total)
+    assert_allclose(br.dmf(nu, u=tiny, h=0.4).total, 0.6 * br.dmf(nu).total, rtol=1e-14)
+    assert_allclose(br.dmf(nu, u=1e-99, h=0.4, r=1e-99).total, 0.6 * br.dmf(nu).total, rtol=1e-12)
+
+
+def test_largest_delay_keeps_the_second_wave():
+    # Undamped, the free motion after two waves is |1 + amp e^(i Om delay)| times one wave's (B factor).
+    # Tolerance 1e-9: the phase Om * delay of a double at delay = 1e6.
+    nu, delay, amp = 0.37, 1e6, 0.8
+    Om = omega_tau(nu)
+    one = br.dmf(nu).free
+    two = br.dmf(nu, delay=delay, amp=amp).free
+    assert abs(two - abs(1 + amp * np.exp(1j * Om * delay)) * one) < 1e-9
+
+
+def test_one_bad_element_never_loses_a_batch_silently():
+    nu = np.array([0.5, 1e-300, 1e6, 5e-324])
+    res = br.dmf(nu, damping=np.array([0.0, 0.99, 0.5, 0.0]))
+    assert np.all(np.isfinite(res.total))
+    with pytest.raises(br.ParameterError, match="nu = 2000000.0"):
+        br.dmf(np.array([0.5, 2e6]))
+
+
+def test_mismatched_shapes_name_the_parameters():
+    with pytest.raises(br.ParameterError, match="s has shape \\(2,\\).*nu"):
+        br.dmf(np.ones(3), s=np.array([1.6, 2.0]))
+
+
+@pytest.mark.parametrize("value", [True, "0.5", None, 1 + 2j, np.array(["a"])])
+def test_non_numeric_values_are_refused(value):
+    with pytest.raises(br.ParameterError, match="nu must be real numbers"):
+        br.dmf(value)
+
+
+@pytest.mark.parametrize("times", [[0.0, np.nan], [np.inf], [-np.inf, 1.0]])
+def test_response_history_refuses_non_finite_times(times):
+    with pytest.raises(br.ParameterError, match="times"):
+        br.response_history(n_wave(), 0.5, 0.02, times)

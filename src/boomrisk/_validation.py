@@ -4,26 +4,46 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ParameterError", "check_range", "PARAMETER_RANGES", "PARAMETER_DEFAULTS"]
+__all__ = ["ParameterError", "check_range", "check_parameter", "describe_range", "PARAMETER_RANGES",
+           "PARAMETER_DEFAULTS"]
 
 #: Defaults of the signature and window parameters of :func:`boomrisk.dmf` (delay NaN: no second wave).
 PARAMETER_DEFAULTS = {"s": 2.0, "r": 0.0, "u": 0.0, "h": 0.5, "delay": np.nan, "amp": 1.0, "damping": 0.0}
 
 #: Allowed range of each parameter of :func:`boomrisk.dmf`: (low, high, low_open, high_open, allow_nan).
+#:
+#: The upper bounds lie far beyond any boom or window (s, r, amp of order 1, nu of order 10,
+#: damping below 0.1) and are where the solver is verified against independent references
+#: (tests/test_response.py): beyond nu = 1e6 the phase omega_d t of a double carries less than
+#: 1e-9 rad (at 1e19 none at all), beyond delay = 1e6 the delayed wave's breakpoints lose their
+#: spacing to rounding, and above damping 0.99 the underdamped closed forms lose digits
+#: (8e-9 at 0.999 against 2e-11 at 0.99). Small nu has no bound: nu -> 0 is the impulsive limit.
 PARAMETER_RANGES = {
-    "nu": (0.0, np.inf, True, False, False),
-    "s": (1.0, np.inf, False, False, False),
-    "r": (0.0, np.inf, False, False, False),
+    "nu": (0.0, 1e6, True, False, False),
+    "s": (1.0, 1e3, False, False, False),
+    "r": (0.0, 1e3, False, False, False),
     "u": (0.0, 1.0, False, True, False),
     "h": (0.0, 1.0, False, False, False),
-    "delay": (0.0, np.inf, False, False, True),
-    "amp": (0.0, np.inf, False, False, False),
-    "damping": (0.0, 1.0, False, True, False),
+    "delay": (0.0, 1e6, False, False, True),
+    "amp": (0.0, 1e3, False, False, False),
+    "damping": (0.0, 0.99, False, False, False),
 }
 
 
 class ParameterError(ValueError):
     """A parameter outside its allowed range, or of the wrong kind."""
+
+
+def describe_range(name) -> str:
+    """The allowed range of a parameter of :data:`PARAMETER_RANGES` as text, e.g. ``[0, 0.99]``."""
+    low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
+    return _interval(low, high, low_open, high_open) + (" or NaN" if allow_nan else "")
+
+
+def check_parameter(name, values):
+    """:func:`check_range` with the range of :data:`PARAMETER_RANGES` for ``name``."""
+    low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
+    return check_range(name, values, low, high, low_open=low_open, high_open=high_open, allow_nan=allow_nan)
 
 
 def _interval(low, high, low_open, high_open) -> str:
@@ -48,10 +68,11 @@ def check_range(
     Non-finite values are refused (NaN only where ``allow_nan``), whatever the
     interval. Returns the values as a float array.
     """
-    try:
-        arr = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} must be numeric, got {values!r}") from None
+    raw = np.asarray(values)
+    if raw.dtype.kind not in "iuf":
+        raise ParameterError(f"{name} must be real numbers (int or float), got {raw.dtype} values such as "
+                             f"{raw.flat[0]!r}" if raw.size else f"{name} must be real numbers, got {raw.dtype}")
+    arr = raw.astype(float)
     finite = np.isfinite(arr)
     bad = ~finite
     if allow_nan:
@@ -64,7 +85,7 @@ def check_range(
         extra = f" ({count} values outside)" if count > 1 else ""
         nan_note = ", or NaN" if allow_nan else ""
         raise ParameterError(
-            f"{name} = {first:g} is outside the allowed range "
+            f"{name} = {float(first)!r} is outside the allowed range "
             f"{_interval(low, high, low_open, high_open)}{nan_note}{extra}"
         )
     return arr

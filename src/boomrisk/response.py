@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from boomrisk._validation import PARAMETER_RANGES, check_range
+from boomrisk._validation import PARAMETER_RANGES, ParameterError, check_parameter, check_range
 from boomrisk.signatures import MAX_SEGMENTS, Signature, nwave_segments
 
 __all__ = ["DMF", "dmf", "dmf_signature", "response_history", "PARAMETER_RANGES", "CHUNK"]
@@ -56,12 +56,20 @@ _ACCEPT_STEP = 2e-4
 _STEEP = 1e4
 _INV_PI = 1.0 / math.pi
 _MAX_ITER = 60
+# Below this decay per lattice step, node exponentials are computed directly rather than
+# by dividing by rho (which could underflow).
+_RHO_MIN = 1e-150
+# Below this omega_d * (load duration) the response is computed in its impulsive limit
+# X = omega^2 P2(t) (see _impulsive_segment), whose relative error, O(omega T), is then
+# below 1e-20: exact in double precision, and free of the underflow of omega^2 that the
+# closed forms meet near nu = 1e-155.
+_TINY_PHASE = 1e-20
 
 
 @njit(cache=True, inline="always")
 def _coefficients(x0, v0, a, b, om, omd, alpha):
     """q, C, D of X(t) = q + b t + e^(-alpha t) (C cos omd t + D sin omd t) (spec 7)."""
-    q = a - 2.0 * alpha / (om * om) * b
+    q = a - 2.0 * (alpha / om) / om * b  # alpha / om^2 without squaring om (no underflow)
     C = x0 - q
     D = (v0 - b + alpha * C) * (1.0 / omd)
     return q, C, D
@@ -104,7 +112,7 @@ def _state_at(x0, v0, a, b, t, om, omd, alpha):
     c = math.cos(omd * t)
     sn = math.sin(omd * t)
     k = alpha / omd
-    g = om * om / omd
+    g = om * (om / omd)
     p1, p2 = _phi12(complex(-alpha * t, omd * t))
     step = g * t * p1.imag
     ramp = g * t * t * p2.imag
@@ -184,7 +192,7 @@ def _propagate(x0, v0, a, b, L, c, sn, om, omd, alpha):
     """
     q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
     e = math.exp(-alpha * L)
-    R = math.sqrt(C * C + D * D)
+    R = math.hypot(C, D)
     bound = max(abs(q) + R, abs(q + b * L) + R * e)
     if R > _STEEP:
         xL, vL = _state_at(x0, v0, a, b, L, om, omd, alpha)
@@ -251,7 +259,7 @@ def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rh
     Seeds must already hold the segment's end values. Spec section 7.
     """
     q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
-    R = math.sqrt(C * C + D * D)
+    R = math.hypot(C, D)
     if R > _STEEP and L * omd < math.pi:
         return _search_steep(x0, v0, a, b, L, xL, vL, om, alpha, omd, fmax, fmin, signed)
     lin_L = q + b * L
@@ -312,7 +320,7 @@ def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rh
     tB, xB, vB, eB = L, xL, vL, e_L
     for k in range(n_lat, k_stop, -1):
         tA = t_first + (k - 1) * half
-        e_node = math.exp(-alpha * tA) if k == n_lat else e_node * (1.0 / rho)
+        e_node = math.exp(-alpha * tA) if k == n_lat or rho < _RHO_MIN else e_node / rho
         eA = e_node
         sg = sign0 if (k - 1) % 2 == 0 else -sign0
         xA = q + b * tA + R * eA * sg * sin_2b
@@ -371,19 +379,53 @@ def _apex_beats(tA, xA, vA, tB, xB, vB, fmax, fmin):
 
 
 @njit(cache=True, inline="always")
-def _free_supremum(x, v, om, omd, alpha, beta, sin_b):
-    """sup |X(t)| after the load, from the state (X, X') at its end (spec 7)."""
-    if alpha == 0.0:
-        return math.sqrt(x * x + (v / om) ** 2)
+def _free_supremum(x, w, damping):
+    """sup |X(t)| of free motion from X = x, X' = omega w (w = X' / omega), spec 7.
+
+    Written in w rather than X' so that it depends on the frequency only through
+    the state: the free motion's extrema are at fixed phases, and successive ones
+    shrink by exp(-pi delta / sqrt(1 - delta^2)), so the supremum is |x| or the
+    first stationary point after t_end.
+    """
+    if damping == 0.0:
+        return math.hypot(x, w)
+    sin_b = math.sqrt(1.0 - damping * damping)
     C = x
-    D = (v + alpha * x) * (1.0 / omd)
-    R = math.sqrt(C * C + D * D)
+    D = (w + damping * x) / sin_b
+    R = math.hypot(C, D)
     psi = math.atan2(D, C)
-    # First zero of X' after t_end: omd t - psi + beta = pi/2 + k pi.
-    base = 0.5 * math.pi - beta
+    # First zero of X' after t_end, as the phase omega_d t: phase - psi + beta = pi/2 + k pi.
+    base = -math.asin(damping)
     k = math.ceil((-psi - base) * _INV_PI)
-    t1 = (base + k * math.pi + psi) * (1.0 / omd)
-    return max(abs(x), R * sin_b * math.exp(-alpha * max(t1, 0.0)))
+    phase = base + k * math.pi + psi
+    return max(abs(x), R * sin_b * math.exp(-damping / sin_b * max(phase, 0.0)))
+
+
+@njit(cache=True, inline="always")
+def _impulsive_segment(P1, P2, a, b, L, fmax, fmin, signed):
+    """Advance P1 = int p, P2 = int int p across a segment p = a + b t; update the extremes of P2.
+
+    P2 is a cubic in t on the segment; its interior extremes are at the roots of
+    P1(t) = P1 + a t + b t^2 / 2 (solved without cancellation).
+    """
+    for k in range(2):
+        if b == 0.0:
+            t = -P1 / a if (k == 0 and a != 0.0) else -1.0
+        else:
+            disc = a * a - 2.0 * b * P1
+            if disc < 0.0:
+                break
+            qq = -(a + math.copysign(math.sqrt(disc), a))
+            if k == 0:
+                t = qq / b
+            else:
+                t = 2.0 * P1 / qq if qq != 0.0 else -1.0
+        if 0.0 < t < L:
+            fmax, fmin = _update(fmax, fmin, P2 + t * (P1 + t * (0.5 * a + t * b / 6.0)), signed)
+    P2 = P2 + L * (P1 + L * (0.5 * a + L * b / 6.0))
+    P1 = P1 + L * (a + 0.5 * b * L)
+    fmax, fmin = _update(fmax, fmin, P2, signed)
+    return P1, P2, fmax, fmin
 
 
 #: Most segments of a two-wave load (two segment lists merged).
@@ -413,8 +455,10 @@ def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, c
     om = omd / sin_b
     alpha = damping * om
     beta = 0.5 * math.pi + math.asin(damping)
-    rho = math.exp(-alpha * math.pi * (1.0 / omd))
+    rho = math.exp(-math.pi * damping / sin_b)  # decay per lattice step, pi / omd
     two = not (math.isnan(delay) or amp == 0.0)
+    span = seg_t[n1 - 1] - seg_t[0] + (delay if two else 0.0)
+    impulsive = omd * span < _TINY_PHASE
     c_delay = math.cos(omd * delay) if two else 1.0
     s_delay = math.sin(omd * delay) if two else 0.0
     x = 0.0
@@ -449,7 +493,10 @@ def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, c
             c_next = cis[j + 1, 0] * c_delay - cis[j + 1, 1] * s_delay
             s_next = cis[j + 1, 1] * c_delay + cis[j + 1, 0] * s_delay
         L = t_next - t_cur
-        if L > 0.0:
+        if impulsive:
+            if L > 0.0:  # x and v hold P2 and P1 on this path
+                v, x, fmax, fmin = _impulsive_segment(v, x, value, slope, L, fmax, fmin, signed)
+        elif L > 0.0:
             c = c_next * c_cur + s_next * s_cur
             sn = s_next * c_cur - c_next * s_cur
             xL, vL, e_L, bound = _propagate(x, v, value, slope, L, c, sn, om, omd, alpha)
@@ -466,7 +513,15 @@ def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, c
         t_cur = t_next
         c_cur = c_next
         s_cur = s_next
-    free = _free_supremum(x, v, om, omd, alpha, beta, sin_b)
+    if impulsive:
+        # X = omega^2 P2 + O(omega^3), X' = omega^2 P1 (eq 2 with omega -> 0): the impulsive limit.
+        # Scaled as om * (om * P) so that nothing underflows before the result itself does.
+        fmax, fmin = om * (om * fmax), om * (om * fmin)
+        free = _free_supremum(om * (om * x), om * v, damping)
+        if not signed:
+            fmin = -fmax
+        return fmax, fmin, free
+    free = _free_supremum(x, v / om, damping)
     for k in range(n_rows):
         row = rows[k]
         if not signed and row[8] <= fmax:
@@ -574,6 +629,24 @@ def _make_result(fmax, fmin, free, shape, extremes):
     return DMF(*arrays)
 
 
+def _broadcast_shape(arrays) -> tuple:
+    """The common shape of named arrays, or a ParameterError naming two that do not broadcast."""
+    try:
+        return np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    except ValueError:
+        shape, first = (), None
+        for name, a in arrays.items():
+            try:
+                shape = np.broadcast_shapes(shape, a.shape)
+                first = first if a.ndim == 0 or first is not None else name
+            except ValueError:
+                raise ParameterError(
+                    f"{name} has shape {a.shape}, which does not broadcast against {first} and the other "
+                    f"arguments (shape {shape}); give arrays of one shape or shapes numpy can broadcast"
+                ) from None
+        raise
+
+
 def _flat_chunk(arr, shape, lo, hi):
     if arr.size == 1:
         return arr.reshape(1)
@@ -590,21 +663,24 @@ def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, e
     Parameters
     ----------
     nu : array_like
-        Non-dimensional frequency f_d * tau', tau' = (1 + r) tau, nu > 0 (spec 3). [-]
+        Non-dimensional frequency f_d * tau', tau' = (1 + r) tau, 0 < nu <= 1e6 (spec 3).
+        Below omega_d * (load duration) = 1e-20 the impulsive limit X = omega^2 P2(t) is
+        used (P2 the double integral of the load), exact there in double precision. [-]
     s : array_like
-        Total to positive duration ratio, s >= 1 (eq 4). [-]
+        Total to positive duration ratio, 1 <= s <= 1000 (eq 4). [-]
     r : array_like
-        Rise time over tau, r >= 0 (eq 16). [-]
+        Rise time over tau, 0 <= r <= 1000 (eq 16). [-]
     u : array_like
         Reflection spike duration over tau, 0 <= u < 1; 0 means no spikes (eq 23). [-]
     h : array_like
         Share of the peak in the spikes, 0 <= h <= 1 (spec 2.2; the paper's 0.5). [-]
     delay : array_like
-        Start of the repeated wave after the first, >= 0; NaN means none (section 7). [tau]
+        Start of the repeated wave after the first, 0 <= delay <= 1e6; NaN means none
+        (section 7). [tau]
     amp : array_like
-        Amplitude of the repeated wave relative to the first, >= 0. [-]
+        Amplitude of the repeated wave relative to the first, 0 <= amp <= 1000. [-]
     damping : array_like
-        Viscous damping ratio delta, 0 <= delta < 1 (eq 3). [-]
+        Viscous damping ratio delta, 0 <= delta <= 0.99 (eq 3). [-]
     extremes : bool
         Also compute the signed extremes of forced motion (the paper's greatest
         maximum and greatest minimum); about twice the work. Otherwise
@@ -618,20 +694,16 @@ def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, e
     Raises
     ------
     ParameterError
-        A value outside its range, naming the parameter, the value and the range.
+        A value outside its range (the table ``boomrisk._validation.PARAMETER_RANGES``),
+        a non-numeric value, or shapes that do not broadcast, naming the parameter.
 
     References
     ----------
     .. [1] Crocker & Hudson 1969, eq 1-4, 16, 23, section 7; spec sections 2-4, 7.
     """
     params = {"nu": nu, "s": s, "r": r, "u": u, "h": h, "delay": delay, "amp": amp, "damping": damping}
-    arrays = {}
-    for name, value in params.items():
-        low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
-        arrays[name] = check_range(
-            name, value, low, high, low_open=low_open, high_open=high_open, allow_nan=allow_nan
-        )
-    shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    arrays = {name: check_parameter(name, value) for name, value in params.items()}
+    shape = _broadcast_shape(arrays)
     n = int(np.prod(shape))
     fmax = np.empty(n)
     fmin = np.empty(n)
@@ -660,7 +732,7 @@ def dmf_signature(signature: Signature, nu, damping=0.0, *, extremes=False) -> D
     nu : array_like
         f_d * positive_duration, > 0. [-]
     damping : array_like
-        Viscous damping ratio, 0 <= delta < 1. [-]
+        Viscous damping ratio, 0 <= delta <= 0.99. [-]
     extremes : bool
         Also compute the signed forced extremes, as in :func:`dmf`.
 
@@ -668,9 +740,9 @@ def dmf_signature(signature: Signature, nu, damping=0.0, *, extremes=False) -> D
     ----------
     .. [1] spec sections 1, 3, 4 and 7.
     """
-    nu = check_range("nu", nu, 0.0, low_open=True)
-    damping = check_range("damping", damping, 0.0, 1.0, high_open=True)
-    nu, damping = np.broadcast_arrays(nu, damping)
+    arrays = {"nu": check_parameter("nu", nu), "damping": check_parameter("damping", damping)}
+    _broadcast_shape(arrays)
+    nu, damping = np.broadcast_arrays(arrays["nu"], arrays["damping"])
     shape = nu.shape
     omd = np.ascontiguousarray(2.0 * np.pi * nu / signature.positive_duration).reshape(-1)
     damping = np.ascontiguousarray(damping).reshape(-1)
@@ -699,13 +771,17 @@ def response_history(signature: Signature, nu: float, damping: float, times) -> 
     ----------
     .. [1] eq 1-2 of Crocker & Hudson 1969, in the closed form of spec section 7.
     """
-    check_range("nu", nu, 0.0, low_open=True)
-    check_range("damping", damping, 0.0, 1.0, high_open=True)
-    times = np.asarray(times, dtype=float)
+    for name, value in (("nu", nu), ("damping", damping)):
+        if np.ndim(value) != 0:
+            raise ParameterError(f"{name} must be a single number here, got shape {np.shape(value)}")
+        check_parameter(name, value)
+    times = check_range("times", times)
     order = np.argsort(times.ravel(), kind="stable")
     sorted_t = np.ascontiguousarray(times.ravel()[order])
     out = np.empty_like(sorted_t)
     omd = 2.0 * np.pi * float(nu) / signature.positive_duration
+    if omd == 0.0:  # nu so small that omega_d underflows: X = omega^2 P2 underflows too
+        return np.zeros(times.shape)
     _history(*_normalised_segments(signature), omd, float(damping), sorted_t, out)
     result = np.empty_like(out)
     result[order] = out

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from boomrisk._validation import check_range
+from boomrisk._validation import check_parameter, check_range
 
 __all__ = [
     "Signature",
@@ -45,6 +45,11 @@ __all__ = [
 #: four sharp breakpoints, each jump split into two by a rise time, is six).
 MAX_SEGMENTS = 8
 
+#: Rise times and spike durations below this (in tau) are taken in their limit (a jump; a
+#: spike of no duration): their effect on X is of order omega * r, below 1e-94 for any nu in
+#: range, so nothing in double precision changes, while slopes 1 / r that overflow are avoided.
+NEGLIGIBLE_DURATION = 1e-100
+
 
 @njit(cache=True)
 def nwave_segments(s, r, u, h, out_t, out_p, out_b):
@@ -57,9 +62,14 @@ def nwave_segments(s, r, u, h, out_t, out_p, out_b):
     The sharp signature (2.1 with the spikes of 2.2, share ``h``) has the
     breakpoints (sigma, value before, value after, slope after) below; each
     jump is replaced by a ramp of duration ``r`` and all that follows is
-    delayed by ``r`` (2.3). ``u == 0`` means no spikes, whatever ``h``.
+    delayed by ``r`` (2.3). ``u == 0`` means no spikes, whatever ``h``; a spike
+    shorter than :data:`NEGLIGIBLE_DURATION` is its limit u -> 0+, the N wave
+    scaled by 1 - h; likewise such a rise time is a jump.
     """
-    spikes = u > 0.0 and h > 0.0
+    if r < NEGLIGIBLE_DURATION:
+        r = 0.0
+    spikes = u >= NEGLIGIBLE_DURATION and h > 0.0
+    scale = 1.0 - h if (u > 0.0 and h > 0.0 and not spikes) else 1.0
     n_sharp = 4 if spikes else 2
     n = 0
     shift = 0.0
@@ -74,9 +84,9 @@ def nwave_segments(s, r, u, h, out_t, out_p, out_b):
             else:
                 sigma, before, after, slope = s + u, 0.0, 0.0, 0.0
         elif k == 0:
-            sigma, before, after, slope = 0.0, 0.0, 1.0, -1.0
+            sigma, before, after, slope = 0.0, 0.0, scale, -scale
         else:
-            sigma, before, after, slope = s, 1.0 - s, 0.0, 0.0
+            sigma, before, after, slope = s, scale * (1.0 - s), 0.0, 0.0
         t = sigma + shift
         if r > 0.0 and after != before:
             out_t[n], out_p[n], out_b[n] = t, before, (after - before) / r
@@ -298,15 +308,8 @@ def n_wave(s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0) -> Signature:
     ----------
     .. [1] Crocker & Hudson 1969, eq 4, 16, 23 and section 7; spec section 2.
     """
-    for name, value, low, high, high_open in (
-        ("s", s, 1.0, np.inf, False),
-        ("r", r, 0.0, np.inf, False),
-        ("u", u, 0.0, 1.0, True),
-        ("h", h, 0.0, 1.0, False),
-        ("amp", amp, 0.0, np.inf, False),
-    ):
-        check_range(name, value, low=low, high=high, high_open=high_open)
-    check_range("delay", delay, low=0.0, allow_nan=True)
+    for name, value in (("s", s), ("r", r), ("u", u), ("h", h), ("delay", delay), ("amp", amp)):
+        check_parameter(name, value)
     out = [np.empty(MAX_SEGMENTS) for _ in range(3)]
     n = nwave_segments(float(s), float(r), float(u), float(h), *out)
     segments = tuple(a[:n].copy() for a in out)
