@@ -56,13 +56,13 @@ def test_dmf_empty_delay_means_no_second_wave_and_defaults_apply(tmp_path):
     [
         ("nu,x\n1,2\n", "unknown column 'x'"),
         ("s,damping\n2,0.1\n", "column 'nu' is required"),
-        ("nu,damping\n1,1.5\n", "damping = 1.5 is outside the allowed range [0, 1)"),
-        ("nu,u\n1,1.0\n", "u = 1 is outside the allowed range [0, 1)"),
-        ("nu,s\n1,0.5\n", "s = 0.5 is outside the allowed range [1, inf)"),
-        ("nu,r\n1,-0.1\n", "r = -0.1 is outside"),
-        ("nu\n-1\n", "nu = -1 is outside the allowed range (0, inf)"),
-        ("nu,amp\n1,abc\n", "non-numeric"),
-        ("nu,amp\n1,inf\n", "amp = inf is outside"),
+        ("nu,damping\n1,1.5\n", "row 1 (line 2), column 'damping': 1.5 is outside the allowed range [0, 0.99]"),
+        ("nu,u\n1,1.0\n", "column 'u': 1.0 is outside the allowed range [0, 1)"),
+        ("nu,s\n1,0.5\n", "column 's': 0.5 is outside the allowed range [1, 1000]"),
+        ("nu,r\n1,-0.1\n", "column 'r': -0.1 is outside"),
+        ("nu\n-1\n", "column 'nu': -1.0 is outside the allowed range (0, 1e+06]"),
+        ("nu,amp\n1,abc\n", "row 1 (line 2), column 'amp': 'abc' is not a number"),
+        ("nu,amp\n1,inf\n", "column 'amp': inf is outside"),
     ],
 )
 def test_dmf_bad_input_fails_cleanly(tmp_path, capsys, content, message):
@@ -82,7 +82,7 @@ def test_dmf_unreadable_or_missing_file(tmp_path, capsys):
     bad = tmp_path / "bad.parquet"
     bad.write_bytes(b"not parquet")
     assert main(["dmf", str(bad), "-o", str(out)]) == 2
-    assert "cannot read" in capsys.readouterr().err
+    assert "not a readable Parquet file" in capsys.readouterr().err
     assert main(["dmf", str(bad), "-o", str(tmp_path / "out.txt")]) == 2
     assert not out.exists()
 
@@ -102,4 +102,4 @@ def test_console_entry_point_runs(tmp_path):
         [sys.executable, "-m", "boomrisk.cli", "spectrum", "--damping", "2"], capture_output=True, text=True
     )
     assert result.returncode == 2
-    assert "damping = 2 is outside the allowed range [0, 1)" in result.stderr
+    assert "--damping: damping = 2.0 is outside the allowed range [0, 0.99]" in result.stderr

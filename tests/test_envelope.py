@@ -5,7 +5,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import boomrisk as br
-from boomrisk.envelope import (FIG20, EnvelopeError, computed_envelope, fig20_header, fig20_single_effect_curves,
+from boomrisk.envelope import (FIG20, EnvelopeError, fig20_path, computed_envelope, fig20_header, fig20_single_effect_curves,
                                load_envelope, reconstruct_fig20, write_envelope)
 from boomrisk.paper import checks_table, reproduce
 
@@ -50,6 +50,8 @@ def test_fig20_file_is_what_the_generator_writes(tmp_path):
     out = tmp_path / "fig20.csv"
     write_envelope(knots, values, out, fig20_header(info))
     assert out.read_text() == open(FIG20_FILE).read()
+    # The copy shipped in the package (what `boomrisk paper` reads, from any folder) is the same file.
+    assert fig20_path().read_text() == open(FIG20_FILE).read()
 
 
 def test_envelope_interpolates_linearly_and_holds_beyond(tmp_path):

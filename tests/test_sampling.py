@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import pandas as pd
 from scipy import stats
 from scipy.stats import qmc
 
@@ -23,7 +24,7 @@ def truncated_cdf(parameter):
                                                       ("sobol", 16384, None)])
 def test_marginals_follow_their_distributions(example_config, design, samples, threshold):
     sc = scenario(example_config, design, samples)
-    table = sample_shard(sc, 0)
+    table = pd.DataFrame(sample_shard(sc, 0))
     for field, column in (("boom.s", "s"), ("window.damping", "damping"), ("window.frequency_hz", "frequency_hz"),
                           ("boom.positive_duration_s", "positive_duration_s"), ("boom.amp", "amp")):
         result = stats.kstest(table[column], truncated_cdf(sc.parameters[field]))
@@ -43,7 +44,7 @@ def test_marginals_follow_their_distributions(example_config, design, samples, t
 
 
 def test_nu_is_damped_frequency_times_positive_duration(example_config):
-    table = sample_shard(scenario(example_config, "random", 1000), 0)
+    table = pd.DataFrame(sample_shard(scenario(example_config, "random", 1000), 0))
     expected = table["frequency_hz"] * np.sqrt(1 - table["damping"] ** 2) * table["positive_duration_s"]
     assert np.array_equal(table["nu"], expected)
 
@@ -74,7 +75,7 @@ def test_lhs_has_one_point_per_stratum():
 def test_shard_tables_concatenate_to_the_one_design(example_config):
     import pandas as pd
 
-    one = sample_shard(scenario(example_config, "lhs", 3000, shards=1), 0)
+    one = pd.DataFrame(sample_shard(scenario(example_config, "lhs", 3000, shards=1), 0))
     parts = scenario(example_config, "lhs", 3000, shards=7)
-    many = pd.concat([sample_shard(parts, k) for k in range(7)], ignore_index=True)
+    many = pd.concat([pd.DataFrame(sample_shard(parts, k)) for k in range(7)], ignore_index=True)
     pd.testing.assert_frame_equal(one, many, check_exact=True)

@@ -44,20 +44,20 @@ BAD = [
     (("boom", "s", "dist"), "fancy", "boom.s.dist: 'fancy' is not a scipy.stats continuous distribution"),
     (("boom", "s", "cc"), 0.5, "boom.s.cc: not a parameter of triang"),
     (("boom", "s", "c"), DELETE, "boom.s: triang needs its shape parameter(s) c"),
-    (("boom", "x"), {"value": 1}, "boom: Additional properties are not allowed ('x' was unexpected)"),
+    (("boom", "x"), {"value": 1}, "boom.x: unknown key (allowed here: amp, delay, h, positive_duration_s, r, s, u)"),
     (("window", "damping", "bounds"), [0.1, 0.05], "window.damping.bounds: need low < high"),
     (("window", "damping", "bounds"), [0.05, 1.5], "window.damping: lognorm takes values in [0.05, 1.5], outside"),
     (("window", "damping"), {"dist": "uniform", "loc": 0.5, "scale": 1.0}, "window.damping: uniform takes values"),
     (("boom", "s"), {"dist": "norm", "loc": 2.0, "scale": 0.2}, "boom.s: norm takes values in [-inf, inf]"),
-    (("boom", "u", "probability"), 1.5, "boom.u.probability: 1.5 is greater than the maximum of 1"),
+    (("boom", "u", "probability"), 1.5, "boom.u.probability = 1.5: must be at most 1"),
     (("boom", "s", "probability"), 0.5, "boom.s.probability: only the optional effects"),
     (("boom", "h"), {"value": 2.0}, "boom.h.value = 2 is outside the allowed range [0, 1]"),
     (("samples",), 1000, "samples = 1000 must be a power of two for design: sobol"),
-    (("design",), "halton", "design: 'halton' is not one of"),
+    (("design",), "halton", "design = 'halton': must be one of random, lhs, sobol"),
     (("envelope",), "config/envelopes/missing.csv", "envelope: envelope file not found"),
     (("window", "frequency_hz"), DELETE, "window.frequency_hz is required (population mode)"),
-    (("shards",), 0, "shards: 0 is less than the minimum of 1"),
-    (("seed",), -1, "seed: -1 is less than the minimum of 0"),
+    (("shards",), 0, "shards = 0: must be at least 1 (or auto)"),
+    (("seed",), -1, "seed = -1: must be at least 0"),
 ]
 
 
@@ -82,7 +82,7 @@ def test_cli_validate(tmp_path, capsys, example_config):
     assert "valid" in capsys.readouterr().out
     bad = write_yaml(tmp_path / "bad.yaml", edit(example_config, ("boom", "u", "probability"), -0.2))
     assert main(["validate", str(bad)]) == 2
-    assert "boom.u.probability: -0.2 is less than the minimum of 0" in capsys.readouterr().err
+    assert "boom.u.probability = -0.2: must be at least 0" in capsys.readouterr().err
     (tmp_path / "broken.yaml").write_text("name: [unclosed")
     assert main(["validate", str(tmp_path / "broken.yaml")]) == 2
     assert "not valid YAML" in capsys.readouterr().err

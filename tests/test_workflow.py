@@ -35,8 +35,8 @@ def workdir(tmp_path, *scenarios):
     return tmp_path
 
 
-def snakemake(directory, *args, cores=2, check=True):
-    env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
+def snakemake(directory, *args, cores=2, check=True, env=None):
+    env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}", **(env or {}))
     cmd = [str(BIN / "snakemake"), "-s", str(REPO / "Snakefile"), "--directory", str(directory), "--cores",
            str(cores), *args]
     result = subprocess.run(cmd, capture_output=True, text=True, env=env)
@@ -98,7 +98,7 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config):
     assert counts["label"] == "all" and counts["k"] == total == summary["p_exceed"]["k"]
     # An interrupted run (one shard solved, nothing aggregated) resumes without recomputing it.
     kept = out / "samples" / "shard-0000.parquet"
-    stamps = {p: p.stat().st_mtime_ns for p in (kept, *sorted((out / "design").iterdir()))}
+    stamps = {kept: kept.stat().st_mtime_ns}
     shard.unlink()
     shutil.rmtree(out / "tables")
     shutil.rmtree(out / "figures")
@@ -107,7 +107,48 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config):
     assert shard.is_file() and (out / "summary.json").is_file()
     assert all(p.stat().st_mtime_ns == t for p, t in stamps.items())
     stats = job_stats(result.stderr)
-    assert stats.get("solve") == 1 and "sample" not in stats, stats
+    assert stats.get("simulate") == 1, stats
+
+
+def test_faults_resume_rebuild_and_refuse(tmp_path, example_config):
+    """A failing shard job, then resume; a deleted shard; a comment-only edit; fewer shards; a copied shard."""
+    config = tiny(example_config, shards=3)
+    wd = workdir(tmp_path, config)
+    out = wd / "results/tiny"
+    failed = snakemake(wd, env={"BOOMRISK_FAIL_SHARD": "1"}, check=False)
+    assert failed.returncode != 0
+    assert not (out / "samples/shard-0001.parquet").exists() and not (out / "summary.json").exists()
+    assert "fault injected" in (wd / "logs/tiny/simulate/shard-0001.log").read_text()
+    snakemake(wd)  # resume: only the failed shard and what follows it
+    reference = {name: (out / "tables" / f"{name}.parquet").read_bytes() for name in TABLES}
+    summary = (out / "summary.json").read_bytes()
+
+    # A deleted shard is rebuilt (every shard is a target), and the tables come out identical.
+    (out / "samples/shard-0002.parquet").unlink()
+    stats = job_stats(snakemake(wd).stderr)
+    assert stats.get("simulate") == 1 and (out / "samples/shard-0002.parquet").is_file()
+    assert all((out / "tables" / f"{n}.parquet").read_bytes() == b for n, b in reference.items())
+
+    # A comment-only edit of the scenario, and a touched envelope, re-run nothing.
+    path = wd / "config/tiny.yaml"
+    path.write_text("# a comment\n" + path.read_text())
+    os.utime(wd / "config/envelopes/crocker_hudson_1969_fig20.csv")
+    assert "Nothing to be done" in snakemake(wd).stderr
+
+    # Fewer shards: the stale shard file is removed, the tables are the same (shard-count independent).
+    write_yaml(path, {**config, "shards": 2})
+    snakemake(wd)
+    assert sorted(p.name for p in (out / "samples").iterdir()) == ["shard-0000.parquet", "shard-0001.parquet"]
+    assert all((out / "tables" / f"{n}.parquet").read_bytes() == b for n, b in reference.items())
+    assert (out / "summary.json").read_bytes() == summary
+
+    # A shard copied over another is refused by name, and nothing is written.
+    shutil.copy(out / "samples/shard-0001.parquet", out / "samples/shard-0000.parquet")
+    (out / "summary.json").unlink()
+    failed = snakemake(wd, check=False)
+    assert failed.returncode != 0 and not (out / "summary.json").exists()
+    log = (wd / "logs/tiny/aggregate.log").read_text()
+    assert "samples [2048, 4096) are also in" in log, log
 
 
 @pytest.mark.parametrize("design", ["sobol", "lhs"])
@@ -134,7 +175,7 @@ def test_invalid_scenario_stops_before_any_job(tmp_path, example_config):
     wd = workdir(tmp_path, bad)
     result = snakemake(wd, check=False)
     assert result.returncode != 0
-    assert "window.damping: uniform takes values in [0.5, 1.5], outside the allowed range [0, 1)" in (
+    assert "window.damping: uniform takes values in [0.5, 1.5], outside the allowed range [0, 0.99]" in (
         result.stdout + result.stderr)
     assert not (wd / "results").exists()
 

@@ -27,7 +27,7 @@ from scipy import stats
 from boomrisk.layout import TABLES
 from boomrisk.sampling import COLUMNS, design_dimensions
 from boomrisk.scenario import Scenario
-from boomrisk.shards import read_columns
+from boomrisk.shards import check_shards, read_columns
 
 __all__ = [
     "binomial_interval",
@@ -237,13 +237,11 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
     """Every aggregate table of a study, and the headline numbers for its summary."""
     analysis = scenario.analysis
     sampled = [COLUMNS[f] for f in design_dimensions(scenario) if not f.startswith("present:")]
+    shard_paths = check_shards(scenario, shard_paths)
     # Whole columns are read a few at a time and dropped when done, so that a study of
     # 10 million rows aggregates in under 1 GB.
     data = read_columns(shard_paths, ["nu", "exceeds", "damping", "peaked", "repeated"])
     n_rows = data["exceeds"].size
-    expected = scenario.samples * (scenario.nu_grid.size if scenario.mode == "spectrum" else 1)
-    if n_rows != expected:
-        raise ValueError(f"the shards hold {n_rows} rows, the scenario {expected}")
     out = {"exceedance": exceedance_groups(data, analysis)}
     nu, exceeds = data["nu"], data["exceeds"]
     del data

@@ -1,20 +1,22 @@
 """Command line: ``boomrisk dmf``, ``boomrisk spectrum`` and the workflow steps.
 
-Every command validates its input before writing anything, writes its outputs
-atomically, and exits with status 2 and a one-line message on bad input.
+Every command validates its input before writing anything, writes all its
+outputs or none (:func:`boomrisk.io.all_or_nothing`), and exits with status 2
+and a one-line message naming the file, row, column or field on bad input.
+Heavy modules (pandas, scipy, matplotlib, the compiled solver) are imported
+only by the commands that use them.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from boomrisk import __version__
-from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
-from boomrisk.io import read_table, write_table
+from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES, describe_range
 
 __all__ = ["main"]
 
@@ -26,47 +28,49 @@ class CommandError(Exception):
     """Bad input to a command: reported on one line, exit status 2."""
 
 
-def dmf_table(frame: pd.DataFrame, source: str = "input") -> pd.DataFrame:
-    """The rows of ``frame`` with ``dmf_forced, dmf_free, dmf`` appended.
+def _outside(name, values):
+    """Mask of values outside the range of parameter ``name`` (NaN counts as outside unless allowed)."""
+    low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
+    with np.errstate(invalid="ignore"):
+        inside = (values > low if low_open else values >= low) & (values < high if high_open else values <= high)
+    return ~(inside | (np.isnan(values) if allow_nan else False))
+
+
+def dmf_table(table) -> dict:
+    """The columns of a :class:`boomrisk.io.NumericTable` with ``dmf_forced, dmf_free, dmf`` appended.
 
     Columns may be any of ``s, r, u, h, delay, amp, damping, nu``; ``nu`` is
     required, the others default to :data:`COLUMN_DEFAULTS`; an empty ``delay``
-    means no second wave.
+    means no second wave. A value outside its range is refused naming its row.
     """
-    unknown = [c for c in frame.columns if c not in PARAMETER_RANGES]
-    if unknown:
-        raise CommandError(
-            f"unknown column {unknown[0]!r} in {source}; allowed columns: {', '.join(PARAMETER_RANGES)}"
-        )
-    if "nu" not in frame.columns:
-        raise CommandError(f"column 'nu' is required in {source}")
-    kwargs = {}
-    for name, default in COLUMN_DEFAULTS.items():
-        if name in frame.columns:
-            column = pd.to_numeric(frame[name], errors="coerce")
-            bad = column.isna() & frame[name].notna()
-            if bad.any():
-                raise CommandError(f"column {name!r} has a non-numeric value {frame[name][bad].iloc[0]!r}")
-            if name != "delay" and column.isna().any():
-                raise CommandError(f"column {name!r} has an empty value (row {int(column.isna().idxmax())})")
-            kwargs[name] = column.to_numpy(dtype=float)
-    nu = pd.to_numeric(frame["nu"], errors="coerce")
-    if nu.isna().any():
-        raise CommandError(f"column 'nu' has an empty or non-numeric value (row {int(nu.isna().idxmax())})")
+    columns = table.columns
+    if "nu" not in columns:
+        raise CommandError(f"{table.path}: column 'nu' is required (columns: {', '.join(columns) or 'none'})")
+    if len(table) == 0:
+        raise CommandError(f"{table.path}: no data rows")
+    for name, values in columns.items():
+        bad = _outside(name, values)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise CommandError(f"{table.path}, {table.row_label(i)}, column {name!r}: {float(values[i])!r} is outside "
+                               f"the allowed range {describe_range(name)}")
     from boomrisk.response import dmf
 
-    result = dmf(nu.to_numpy(dtype=float), **kwargs)
-    out = frame.copy()
-    out["dmf_forced"] = result.forced
-    out["dmf_free"] = result.free
-    out["dmf"] = result.total
-    return out
+    kwargs = {name: columns[name] for name in COLUMN_DEFAULTS if name in columns}
+    result = dmf(columns["nu"], **kwargs)
+    return {**columns, "dmf_forced": result.forced, "dmf_free": result.free, "dmf": result.total}
 
 
 def _cmd_dmf(args):
-    frame = read_table(args.input)
-    out = dmf_table(frame, source=args.input)
-    write_table(out, args.output)
+    import pandas as pd
+
+    from boomrisk.io import all_or_nothing, check_output_path, read_numeric_table, write_table
+
+    check_output_path(args.output, args.input)
+    table = read_numeric_table(args.input, list(PARAMETER_RANGES), nullable=("delay",))
+    out = pd.DataFrame(dmf_table(table))
+    with all_or_nothing():
+        write_table(out, args.output)
     print(f"wrote {len(out)} rows to {args.output}")
 
 
@@ -82,15 +86,30 @@ def _signature_args(parser):
 
 
 def _cmd_spectrum(args):
+    import pandas as pd
+
+    from boomrisk._validation import check_parameter
+    from boomrisk.io import all_or_nothing, check_output_path
+
     if args.num < 2:
         raise CommandError(f"--num = {args.num} must be at least 2")
+    if not (0 < args.nu_min < args.nu_max <= PARAMETER_RANGES["nu"][1]):
+        raise CommandError(f"need 0 < --nu-min < --nu-max <= {PARAMETER_RANGES['nu'][1]:g} "
+                           f"(got {args.nu_min:g}, {args.nu_max:g})")
+    params = {name: getattr(args, name) for name in COLUMN_DEFAULTS}
+    for name, value in params.items():
+        try:
+            check_parameter(name, value)
+        except ValueError as exc:
+            raise CommandError(f"--{name}: {exc}") from None
+    if args.output:
+        check_output_path(args.output)
+    if args.plot and not args.plot.lower().endswith((".png", ".svg", ".pdf")):
+        raise CommandError(f"--plot {args.plot}: use a .png, .svg or .pdf file name")
     grid = np.geomspace if args.log else np.linspace
-    if not (0 < args.nu_min < args.nu_max):
-        raise CommandError(f"need 0 < --nu-min < --nu-max (got {args.nu_min:g}, {args.nu_max:g})")
     nu = grid(args.nu_min, args.nu_max, args.num)
     from boomrisk.response import dmf
 
-    params = {name: getattr(args, name) for name in COLUMN_DEFAULTS}
     result = dmf(nu, extremes=True, **params)
     table = pd.DataFrame(
         {
@@ -102,12 +121,16 @@ def _cmd_spectrum(args):
             "dmf": result.total,
         }
     )
-    if args.plot:
-        from boomrisk.plots import plot_spectrum
+    with all_or_nothing():
+        if args.plot:
+            from boomrisk.plots import plot_spectrum
 
-        plot_spectrum(table, params, args.plot)
+            plot_spectrum(table, params, args.plot)
+        if args.output:
+            from boomrisk.io import write_table
+
+            write_table(table, args.output)
     if args.output:
-        write_table(table, args.output)
         print(f"wrote {len(table)} rows to {args.output}")
     else:
         sys.stdout.write(table.to_csv(index=False, float_format="%.10g"))
@@ -123,6 +146,21 @@ def _cmd_validate(args):
         rows = sc.samples * (sc.nu_grid.size if sc.mode == "spectrum" else 1)
         print(f"{path}: valid ({sc.name}, {sc.mode} mode, {sc.design} design, {sc.samples} samples, "
               f"{rows} rows in {sc.shards} shards, sha256 {sc.sha256()[:12]})")
+
+
+def _cmd_simulate(args):
+    import time
+
+    from boomrisk.scenario import load_scenario
+    from boomrisk.shards import simulate_shard
+
+    start = time.perf_counter()
+    scenario = load_scenario(args.scenario)
+    if not 0 <= args.shard < scenario.shards:
+        raise CommandError(f"--shard {args.shard}: the scenario has shards 0 to {scenario.shards - 1}")
+    rows = simulate_shard(scenario, args.shard, args.output)
+    seconds = time.perf_counter() - start
+    print(f"sampled and solved {rows} rows in {seconds:.2f} s: {args.output}")
 
 
 def _cmd_sample(args):
@@ -149,7 +187,14 @@ def _cmd_aggregate(args):
     from boomrisk.aggregation import write_aggregates
     from boomrisk.scenario import load_scenario
 
+    from boomrisk.shards import remove_stale_shards
+
     summary = write_aggregates(load_scenario(args.scenario), args.shards, args.tables, args.summary)
+    if args.remove_stale:
+        folders = {str(Path(p).parent) for p in args.shards}
+        for folder in sorted(folders):
+            for path in remove_stale_shards(folder, args.shards):
+                print(f"removed stale shard {path} (not one of this scenario's shards)")
     p = summary["p_exceed"]
     print(f"{summary['scenario']}: P(DMF > envelope) = {p['p']:.4g} [{p['ci_low']:.4g}, {p['ci_high']:.4g}] "
           f"(k = {p['k']} of n = {p['n']})")
@@ -164,21 +209,48 @@ def _cmd_plot(args):
     plot_study(load_scenario(args.scenario), args.tables, args.shards, args.figures)
 
 
-def _cmd_compare(args):
+#: What ``boomrisk compare`` reads from each summary.
+COMPARED = {"scenario": None, "mode": None, "design": None, "samples": None,
+            **{key: ("k", "n", "p", "ci_low", "ci_high") for key in ("p_exceed", "p_dmf_gt_2.0", "p_dmf_gt_2.5")}}
+
+
+def _read_summary(path) -> dict:
     import json
 
-    from boomrisk.io import write_table
+    try:
+        summary = json.loads(open(path).read())
+    except FileNotFoundError:
+        raise CommandError(f"summary not found: {path}") from None
+    except ValueError as exc:
+        raise CommandError(f"{path}: not valid JSON ({exc})") from None
+    if not isinstance(summary, dict):
+        raise CommandError(f"{path}: a study summary is a JSON object")
+    for key, fields in COMPARED.items():
+        if key not in summary:
+            raise CommandError(f"{path}: no field {key!r}; is it a boomrisk summary.json?")
+        for field in fields or ():
+            if not isinstance(summary[key], dict) or field not in summary[key]:
+                raise CommandError(f"{path}: no field {key}.{field}; is it a boomrisk summary.json?")
+    return summary
+
+
+def _cmd_compare(args):
+    import pandas as pd
+
+    from boomrisk.io import all_or_nothing, check_output_path, write_table
     from boomrisk.plots import plot_comparison
 
-    summaries = [json.loads(open(path).read()) for path in args.summaries]
+    check_output_path(args.table)
+    summaries = [_read_summary(path) for path in args.summaries]
     rows = []
     for s in summaries:
-        row = {"scenario": s["scenario"], "mode": s["mode"], "design": s["design"], "samples": s["samples"]}
-        for key in ("p_exceed", "p_dmf_gt_2.0", "p_dmf_gt_2.5"):
-            row.update({f"{key}_{k}": s[key][k] for k in ("k", "n", "p", "ci_low", "ci_high")})
+        row = {key: s[key] for key, fields in COMPARED.items() if fields is None}
+        for key, fields in COMPARED.items():
+            row.update({f"{key}_{k}": s[key][k] for k in fields or ()})
         rows.append(row)
-    write_table(pd.DataFrame(rows), args.table)
-    plot_comparison(summaries, args.figure)
+    with all_or_nothing():
+        write_table(pd.DataFrame(rows), args.table)
+        plot_comparison(summaries, args.figure)
 
 
 def _cmd_envelope(args):
@@ -229,7 +301,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenarios", nargs="+")
     p.set_defaults(func=_cmd_validate)
 
-    p = sub.add_parser("sample", help="sample one shard of a scenario's design")
+    p = sub.add_parser("simulate", help="sample and solve one shard of a scenario (the workflow's shard job)")
+    p.add_argument("scenario", help="scenario YAML, or its canonical results/<name>/scenario.json")
+    p.add_argument("--shard", type=int, required=True)
+    p.add_argument("-o", "--output", required=True)
+    p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser("sample", help="sample one shard of a scenario's design (for inspection)")
     p.add_argument("scenario")
     p.add_argument("--shard", type=int, required=True)
     p.add_argument("-o", "--output", required=True)
@@ -246,6 +324,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("shards", nargs="+")
     p.add_argument("--tables", required=True, help="output folder of the aggregate tables")
     p.add_argument("--summary", required=True, help="output summary JSON")
+    p.add_argument("--remove-stale", action="store_true",
+                   help="delete other shard-*.parquet files in the shards' folder (left by a run with more shards)")
     p.set_defaults(func=_cmd_aggregate)
 
     p = sub.add_parser("plot", help="the figures of a study")
@@ -277,14 +357,23 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Run one command; bad input gives one line on stderr and status 2 (argparse's own usage errors too)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        args.func(args)
-    except (CommandError, ValueError, FileNotFoundError, OSError) as exc:
-        print(f"boomrisk: error: {exc}", file=sys.stderr)
+        with _all_or_nothing():
+            args.func(args)
+    except (CommandError, ValueError, OSError) as exc:  # ParameterError, ScenarioError, InputError... are ValueErrors
+        message = str(exc).replace("\n", " ")
+        print(f"boomrisk: error: {message}", file=sys.stderr)
         return 2
     return 0
+
+
+def _all_or_nothing():
+    from boomrisk.io import all_or_nothing
+
+    return all_or_nothing()
 
 
 if __name__ == "__main__":

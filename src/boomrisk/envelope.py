@@ -15,6 +15,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +27,7 @@ from boomrisk.io import atomic_path
 __all__ = [
     "Envelope",
     "EnvelopeError",
+    "fig20_path",
     "load_envelope",
     "write_envelope",
     "FIG20",
@@ -37,6 +39,15 @@ __all__ = [
 
 class EnvelopeError(ValueError):
     """A malformed envelope file."""
+
+
+def fig20_path() -> Path:
+    """The Figure 20 reconstruction shipped with the package (found from the package, not the working directory).
+
+    ``config/envelopes/crocker_hudson_1969_fig20.csv``, which scenarios name, is the same file
+    (a test holds them byte-identical).
+    """
+    return Path(str(resources.files("boomrisk").joinpath("data/crocker_hudson_1969_fig20.csv")))
 
 
 #: What the paper states about Figure 20 (section 8), and the cases it was drawn from.

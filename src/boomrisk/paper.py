@@ -19,14 +19,13 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
-from boomrisk.envelope import FIG20, computed_envelope, fig20_single_effect_curves, load_envelope
+from boomrisk.envelope import FIG20, computed_envelope, fig20_path, fig20_single_effect_curves, load_envelope
 from boomrisk.io import write_table
 from boomrisk.response import dmf, dmf_signature, response_history
 from boomrisk.signatures import n_wave, sine_pulse
 
 __all__ = ["FIGURES", "spectrum", "checks_table", "reproduce"]
 
-FIG20_FILE = "config/envelopes/crocker_hudson_1969_fig20.csv"
 
 #: The paper's parameter studies: figure label -> list of (panel label, dmf keyword arguments).
 FIGURES = {
@@ -69,12 +68,14 @@ def _grid_argmax(fn, lo, hi, n=2001):
     return _argmax(lambda v: float(fn(np.array([v]))[0]), max(lo, x[k] - h), min(hi, x[k] + h))
 
 
-def checks_table(envelope_path=FIG20_FILE, computed=None) -> pd.DataFrame:
+def checks_table(envelope_path=None, computed=None) -> pd.DataFrame:
     """Every number the paper states that can be recomputed, against ours.
 
     ``kind`` is ``check`` (ours must agree within ``tolerance``) or ``finding``
     (a number of ours the paper did not compute, shown beside the one it states).
+    ``envelope_path`` defaults to the packaged reconstruction (:func:`boomrisk.envelope.fig20_path`).
     """
+    envelope_path = fig20_path() if envelope_path is None else envelope_path
     rows = []
 
     def add(check, paper, ours, tolerance, source, kind="check", at_least=False):
@@ -257,9 +258,19 @@ def _plot_fig20(nu, computed, envelope, figures_dir):
     save_figure(fig, figures_dir / "fig20_envelope.png", formats=("svg",))
 
 
-def reproduce(out_dir, quick=False, envelope_path=FIG20_FILE) -> pd.DataFrame:
-    """Write the paper reproduction to ``out_dir``; returns the checks table."""
-    out_dir = Path(out_dir)
+def reproduce(out_dir, quick=False, envelope_path=None) -> pd.DataFrame:
+    """Write the paper reproduction to ``out_dir``; returns the checks table.
+
+    All outputs appear together at the end, or none (the envelope is read first).
+    """
+    from boomrisk.io import all_or_nothing
+
+    envelope = load_envelope(fig20_path() if envelope_path is None else envelope_path)
+    with all_or_nothing():
+        return _reproduce(Path(out_dir), quick, envelope)
+
+
+def _reproduce(out_dir, quick, envelope):
     figures_dir = out_dir / "figures"
     nu = np.linspace(0.005, 2.5, 80 if quick else 600)
     for key in FIGURES:
@@ -271,8 +282,7 @@ def reproduce(out_dir, quick=False, envelope_path=FIG20_FILE) -> pd.DataFrame:
     grid = np.linspace(0.02, FIG20["nu_max"], 10 if quick else 150)
     computed = computed_envelope(grid, levels=levels, polish_starts=1 if quick else 4)
     write_table(computed, out_dir / "computed_envelope.csv")
-    envelope = load_envelope(envelope_path)
     _plot_fig20(np.linspace(0.005, FIG20["nu_max"], 80 if quick else 600), computed, envelope, figures_dir)
-    checks = checks_table(envelope_path, computed)
+    checks = checks_table(envelope.source, computed)
     write_table(checks, out_dir / "checks.csv")
     return checks[checks["kind"] == "check"].assign(agrees=lambda t: t["agrees"].astype(bool))

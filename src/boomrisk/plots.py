@@ -205,11 +205,19 @@ def plot_study(scenario, tables_dir, shard_paths, figures_dir):
 
     import pandas as pd
 
-    from boomrisk.shards import read_columns
+    from boomrisk.io import InputError
+    from boomrisk.shards import check_shards, read_columns
 
+    shard_paths = check_shards(scenario, shard_paths)
     tables_dir, figures_dir = Path(tables_dir), Path(figures_dir)
     table = lambda name: pd.read_parquet(tables_dir / f"{name}.parquet")  # noqa: E731
-    summary = json.loads((tables_dir.parent / "summary.json").read_text())
+    summary_path = tables_dir.parent / "summary.json"
+    try:
+        summary = json.loads(summary_path.read_text())
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{summary_path}: cannot read the study summary ({exc})") from None
+    if summary.get("provenance", {}).get("scenario_sha256") != scenario.sha256():
+        raise InputError(f"{summary_path}: the summary of another study (scenario hash differs); aggregate first")
     p = summary["p_exceed"]
     head = (f"{scenario.name}: {scenario.samples:,} samples ({scenario.design}), "
             f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")

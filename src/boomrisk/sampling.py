@@ -25,8 +25,6 @@ References
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
-from scipy.stats import qmc
 
 from boomrisk.scenario import OPTIONAL_EFFECTS, Scenario
 
@@ -94,6 +92,8 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int) -> np.
             perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1, j))).permutation(n)
             u[:, j] = (perm[lo:hi] + jitter[:, j]) / n
     elif design == "sobol":
+        from scipy.stats import qmc
+
         engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(3,))))
         if lo:
             engine.fast_forward(lo)
@@ -103,8 +103,8 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int) -> np.
     return np.clip(u, _EPS, 1.0 - _EPS)
 
 
-def sample_shard(scenario: Scenario, shard: int) -> pd.DataFrame:
-    """The sampled inputs of one shard: a row per sample (population mode: with nu).
+def sample_shard(scenario: Scenario, shard: int) -> dict:
+    """The sampled inputs of one shard as columns {name: array}: a row per sample (population mode: with nu).
 
     Columns: ``sample`` (global id), one per signature/window parameter,
     ``peaked`` and ``repeated`` (effect present), and in population mode
@@ -121,10 +121,9 @@ def sample_shard(scenario: Scenario, shard: int) -> pd.DataFrame:
         if presence is not None:
             values = np.where(u[:, presence] < parameter.probability, values, OPTIONAL_EFFECTS[field])
         table[COLUMNS[field]] = values.astype(float)
-    frame = pd.DataFrame(table)
-    frame["peaked"] = (frame["u"] > 0) & (frame["h"] > 0)
-    frame["repeated"] = np.isfinite(frame["delay"]) & (frame["amp"] > 0)
+    table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
+    table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
     if scenario.mode == "population":
-        f_damped = frame["frequency_hz"] * np.sqrt(1.0 - frame["damping"] ** 2)
-        frame["nu"] = f_damped * frame["positive_duration_s"]
-    return frame
+        f_damped = table["frequency_hz"] * np.sqrt(1.0 - table["damping"] ** 2)
+        table["nu"] = f_damped * table["positive_duration_s"]
+    return table

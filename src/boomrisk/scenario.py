@@ -9,8 +9,11 @@ in full before any job runs, and every message names the field.
 from __future__ import annotations
 
 import copy
+import difflib
 import hashlib
 import json
+import math
+import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -18,7 +21,6 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import yaml
-from scipy import stats
 
 from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
 from boomrisk.envelope import EnvelopeError, load_envelope
@@ -54,6 +56,21 @@ DEFAULTS = {f"boom.{k}": v for k, v in PARAMETER_DEFAULTS.items() if k != "dampi
 OPTIONAL_EFFECTS = {"boom.u": 0.0, "boom.delay": np.nan}
 
 POPULATION_ONLY = ("boom.positive_duration_s", "window.frequency_hz")
+
+#: A scenario name: a folder under results/ (letters, digits, '_', '-', '.'; no leading '.'), matched whole.
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
+
+#: Names under results/ that the workflow writes itself; a scenario may not take them.
+RESERVED_NAMES = ("paper", "comparison", "report.html", "logs", "benchmarks")
+
+#: ``shards: auto`` gives each shard at most this many result rows; a shard job then stays
+#: under 1 GB (measured in benchmarks/bench_pipeline.py). The count depends on the scenario
+#: only, never on the machine, so the DAG, the shard files and resuming do not either.
+ROWS_PER_SHARD = 1 << 21
+
+# Uniforms of the designs lie in [2^-53, 1 - 2^-53] (boomrisk.sampling); the values a
+# parameter can take are its inverse CDF there.
+_UNIFORM_EDGE = 2.0**-53
 
 
 def scenario_schema() -> dict:
@@ -102,6 +119,13 @@ class Parameter:
         lo, hi = self.cdf_range
         return self.dist.ppf(lo + np.asarray(uniform) * (hi - lo))
 
+    def attainable(self):
+        """The least and greatest values the designs can draw (inverse CDF at the extreme uniforms)."""
+        if self.dist is None:
+            return self.value, self.value
+        lo, hi = self.ppf(np.array([_UNIFORM_EDGE, 1.0 - _UNIFORM_EDGE]))
+        return float(lo), float(hi)
+
     def support(self):
         if self.dist is None:
             return self.value, self.value
@@ -110,6 +134,8 @@ class Parameter:
 
 
 def _parameter(field, spec) -> Parameter:
+    from scipy import stats
+
     if isinstance(spec, (int, float)) and not isinstance(spec, bool):
         spec = {"value": float(spec)}
     spec = dict(spec)
@@ -193,6 +219,8 @@ class Scenario:
     nu_grid : ndarray or None
     source : str
         The file it was read from.
+    envelope_sha256 : str
+        SHA-256 of the envelope file's bytes (part of the scenario hash).
     """
 
     config: dict
@@ -200,6 +228,7 @@ class Scenario:
     mode: str
     nu_grid: np.ndarray | None
     source: str
+    envelope_sha256: str
 
     @property
     def name(self) -> str:
@@ -210,7 +239,15 @@ class Scenario:
         return self.config["samples"]
 
     @property
+    def rows(self) -> int:
+        """Result rows: one per sample, or one per sample and grid nu in spectrum mode."""
+        return self.samples * (self.nu_grid.size if self.mode == "spectrum" else 1)
+
+    @property
     def shards(self) -> int:
+        """The shard count: as given, or for ``auto`` the fewest shards of at most ROWS_PER_SHARD rows."""
+        if self.config["shards"] == "auto":
+            return max(1, -(-self.rows // ROWS_PER_SHARD))
         return self.config["shards"]
 
     @property
@@ -226,8 +263,18 @@ class Scenario:
         return self.config["analysis"]
 
     def science(self) -> dict:
-        """The scenario without its run settings (shards): what the results depend on."""
-        return {k: v for k, v in self.config.items() if k != "shards"}
+        """What the results depend on: the scenario without its run settings (shards), and the
+        envelope's content hash (so an edited envelope file is a new study, a moved one is not)."""
+        return {**{k: v for k, v in self.config.items() if k != "shards"}, "envelope_sha256": self.envelope_sha256}
+
+    def canonical_json(self) -> str:
+        """The validated scenario (defaults filled in) with its envelope hash, as canonical JSON.
+
+        The workflow writes this to ``results/<name>/scenario.json`` only when it changes, so a
+        comment-only edit of the YAML file re-runs nothing; :func:`load_scenario` reads it back.
+        """
+        return json.dumps({"boomrisk_scenario": self.config, "envelope_sha256": self.envelope_sha256},
+                          sort_keys=True, indent=1) + "\n"
 
     def sha256(self) -> str:
         """Hash of :meth:`science` as canonical JSON; results carry it as provenance."""
@@ -255,21 +302,106 @@ DEFAULT_ANALYSIS = {
 }
 
 
-def _schema_message(error) -> str:
-    path = ".".join(str(p) for p in error.absolute_path) or "(top level)"
-    return f"{path}: {error.message}"
+def _is_integer(checker, instance) -> bool:
+    # JSON Schema's integer admits 4096.0; a count, a seed or a shard number must be written as one.
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+def _is_number(checker, instance) -> bool:
+    # YAML has .nan and .inf; no field of a scenario means them.
+    return isinstance(instance, (int, float)) and not isinstance(instance, bool) and math.isfinite(instance)
+
+
+_STRICT_TYPES = jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
+    {"integer": _is_integer, "number": _is_number})
+_StrictValidator = jsonschema.validators.extend(jsonschema.Draft202012Validator, type_checker=_STRICT_TYPES)
+
+#: The keys a parameter mapping knows besides its distribution's own parameters.
+PARAMETER_KEYS = ("value", "dist", "bounds", "probability")
+
+
+def _known_keys(schema, path) -> list[str]:
+    """The property names the schema allows at ``path`` (a list of keys), for spelling hints."""
+    node = schema
+    for key in path:
+        node = node.get("properties", {}).get(key, {})
+        if "$ref" in node:
+            node = schema["$defs"][node["$ref"].split("/")[-1]]
+    return sorted(node.get("properties", {}))
+
+
+def _describe_value(value) -> str:
+    if isinstance(value, bool):
+        return repr(value).lower()
+    if isinstance(value, float) and not math.isfinite(value):
+        return {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}[repr(value)]
+    return repr(value) if not isinstance(value, (dict, list)) else type(value).__name__
+
+
+def _schema_message(error, schema) -> str:
+    path = list(error.absolute_path)
+    where = ".".join(str(p) for p in path) or "(top level)"
+    value = error.instance
+    if error.validator == "type":
+        wanted = error.validator_value
+        wanted = wanted if isinstance(wanted, list) else [wanted]
+        parent = path[:-1]
+        known = _known_keys(schema, parent) if path and isinstance(path[-1], str) else []
+        if "number" in wanted and isinstance(path[-1] if path else None, str) and known == sorted(PARAMETER_KEYS) \
+                and path[-1] not in PARAMETER_KEYS and not isinstance(value, (int, float)):
+            hint = difflib.get_close_matches(path[-1], PARAMETER_KEYS, n=1)
+            return (f"{where}: unknown key {path[-1]!r}" + (f"; did you mean {hint[0]!r}?" if hint else "") +
+                    f" (a parameter takes {', '.join(PARAMETER_KEYS)} and its distribution's parameters)")
+        if isinstance(value, float) and not math.isfinite(value):
+            return f"{where} = {_describe_value(value)}: a finite number is needed"
+        if wanted == ["integer"] and isinstance(value, float):
+            return f"{where} = {value!r}: must be a whole number written without a decimal point (e.g. {int(value)})" \
+                if value.is_integer() else f"{where} = {value!r}: must be a whole number"
+        return f"{where} = {_describe_value(value)}: must be of type {' or '.join(wanted)}"
+    if error.validator == "additionalProperties":
+        known = _known_keys(schema, path)
+        extra = sorted(set(value) - set(known)) if isinstance(value, dict) else []
+        if extra:
+            hint = difflib.get_close_matches(str(extra[0]), known, n=1)
+            prefix = f"{where}." if path else ""
+            return (f"{prefix}{extra[0]}: unknown key" + (f"; did you mean {hint[0]!r}?" if hint else "") +
+                    f" (allowed here: {', '.join(known)})")
+    if error.validator == "enum":
+        return f"{where} = {_describe_value(value)}: must be one of {', '.join(map(str, error.validator_value))}"
+    bound = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
+             "exclusiveMaximum": "less than"}.get(error.validator)
+    if bound:
+        return f"{where} = {_describe_value(value)}: must be {bound} {error.validator_value:g}"
+    if error.validator == "required":
+        return f"{where}: {error.message}"
+    return f"{where} = {_describe_value(value)}: {error.message}"
+
+
+def _check_name(name, source):
+    if not NAME_PATTERN.fullmatch(name):
+        raise ScenarioError(
+            f"{source}: name = {name!r}: use 1 to 64 letters, digits, '_', '-' or '.', starting with a letter or "
+            f"digit (it names the folder results/<name>)")
+    if name.lower() in RESERVED_NAMES:
+        raise ScenarioError(f"{source}: name = {name!r} is reserved for the workflow's own outputs "
+                            f"({', '.join(RESERVED_NAMES)}); choose another")
 
 
 def validate_config(config: dict, source: str = "scenario") -> Scenario:
     """Validate a scenario dict (schema, then physics and design) and build a :class:`Scenario`."""
     if not isinstance(config, dict):
         raise ScenarioError(f"{source}: a scenario is a mapping of fields, got {type(config).__name__}")
-    validator = jsonschema.Draft202012Validator(scenario_schema())
-    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
+    schema = scenario_schema()
+    errors = sorted(_StrictValidator(schema).iter_errors(config), key=lambda e: [str(p) for p in e.absolute_path])
     if errors:
-        raise ScenarioError(f"{source}: {_schema_message(errors[0])}")
+        best = jsonschema.exceptions.best_match(errors)
+        message = _schema_message(best, schema)
+        if list(best.absolute_path) == ["shards"]:
+            message += " (or auto)"
+        raise ScenarioError(f"{source}: {message}")
+    _check_name(config["name"], source)
     config = copy.deepcopy(config)
-    config.setdefault("shards", 8)
+    config.setdefault("shards", "auto")
     config.setdefault("design", "random")
     config["analysis"] = {**DEFAULT_ANALYSIS, **config.get("analysis", {})}
     for key in ("nu_bands", "damping_bands"):
@@ -313,22 +445,61 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
             f"{source}: samples = {config['samples']} must be a power of two for design: sobol "
             f"(nearest: {2 ** int(np.round(np.log2(config['samples'])))})"
         )
-    if config["shards"] > config["samples"]:
+    if config["shards"] != "auto" and config["shards"] > config["samples"]:
         raise ScenarioError(f"{source}: shards = {config['shards']} exceeds samples = {config['samples']}")
+    if not spectrum:
+        _check_nu_range(parameters, source)
     try:
         load_envelope(config["envelope"])
-    except EnvelopeError as exc:
+        envelope_sha256 = hashlib.sha256(Path(config["envelope"]).read_bytes()).hexdigest()
+    except (EnvelopeError, OSError) as exc:
         raise ScenarioError(f"{source}: envelope: {exc}") from None
-    return Scenario(config, parameters, "spectrum" if spectrum else "population", nu_grid, source)
+    return Scenario(config, parameters, "spectrum" if spectrum else "population", nu_grid, source, envelope_sha256)
+
+
+def _check_nu_range(parameters, source):
+    """nu = f_n sqrt(1 - delta^2) tau' over the values the design can draw stays inside the solver's range."""
+    low, high = PARAMETER_RANGES["nu"][:2]
+    f_lo, f_hi = parameters["window.frequency_hz"].attainable()
+    t_lo, t_hi = parameters["boom.positive_duration_s"].attainable()
+    d_hi = parameters["window.damping"].attainable()[1]
+    nu_hi, nu_lo = f_hi * t_hi, f_lo * np.sqrt(1.0 - d_hi**2) * t_lo
+    if not nu_hi <= high or not nu_lo > low:
+        raise ScenarioError(
+            f"{source}: window.frequency_hz x boom.positive_duration_s reaches nu = "
+            f"{nu_hi if not nu_hi <= high else nu_lo:g}, outside the solver's range (0, {high:g}]; "
+            f"add or narrow 'bounds' on either")
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a key given twice in one mapping (YAML would keep the last silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
 
 
 def load_scenario(path) -> Scenario:
-    """Read a scenario YAML file and validate it (see :func:`validate_config`)."""
+    """Read a scenario YAML (or JSON) file and validate it (see :func:`validate_config`)."""
     path = Path(path)
     if not path.is_file():
         raise ScenarioError(f"scenario file not found: {path}")
     try:
-        config = yaml.safe_load(path.read_text())
+        config = yaml.load(path.read_text(), Loader=_UniqueKeyLoader)  # noqa: S506 (a safe loader)
     except yaml.YAMLError as exc:
-        raise ScenarioError(f"{path}: not valid YAML: {exc}") from None
+        raise ScenarioError(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(f"{path}: not a text file (YAML expected)") from None
+    if isinstance(config, dict) and "boomrisk_scenario" in config:  # a canonical results/<name>/scenario.json
+        scenario = validate_config(config["boomrisk_scenario"], source=str(path))
+        if scenario.envelope_sha256 != config.get("envelope_sha256"):
+            raise ScenarioError(f"{path}: the envelope {scenario.config['envelope']} changed after this file was "
+                                f"written; run the workflow again to refresh it")
+        return scenario
     return validate_config(config, source=str(path))

@@ -1,26 +1,42 @@
-"""Shard tables of a study: explicit Arrow schemas, provenance, and the solve step.
+"""Shard tables of a study: explicit Arrow schemas, provenance, the simulate step, and shard checks.
 
-A study writes two Parquet files per shard: the design (sampled inputs) and
-the results (inputs, nu, DMF, envelope value, exceedance). Both carry the
-provenance of :func:`provenance` in their metadata.
+A study's samples are split into shards of contiguous sample ids. Each shard is
+one Parquet file (``samples/shard-NNNN.parquet``) holding every input of every
+sample (so the design stays inspectable), nu, the DMFs, the envelope value and
+the exceedance flag; its metadata carries the provenance of :func:`provenance`
+with the shard's index, count and sample range. :func:`simulate_shard` samples
+and solves one shard in one process. ``boomrisk sample`` and ``boomrisk solve``
+still write and solve a design alone, for inspection.
+
+:func:`check_shards` is what aggregation trusts: every file is a solved shard
+of this scenario (hash, seed, mode), and together they hold each sample id
+exactly once (in spectrum mode each sample at every grid nu).
 """
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
-import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from boomrisk import __version__
-from boomrisk.io import read_parquet_metadata, write_parquet
-from boomrisk.sampling import sample_shard
+from boomrisk.io import InputError, read_parquet_metadata, write_parquet
 from boomrisk.scenario import Scenario
 
-__all__ = ["SCHEMA_VERSION", "design_schema", "result_schema", "provenance", "write_design", "solve_design",
-           "read_columns"]
+__all__ = ["SCHEMA_VERSION", "ShardError", "design_schema", "result_schema", "provenance", "write_design",
+           "solve_design", "simulate_shard", "check_shards", "read_columns", "FAULT_VARIABLE"]
 
-SCHEMA_VERSION = 1
+#: Version of the shard tables' layout; 2 added the table kind to the metadata.
+SCHEMA_VERSION = 2
+
+#: Environment variable that makes ``simulate`` of the named shard fail after computing and
+#: before writing (fault-injection for the resume tests; a 0.02 s job cannot be killed reliably).
+FAULT_VARIABLE = "BOOMRISK_FAIL_SHARD"
+
+ROW_GROUP_ROWS = 1 << 20
 
 _PARAMETERS = [
     ("s", "total to positive duration ratio [-]"),
@@ -30,6 +46,10 @@ _PARAMETERS = [
     ("delay", "delay of the repeated wave, null if none [tau]"),
     ("amp", "amplitude of the repeated wave [-]"),
 ]
+
+
+class ShardError(InputError):
+    """A shard file that does not belong to the study, or a set of shards with duplicates or gaps."""
 
 
 def _field(name, dtype, doc):
@@ -70,60 +90,163 @@ def result_schema(mode: str) -> pa.Schema:
 
 
 def provenance(scenario: Scenario) -> dict:
-    """What every output of a study records: package version, scenario, its hash, seed."""
+    """What every output of a study records: package version, scenario, its hash, seed, input hashes."""
     return {
         "boomrisk_version": __version__,
         "schema_version": SCHEMA_VERSION,
         "scenario_name": scenario.name,
         "scenario_sha256": scenario.sha256(),
         "scenario": scenario.science(),
+        "scenario_source": scenario.source,
+        "envelope_sha256": scenario.envelope_sha256,
         "seed": scenario.seed,
         "design": scenario.design,
         "mode": scenario.mode,
     }
 
 
-def _shard_metadata(scenario, shard):
+def _shard_metadata(scenario, shard, table):
     lo, hi = scenario.shard_range(shard)
-    return {**provenance(scenario), "shard": shard, "shards": scenario.shards, "sample_range": [lo, hi]}
+    return {**provenance(scenario), "table": table, "shard": shard, "shards": scenario.shards,
+            "sample_range": [lo, hi]}
+
+
+def _arrow_table(columns, schema) -> pa.Table:
+    """Columns in the schema's order; NaN delay (no second wave) stored as null."""
+    arrays = [pa.array(columns[f.name], type=f.type, from_pandas=f.nullable) for f in schema]
+    return pa.Table.from_arrays(arrays, schema=schema)
+
+
+def _design_table(scenario, shard) -> pa.Table:
+    from boomrisk.sampling import sample_shard
+
+    return _arrow_table(sample_shard(scenario, shard), design_schema(scenario.mode))
 
 
 def write_design(scenario: Scenario, shard: int, path) -> int:
     """Sample one shard's design and write it; returns the number of rows."""
-    frame = sample_shard(scenario, shard)
-    table = pa.Table.from_pandas(frame, schema=design_schema(scenario.mode), preserve_index=False)
-    write_parquet(table, path, _shard_metadata(scenario, shard))
+    table = _design_table(scenario, shard)
+    write_parquet(table, path, _shard_metadata(scenario, shard, "design"), row_group_size=ROW_GROUP_ROWS)
+    return table.num_rows
+
+
+def _solved_columns(scenario, design: dict) -> dict:
+    """The result columns of a design (spectrum mode: every sample at every grid nu)."""
+    from boomrisk.response import dmf
+
+    columns = dict(design)
+    if scenario.mode == "spectrum":
+        grid = scenario.nu_grid
+        columns = {k: np.repeat(v, grid.size) for k, v in columns.items()}
+        columns["nu"] = np.tile(grid, len(design["sample"]))
+    result = dmf(columns["nu"], **{k: columns[k] for k in ("s", "r", "u", "h", "delay", "amp", "damping")})
+    columns["dmf_forced"] = result.forced
+    columns["dmf_free"] = result.free
+    columns["dmf"] = result.total
+    columns["envelope"] = scenario.envelope()(columns["nu"])
+    columns["exceeds"] = columns["dmf"] > columns["envelope"]
+    return columns
+
+
+def _write_result(scenario, shard, columns, path) -> int:
+    table = _arrow_table(columns, result_schema(scenario.mode))
+    if os.environ.get(FAULT_VARIABLE, "") == str(shard):
+        raise RuntimeError(f"fault injected by {FAULT_VARIABLE}={shard} (shard {shard} not written)")
+    write_parquet(table, path, _shard_metadata(scenario, shard, "samples"), row_group_size=ROW_GROUP_ROWS)
     return table.num_rows
 
 
 def solve_design(scenario: Scenario, design_path, path) -> int:
-    """Solve a design shard (every row, or every row at every grid nu) and write the results."""
-    from boomrisk.response import dmf
-
+    """Solve a design shard written by :func:`write_design` and write the results."""
     meta = read_parquet_metadata(design_path)
-    if meta.get("scenario_sha256") != scenario.sha256():
-        raise ValueError(f"{design_path} was sampled from another scenario (hash {meta.get('scenario_sha256')})")
-    design = pd.read_parquet(design_path)
-    if scenario.mode == "spectrum":
-        grid = scenario.nu_grid
-        design = design.loc[design.index.repeat(grid.size)].reset_index(drop=True)
-        design["nu"] = np.tile(grid, len(design) // grid.size)
-    result = dmf(
-        design["nu"].to_numpy(),
-        **{k: design[k].to_numpy() for k in ("s", "r", "u", "h", "delay", "amp", "damping")},
-    )
-    design["dmf_forced"] = result.forced
-    design["dmf_free"] = result.free
-    design["dmf"] = result.total
-    design["envelope"] = scenario.envelope()(design["nu"].to_numpy())
-    design["exceeds"] = design["dmf"] > design["envelope"]
-    table = pa.Table.from_pandas(design, schema=result_schema(scenario.mode), preserve_index=False)
-    write_parquet(table, path, _shard_metadata(scenario, int(meta["shard"])))
-    return table.num_rows
+    if meta.get("table") != "design" or meta.get("scenario_sha256") != scenario.sha256():
+        raise ShardError(f"{design_path}: not a design shard of scenario {scenario.name!r} "
+                         f"(its table {meta.get('table')!r}, scenario hash {str(meta.get('scenario_sha256'))[:12]})")
+    table = pq.read_table(design_path)
+    design = {name: table.column(name).to_numpy(zero_copy_only=False) for name in table.column_names}
+    return _write_result(scenario, int(meta["shard"]), _solved_columns(scenario, design), path)
+
+
+def simulate_shard(scenario: Scenario, shard: int, path) -> int:
+    """Sample and solve one shard in one process and write its results; returns the number of rows."""
+    from boomrisk.sampling import sample_shard
+
+    return _write_result(scenario, shard, _solved_columns(scenario, sample_shard(scenario, shard)), path)
+
+
+def check_shards(scenario: Scenario, paths) -> list[str]:
+    """The shard files in sample order, after checking that they are exactly this study's shards.
+
+    Each file must be a solved shard (not a design) of this scenario (hash, seed and
+    mode in its metadata), hold the rows of its recorded sample range (in spectrum
+    mode each sample at every grid nu, in grid order), and the files together must
+    cover every sample id once: no file given twice, no duplicate, no gap.
+
+    Raises
+    ------
+    ShardError
+        Naming the offending file and what is wrong with it.
+    """
+    paths = [str(p) for p in paths]
+    if not paths:
+        raise ShardError(f"no shard files given for scenario {scenario.name!r}")
+    seen = {}
+    for path in paths:
+        key = os.path.realpath(path)
+        if key in seen:
+            raise ShardError(f"{path}: given twice (also as {seen[key]})")
+        seen[key] = path
+    grid = scenario.nu_grid.size if scenario.mode == "spectrum" else 1
+    ranges = []
+    for path in paths:
+        if not Path(path).is_file():
+            raise ShardError(f"shard file not found: {path}")
+        meta = read_parquet_metadata(path)
+        if meta.get("table") != "samples":
+            kind = meta.get("table", "unknown (written before schema version 2, or not by boomrisk)")
+            raise ShardError(f"{path}: not a solved shard (its table kind is {kind}); aggregate the samples/ "
+                             f"shards, not the design")
+        for key, wanted in (("scenario_sha256", scenario.sha256()), ("seed", scenario.seed),
+                            ("mode", scenario.mode)):
+            if meta.get(key) != wanted:
+                raise ShardError(f"{path}: belongs to another study ({key} {str(meta.get(key))[:16]!r}, this "
+                                 f"scenario {str(wanted)[:16]!r}); rerun it or remove it")
+        lo, hi = (int(v) for v in meta["sample_range"])
+        n_rows = pq.ParquetFile(path).metadata.num_rows
+        if n_rows != (hi - lo) * grid:
+            raise ShardError(f"{path}: holds {n_rows} rows, its sample range [{lo}, {hi}) needs {(hi - lo) * grid}")
+        samples = pq.read_table(path, columns=["sample"]).column("sample").to_numpy()
+        if not np.array_equal(samples, np.repeat(np.arange(lo, hi, dtype=np.int64), grid)):
+            raise ShardError(f"{path}: its sample ids are not its recorded range [{lo}, {hi})")
+        ranges.append((lo, hi, path))
+    ranges.sort()
+    for (lo_a, hi_a, path_a), (lo_b, hi_b, path_b) in zip(ranges, ranges[1:]):
+        if lo_b < hi_a:
+            raise ShardError(f"{path_b}: samples [{lo_b}, {hi_b}) are also in {path_a} (a copied or stale shard)")
+    expected = 0
+    for lo, hi, path in ranges:
+        if lo > expected:
+            raise ShardError(f"samples [{expected}, {lo}) are in no shard given (before {path})")
+        expected = hi
+    if expected != scenario.samples:
+        raise ShardError(f"samples [{expected}, {scenario.samples}) are in no shard given "
+                         f"(the scenario has {scenario.samples})")
+    return [p for _, _, p in ranges]
+
+
+def remove_stale_shards(folder, keep) -> list[str]:
+    """Delete ``shard-*.parquet`` files in ``folder`` other than ``keep`` (left by a run with more shards)."""
+    keep = {os.path.realpath(p) for p in keep}
+    removed = []
+    for path in sorted(Path(folder).glob("shard-*.parquet")):
+        if os.path.realpath(path) not in keep:
+            path.unlink()
+            removed.append(str(path))
+    return removed
 
 
 def read_columns(paths, columns) -> dict:
-    """Named columns of all shards, concatenated in shard order, as numpy arrays.
+    """Named columns of all shards, concatenated in the order given, as numpy arrays.
 
     Each column is filled into one preallocated array, shard by shard, so
     reading costs little more memory than the result.
@@ -139,7 +262,7 @@ def read_columns(paths, columns) -> dict:
     for path, size in zip(paths, sizes):
         table = pq.read_table(path, columns=list(columns))
         for c in columns:
-            out[c][start:start + size] = table.column(c).to_numpy()
+            out[c][start:start + size] = table.column(c).to_numpy(zero_copy_only=False)
         start += size
         del table
     return out

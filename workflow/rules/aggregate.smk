@@ -1,8 +1,8 @@
 rule aggregate:
     """Exceedance probabilities with intervals, curves, quantiles, drivers, convergence, summary."""
     input:
-        scenario=scenario_file,
-        shards=shard_files("samples"),
+        scenario=scenario_json,
+        shards=shard_files,
     output:
         tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
         summary="results/{scenario}/summary.json",
@@ -18,7 +18,7 @@ rule aggregate:
         runtime=30,
     shell:
         "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
-        "--summary {output.summary:q} > {log:q} 2>&1"
+        "--summary {output.summary:q} --remove-stale > {log:q} 2>&1"
 
 
 rule compare:

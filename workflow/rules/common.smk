@@ -1,9 +1,14 @@
 # Configuration, validation and file names. Every scenario is validated in full here,
-# before any job runs: a bad field stops the workflow with a message naming it.
+# before any job runs: a bad field stops the workflow with a message naming it, and
+# nothing is written. Then each scenario's canonical results/<name>/scenario.json is
+# (re)written only when the parsed scenario changes, so that a comment-only edit of a
+# YAML file, or a touched envelope file, re-runs nothing; the jobs read that file.
 import sys
 from pathlib import Path
 
 import boomrisk
+from boomrisk.envelope import fig20_path
+from boomrisk.io import atomic_path
 from boomrisk.layout import FIGURES, TABLES, shard_file
 from boomrisk.scenario import ScenarioError, load_scenario, schema_path
 from snakemake.utils import validate
@@ -18,10 +23,25 @@ for _path in config["scenarios"]:
     except ScenarioError as _error:
         sys.exit(f"boomrisk: invalid scenario: {_error}")
     if _scenario.name in SCENARIOS:
-        sys.exit(f"boomrisk: two scenarios are named {_scenario.name!r}: {SCENARIOS[_scenario.name][0]} and {_path}")
+        sys.exit(
+            f"boomrisk: two scenarios are named {_scenario.name!r}: "
+            f"{SCENARIOS[_scenario.name][0]} and {_path}"
+        )
     SCENARIOS[_scenario.name] = (_path, _scenario)
 
+
+def _write_if_changed(path, text):
+    path = Path(path)
+    if not path.is_file() or path.read_text() != text:
+        with atomic_path(path) as tmp:
+            tmp.write_text(text)
+
+
+for _name, (_path, _scenario) in SCENARIOS.items():
+    _write_if_changed(f"results/{_name}/scenario.json", _scenario.canonical_json())
+
 VERSION = boomrisk.__version__
+FIG20 = str(fig20_path())
 
 
 wildcard_constraints:
@@ -29,24 +49,17 @@ wildcard_constraints:
     shard=r"\d{4}",
 
 
-def scenario_file(wildcards):
-    return SCENARIOS[wildcards.scenario][0]
+def scenario_json(wildcards):
+    return f"results/{wildcards.scenario}/scenario.json"
 
 
-def scenario_envelope(wildcards):
-    return SCENARIOS[wildcards.scenario][1].config["envelope"]
+def study_shards(name):
+    scenario = SCENARIOS[name][1]
+    return [f"results/{name}/samples/{shard_file(i)}" for i in range(scenario.shards)]
 
 
-def scenario_hash(wildcards):
-    return SCENARIOS[wildcards.scenario][1].sha256()
-
-
-def shard_files(kind):
-    def files(wildcards):
-        scenario = SCENARIOS[wildcards.scenario][1]
-        return [f"results/{wildcards.scenario}/{kind}/{shard_file(i)}" for i in range(scenario.shards)]
-
-    return files
+def shard_files(wildcards):
+    return study_shards(wildcards.scenario)
 
 
 def tables_folder(wildcards, output):
@@ -66,8 +79,11 @@ STUDY_FIGURES = list(FIGURES)
 
 
 def final_targets():
+    # Every shard is a target, so that a deleted shard is rebuilt (Snakemake does not rebuild
+    # a missing intermediate whose consumers are newer).
     targets = []
     for name in SCENARIOS:
+        targets += study_shards(name)
         targets.append(f"results/{name}/summary.json")
         targets += [f"results/{name}/figures/{fig}.png" for fig in STUDY_FIGURES]
     if len(SCENARIOS) > 1:

@@ -1,7 +1,7 @@
 rule paper:
     """Reproduce the paper's figures, the checks table and the computed Figure 20 envelope."""
     input:
-        envelope="config/envelopes/crocker_hudson_1969_fig20.csv",
+        envelope=FIG20,
     output:
         checks=report("results/paper/checks.csv", caption="../report/paper_checks.rst", category="Paper reproduction"),
         figures=report(directory("results/paper/figures"), patterns=["{name}.png"],

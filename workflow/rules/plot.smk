@@ -1,8 +1,8 @@
 rule plot:
     """The figures of one study."""
     input:
-        scenario=scenario_file,
-        shards=shard_files("samples"),
+        scenario=scenario_json,
+        shards=shard_files,
         tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
         summary="results/{scenario}/summary.json",
     output:
