@@ -5,29 +5,44 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 CORES ?= 2
 SCENARIO ?=
+SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/snakemake
 
-.PHONY: install run test bench paper clean
+.PHONY: install run test bench paper unlock clean
 
 install: $(STAMP)
 
+# After the editable install the solver is compiled once into numba's cache (beside the
+# sources, where every job finds it), so that the first run does not pay the compile.
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test]"
+	$(BIN)/python -c "import boomrisk; boomrisk.dmf(0.5, delay=1.0, u=0.1, r=0.1); boomrisk.dmf(0.5, extremes=True)"
 	touch $(STAMP)
 
-# SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml.
+# SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml, and
+# writes its report to results/<name>/report.html (the main report is left alone).
 SMK_CONFIG := $(if $(SCENARIO),--config 'scenarios=["$(SCENARIO)"]' paper=False)
 
 run: install
-	PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/snakemake --cores $(CORES) $(SMK_CONFIG)
-	PATH="$(CURDIR)/$(BIN):$$PATH" PYTHONWARNINGS=ignore::RuntimeWarning $(BIN)/snakemake --cores $(CORES) $(SMK_CONFIG) --report results/report.html
-	@echo "results: results/<scenario>/{summary.json,tables,figures}, results/paper, report: results/report.html"
+	@report=results/report.html; \
+	if [ -n "$(SCENARIO)" ]; then \
+	  name=$$($(BIN)/boomrisk validate --name-only "$(SCENARIO)") || exit 2; \
+	  report=results/$$name/report.html; \
+	fi; \
+	$(SMK) --cores $(CORES) $(SMK_CONFIG) --report $$report --report-after-run \
+	  || { echo "make run failed: see the log named above. If an earlier run was killed, 'make unlock' first."; exit 1; }; \
+	echo "results: results/<scenario>/{summary.json,tables,figures}, results/paper, report: $$report"
 
 test: install
 	$(BIN)/python -m pytest
 
 bench: install
 	$(BIN)/python benchmarks/bench_solver.py
+	$(BIN)/python benchmarks/bench_pipeline.py
+
+# After a hard kill Snakemake keeps its lock; this removes it (only when no run is going on).
+unlock: install
+	$(SMK) --unlock $(SMK_CONFIG)
 
 clean:
 	rm -rf results/*/ .snakemake

@@ -143,6 +143,9 @@ def _cmd_validate(args):
 
     for path in args.scenarios:
         sc = load_scenario(path)
+        if args.name_only:
+            print(sc.name)
+            continue
         rows = sc.samples * (sc.nu_grid.size if sc.mode == "spectrum" else 1)
         print(f"{path}: valid ({sc.name}, {sc.mode} mode, {sc.design} design, {sc.samples} samples, "
               f"{rows} rows in {sc.shards} shards, sha256 {sc.sha256()[:12]})")
@@ -299,6 +302,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("validate", help="validate scenario files (schema, physics, design, envelope)")
     p.add_argument("scenarios", nargs="+")
+    p.add_argument("--name-only", action="store_true", help="print only each scenario's name")
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("simulate", help="sample and solve one shard of a scenario (the workflow's shard job)")

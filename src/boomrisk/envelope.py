@@ -102,10 +102,22 @@ def load_envelope(path) -> Envelope:
         raise EnvelopeError(f"envelope {path}: nu must be finite and >= 0")
     if np.any(np.diff(nu) <= 0):
         k = int(np.argmax(np.diff(nu) <= 0))
-        raise EnvelopeError(f"envelope {path}: nu must be strictly increasing (row {k + 2}: {nu[k + 1]:g} after {nu[k]:g})")
+        raise EnvelopeError(f"envelope {path}: nu must be strictly increasing (line {_data_line(path, k + 1)}: "
+                            f"{nu[k + 1]:g} after {nu[k]:g})")
     if not np.all(np.isfinite(values)) or np.any(values < 0) or not np.any(values > 0):
         raise EnvelopeError(f"envelope {path}: dmf must be finite, non-negative and not all zero")
     return Envelope(nu, values, str(path))
+
+
+def _data_line(path, row) -> int:
+    """File line (from 1) of data row ``row`` (from 0) of a CSV with '#' comment lines."""
+    seen = -2  # the header is the first line that is neither blank nor a comment
+    for number, line in enumerate(Path(path).read_text().splitlines(), start=1):
+        if line.strip() and not line.lstrip().startswith("#"):
+            seen += 1
+            if seen == row:
+                return number
+    return row + 2
 
 
 def write_envelope(nu, values, path, header_lines) -> None:

@@ -159,10 +159,20 @@ def _check_field_counts(path) -> None:
                                  f"{len(header)} ({', '.join(header)}); every row needs one value per column")
 
 
+def _check_unique_names(path, names) -> None:
+    duplicated = sorted({n for n in names if names.count(n) > 1})
+    if duplicated:
+        raise InputError(f"{path}: column {duplicated[0]!r} appears {names.count(duplicated[0])} times; "
+                         f"each column name once")
+
+
 def _read_arrow(path, fmt) -> pa.Table:
     if fmt == ".parquet":
         try:
+            _check_unique_names(path, pq.read_schema(path).names)
             return pq.read_table(path)
+        except InputError:
+            raise
         except Exception as exc:  # corrupt or not Parquet at all
             raise InputError(f"{path}: not a readable Parquet file ({exc})") from None
     from pyarrow import csv as pa_csv
@@ -215,10 +225,7 @@ def read_numeric_table(path, allowed, nullable=()) -> NumericTable:
         raise InputError(f"input file not found: {path}")
     table = _read_arrow(path, fmt)
     names = table.column_names
-    duplicated = sorted({n for n in names if names.count(n) > 1})
-    if duplicated:
-        raise InputError(f"{path}: column {duplicated[0]!r} appears {names.count(duplicated[0])} times; "
-                         f"each column name once")
+    _check_unique_names(path, names)
     unknown = [n for n in names if n not in allowed]
     if unknown:
         raise InputError(f"{path}: unknown column {unknown[0]!r}; allowed columns: {', '.join(allowed)}")

@@ -339,6 +339,8 @@ def _describe_value(value) -> str:
 
 
 def _schema_message(error, schema) -> str:
+    if error.validator == "oneOf" and error.context:  # e.g. shards: an integer or auto; explain the first
+        return _schema_message(sorted(error.context, key=lambda e: e.schema_path)[0], schema)
     path = list(error.absolute_path)
     where = ".".join(str(p) for p in path) or "(top level)"
     value = error.instance

@@ -1,0 +1,338 @@
+"""Bad and unusual input across the four surfaces: the API, `boomrisk dmf` tables, scenario files,
+and shards, summaries and envelopes.
+
+Every case asserts the exception type (API) or exit status 2 (CLI, run in-process through
+``main``), a one-line message naming the field, row or file, no traceback, and that nothing
+new was written.
+"""
+
+import copy
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+
+import boomrisk as br
+from boomrisk.cli import main
+from boomrisk.scenario import load_scenario, validate_config
+from boomrisk.shards import simulate_shard, write_design
+
+from conftest import REPO, write_yaml
+
+# --------------------------------------------------------------------------------------- API
+
+API = [
+    (lambda: br.dmf(0.5, damping=0.995), "damping = 0.995"),
+    (lambda: br.dmf(0.5, damping=1 - 1e-12), "damping = 0.999999999999"),
+    (lambda: br.dmf(1e19), "nu = 1e+19"),
+    (lambda: br.dmf(-0.0), "nu = -0.0"),
+    (lambda: br.dmf(np.array([0.5, np.inf])), "nu = inf"),
+    (lambda: br.dmf(0.5, s=np.nan), "s = nan"),
+    (lambda: br.dmf(0.5, delay=-np.inf), "delay = -inf"),
+    (lambda: br.dmf(0.5, amp=1001.0), "amp = 1001.0"),
+    (lambda: br.dmf(0.5, u=1.0), "u = 1.0"),
+    (lambda: br.dmf(0.5, h=-1e-300), "h = -1e-300"),
+    (lambda: br.dmf(np.ones(3), damping=np.zeros(2)), "damping has shape (2,)"),
+    (lambda: br.dmf(np.array([True])), "nu must be real numbers"),
+    (lambda: br.dmf("1.0"), "nu must be real numbers"),
+    (lambda: br.dmf(np.array([1 + 1j])), "nu must be real numbers"),
+    (lambda: br.dmf_signature(br.n_wave(), 0.5, damping=0.999), "damping = 0.999"),
+    (lambda: br.dmf_signature(br.n_wave(), np.ones(2), damping=np.zeros(3)), "damping has shape (3,)"),
+    (lambda: br.response_history(br.n_wave(), 0.5, 0.0, [0.1, np.nan]), "times = nan"),
+    (lambda: br.response_history(br.n_wave(), np.array([0.5, 0.6]), 0.0, [0.1]), "nu must be a single number"),
+    (lambda: br.n_wave(s=2000.0), "s = 2000.0"),
+    (lambda: br.from_breakpoints([0, 1], [1, np.nan]), "pressures = nan"),
+]
+
+
+@pytest.mark.parametrize("call,message", API, ids=[m for _, m in API])
+def test_api_refuses_with_the_parameter_named(call, message):
+    with pytest.raises(br.ParameterError) as info:
+        call()
+    assert message in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+# ----------------------------------------------------------------------------- dmf tables
+
+
+def _parquet(path, table):
+    pq.write_table(table, path)
+
+
+def _csv(text):
+    return lambda path: path.write_text(text)
+
+
+TABLES = [
+    ("in.csv", _csv("nu,s\n0.5,2.0,1.0\n"), "line 2: 3 fields, but the header has 2"),
+    ("in.csv", _csv("nu,s\n0.5,2.0\n0.7\n"), "line 3: 1 fields, but the header has 2"),
+    ("in.csv", _csv("nu,damping\n0.5,True\n"), "column 'damping' holds bool values"),
+    ("in.csv", _csv("nu,nu\n0.5,0.6\n"), "column 'nu' appears 2 times"),
+    ("in.csv", _csv("nu,s\n0.5,2.0\n0.6,abc\n"), "row 2 (line 3), column 's': 'abc' is not a number"),
+    ("in.csv", _csv("nu,s\n0.5,2.0\n\n0.6,\n"), "row 2 (line 4), column 's': empty or NaN value"),
+    ("in.csv", _csv("nu\n0.5\nnan\n"), "row 2 (line 3), column 'nu': empty or NaN value"),
+    ("in.csv", _csv("nu\n0.5\n2e6\n"), "row 2 (line 3), column 'nu': 2000000.0 is outside the allowed range"),
+    ("in.csv", _csv("nu,when\n0.5,2026-01-01\n"), "unknown column 'when'"),
+    ("in.csv", _csv("nu,s\n2026-01-01,2\n"), "column 'nu' holds date32[day] values"),
+    ("in.csv", _csv(""), "empty file"),
+    ("in.csv", _csv("nu,s\n"), "no data rows"),
+    ("in.csv", _csv("s\n2.0\n"), "column 'nu' is required"),
+    ("in.csv", _csv("nu,damping\n0.5,0.995\n"), "row 1 (line 2), column 'damping': 0.995 is outside the allowed range [0, 0.99]"),
+    ("in.parquet", lambda p: _parquet(p, pa.table({"nu": [0.5], "r": np.array(["2026-01-01"], "datetime64[ns]")})),
+     "column 'r' holds timestamp[ns] values"),
+    ("in.parquet", lambda p: _parquet(p, pa.table({"nu": [0.5], "peaked": [True]})), "unknown column 'peaked'"),
+    ("in.parquet", lambda p: _parquet(p, pa.table({"nu": [0.5], "s": [True]})), "column 's' holds bool values"),
+    ("in.parquet", lambda p: _parquet(p, pa.table({"nu": [0.5], "s": ["2.0"]}).rename_columns(["nu", "nu"])),
+     "column 'nu' appears 2 times"),
+    ("in.parquet", lambda p: _parquet(p, pa.table({"nu": pa.array([0.5, None])})), "row 2, column 'nu': empty or NaN"),
+    ("in.parquet", lambda p: p.write_bytes(b"PAR1 but not really"), "not a readable Parquet file"),
+    ("in.txt", _csv("nu\n0.5\n"), "unsupported table format '.txt'"),
+]
+
+
+@pytest.mark.parametrize("name,make,message", TABLES, ids=[m[:40] for _, _, m in TABLES])
+def test_dmf_tables_are_read_strictly(tmp_path, capsys, name, make, message):
+    src = tmp_path / name
+    make(src)
+    before = sorted(tmp_path.iterdir())
+    assert main(["dmf", str(src), "-o", str(tmp_path / "out.csv")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(src) in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert sorted(tmp_path.iterdir()) == before
+
+
+def test_dmf_accepts_integers_and_empty_delay(tmp_path, capsys):
+    src = tmp_path / "in.csv"
+    src.write_text("nu,s,delay\n1,2,\n0.5,2,1.5\n")
+    assert main(["dmf", str(src), "-o", str(tmp_path / "out.parquet")]) == 0
+    out = pd.read_parquet(tmp_path / "out.parquet")
+    assert out["s"].dtype == np.float64 and np.isnan(out["delay"][0])
+    assert out["dmf"][0] == br.dmf(1.0).total
+
+
+def test_dmf_output_must_not_be_the_input(tmp_path, capsys):
+    src = tmp_path / "in.csv"
+    src.write_text("nu\n0.5\n")
+    assert main(["dmf", str(src), "-o", str(tmp_path / "." / "in.csv")]) == 2
+    assert "is the input" in capsys.readouterr().err
+    assert src.read_text() == "nu\n0.5\n"
+
+
+def test_outputs_get_the_mode_of_a_plain_open(tmp_path):
+    src = tmp_path / "in.csv"
+    src.write_text("nu\n0.5\n")
+    old = os.umask(0o022)
+    try:
+        assert main(["dmf", str(src), "-o", str(tmp_path / "out.csv")]) == 0
+        os.umask(0o077)
+        assert main(["dmf", str(src), "-o", str(tmp_path / "private.csv")]) == 0
+    finally:
+        os.umask(old)
+    assert (tmp_path / "out.csv").stat().st_mode & 0o777 == 0o644
+    assert (tmp_path / "private.csv").stat().st_mode & 0o777 == 0o600
+
+
+def test_a_failing_spectrum_writes_no_plot(tmp_path, capsys):
+    png = tmp_path / "curve.png"
+    assert main(["spectrum", "--plot", str(png), "-o", str(tmp_path / "curve.xlsx")]) == 2
+    assert "unsupported table format" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_real_subprocesses_print_one_line_and_exit_2(tmp_path):
+    src = tmp_path / "in.csv"
+    src.write_text("nu,s\n0.5,2,3\n")
+    for argv in (["dmf", str(src), "-o", str(tmp_path / "o.csv")], ["spectrum", "--nu-max", "1e7"]):
+        result = subprocess.run([sys.executable, "-m", "boomrisk.cli", *argv], capture_output=True, text=True)
+        assert result.returncode == 2 and result.stderr.count("\n") == 1, result.stderr
+        assert "Traceback" not in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["in.csv"]
+
+
+# ---------------------------------------------------------------------------- scenarios
+
+
+@pytest.fixture(scope="module")
+def base():
+    import yaml
+
+    config = yaml.safe_load((REPO / "config/scenarios/sst-residential.yaml").read_text())
+    return {**config, "name": "tiny", "samples": 1024, "shards": 2}
+
+
+def _set(config, path, value):
+    config = copy.deepcopy(config)
+    node = config
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return config
+
+
+SCENARIOS = [
+    (("samples",), 4096.0, "samples = 4096.0: must be a whole number written without a decimal point"),
+    (("shards",), 2.0, "shards = 2.0: must be a whole number"),
+    (("shards",), "many", "shards = 'many'"),
+    (("seed",), 12345.0, "seed = 12345.0: must be a whole number"),
+    (("seed",), True, "seed = true: must be of type integer"),
+    (("samples",), 0, "samples = 0: must be at least 1"),
+    (("nu_grid",), {"start": 0.1, "stop": 2.0, "num": 10.0}, "nu_grid.num = 10.0: must be a whole number"),
+    (("boom", "u", "probability"), float("nan"), "boom.u.probability = .nan: a finite number is needed"),
+    (("analysis",), {"confidence": float("nan")}, "analysis.confidence = .nan: a finite number is needed"),
+    (("analysis",), {"nu_bands": [0.0, float("nan"), 1.0]}, "analysis.nu_bands.1 = .nan: a finite number"),
+    (("analysis",), {"damping_bands": [0.0, 0.02, 0.01]}, "analysis.damping_bands must be strictly increasing"),
+    (("boom", "s", "loc"), float("inf"), "boom.s.loc = .inf: a finite number is needed"),
+    (("window", "damping", "bounds"), [0.005, float("inf")], "window.damping.bounds.1 = .inf"),
+    (("boom", "r", "bouds"), [0.0, 0.1], "boom.r.bouds: unknown key 'bouds'; did you mean 'bounds'?"),
+    (("boom", "rr"), 0.1, "boom.rr: unknown key; did you mean 'r'?"),
+    (("windw",), {}, "windw: unknown key; did you mean 'window'?"),
+    (("name",), "tiny\n", "name = 'tiny\\n': use 1 to 64 letters"),
+    (("name",), "../escape", "name = '../escape'"),
+    (("name",), "paper", "name = 'paper' is reserved"),
+    (("name",), "comparison", "name = 'comparison' is reserved"),
+    (("name",), "report.html", "name = 'report.html' is reserved"),
+    (("name",), "logs", "name = 'logs' is reserved"),
+    (("window", "frequency_hz"), {"dist": "lognorm", "s": 3.0, "scale": 1000.0}, "reaches nu = "),
+    (("boom", "delay"), {"dist": "lognorm", "s": 1.0, "scale": 1.0}, "boom.delay: lognorm takes values in"),
+    (("window", "damping"), {"value": 0.995}, "window.damping.value = 0.995 is outside the allowed range [0, 0.99]"),
+    (("design",), "halton", "design = 'halton': must be one of random, lhs, sobol"),
+]
+
+
+@pytest.mark.parametrize("path,value,message", SCENARIOS, ids=[m[:40] for _, _, m in SCENARIOS])
+def test_scenario_files_refused_by_field(tmp_path, capsys, base, path, value, message):
+    scenario = write_yaml(tmp_path / "s.yaml", _set(base, path, value))
+    out = tmp_path / "shard.parquet"
+    assert main(["simulate", str(scenario), "--shard", "0", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+@pytest.mark.parametrize("text,message", [
+    ("name: a\nname: b\n", "key 'name' appears twice"),
+    ("- just\n- a list\n", "a scenario is a mapping of fields"),
+    ("name: [unclosed", "not valid YAML"),
+])
+def test_scenario_files_that_are_not_scenarios(tmp_path, capsys, text, message):
+    (tmp_path / "s.yaml").write_text(text)
+    assert main(["validate", str(tmp_path / "s.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_shard_index_outside_the_scenario(tmp_path, capsys, base):
+    scenario = write_yaml(tmp_path / "s.yaml", base)
+    assert main(["simulate", str(scenario), "--shard", "2", "-o", str(tmp_path / "x.parquet")]) == 2
+    assert "--shard 2: the scenario has shards 0 to 1" in capsys.readouterr().err
+
+
+def test_shards_auto_is_decided_by_the_scenario_alone(base):
+    sc = validate_config({**base, "shards": "auto", "samples": 1 << 23})
+    assert sc.shards == 4 and sc.sha256() == validate_config({**base, "samples": 1 << 23}).sha256()
+
+
+# ----------------------------------------------------------------- shards, summaries, envelopes
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory, base):
+    folder = tmp_path_factory.mktemp("study")
+    scenario_path = write_yaml(folder / "tiny.yaml", base)
+    scenario = load_scenario(scenario_path)
+    shards = [folder / "samples" / f"shard-{k:04d}.parquet" for k in range(2)]
+    for k, path in enumerate(shards):
+        simulate_shard(scenario, k, path)
+    write_design(scenario, 0, folder / "design-0000.parquet")
+    other = load_scenario(write_yaml(folder / "other.yaml", {**base, "seed": base["seed"] + 1}))
+    simulate_shard(other, 1, folder / "other-0001.parquet")
+    return folder, scenario_path, shards
+
+
+SHARD_CASES = [
+    (lambda f, s: [s[0], s[0]], "given twice"),
+    (lambda f, s: [s[0]], "samples [512, 1024) are in no shard given"),
+    (lambda f, s: [s[1]], "samples [0, 512) are in no shard given"),
+    (lambda f, s: [f / "design-0000.parquet", s[1]], "not a solved shard (its table kind is design)"),
+    (lambda f, s: [s[0], f / "other-0001.parquet"], "belongs to another study"),
+    (lambda f, s: [s[0], f / "missing.parquet"], "shard file not found"),
+    (lambda f, s: [s[0], f / "tiny.yaml"], "not a readable Parquet file"),
+]
+
+
+@pytest.mark.parametrize("pick,message", SHARD_CASES, ids=[m[:30] for _, m in SHARD_CASES])
+def test_aggregate_checks_every_shard(tmp_path, capsys, study, pick, message):
+    folder, scenario_path, shards = study
+    paths = [str(p) for p in pick(folder, shards)]
+    tables, summary = tmp_path / "tables", tmp_path / "summary.json"
+    assert main(["aggregate", str(scenario_path), *paths, "--tables", str(tables), "--summary", str(summary)]) == 2
+    err = capsys.readouterr().err
+    assert message in err, err
+    assert err.count("\n") == 1 and list(tmp_path.iterdir()) == []
+
+
+def test_aggregate_names_a_copied_shard(tmp_path, capsys, study):
+    folder, scenario_path, shards = study
+    copy_path = tmp_path / "shard-0000.parquet"
+    shutil.copy(shards[1], copy_path)
+    args = ["aggregate", str(scenario_path), str(copy_path), str(shards[1]), "--tables", str(tmp_path / "t"),
+            "--summary", str(tmp_path / "summary.json")]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "samples [512, 1024) are also in" in err and "copied or stale" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["shard-0000.parquet"]
+
+
+def test_aggregate_in_any_order_is_the_same(tmp_path, study):
+    folder, scenario_path, shards = study
+    for name, order in (("a", shards), ("b", shards[::-1])):
+        assert main(["aggregate", str(scenario_path), *map(str, order), "--tables", str(tmp_path / name),
+                     "--summary", str(tmp_path / name / "summary.json")]) == 0
+    assert (tmp_path / "a/exceedance.parquet").read_bytes() == (tmp_path / "b/exceedance.parquet").read_bytes()
+
+
+@pytest.mark.parametrize("content,message", [
+    ({"scenario": "x"}, "no field 'mode'"),
+    ({"scenario": "x", "mode": "population", "design": "sobol", "samples": 1, "p_exceed": {"k": 1}},
+     "no field p_exceed.n"),
+    ("not json", "not valid JSON"),
+    ([1, 2], "a study summary is a JSON object"),
+])
+def test_compare_refuses_what_is_not_a_summary(tmp_path, capsys, content, message):
+    path = tmp_path / "summary.json"
+    path.write_text(content if isinstance(content, str) else json.dumps(content))
+    assert main(["compare", str(path), "--table", str(tmp_path / "c.csv"), "--figure", str(tmp_path / "c.png")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(path) in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["summary.json"]
+
+
+@pytest.mark.parametrize("text,message", [
+    ("# provenance\nnu,dmf\n0,1\n0,2\n", "nu must be strictly increasing (line 4: 0 after 0)"),
+    ("nu,value\n0,1\n1,2\n", "lacks column(s) ['dmf']"),
+    ("nu,dmf\n0,1\n1,nan\n", "dmf must be finite"),
+    ("nu,dmf\n0,1\n", "needs at least two points"),
+])
+def test_envelope_files_are_checked(tmp_path, capsys, text, message):
+    path = tmp_path / "env.csv"
+    path.write_text(text)
+    assert main(["envelope", "check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(path) in err
+
+
+def test_paper_runs_from_any_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    from boomrisk.envelope import fig20_path
+
+    assert fig20_path().is_file() and fig20_path().is_absolute()
