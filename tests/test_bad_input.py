@@ -239,7 +239,7 @@ def test_shard_index_outside_the_scenario(tmp_path, capsys, base):
 
 def test_shards_auto_is_decided_by_the_scenario_alone(base):
     sc = validate_config({**base, "shards": "auto", "samples": 1 << 23})
-    assert sc.shards == 4 and sc.sha256() == validate_config({**base, "samples": 1 << 23}).sha256()
+    assert sc.shards == 4 and validate_config({**base, "shards": "auto"}).shards == 1 and sc.sha256() == validate_config({**base, "samples": 1 << 23}).sha256()
 
 
 # ----------------------------------------------------------------- shards, summaries, envelopes

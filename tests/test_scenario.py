@@ -11,7 +11,7 @@ from conftest import EXAMPLE, write_yaml
 def test_the_example_validates_as_written():
     scenario = load_scenario(EXAMPLE)
     assert scenario.mode == "population"
-    assert scenario.samples == 262144 and scenario.shards == 8 and scenario.design == "sobol"
+    assert scenario.samples == 262144 and scenario.shards == 1 and scenario.design == "sobol"
     assert scenario.parameters["boom.u"].probability == 0.3
     lo, hi = scenario.parameters["window.damping"].support()
     assert (lo, hi) == pytest.approx((0.005, 0.10))

@@ -4,7 +4,6 @@
 name: fighter-short-boom
 description: Fighter-type short boom (tau' ~ 0.05 s) over annealed residential windows
 samples: 131072
-shards: 4
 seed: 20261215
 design: lhs
 boom:

@@ -3,7 +3,6 @@
 name: large-10M
 description: Default SST-type study with 10 million samples (random design)
 samples: 10000000
-shards: 40
 seed: 20261220
 design: random
 boom:

@@ -4,7 +4,6 @@
 name: peaked-booms
 description: SST-type boom, every boom peaked by reflection spikes (u in [0.05, 0.2], h = 0.5)
 samples: 131072
-shards: 4
 seed: 20261216
 design: sobol
 boom:

@@ -4,7 +4,6 @@
 name: repeated-booms
 description: SST-type boom, always followed by a second wave (delay 0-4 tau, amplitude 0.2-1)
 samples: 131072
-shards: 4
 seed: 20261217
 design: sobol
 boom:

@@ -4,7 +4,6 @@
 name: spectrum-study
 description: Distribution of DMF curves over nu in [0.02, 3] for default SST-type booms and windows
 samples: 4096
-shards: 4
 seed: 20261219
 design: sobol
 nu_grid: {start: 0.02, stop: 3.0, num: 150}

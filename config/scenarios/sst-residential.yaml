@@ -10,7 +10,6 @@
 name: sst-residential
 description: SST-type overflight over annealed residential windows (assumed distributions)
 samples: 262144
-shards: 8
 seed: 20261214
 design: sobol            # random | lhs | sobol
 boom:

@@ -3,7 +3,6 @@
 name: treated-windows
 description: Default SST-type booms over windows with added damping (0.05-0.10)
 samples: 131072
-shards: 4
 seed: 20261218
 design: sobol
 boom:

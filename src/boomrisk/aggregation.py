@@ -44,9 +44,13 @@ __all__ = [
 
 QUANTILES = (0.5, 0.9, 0.99, 0.999)
 
-#: Rank correlations use at most this many rows (the first, in design order), which
-#: bounds the aggregation's memory; Spearman's rho then has a standard error near 5e-4.
-RANK_ROWS = 1 << 22
+#: Cells of the (nu, DMF) density table along nu and along DMF.
+DENSITY_BINS = (160, 120)
+
+#: Rank correlations, and the decile edges of the conditional tables, use at most this many
+#: rows (the first, in design order), which bounds the aggregation's time and memory;
+#: Spearman's rho then has a standard error near 1e-3. The conditional counts use every row.
+RANK_ROWS = 1 << 20
 
 
 def binomial_interval(k, n, confidence=0.95, method="wilson"):
@@ -108,11 +112,9 @@ def _band_labels(edges, name):
 
 def _by_bins(values, exceeds, edges):
     """Exceedances k and trials n in each bin [edges[i], edges[i+1]) (integer counts)."""
-    bins = len(edges) - 1
-    index = np.digitize(values, edges)  # 0: below the first edge, bins + 1: above the last
-    n = np.bincount(index, minlength=bins + 2)[1:bins + 1]
-    k = np.bincount(index[exceeds], minlength=bins + 2)[1:bins + 1]
-    return k.astype(np.int64), n.astype(np.int64)
+    from boomrisk._binning import bin_counts
+
+    return bin_counts(values, exceeds, edges)
 
 
 def exceedance_groups(data, analysis) -> pd.DataFrame:
@@ -154,7 +156,8 @@ def quantile_curves(nu, values, edges=None, grid=None) -> pd.DataFrame:
     else:
         index = np.digitize(nu, edges) - 1
         centres = np.sqrt(edges[:-1] * edges[1:])
-    order = np.argsort(index, kind="stable")
+    # A stable sort of small integers is a radix sort in numpy: linear in the rows.
+    order = np.argsort(index.astype(np.int16), kind="stable")
     sorted_index = index[order]
     bounds = np.searchsorted(sorted_index, np.arange(len(centres) + 1))
     for j, centre in enumerate(centres):
@@ -165,6 +168,24 @@ def quantile_curves(nu, values, edges=None, grid=None) -> pd.DataFrame:
         rows.append({"nu": float(centre), "n": int(chunk.size), **{f"q{100 * p:g}": v for p, v in zip(QUANTILES, q)},
                      "max": float(chunk.max())})
     return pd.DataFrame(rows)
+
+
+def dmf_density(nu, dmf, nu_max, dmf_top, bins=DENSITY_BINS) -> pd.DataFrame:
+    """Counts of samples per (nu, DMF) cell on [0, nu_max] x [0, dmf_top], non-empty cells only.
+
+    Cells are [edge_i, edge_i+1), the last closed; rows beyond nu_max are not counted (the
+    figure shows nu up to its 99.9% quantile). Columns: nu_bin, dmf_bin, their edges, count.
+    """
+    nu_edges = np.linspace(0.0, nu_max, bins[0] + 1)
+    dmf_edges = np.linspace(0.0, dmf_top, bins[1] + 1)
+    inside = (nu >= 0) & (nu <= nu_max) & (dmf >= 0) & (dmf <= dmf_top)
+    ix = np.minimum((nu[inside] * (bins[0] / nu_max)).astype(np.int64), bins[0] - 1)
+    iy = np.minimum((dmf[inside] * (bins[1] / dmf_top)).astype(np.int64), bins[1] - 1)
+    counts = np.bincount(ix * bins[1] + iy, minlength=bins[0] * bins[1])
+    cell = np.flatnonzero(counts)
+    i, j = np.divmod(cell, bins[1])
+    return pd.DataFrame({"nu_bin": i, "dmf_bin": j, "nu_low": nu_edges[i], "nu_high": nu_edges[i + 1],
+                         "dmf_low": dmf_edges[j], "dmf_high": dmf_edges[j + 1], "count": counts[cell]})
 
 
 def _rank_correlation(rank_a, rank_b) -> float:
@@ -192,11 +213,16 @@ def drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis, bins=10):
     for name in names:
         values = column(name)
         finite = np.isfinite(values)
-        if np.unique(values[finite]).size < 2:
+        defined = values[finite]
+        if defined.size == 0 or defined.min() == defined.max():
             continue
-        edges = np.unique(np.quantile(values[finite], np.linspace(0, 1, bins + 1)))
-        edges[-1] = np.nextafter(edges[-1], np.inf)
-        k, n = _by_bins(values[finite], exceeds[finite], edges)
+        head = values[: rank_dmf.size]
+        head = head[np.isfinite(head)]
+        edges = np.unique(np.quantile(head if head.size else defined, np.linspace(0, 1, bins + 1)))
+        edges[0] = min(edges[0], defined.min())
+        edges[-1] = np.nextafter(max(edges[-1], defined.max()), np.inf)
+        del defined, head
+        k, n = _by_bins(values, exceeds, edges)  # NaN (an absent effect) falls in no bin
         table = proportion_table([f"[{a:.4g}, {b:.4g})" for a, b in zip(edges[:-1], edges[1:])], k, n, analysis)
         table.insert(0, "parameter", name)
         table.insert(1, "bin_low", edges[:-1][n > 0])
@@ -261,6 +287,9 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
             {"nu": float})
         per_boom = exceeds
         out["quantiles"] = quantile_curves(nu, dmf, edges=edges)
+    density_grid = {"nu_max": float(np.quantile(nu, 0.999)), "dmf_top": max(3.0, float(dmf.max()) * 1.02),
+                    "bins": list(DENSITY_BINS)}
+    out["dmf_density"] = dmf_density(nu, dmf, density_grid["nu_max"], density_grid["dmf_top"])
     del nu
     ratio = dmf / read_columns(shard_paths, ["envelope"])["envelope"]
     levels = np.round(np.arange(0.0, max(4.0, float(dmf.max()) + 0.05), 0.01), 2)
@@ -309,6 +338,7 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
         "dmf_quantiles": {f"q{100 * q:g}": float(v) for q, v in zip(QUANTILES, dmf_quantiles)},
         "dmf_max": dmf_max,
         "relative_half_width": float(last["relative_half_width"]) if last["p"] > 0 else None,
+        "density_grid": density_grid,
         "warnings": warnings,
     }
     if scenario.mode == "spectrum":

@@ -157,13 +157,13 @@ def _cmd_simulate(args):
     from boomrisk.scenario import load_scenario
     from boomrisk.shards import simulate_shard
 
-    start = time.perf_counter()
     scenario = load_scenario(args.scenario)
     if not 0 <= args.shard < scenario.shards:
         raise CommandError(f"--shard {args.shard}: the scenario has shards 0 to {scenario.shards - 1}")
-    rows = simulate_shard(scenario, args.shard, args.output)
-    seconds = time.perf_counter() - start
-    print(f"sampled and solved {rows} rows in {seconds:.2f} s: {args.output}")
+    stages = {}
+    rows = simulate_shard(scenario, args.shard, args.output, stages)
+    print(f"simulated {rows} rows: {args.output}")
+    print("stage seconds: " + " ".join(f"{k}={v:.3f}" for k, v in stages.items()))
 
 
 def _cmd_sample(args):
@@ -209,7 +209,7 @@ def _cmd_plot(args):
     from boomrisk.plots import plot_study
     from boomrisk.scenario import load_scenario
 
-    plot_study(load_scenario(args.scenario), args.tables, args.shards, args.figures)
+    plot_study(load_scenario(args.scenario), args.tables, args.figures)
 
 
 #: What ``boomrisk compare`` reads from each summary.
@@ -332,9 +332,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="delete other shard-*.parquet files in the shards' folder (left by a run with more shards)")
     p.set_defaults(func=_cmd_aggregate)
 
-    p = sub.add_parser("plot", help="the figures of a study")
+    p = sub.add_parser("plot", help="the figures of a study (from its tables and summary)")
     p.add_argument("scenario")
-    p.add_argument("shards", nargs="+")
     p.add_argument("--tables", required=True)
     p.add_argument("--figures", required=True)
     p.set_defaults(func=_cmd_plot)

@@ -19,7 +19,6 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from boomrisk import __version__
 from boomrisk.io import atomic_path
@@ -87,15 +86,11 @@ def load_envelope(path) -> Envelope:
     path = Path(path)
     if not path.is_file():
         raise EnvelopeError(f"envelope file not found: {path}")
-    try:
-        table = pd.read_csv(path, comment="#")
-    except Exception as exc:
-        raise EnvelopeError(f"cannot read envelope {path}: {exc}") from exc
-    missing = {"nu", "dmf"} - set(table.columns)
+    table = _read_csv_with_comments(path)
+    missing = {"nu", "dmf"} - set(table)
     if missing:
         raise EnvelopeError(f"envelope {path} lacks column(s) {sorted(missing)}; it needs 'nu' and 'dmf'")
-    nu = pd.to_numeric(table["nu"], errors="coerce").to_numpy(float)
-    values = pd.to_numeric(table["dmf"], errors="coerce").to_numpy(float)
+    nu, values = table["nu"], table["dmf"]
     if nu.size < 2:
         raise EnvelopeError(f"envelope {path} needs at least two points, has {nu.size}")
     if not np.all(np.isfinite(nu)) or np.any(nu < 0):
@@ -107,6 +102,30 @@ def load_envelope(path) -> Envelope:
     if not np.all(np.isfinite(values)) or np.any(values < 0) or not np.any(values > 0):
         raise EnvelopeError(f"envelope {path}: dmf must be finite, non-negative and not all zero")
     return Envelope(nu, values, str(path))
+
+
+def _read_csv_with_comments(path) -> dict:
+    """Columns of a small numeric CSV with '#' comment lines, as float arrays (strict: names the line)."""
+    try:
+        lines = Path(path).read_text().splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise EnvelopeError(f"cannot read envelope {path}: {exc}") from None
+    rows = [(k, line) for k, line in enumerate(lines, start=1) if line.strip() and not line.lstrip().startswith("#")]
+    if not rows:
+        raise EnvelopeError(f"envelope {path} is empty; it needs a header 'nu,dmf' and at least two points")
+    header = [name.strip() for name in rows[0][1].split(",")]
+    values = []
+    for number, line in rows[1:]:
+        fields = line.split(",")
+        if len(fields) != len(header):
+            raise EnvelopeError(f"envelope {path}, line {number}: {len(fields)} fields, the header has {len(header)}")
+        try:
+            values.append([float(f) for f in fields])
+        except ValueError:
+            raise EnvelopeError(f"envelope {path}, line {number}: {line.strip()!r} holds a value that is not a "
+                                f"number") from None
+    table = np.array(values, dtype=float).reshape(len(values), len(header))
+    return {name: table[:, j] for j, name in enumerate(header)}
 
 
 def _data_line(path, row) -> int:
@@ -131,13 +150,15 @@ def write_envelope(nu, values, path, header_lines) -> None:
                 f.write(f"{x:.4f},{y:.4f}\n")
 
 
-def fig20_single_effect_curves(nu, damping=FIG20["damping"]) -> pd.DataFrame:
+def fig20_single_effect_curves(nu, damping=FIG20["damping"]):
     """DMF of the single-effect cases Figure 20 was drawn from (s = 2.2, r = 0.5, u = 0.2)."""
     from boomrisk.response import dmf
 
     out = {"nu": np.asarray(nu, float)}
     for label, kwargs in FIG20["single_effects"].items():
         out[label] = dmf(nu, damping=damping, **kwargs).total
+    import pandas as pd
+
     return pd.DataFrame(out)
 
 
@@ -260,6 +281,8 @@ def computed_envelope(nu, box=None, damping=FIG20["damping"], levels=(5, 9, 17, 
     out["dmf"] = best
     for j, k in enumerate(names):
         out[k] = arg[:, j]
+    import pandas as pd
+
     return pd.DataFrame(out)
 
 

@@ -264,7 +264,8 @@ def write_parquet(table: pa.Table, path, metadata: dict | None = None, row_group
         merged.update({k.encode(): json.dumps(v, sort_keys=True).encode() for k, v in metadata.items()})
         table = table.replace_schema_metadata(merged)
     with atomic_path(path) as tmp:
-        pq.write_table(table, tmp, compression="zstd", row_group_size=row_group_size)
+        # Dictionary encoding buys nothing on continuous floats and costs half the write time.
+        pq.write_table(table, tmp, compression="zstd", use_dictionary=False, row_group_size=row_group_size)
 
 
 def write_table(frame, path, metadata: dict | None = None) -> None:

@@ -2,7 +2,7 @@
 
 #: Aggregate tables, ``results/<scenario>/tables/<name>.parquet``.
 TABLES = ("exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drivers", "rank_correlation",
-          "convergence")
+          "convergence", "dmf_density")
 
 #: Figures, ``results/<scenario>/figures/<name>.png``.
 FIGURES = ("dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence")

@@ -80,18 +80,18 @@ def plot_dmf_density(nu_edges, dmf_edges, counts, quantiles, envelope, title, pa
     save_figure(fig, path)
 
 
-def dmf_histogram(shard_paths, nu_max, dmf_max, bins=(160, 120)):
-    """Counts of (nu, DMF) per cell, summed shard by shard (exact; memory of one shard)."""
+def density_grid(table, grid):
+    """Edges and counts matrix of the ``dmf_density`` table (which holds only non-empty cells).
+
+    ``grid`` is the summary's ``density_grid``: {nu_max, dmf_top, bins}.
+    """
     import numpy as np
 
-    from boomrisk.shards import read_columns
-
-    nu_edges = np.linspace(0.0, nu_max, bins[0] + 1)
-    dmf_edges = np.linspace(0.0, max(3.0, dmf_max * 1.02), bins[1] + 1)
+    bins = grid["bins"]
+    nu_edges = np.linspace(0.0, grid["nu_max"], bins[0] + 1)
+    dmf_edges = np.linspace(0.0, grid["dmf_top"], bins[1] + 1)
     counts = np.zeros(bins)
-    for path in shard_paths:
-        data = read_columns([path], ["nu", "dmf"])
-        counts += np.histogram2d(data["nu"], data["dmf"], bins=[nu_edges, dmf_edges])[0]
+    counts[table["nu_bin"].to_numpy(), table["dmf_bin"].to_numpy()] = table["count"].to_numpy()
     return nu_edges, dmf_edges, counts
 
 
@@ -199,16 +199,14 @@ def plot_comparison(summaries, path):
 
 
 
-def plot_study(scenario, tables_dir, shard_paths, figures_dir):
-    """Every figure of a study from its aggregate tables (and the shards, for the density)."""
+def plot_study(scenario, tables_dir, figures_dir):
+    """Every figure of a study, from its aggregate tables and summary (no shard is read)."""
     import json
 
     import pandas as pd
 
     from boomrisk.io import InputError
-    from boomrisk.shards import check_shards, read_columns
 
-    shard_paths = check_shards(scenario, shard_paths)
     tables_dir, figures_dir = Path(tables_dir), Path(figures_dir)
     table = lambda name: pd.read_parquet(tables_dir / f"{name}.parquet")  # noqa: E731
     summary_path = tables_dir.parent / "summary.json"
@@ -221,11 +219,7 @@ def plot_study(scenario, tables_dir, shard_paths, figures_dir):
     p = summary["p_exceed"]
     head = (f"{scenario.name}: {scenario.samples:,} samples ({scenario.design}), "
             f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")
-    import numpy as np
-
-    nu_max = float(np.quantile(read_columns(shard_paths, ["nu"])["nu"], 0.999))
-    histogram = dmf_histogram(shard_paths, nu_max, summary["dmf_max"])
-    plot_dmf_density(*histogram, table("quantiles"), scenario.envelope(), head, figures_dir / "dmf_density.png")
+    plot_dmf_density(*density_grid(table("dmf_density"), summary["density_grid"]), table("quantiles"), scenario.envelope(), head, figures_dir / "dmf_density.png")
     plot_exceedance_vs_nu(table("exceedance_nu"), head, figures_dir / "exceedance_vs_nu.png")
     plot_exceedance_curve(table("exceedance_curve"), head, figures_dir / "exceedance_curve.png")
     plot_drivers(table("drivers"), table("rank_correlation"), head, figures_dir / "drivers.png")

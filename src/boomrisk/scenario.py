@@ -64,9 +64,10 @@ NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
 RESERVED_NAMES = ("paper", "comparison", "report.html", "logs", "benchmarks")
 
 #: ``shards: auto`` gives each shard at most this many result rows; a shard job then stays
-#: under 1 GB (measured in benchmarks/bench_pipeline.py). The count depends on the scenario
-#: only, never on the machine, so the DAG, the shard files and resuming do not either.
-ROWS_PER_SHARD = 1 << 21
+#: under 1 GB (about 340 bytes a row at its peak, measured by benchmarks/bench_pipeline.py).
+#: The count depends on the scenario only, never on the machine, so the DAG, the shard files
+#: and resuming do not either.
+ROWS_PER_SHARD = 2_500_000
 
 # Uniforms of the designs lie in [2^-53, 1 - 2^-53] (boomrisk.sampling); the values a
 # parameter can take are its inverse CDF there.

@@ -130,8 +130,10 @@ def write_design(scenario: Scenario, shard: int, path) -> int:
     return table.num_rows
 
 
-def _solved_columns(scenario, design: dict) -> dict:
+def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
     """The result columns of a design (spectrum mode: every sample at every grid nu)."""
+    import time
+
     from boomrisk.response import dmf
 
     columns = dict(design)
@@ -139,7 +141,10 @@ def _solved_columns(scenario, design: dict) -> dict:
         grid = scenario.nu_grid
         columns = {k: np.repeat(v, grid.size) for k, v in columns.items()}
         columns["nu"] = np.tile(grid, len(design["sample"]))
+    start = time.perf_counter()
     result = dmf(columns["nu"], **{k: columns[k] for k in ("s", "r", "u", "h", "delay", "amp", "damping")})
+    if stages is not None:
+        stages["kernel"] = time.perf_counter() - start
     columns["dmf_forced"] = result.forced
     columns["dmf_free"] = result.free
     columns["dmf"] = result.total
@@ -167,11 +172,26 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     return _write_result(scenario, int(meta["shard"]), _solved_columns(scenario, design), path)
 
 
-def simulate_shard(scenario: Scenario, shard: int, path) -> int:
-    """Sample and solve one shard in one process and write its results; returns the number of rows."""
+def simulate_shard(scenario: Scenario, shard: int, path, stages: dict | None = None) -> int:
+    """Sample and solve one shard in one process and write its results; returns the number of rows.
+
+    ``stages``, if given, receives the wall seconds of ``sample``, ``kernel`` (the DMF solver
+    alone), ``solve`` (the rest of the result columns) and ``write``.
+    """
+    import time
+
     from boomrisk.sampling import sample_shard
 
-    return _write_result(scenario, shard, _solved_columns(scenario, sample_shard(scenario, shard)), path)
+    stages = {} if stages is None else stages
+    t0 = time.perf_counter()
+    design = sample_shard(scenario, shard)
+    t1 = time.perf_counter()
+    columns = _solved_columns(scenario, design, stages)
+    t2 = time.perf_counter()
+    rows = _write_result(scenario, shard, columns, path)
+    t3 = time.perf_counter()
+    stages.update(sample=t1 - t0, solve=t2 - t1 - stages.get("kernel", 0.0), write=t3 - t2)
+    return rows
 
 
 def check_shards(scenario: Scenario, paths) -> list[str]:

@@ -2,7 +2,6 @@ rule plot:
     """The figures of one study."""
     input:
         scenario=scenario_json,
-        shards=shard_files,
         tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
         summary="results/{scenario}/summary.json",
     output:
@@ -22,5 +21,5 @@ rule plot:
         mem_mb=1000,
         runtime=20,
     shell:
-        "boomrisk plot {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
+        "boomrisk plot {input.scenario:q} --tables {params.tables:q} "
         "--figures {params.figures:q} > {log:q} 2>&1"
