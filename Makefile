@@ -5,7 +5,9 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 CORES ?= 2
 SCENARIO ?=
-SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/snakemake
+# -W: Snakemake 9.27 prints an internal "coroutine never awaited" RuntimeWarning while writing the
+# report; the filter applies to its own process only, not to the jobs.
+SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:RuntimeWarning" -m snakemake
 
 .PHONY: install run test bench paper unlock clean
 

@@ -95,6 +95,12 @@ TABLES = [
     ("in.parquet", lambda p: _parquet(p, pa.table({"nu": pa.array([0.5, None])})), "row 2, column 'nu': empty or NaN"),
     ("in.parquet", lambda p: p.write_bytes(b"PAR1 but not really"), "not a readable Parquet file"),
     ("in.txt", _csv("nu\n0.5\n"), "unsupported table format '.txt'"),
+    ("in.csv", _csv("nu,u\n1,1.0\n"), "column 'u': 1.0 is outside the allowed range [0, 1)"),
+    ("in.csv", _csv("nu,s\n1,0.5\n"), "column 's': 0.5 is outside the allowed range [1, 1000]"),
+    ("in.csv", _csv("nu,r\n1,-0.1\n"), "column 'r': -0.1 is outside the allowed range [0, 1000]"),
+    ("in.csv", _csv("nu\n-1\n"), "column 'nu': -1.0 is outside the allowed range (0, 1e+06]"),
+    ("in.csv", _csv("nu,amp\n1,inf\n"), "column 'amp': inf is outside"),
+    ("in.csv", _csv("nu,delay\n1,-inf\n"), "column 'delay': -inf is outside the allowed range [0, 1e+06] or NaN"),
 ]
 
 

@@ -51,30 +51,6 @@ def test_dmf_empty_delay_means_no_second_wave_and_defaults_apply(tmp_path):
     assert table["dmf"][1] == pytest.approx(float(br.dmf(0.8, delay=1.0).total), abs=1e-15)
 
 
-@pytest.mark.parametrize(
-    "content,message",
-    [
-        ("nu,x\n1,2\n", "unknown column 'x'"),
-        ("s,damping\n2,0.1\n", "column 'nu' is required"),
-        ("nu,damping\n1,1.5\n", "row 1 (line 2), column 'damping': 1.5 is outside the allowed range [0, 0.99]"),
-        ("nu,u\n1,1.0\n", "column 'u': 1.0 is outside the allowed range [0, 1)"),
-        ("nu,s\n1,0.5\n", "column 's': 0.5 is outside the allowed range [1, 1000]"),
-        ("nu,r\n1,-0.1\n", "column 'r': -0.1 is outside"),
-        ("nu\n-1\n", "column 'nu': -1.0 is outside the allowed range (0, 1e+06]"),
-        ("nu,amp\n1,abc\n", "row 1 (line 2), column 'amp': 'abc' is not a number"),
-        ("nu,amp\n1,inf\n", "column 'amp': inf is outside"),
-    ],
-)
-def test_dmf_bad_input_fails_cleanly(tmp_path, capsys, content, message):
-    src = tmp_path / "in.csv"
-    src.write_text(content)
-    out = tmp_path / "out.csv"
-    assert main(["dmf", str(src), "-o", str(out)]) == 2
-    assert message in capsys.readouterr().err
-    assert not out.exists()
-    assert list(tmp_path.iterdir()) == [src]  # no partial or temporary file left
-
-
 def test_dmf_unreadable_or_missing_file(tmp_path, capsys):
     out = tmp_path / "out.csv"
     assert main(["dmf", str(tmp_path / "missing.csv"), "-o", str(out)]) == 2

@@ -190,3 +190,34 @@ def test_cluster_executor_runs_jobs_as_separate_processes(tmp_path, example_conf
                        "--latency-wait", "10")
     assert "Submitted job" in result.stderr + result.stdout
     assert json.loads((wd / "results/tiny/summary.json").read_text())["samples"] == 2048
+
+
+def test_dot_test_config_runs_the_whole_workflow(tmp_path):
+    # The catalog's .test/ folder: two tiny scenarios (population and spectrum), the comparison,
+    # the quick paper reproduction and the report, in one Snakemake call. Run in a copy so that
+    # the checkout stays clean.
+    work = tmp_path / "repo"
+    (work / "config").mkdir(parents=True)
+    shutil.copytree(REPO / ".test", work / ".test")
+    shutil.copytree(REPO / "config/envelopes", work / "config/envelopes")
+    result = snakemake(work / ".test", "--report", "results/report.html", "--report-after-run")
+    out = work / ".test/results"
+    for name in ("tiny", "tiny-spectrum"):
+        assert json.loads((out / name / "summary.json").read_text())["scenario"] == name
+    assert (out / "comparison/comparison.csv").is_file() and (out / "paper/checks.csv").is_file()
+    assert (out / "report.html").stat().st_size > 100_000, result.stderr[-2000:]
+
+
+def test_lint_and_format_are_clean(tmp_path):
+    # snakemake --lint: the one finding left is the documented exception (rules run in the project's
+    # venv, not per-rule conda environments, as PyPSA-Eur's do); snakefmt --check must pass as is.
+    env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
+    fmt = subprocess.run([str(BIN / "snakefmt"), "--check", "Snakefile", "workflow"], cwd=REPO, capture_output=True,
+                         text=True, env=env)
+    assert fmt.returncode == 0, fmt.stdout + fmt.stderr
+    shutil.copytree(REPO / ".test", tmp_path / ".test")
+    shutil.copytree(REPO / "config/envelopes", tmp_path / "config/envelopes")
+    lint = subprocess.run([str(BIN / "snakemake"), "--lint", "-s", str(REPO / "Snakefile"), "--directory",
+                           str(tmp_path / ".test")], capture_output=True, text=True, env=env)
+    findings = {line.strip() for line in (lint.stdout + lint.stderr).splitlines() if line.startswith("    * ")}
+    assert findings == {"* Specify a conda environment or container for each rule.:"}, lint.stdout + lint.stderr

@@ -28,6 +28,13 @@ class CommandError(Exception):
     """Bad input to a command: reported on one line, exit status 2."""
 
 
+def _progress(total, unit, desc):
+    """A progress bar on stderr: drawn on a terminal or in a notebook, silent otherwise (logs, Snakemake)."""
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, unit=unit, desc=desc, disable=None, file=sys.stderr, leave=False, dynamic_ncols=True)
+
+
 def _outside(name, values):
     """Mask of values outside the range of parameter ``name`` (NaN counts as outside unless allowed)."""
     low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
@@ -54,11 +61,18 @@ def dmf_table(table) -> dict:
             i = int(np.flatnonzero(bad)[0])
             raise CommandError(f"{table.path}, {table.row_label(i)}, column {name!r}: {float(values[i])!r} is outside "
                                f"the allowed range {describe_range(name)}")
-    from boomrisk.response import dmf
+    from boomrisk.response import CHUNK, dmf
 
-    kwargs = {name: columns[name] for name in COLUMN_DEFAULTS if name in columns}
-    result = dmf(columns["nu"], **kwargs)
-    return {**columns, "dmf_forced": result.forced, "dmf_free": result.free, "dmf": result.total}
+    n = len(table)
+    out = {name: np.empty(n) for name in ("dmf_forced", "dmf_free", "dmf")}
+    with _progress(n, "case", "dmf") as bar:
+        for lo in range(0, n, CHUNK):
+            hi = min(n, lo + CHUNK)
+            kwargs = {name: columns[name][lo:hi] for name in COLUMN_DEFAULTS if name in columns}
+            result = dmf(columns["nu"][lo:hi], **kwargs)
+            out["dmf_forced"][lo:hi], out["dmf_free"][lo:hi], out["dmf"][lo:hi] = result.forced, result.free, result.total
+            bar.update(hi - lo)
+    return {**columns, **out}
 
 
 def _cmd_dmf(args):
@@ -270,9 +284,11 @@ def _cmd_envelope(args):
 
 
 def _cmd_paper(args):
-    from boomrisk.paper import reproduce
+    from boomrisk.paper import STEPS, reproduce
 
-    checks = reproduce(args.out_dir, quick=args.quick)
+    with _progress(STEPS, "step", "paper") as bar:
+        checks = reproduce(args.out_dir, quick=args.quick, progress=lambda label: (bar.set_postfix_str(label),
+                                                                                   bar.update()))
     failed = checks[~checks["agrees"]]
     print(f"wrote {args.out_dir}: {len(checks)} checks, {len(failed)} outside their tolerance")
 

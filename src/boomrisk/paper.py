@@ -258,31 +258,43 @@ def _plot_fig20(nu, computed, envelope, figures_dir):
     save_figure(fig, figures_dir / "fig20_envelope.png", formats=("svg",))
 
 
-def reproduce(out_dir, quick=False, envelope_path=None) -> pd.DataFrame:
+#: Steps of :func:`reproduce`, for progress reporting.
+STEPS = len(FIGURES) + 6
+
+
+def reproduce(out_dir, quick=False, envelope_path=None, progress=None) -> pd.DataFrame:
     """Write the paper reproduction to ``out_dir``; returns the checks table.
 
     All outputs appear together at the end, or none (the envelope is read first).
+    ``progress``, if given, is called with a label after each of the :data:`STEPS` steps.
     """
     from boomrisk.io import all_or_nothing
 
     envelope = load_envelope(fig20_path() if envelope_path is None else envelope_path)
     with all_or_nothing():
-        return _reproduce(Path(out_dir), quick, envelope)
+        return _reproduce(Path(out_dir), quick, envelope, progress or (lambda label: None))
 
 
-def _reproduce(out_dir, quick, envelope):
+def _reproduce(out_dir, quick, envelope, progress):
     figures_dir = out_dir / "figures"
     nu = np.linspace(0.005, 2.5, 80 if quick else 600)
     for key in FIGURES:
         _plot_study(key, nu, figures_dir)
+        progress(key)
     _plot_time_history(figures_dir)
+    progress("time history")
     _plot_two_wave_factor(figures_dir)
+    progress("two waves")
     _plot_sine_pulse(np.linspace(0.02, 2.0, 60 if quick else 500), figures_dir)
+    progress("sine pulse")
     levels = (3, 5) if quick else (5, 9, 17, 33)
     grid = np.linspace(0.02, FIG20["nu_max"], 10 if quick else 150)
     computed = computed_envelope(grid, levels=levels, polish_starts=1 if quick else 4)
     write_table(computed, out_dir / "computed_envelope.csv")
+    progress("computed envelope")
     _plot_fig20(np.linspace(0.005, FIG20["nu_max"], 80 if quick else 600), computed, envelope, figures_dir)
+    progress("Figure 20")
     checks = checks_table(envelope.source, computed)
     write_table(checks, out_dir / "checks.csv")
+    progress("checks")
     return checks[checks["kind"] == "check"].assign(agrees=lambda t: t["agrees"].astype(bool))

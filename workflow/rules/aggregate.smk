@@ -10,12 +10,12 @@ rule aggregate:
         "logs/{scenario}/aggregate.log",
     benchmark:
         "results/{scenario}/benchmarks/aggregate.tsv"
-    params:
-        version=VERSION,
-        tables=tables_folder,
     resources:
         mem_mb=1000,
         runtime=30,
+    params:
+        version=VERSION,
+        tables=tables_folder,
     shell:
         "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
         "--summary {output.summary:q} --remove-stale > {log:q} 2>&1"
@@ -27,8 +27,11 @@ rule compare:
         expand("results/{scenario}/summary.json", scenario=list(SCENARIOS)),
     output:
         table="results/comparison/comparison.csv",
-        figure=report("results/comparison/comparison.png", caption="../report/comparison.rst",
-                      category="Scenario comparison"),
+        figure=report(
+            "results/comparison/comparison.png",
+            caption="../report/comparison.rst",
+            category="Scenario comparison",
+        ),
     log:
         "logs/comparison.log",
     shell:

@@ -3,16 +3,24 @@ rule paper:
     input:
         envelope=FIG20,
     output:
-        checks=report("results/paper/checks.csv", caption="../report/paper_checks.rst", category="Paper reproduction"),
-        figures=report(directory("results/paper/figures"), patterns=["{name}.png"],
-                       caption="../report/paper.rst", category="Paper reproduction"),
+        checks=report(
+            "results/paper/checks.csv",
+            caption="../report/paper_checks.rst",
+            category="Paper reproduction",
+        ),
+        figures=report(
+            directory("results/paper/figures"),
+            patterns=["{name}.png"],
+            caption="../report/paper.rst",
+            category="Paper reproduction",
+        ),
     log:
         "logs/paper.log",
-    params:
-        version=VERSION,
-        quick="--quick" if config.get("paper_quick", False) else "",
     resources:
         mem_mb=1000,
         runtime=30,
+    params:
+        version=VERSION,
+        quick="--quick" if config.get("paper_quick", False) else "",
     shell:
         "boomrisk paper --out-dir results/paper {params.quick} > {log:q} 2>&1"

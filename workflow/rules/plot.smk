@@ -6,20 +6,24 @@ rule plot:
         summary="results/{scenario}/summary.json",
     output:
         **{
-            fig: report(f"results/{{scenario}}/figures/{fig}.png", caption=f"../report/{fig}.rst",
-                        category="{scenario}", labels={"scenario": "{scenario}", "figure": fig})
+            fig: report(
+                f"results/{{scenario}}/figures/{fig}.png",
+                caption=f"../report/{fig}.rst",
+                category="{scenario}",
+                labels={"scenario": "{scenario}", "figure": fig},
+            )
             for fig in STUDY_FIGURES
         },
     log:
         "logs/{scenario}/plot.log",
     benchmark:
         "results/{scenario}/benchmarks/plot.tsv"
-    params:
-        tables=input_tables_folder,
-        figures=figures_folder,
     resources:
         mem_mb=1000,
         runtime=20,
+    params:
+        tables=input_tables_folder,
+        figures=figures_folder,
     shell:
         "boomrisk plot {input.scenario:q} --tables {params.tables:q} "
         "--figures {params.figures:q} > {log:q} 2>&1"

@@ -8,12 +8,12 @@ rule simulate:
         "logs/{scenario}/simulate/shard-{shard}.log",
     benchmark:
         "results/{scenario}/benchmarks/simulate-{shard}.tsv"
-    params:
-        version=VERSION,
     threads: 1
     resources:
         mem_mb=1000,
         runtime=30,
+    params:
+        version=VERSION,
     shell:
         "NUMBA_NUM_THREADS={threads} boomrisk simulate {input.scenario:q} --shard {wildcards.shard} "
         "-o {output:q} > {log:q} 2>&1"

@@ -1,0 +1,19 @@
+# The default study's distributions (config/scenarios/sst-residential.yaml) at 4,096 samples.
+name: tiny
+description: Default SST-type study, 4,096 Sobol samples (workflow test)
+samples: 4096
+shards: 2
+seed: 20261214
+design: sobol
+boom:
+  s:     {dist: triang, c: 0.6667, loc: 1.6, scale: 0.6}
+  r:     {dist: uniform, loc: 0.0, scale: 0.1}
+  u:     {dist: uniform, loc: 0.05, scale: 0.15, probability: 0.3}
+  h:     {value: 0.5}
+  delay: {dist: uniform, loc: 0.2, scale: 3.8, probability: 0.05}
+  amp:   {dist: uniform, loc: 0.2, scale: 0.8}
+  positive_duration_s: {dist: lognorm, s: 0.1, scale: 0.15}
+window:
+  damping:      {dist: lognorm, s: 0.5, scale: 0.02, bounds: [0.005, 0.10]}
+  frequency_hz: {dist: lognorm, s: 0.4, scale: 15.0, bounds: [4.0, 60.0]}
+envelope: ../config/envelopes/crocker_hudson_1969_fig20.csv
