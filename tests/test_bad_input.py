@@ -337,8 +337,23 @@ def test_envelope_files_are_checked(tmp_path, capsys, text, message):
     assert message in err and str(path) in err
 
 
-def test_paper_runs_from_any_folder(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    from boomrisk.envelope import fig20_path
+def test_paper_finds_its_envelope_from_any_folder_and_writes_all_or_nothing(tmp_path, monkeypatch):
+    # The packaged reconstruction is found from the package (the .test workflow run reproduces the
+    # paper in a folder without config/envelopes); a failing reproduction writes nothing.
+    from boomrisk.envelope import EnvelopeError, fig20_path
+    from boomrisk.paper import reproduce
 
-    assert fig20_path().is_file() and fig20_path().is_absolute()
+    monkeypatch.chdir(tmp_path)
+    assert fig20_path().is_absolute() and fig20_path().read_text().startswith("#")
+    with pytest.raises(EnvelopeError):
+        reproduce(tmp_path / "paper", quick=True, envelope_path=tmp_path / "missing.csv")
+    calls = []
+
+    def fail_late(label):
+        calls.append(label)
+        if label == "sine pulse":
+            raise RuntimeError("interrupted")
+
+    with pytest.raises(RuntimeError):
+        reproduce(tmp_path / "paper", quick=True, progress=fail_late)
+    assert len(calls) > 3 and list(tmp_path.iterdir()) == []

@@ -122,6 +122,10 @@ def test_faults_resume_rebuild_and_refuse(tmp_path, example_config):
     snakemake(wd)  # resume: only the failed shard and what follows it
     reference = {name: (out / "tables" / f"{name}.parquet").read_bytes() for name in TABLES}
     summary = (out / "summary.json").read_bytes()
+    clean = workdir(tmp_path / "clean", config)  # the same study, never interrupted
+    snakemake(clean, "results/tiny/summary.json")
+    assert all((clean / "results/tiny/tables" / f"{n}.parquet").read_bytes() == b for n, b in reference.items())
+    assert (clean / "results/tiny/summary.json").read_bytes() == summary
 
     # A deleted shard is rebuilt (every shard is a target), and the tables come out identical.
     (out / "samples/shard-0002.parquet").unlink()

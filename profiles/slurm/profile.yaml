@@ -1,6 +1,6 @@
 # SLURM cluster: snakemake --workflow-profile profiles/slurm
 # Needs snakemake-executor-plugin-slurm (installed by `make install`). Each rule is a job;
-# scale a study by its `shards` (e.g. 1000 shards of 100,000 samples for 1e8 samples).
+# scale a study by its `shards` (auto: 2.5M rows a shard; or e.g. 1000 shards of 100,000 samples for 1e8).
 # Edit the partition/account for your site.
 executor: slurm
 jobs: 200                  # jobs in the queue at once
@@ -15,18 +15,15 @@ default-resources:
   runtime: 30                 # minutes
   cpus_per_task: 1
 set-threads:
-  solve: 2
+  simulate: 2
 set-resources:
-  sample:
+  simulate:                   # samples and solves one shard (shards: auto caps it at 2.5M rows)
     mem_mb: 1500              # LHS keeps one permutation of all samples per dimension
-    runtime: 20
-  solve:
-    mem_mb: 1500
     runtime: 60
     cpus_per_task: 2
   aggregate:
     mem_mb: 16000             # reads whole columns: about 8 bytes x samples x 4 at its peak
     runtime: 120
-  plot:
-    mem_mb: 8000
-    runtime: 60
+  plot:                       # reads only the tables
+    mem_mb: 1000
+    runtime: 20

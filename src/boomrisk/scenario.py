@@ -271,11 +271,12 @@ class Scenario:
     def canonical_json(self) -> str:
         """The validated scenario (defaults filled in) with its envelope hash, as canonical JSON.
 
-        The workflow writes this to ``results/<name>/scenario.json`` only when it changes, so a
-        comment-only edit of the YAML file re-runs nothing; :func:`load_scenario` reads it back.
+        The workflow writes this to ``results/<name>/scenario.json`` only when it changes (the
+        source file's name aside), so a comment-only edit of the YAML file re-runs nothing;
+        :func:`load_scenario` reads it back, with the YAML file as its source.
         """
-        return json.dumps({"boomrisk_scenario": self.config, "envelope_sha256": self.envelope_sha256},
-                          sort_keys=True, indent=1) + "\n"
+        return json.dumps({"boomrisk_scenario": self.config, "envelope_sha256": self.envelope_sha256,
+                           "source": self.source}, sort_keys=True, indent=1) + "\n"
 
     def sha256(self) -> str:
         """Hash of :meth:`science` as canonical JSON; results carry it as provenance."""
@@ -500,7 +501,7 @@ def load_scenario(path) -> Scenario:
     except UnicodeDecodeError:
         raise ScenarioError(f"{path}: not a text file (YAML expected)") from None
     if isinstance(config, dict) and "boomrisk_scenario" in config:  # a canonical results/<name>/scenario.json
-        scenario = validate_config(config["boomrisk_scenario"], source=str(path))
+        scenario = validate_config(config["boomrisk_scenario"], source=str(config.get("source", path)))
         if scenario.envelope_sha256 != config.get("envelope_sha256"):
             raise ScenarioError(f"{path}: the envelope {scenario.config['envelope']} changed after this file was "
                                 f"written; run the workflow again to refresh it")

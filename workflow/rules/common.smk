@@ -3,6 +3,7 @@
 # nothing is written. Then each scenario's canonical results/<name>/scenario.json is
 # (re)written only when the parsed scenario changes, so that a comment-only edit of a
 # YAML file, or a touched envelope file, re-runs nothing; the jobs read that file.
+import json
 import sys
 from pathlib import Path
 
@@ -31,8 +32,15 @@ for _path in config["scenarios"]:
 
 
 def _write_if_changed(path, text):
+    # The source file's name is recorded but does not count as a change: a renamed or moved
+    # scenario file is the same study.
     path = Path(path)
-    if not path.is_file() or path.read_text() != text:
+    science = lambda t: {k: v for k, v in json.loads(t).items() if k != "source"}
+    try:
+        unchanged = science(path.read_text()) == science(text)
+    except (OSError, ValueError):
+        unchanged = False
+    if not unchanged:
         with atomic_path(path) as tmp:
             tmp.write_text(text)
 
