@@ -346,8 +346,92 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
     return {"tables": out, "summary": summary}
 
 
-def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path) -> dict:
-    """Compute the aggregates and write them (Parquet tables, summary JSON), with provenance."""
+def breakage_aggregates(scenario: Scenario, shard_paths):
+    """P_b per boom (conditional and plain), fragility curves and the breakage table; their summary entries."""
+    from boomrisk.fragility import breakage_table, fragility_table, mean_estimate
+
+    analysis = scenario.analysis
+    names = ["p_break", "broken", "dmf", "overpressure_pa", "load_duration_s", "pane_class", "nu", "peaked",
+             "repeated"]
+    data = read_columns(check_shards(scenario, shard_paths), names,
+                        categories={"pane_class": [p.name for p in scenario.panes]})
+    conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"])
+    k = int(np.count_nonzero(data["broken"]))
+    n = int(data["broken"].size)
+    low, high = binomial_interval(k, n, analysis["confidence"], analysis["interval"])
+    plain = {"p": k / n, "ci_low": float(low), "ci_high": float(high), "k": k, "n": n,
+             "method": f"{analysis['interval']} interval on the count of broken panes"}
+    prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+    pressure, to_pa = scenario.overpressure
+    median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
+    fragility = fragility_table(data, scenario.panes, prestressed, median_pa, analysis)
+    tables = {"breakage": breakage_table(data, scenario.panes, analysis), "fragility": fragility}
+
+    def curve_points(curve):
+        rows = fragility[(fragility["curve"] == curve) & (fragility["pane_class"] == "all")]
+        out = {}
+        for x in analysis["fragility"]["at_psf"]:
+            row = rows.iloc[int(np.argmin(np.abs(rows["overpressure_psf"] - x)))]
+            out[f"{x:g}"] = {key: float(row[key]) for key in ("p", "ci_low", "ci_high", "relative_half_width",
+                                                              "effective_n")}
+        return out
+
+    warnings = []
+    if conditional["flagged"]:
+        warnings.append(f"P_b's effective sample size is {conditional['effective_n']:.1f} (< "
+                        f"{analysis['min_effective_samples']:g}): a mean carried by a few samples; its interval "
+                        f"undercovers. Run more samples")
+    panes = [{"name": p.name, "share": p.share, "type": p.glass_type, "width_m": p.width_m, "height_m": p.height_m,
+              "thickness_mm": p.thickness_mm, "min_thickness_mm": p.min_thickness_m * 1e3,
+              "plate_frequency_hz": p.frequency_hz, "strength_model": "plate" if p.from_plate else p.model,
+              "load_resistance_pa": p.load_resistance_pa, "weibull_shape" if p.model == "weibull" else "sigma_ln": p.shape,
+              "duration_exponent": p.duration_exponent,
+              **({"note": "plate preset: a lower bound on strength (small-deflection stress; conservative)"}
+                 if p.from_plate else {})} for p in scenario.panes]
+    entries = {
+        "p_break": conditional,
+        "p_break_plain": plain,
+        "fragility_fixed": curve_points("fixed"),
+        "fragility_nominal": curve_points("nominal"),
+        "overpressure_median_pa": median_pa,
+        "glass": {"panes": panes, "load_duration": scenario.config["glass"]["load_duration"],
+                  "load_duration_note": ("positive phase tau' [uncertain; conservative: the static-fatigue-equivalent "
+                                         "duration of the response is shorter]")
+                  if scenario.config["glass"]["load_duration"] == "positive_phase" else "a constant duration (s)",
+                  "prestressed": prestressed,
+                  "frequency": ("the panes' plate frequency f11 times window.frequency_factor"
+                                if scenario.frequency_from_pane else "window.frequency_hz as given (glass: sets "
+                                                                     "the strength only)")},
+        "warnings": warnings,
+    }
+    return tables, entries
+
+
+def write_breakage(scenario: Scenario, shard_paths, tables_dir, summary_path) -> dict:
+    """Write the breakage and fragility tables and the breakage summary entries (merged into summary.json later)."""
+    import pyarrow as pa
+
+    from boomrisk.io import write_json, write_parquet
+    from boomrisk.shards import provenance
+
+    tables, entries = breakage_aggregates(scenario, shard_paths)
+    meta = provenance(scenario)
+    for name, table in tables.items():
+        write_parquet(pa.Table.from_pandas(table, preserve_index=False).replace_schema_metadata({}),
+                      f"{tables_dir}/{name}.parquet", meta)
+    write_json({**entries, "provenance": meta}, summary_path)
+    return entries
+
+
+def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, merge=()) -> dict:
+    """Compute the aggregates and write them (Parquet tables, summary JSON), with provenance.
+
+    ``merge``: summaries of the breakage and campaign steps (paths) whose entries join summary.json;
+    each must carry this scenario's hash.
+    """
+    import json
+
+    from boomrisk.io import InputError
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet
@@ -355,6 +439,15 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path) 
 
     result = aggregate(scenario, shard_paths)
     meta = provenance(scenario)
+    for path in merge:
+        try:
+            extra = json.loads(open(path).read())
+        except (OSError, ValueError) as exc:
+            raise InputError(f"{path}: cannot read ({exc})") from None
+        if extra.pop("provenance", {}).get("scenario_sha256") != scenario.sha256():
+            raise InputError(f"{path}: written for another study (scenario hash differs); run it again")
+        result["summary"]["warnings"] += extra.pop("warnings", [])
+        result["summary"].update(extra)
     for name in TABLES:
         table = pa.Table.from_pandas(result["tables"][name], preserve_index=False)
         write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet", meta)

@@ -203,10 +203,9 @@ def _cmd_solve(args):
 def _cmd_aggregate(args):
     from boomrisk.aggregation import write_aggregates
     from boomrisk.scenario import load_scenario
-
     from boomrisk.shards import remove_stale_shards
 
-    summary = write_aggregates(load_scenario(args.scenario), args.shards, args.tables, args.summary)
+    summary = write_aggregates(load_scenario(args.scenario), args.shards, args.tables, args.summary, args.merge)
     if args.remove_stale:
         folders = {str(Path(p).parent) for p in args.shards}
         for folder in sorted(folders):
@@ -219,11 +218,37 @@ def _cmd_aggregate(args):
         print(f"warning: {warning}", file=sys.stderr)
 
 
+def _cmd_breakage(args):
+    from boomrisk.aggregation import write_breakage
+    from boomrisk.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    if not scenario.breakage:
+        raise CommandError(f"{args.scenario}: the scenario has no glass: section (nothing to break)")
+    entries = write_breakage(scenario, args.shards, args.tables, args.summary)
+    p, plain = entries["p_break"], entries["p_break_plain"]
+    print(f"{scenario.name}: P_b per boom = {p['p']:.4g} [{p['ci_low']:.4g}, {p['ci_high']:.4g}] ({p['method']}; "
+          f"effective n {p['effective_n']:.0f}); plain count {plain['k']} of {plain['n']}")
+
+
+def _cmd_campaign(args):
+    from boomrisk.campaign import write_campaigns
+    from boomrisk.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    if not scenario.config.get("campaigns"):
+        raise CommandError(f"{args.scenario}: the scenario has no campaigns:")
+    entries = write_campaigns(scenario, args.tables, args.summary, args.figure)
+    for name, c in entries["campaigns"].items():
+        print(f"{name}: expected broken panes {c['expected_broken']:.4g} [{c['ci_low']:.4g}, {c['ci_high']:.4g}] "
+              f"({c['interval']}); realised count in [{c['prediction_low']}, {c['prediction_high']}]")
+
+
 def _cmd_plot(args):
     from boomrisk.plots import plot_study
     from boomrisk.scenario import load_scenario
 
-    plot_study(load_scenario(args.scenario), args.tables, args.figures)
+    plot_study(load_scenario(args.scenario), args.tables, args.figures, breakage=args.breakage)
 
 
 #: What ``boomrisk compare`` reads from each summary.
@@ -344,12 +369,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("shards", nargs="+")
     p.add_argument("--tables", required=True, help="output folder of the aggregate tables")
     p.add_argument("--summary", required=True, help="output summary JSON")
+    p.add_argument("--merge", nargs="*", default=[], help="summaries of the breakage and campaign steps to include")
     p.add_argument("--remove-stale", action="store_true",
                    help="delete other shard-*.parquet files in the shards' folder (left by a run with more shards)")
     p.set_defaults(func=_cmd_aggregate)
 
+    p = sub.add_parser("breakage", help="P_b per boom, fragility curves and the breakage table of a study")
+    p.add_argument("scenario")
+    p.add_argument("shards", nargs="+")
+    p.add_argument("--tables", required=True, help="output folder of the tables")
+    p.add_argument("--summary", required=True, help="output JSON of the breakage entries")
+    p.set_defaults(func=_cmd_breakage)
+
+    p = sub.add_parser("campaign", help="campaigns: P(a pane breaks at least once), expected broken panes")
+    p.add_argument("scenario")
+    p.add_argument("--tables", required=True, help="output folder of the tables")
+    p.add_argument("--summary", required=True, help="output JSON of the campaign entries")
+    p.add_argument("--figure", help="figure of expected broken panes against the number of booms")
+    p.set_defaults(func=_cmd_campaign)
+
     p = sub.add_parser("plot", help="the figures of a study (from its tables and summary)")
     p.add_argument("scenario")
+    p.add_argument("--breakage", action="store_true", help="the breakage figures (fragility, shares) only")
     p.add_argument("--tables", required=True)
     p.add_argument("--figures", required=True)
     p.set_defaults(func=_cmd_plot)

@@ -11,3 +11,28 @@ FIGURES = ("dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "co
 def shard_file(shard: int) -> str:
     """File name of shard ``shard`` (design and samples folders alike)."""
     return f"shard-{shard:04d}.parquet"
+
+#: Tables of a study with breakage (``glass:``), beside :data:`TABLES`.
+BREAKAGE_TABLES = ("breakage", "fragility")
+
+#: Tables of a study with campaigns, written by the campaign step.
+CAMPAIGN_TABLES = ("campaign", "campaign_curve", "one_at_a_time")
+
+#: Figures of a study with breakage, and with campaigns.
+BREAKAGE_FIGURES = ("fragility", "breakage_shares")
+CAMPAIGN_FIGURES = ("campaign",)
+
+
+def study_tables(scenario) -> tuple:
+    """The aggregate tables of a scenario (the campaign step's tables not included)."""
+    return TABLES + (BREAKAGE_TABLES if scenario.breakage else ())
+
+
+def campaign_tables(scenario) -> tuple:
+    return CAMPAIGN_TABLES if scenario.config.get("campaigns") else ()
+
+
+def study_figures(scenario) -> tuple:
+    """The figures of a scenario."""
+    return (FIGURES + (BREAKAGE_FIGURES if scenario.breakage else ())
+            + (CAMPAIGN_FIGURES if scenario.config.get("campaigns") else ()))

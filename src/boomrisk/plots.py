@@ -174,6 +174,77 @@ def plot_convergence(table, title, path, warnings=()):
     save_figure(fig, path)
 
 
+def plot_fragility(table, summary, title, path):
+    """Both fragility curves, per pane class and for the mix, log-log, with interval bands."""
+    import numpy as np
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    for ax, curve, label in ((axes[0], "fixed", "at fixed overpressure p = x"),
+                             (axes[1], "nominal", "at nominal overpressure x (the scenario's scatter kept)")):
+        rows = table[table["curve"] == curve]
+        for k, (name, part) in enumerate(rows.groupby("pane_class", sort=False)):
+            part = part.sort_values("overpressure_psf")
+            positive = part["p"] > 0
+            style = dict(color="k", lw=2) if name == "all" else dict(color=f"C{k}", lw=1.2)
+            ax.plot(part["overpressure_psf"][positive], part["p"][positive], label=name if name != "all" else "mix",
+                    **style)
+            low = np.maximum(part["ci_low"], part["p"] * 1e-3)
+            ax.fill_between(part["overpressure_psf"][positive], low[positive], part["ci_high"][positive],
+                            color=style["color"], alpha=0.15, lw=0)
+        median = summary["overpressure_median_pa"] / 47.880
+        ax.axvline(median, color="C3", ls=":", lw=1, label=f"scenario median {median:.2g} psf")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("overpressure x [psf]")
+        ax.set_title(label, fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].set_ylabel("P(pane breaks | one boom)")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{title}\nbands: normal intervals on the mean of F_R (conditional Monte Carlo)", fontsize=9)
+    save_figure(fig, path)
+
+
+def plot_breakage_shares(table, title, path):
+    """Where the risk comes from: each pane class's and effect group's share of P_b, beside its share of samples."""
+    import numpy as np
+
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    for ax, grouping in zip(axes, ("pane class", "effect group", "overpressure band")):
+        rows = table[table["grouping"] == grouping]
+        y = np.arange(len(rows))
+        ax.barh(y - 0.2, rows["share_of_p_break"], height=0.4, color="C3", label="share of P_b")
+        ax.barh(y + 0.2, rows["sampled_share"], height=0.4, color="0.6", label="share of samples")
+        ax.set_yticks(y, rows["label"], fontsize=7)
+        ax.set_xlim(0, 1)
+        ax.set_title(grouping, fontsize=9)
+        ax.grid(alpha=0.3, axis="x")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title, fontsize=9)
+    save_figure(fig, path)
+
+
+def plot_campaign(curve, summary, title, path):
+    """Expected broken panes against the number of booms, per campaign, with the campaign's own point and interval."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for k, (name, part) in enumerate(curve.groupby("campaign", sort=False)):
+        ax.plot(part["booms"], part["expected_broken"], color=f"C{k}", label=name)
+        c = summary[name]
+        n = part["booms"].max()
+        ax.errorbar([n], [c["expected_broken"]], yerr=[[c["expected_broken"] - c["ci_low"]],
+                                                       [c["ci_high"] - c["expected_broken"]]],
+                    fmt="o", color=f"C{k}", capsize=3)
+        for j, (label, count) in enumerate(c.get("observed", {}).get("counts", {}).items()):
+            ax.plot([n], [count], marker="s^vD"[j % 4], color="k", ls="none", label=f"{name}: {label} (stated)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("booms N (each phase in proportion)")
+    ax.set_ylabel("expected broken panes")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    ax.set_title(f"{title}: interval = percentile bootstrap over panes", fontsize=9)
+    save_figure(fig, path)
+
+
 def plot_comparison(summaries, path):
     """Headline exceedance probabilities of several scenarios, with intervals."""
     import numpy as np
@@ -199,8 +270,9 @@ def plot_comparison(summaries, path):
 
 
 
-def plot_study(scenario, tables_dir, figures_dir):
-    """Every figure of a study, from its aggregate tables and summary (no shard is read)."""
+def plot_study(scenario, tables_dir, figures_dir, breakage=False):
+    """The figures of a study from its tables and summary (no shard is read): the common five, or
+    with ``breakage`` the fragility and risk-share figures."""
     import json
 
     import pandas as pd
@@ -219,6 +291,10 @@ def plot_study(scenario, tables_dir, figures_dir):
     p = summary["p_exceed"]
     head = (f"{scenario.name}: {scenario.samples:,} samples ({scenario.design}), "
             f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")
+    if breakage:
+        plot_fragility(table("fragility"), summary, head, figures_dir / "fragility.png")
+        plot_breakage_shares(table("breakage"), head, figures_dir / "breakage_shares.png")
+        return
     plot_dmf_density(*density_grid(table("dmf_density"), summary["density_grid"]), table("quantiles"), scenario.envelope(), head, figures_dir / "dmf_density.png")
     plot_exceedance_vs_nu(table("exceedance_nu"), head, figures_dir / "exceedance_vs_nu.png")
     plot_exceedance_curve(table("exceedance_curve"), head, figures_dir / "exceedance_curve.png")

@@ -26,9 +26,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from boomrisk.scenario import OPTIONAL_EFFECTS, Scenario
+from boomrisk.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
 
-__all__ = ["BLOCK", "design_dimensions", "unit_design", "sample_shard"]
+__all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "BREAKAGE_STREAM"]
+
+#: Stream of the breakage design: its seed tags are those of the first design behind this prefix.
+BREAKAGE_STREAM = 1
 
 #: Samples per random block: the unit of the random streams.
 BLOCK = 8192
@@ -51,22 +54,37 @@ COLUMNS = {  # sample-table column of each scenario field
 
 def design_dimensions(scenario: Scenario) -> list[str]:
     """The design's dimensions: sampled fields, then ``present:<field>`` per optional effect."""
-    dims = [f for f, p in scenario.parameters.items() if p.sampled]
+    dims = [f for f, p in scenario.parameters.items() if p.sampled and f not in BREAKAGE_FIELDS]
     dims += [f"present:{f}" for f, p in scenario.parameters.items() if f in OPTIONAL_EFFECTS and p.probability < 1]
     return dims
 
 
-def _block_uniforms(seed, tag, lo, hi, d):
+def breakage_dimensions(scenario: Scenario) -> list[str]:
+    """The breakage design's dimensions: its sampled fields, the pane class (if several), the uniform of ``broken``."""
+    if not scenario.breakage:
+        return []
+    dims = [f for f, p in scenario.parameters.items() if p.sampled and f in BREAKAGE_FIELDS]
+    if len(scenario.panes) > 1:
+        dims.append("pane_class")
+    return dims + ["broken"]
+
+
+def _key(stream, *tags):
+    """A spawn key: the first design's tags as they always were, later streams behind a prefix."""
+    return tags if stream == 0 else (stream, *tags)
+
+
+def _block_uniforms(seed, tag, lo, hi, d, stream=0):
     out = np.empty((hi - lo, d))
     for block in range(lo // BLOCK, (hi - 1) // BLOCK + 1):
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(tag, block)))
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, tag, block)))
         values = rng.random((BLOCK, d))
         start, stop = max(lo, block * BLOCK), min(hi, (block + 1) * BLOCK)
         out[start - lo : stop - lo] = values[start - block * BLOCK : stop - block * BLOCK]
     return out
 
 
-def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int) -> np.ndarray:
+def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream: int = 0) -> np.ndarray:
     """Rows [lo, hi) of an n-point design in [0, 1)^d.
 
     Parameters
@@ -80,21 +98,24 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int) -> np.
         Dimensions.
     lo, hi : int
         The rows wanted.
+    stream : int
+        0 for the study's design; another number for an independent design of the same kind
+        over the same sample ids (the breakage design is :data:`BREAKAGE_STREAM`).
     """
     if d == 0:
         return np.empty((hi - lo, 0))
     if design == "random":
-        u = _block_uniforms(seed, 0, lo, hi, d)
+        u = _block_uniforms(seed, 0, lo, hi, d, stream)
     elif design == "lhs":
-        jitter = _block_uniforms(seed, 2, lo, hi, d)
+        jitter = _block_uniforms(seed, 2, lo, hi, d, stream)
         u = np.empty((hi - lo, d))
         for j in range(d):
-            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(1, j))).permutation(n)
+            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 1, j))).permutation(n)
             u[:, j] = (perm[lo:hi] + jitter[:, j]) / n
     elif design == "sobol":
         from scipy.stats import qmc
 
-        engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(3,))))
+        engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 3))))
         if lo:
             engine.fast_forward(lo)
         u = engine.random(hi - lo)
@@ -103,12 +124,41 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int) -> np.
     return np.clip(u, _EPS, 1.0 - _EPS)
 
 
+def _breakage_columns(scenario: Scenario, lo: int, hi: int) -> dict:
+    """Overpressure (Pa), pane class (index), frequency factor, the pane frequency, the uniform of ``broken``."""
+    dims = breakage_dimensions(scenario)
+    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE_STREAM)
+    column = {name: u[:, k] for k, name in enumerate(dims)}
+    pressure, to_pa = scenario.overpressure
+    out = {"overpressure_pa": _draw(pressure, column, hi - lo) * to_pa}
+    shares = np.cumsum([p.share for p in scenario.panes])
+    if "pane_class" in column:
+        index = np.minimum(np.searchsorted(shares / shares[-1], column["pane_class"], side="right"),
+                           len(scenario.panes) - 1)
+    else:
+        index = np.zeros(hi - lo, dtype=np.int64)
+    out["pane_class"] = index.astype(np.int16)
+    if scenario.frequency_from_pane:
+        factor = _draw(scenario.parameters["window.frequency_factor"], column, hi - lo)
+        out["frequency_factor"] = factor
+        out["frequency_hz"] = np.array([p.frequency_hz for p in scenario.panes])[index] * factor
+    out["broken_uniform"] = column["broken"]
+    return out
+
+
+def _draw(parameter, column, n):
+    return parameter.ppf(column[parameter.field]) if parameter.sampled else parameter.ppf(np.empty(n))
+
+
 def sample_shard(scenario: Scenario, shard: int) -> dict:
     """The sampled inputs of one shard as columns {name: array}: a row per sample (population mode: with nu).
 
     Columns: ``sample`` (global id), one per signature/window parameter,
     ``peaked`` and ``repeated`` (effect present), and in population mode
-    ``nu = f_n sqrt(1 - delta^2) tau'`` (spec section 3).
+    ``nu = f_n sqrt(1 - delta^2) tau'`` (spec section 3). With breakage, from the breakage
+    design: ``overpressure_pa``, ``pane_class`` (index into the scenario's panes), the uniform
+    behind ``broken``, and, when the frequency comes from the pane, ``frequency_factor`` and
+    ``frequency_hz`` = f11 of the class times the factor.
     """
     lo, hi = scenario.shard_range(shard)
     dims = design_dimensions(scenario)
@@ -116,6 +166,8 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
     column_of = {name: k for k, name in enumerate(dims)}
     table = {"sample": np.arange(lo, hi, dtype=np.int64)}
     for field, parameter in scenario.parameters.items():
+        if field in BREAKAGE_FIELDS:
+            continue
         values = parameter.ppf(u[:, column_of[field]]) if parameter.sampled else parameter.ppf(np.empty(hi - lo))
         presence = column_of.get(f"present:{field}")
         if presence is not None:
@@ -123,6 +175,8 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
         table[COLUMNS[field]] = values.astype(float)
     table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
     table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
+    if scenario.breakage:
+        table.update(_breakage_columns(scenario, lo, hi))
     if scenario.mode == "population":
         f_damped = table["frequency_hz"] * np.sqrt(1.0 - table["damping"] ** 2)
         table["nu"] = f_damped * table["positive_duration_s"]

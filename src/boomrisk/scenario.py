@@ -27,6 +27,7 @@ from boomrisk.envelope import EnvelopeError, load_envelope
 
 __all__ = [
     "ScenarioError",
+    "BREAKAGE_FIELDS",
     "Parameter",
     "Scenario",
     "load_scenario",
@@ -47,7 +48,14 @@ PARAMETER_DOMAINS = {
     "boom.positive_duration_s": (0.0, np.inf, True, False),
     "window.damping": PARAMETER_RANGES["damping"][:4],
     "window.frequency_hz": (0.0, np.inf, True, False),
+    "boom.overpressure_pa": (0.0, np.inf, False, False),
+    "boom.overpressure_psf": (0.0, np.inf, False, False),
+    "window.frequency_factor": (0.0, np.inf, True, False),
 }
+
+#: Parameters of the breakage design (a second design with its own seed tag and the same sample
+#: ids), so that adding breakage leaves every column of the first design bit-identical.
+BREAKAGE_FIELDS = ("boom.overpressure_pa", "boom.overpressure_psf", "window.frequency_factor")
 
 #: Defaults of the signature parameters a scenario may leave out (delay: no second wave).
 DEFAULTS = {f"boom.{k}": v for k, v in PARAMETER_DEFAULTS.items() if k != "damping"}
@@ -222,7 +230,28 @@ class Scenario:
         The file it was read from.
     envelope_sha256 : str
         SHA-256 of the envelope file's bytes (part of the scenario hash).
+    panes : tuple of :class:`boomrisk.breakage.PaneClass`
+        The pane classes of ``glass:`` (empty without breakage).
     """
+
+    @property
+    def breakage(self) -> bool:
+        """Whether the scenario has a ``glass:`` section (and so an overpressure)."""
+        return bool(self.panes)
+
+    @property
+    def overpressure(self):
+        """The overpressure :class:`Parameter` and its factor to Pa (1, or 47.880 for psf)."""
+        from boomrisk.glass import PSF
+
+        if "boom.overpressure_pa" in self.parameters:
+            return self.parameters["boom.overpressure_pa"], 1.0
+        return self.parameters["boom.overpressure_psf"], PSF
+
+    @property
+    def frequency_from_pane(self) -> bool:
+        """True when the window frequency is the pane's plate frequency times frequency_factor."""
+        return self.breakage and "window.frequency_hz" not in self.parameters
 
     config: dict
     parameters: dict
@@ -230,6 +259,7 @@ class Scenario:
     nu_grid: np.ndarray | None
     source: str
     envelope_sha256: str
+    panes: tuple = ()
 
     @property
     def name(self) -> str:
@@ -415,6 +445,9 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
 
     spectrum = "nu_grid" in config
     present = {f"{group}.{key}" for group in ("boom", "window") for key in config.get(group, {})}
+    panes = _check_breakage(config, present, spectrum, source)
+    if panes:
+        present.add("window.frequency_hz")  # from the panes when not given
     if spectrum:
         extra = [f for f in POPULATION_ONLY if f in present]
         if extra:
@@ -443,6 +476,9 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
         elif field in DEFAULTS:
             default = DEFAULTS[field]
             parameters[field] = Parameter(field, default, None, (0.0, 1.0), 1.0, {"value": default})
+    if panes and "window.frequency_hz" not in config["window"]:
+        parameters.setdefault("window.frequency_factor",
+                              Parameter("window.frequency_factor", 1.0, None, (0.0, 1.0), 1.0, {"value": 1.0}))
 
     if config["design"] == "sobol" and config["samples"] & (config["samples"] - 1):
         raise ScenarioError(
@@ -452,25 +488,118 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
     if config["shards"] != "auto" and config["shards"] > config["samples"]:
         raise ScenarioError(f"{source}: shards = {config['shards']} exceeds samples = {config['samples']}")
     if not spectrum:
-        _check_nu_range(parameters, source)
+        _check_nu_range(parameters, panes, source)
     try:
         load_envelope(config["envelope"])
         envelope_sha256 = hashlib.sha256(Path(config["envelope"]).read_bytes()).hexdigest()
     except (EnvelopeError, OSError) as exc:
         raise ScenarioError(f"{source}: envelope: {exc}") from None
-    return Scenario(config, parameters, "spectrum" if spectrum else "population", nu_grid, source, envelope_sha256)
+    return Scenario(config, parameters, "spectrum" if spectrum else "population", nu_grid, source, envelope_sha256,
+                    panes)
 
 
-def _check_nu_range(parameters, source):
+#: Defaults of the breakage analysis keys (added only to scenarios with glass, so that the hash
+#: and the tables of every other scenario stay as they were).
+BREAKAGE_ANALYSIS = {
+    "fragility": {"start_psf": 0.25, "stop_psf": 100.0, "num": 60, "at_psf": [1.0, 2.0, 5.0, 10.0, 20.0]},
+    "overpressure_bands_psf": [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 1e9],
+    "campaign_design": {"panes": 1024, "booms": 256, "bootstrap": 400},
+    "min_effective_samples": 100,
+}
+
+
+def _check_breakage(config, present, spectrum, source) -> tuple:
+    """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ()."""
+    from boomrisk.breakage import pane_class
+
+    pressures = [f for f in ("boom.overpressure_pa", "boom.overpressure_psf") if f in present]
+    glass_section = config.get("glass")
+    if len(pressures) == 2:
+        raise ScenarioError(f"{source}: give boom.overpressure_pa or boom.overpressure_psf, not both")
+    if glass_section is None:
+        if pressures:
+            raise ScenarioError(f"{source}: {pressures[0]} needs a glass: section (the panes it breaks)")
+        for key in ("window.frequency_factor",):
+            if key in present:
+                raise ScenarioError(f"{source}: {key} scales the panes' plate frequency: it needs glass:")
+        if "campaigns" in config:
+            raise ScenarioError(f"{source}: campaigns: need a glass: section and an overpressure")
+        return ()
+    if spectrum:
+        raise ScenarioError(f"{source}: glass: is for population mode (each sample one boom on one pane); "
+                            f"spectrum mode (nu_grid) has no windows to break")
+    if not pressures:
+        raise ScenarioError(f"{source}: glass: needs boom.overpressure_pa or boom.overpressure_psf")
+    if "window.frequency_hz" in present and "window.frequency_factor" in present:
+        raise ScenarioError(f"{source}: window.frequency_factor scales the panes' plate frequency; with "
+                            f"window.frequency_hz given it has no effect: give one of the two")
+    names = [p["name"] for p in glass_section["panes"]]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ScenarioError(f"{source}: glass.panes: the name {twice[0]!r} is given twice")
+    total = math.fsum(p["share"] for p in glass_section["panes"])
+    if abs(total - 1.0) > 1e-9:
+        raise ScenarioError(f"{source}: glass.panes: the shares sum to {total!r}; they must sum to 1 (within 1e-9)")
+    panes = []
+    for k, spec in enumerate(glass_section["panes"]):
+        try:
+            panes.append(pane_class(spec))
+        except ValueError as exc:
+            raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {exc}") from None
+    config["glass"] = {"load_duration": "positive_phase", **glass_section}
+    if config["glass"]["load_duration"] == "equivalent":
+        raise ScenarioError(f"{source}: glass.load_duration = 'equivalent' (the static-fatigue-equivalent duration "
+                            f"of the response) is not available yet; use positive_phase or a duration in seconds")
+    config["analysis"] = {**{k: copy.deepcopy(v) for k, v in BREAKAGE_ANALYSIS.items()}, **config["analysis"]}
+    analysis = config["analysis"]
+    analysis["fragility"] = {**BREAKAGE_ANALYSIS["fragility"], **analysis["fragility"]}
+    analysis["campaign_design"] = {**BREAKAGE_ANALYSIS["campaign_design"], **analysis["campaign_design"]}
+    fragility = analysis["fragility"]
+    if not fragility["stop_psf"] > fragility["start_psf"]:
+        raise ScenarioError(f"{source}: analysis.fragility.stop_psf must be greater than start_psf")
+    edges = analysis["overpressure_bands_psf"]
+    if any(b <= a for a, b in zip(edges, edges[1:])):
+        raise ScenarioError(f"{source}: analysis.overpressure_bands_psf must be strictly increasing")
+    design = analysis["campaign_design"]
+    if config.get("design") == "sobol":
+        for key in ("panes", "booms"):
+            if design[key] & (design[key] - 1):
+                raise ScenarioError(f"{source}: analysis.campaign_design.{key} = {design[key]} must be a power of two "
+                                    f"for design: sobol")
+    names = [c["name"] for c in config.get("campaigns", [])]
+    if len(set(names)) != len(names):
+        raise ScenarioError(f"{source}: campaigns: two campaigns have the same name")
+    for c, campaign in enumerate(config.get("campaigns", [])):
+        for r, region in enumerate(campaign["regions"]):
+            for k, phase in enumerate(region["phases"]):
+                where = f"campaigns.{c}.regions.{r}.phases.{k}"
+                given = [key for key in ("overpressure_scale", "overpressure_pa", "overpressure_psf") if key in phase]
+                if len(given) > 1:
+                    raise ScenarioError(f"{source}: {where}: give one of overpressure_scale, overpressure_pa, "
+                                        f"overpressure_psf (got {', '.join(given)})")
+                for key in ("overpressure_pa", "overpressure_psf"):
+                    if key in phase:
+                        try:
+                            _parameter(f"boom.{key}", phase[key])
+                        except ScenarioError as exc:
+                            raise ScenarioError(f"{source}: {where}: {exc}") from None
+    return tuple(panes)
+
+
+def _check_nu_range(parameters, panes, source):
     """nu = f_n sqrt(1 - delta^2) tau' over the values the design can draw stays inside the solver's range."""
     low, high = PARAMETER_RANGES["nu"][:2]
-    f_lo, f_hi = parameters["window.frequency_hz"].attainable()
+    if "window.frequency_hz" in parameters:
+        f_lo, f_hi = parameters["window.frequency_hz"].attainable()
+    else:
+        k_lo, k_hi = parameters["window.frequency_factor"].attainable()
+        f_lo, f_hi = min(p.frequency_hz for p in panes) * k_lo, max(p.frequency_hz for p in panes) * k_hi
     t_lo, t_hi = parameters["boom.positive_duration_s"].attainable()
     d_hi = parameters["window.damping"].attainable()[1]
     nu_hi, nu_lo = f_hi * t_hi, f_lo * np.sqrt(1.0 - d_hi**2) * t_lo
     if not nu_hi <= high or not nu_lo > low:
         raise ScenarioError(
-            f"{source}: window.frequency_hz x boom.positive_duration_s reaches nu = "
+            f"{source}: the window frequency x boom.positive_duration_s reaches nu = "
             f"{nu_hi if not nu_hi <= high else nu_lo:g}, outside the solver's range (0, {high:g}]; "
             f"add or narrow 'bounds' on either")
 

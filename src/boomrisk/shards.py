@@ -57,8 +57,21 @@ def _field(name, dtype, doc):
     return pa.field(name, dtype, nullable=name == "delay", metadata={"description": doc})
 
 
-def design_schema(mode: str) -> pa.Schema:
-    """Arrow schema of a design shard (``population`` or ``spectrum`` mode)."""
+PANE_CLASS_TYPE = pa.dictionary(pa.int16(), pa.string())
+
+
+def _breakage_design_fields(scenario) -> list:
+    if scenario is None or not scenario.breakage:
+        return []
+    fields = [_field("overpressure_pa", pa.float64(), "peak overpressure at the pane p [Pa]"),
+              _field("pane_class", PANE_CLASS_TYPE, "pane class (glass.panes name)")]
+    if scenario.frequency_from_pane:
+        fields.append(_field("frequency_factor", pa.float64(), "multiplier on the pane's plate frequency [-]"))
+    return fields
+
+
+def design_schema(mode: str, scenario: Scenario | None = None) -> pa.Schema:
+    """Arrow schema of a design shard (``population`` or ``spectrum`` mode; with breakage columns if any)."""
     fields = [_field("sample", pa.int64(), "global sample id")]
     fields += [_field(n, pa.float64(), d) for n, d in _PARAMETERS]
     if mode == "population":
@@ -70,14 +83,15 @@ def design_schema(mode: str) -> pa.Schema:
         _field("peaked", pa.bool_(), "reflection spikes present"),
         _field("repeated", pa.bool_(), "second wave present"),
     ]
+    fields += _breakage_design_fields(scenario)
     if mode == "population":
         fields.append(_field("nu", pa.float64(), "f_d * tau' [-]"))
     return pa.schema(fields)
 
 
-def result_schema(mode: str) -> pa.Schema:
-    """Arrow schema of a result shard: the design columns, nu, DMFs, envelope and exceedance."""
-    fields = [f for f in design_schema(mode) if f.name != "nu"]
+def result_schema(mode: str, scenario: Scenario | None = None) -> pa.Schema:
+    """Arrow schema of a result shard: the design columns, nu, DMFs, envelope, exceedance (and breakage)."""
+    fields = [f for f in design_schema(mode, scenario) if f.name != "nu"]
     fields += [
         _field("nu", pa.float64(), "f_d * tau' [-]"),
         _field("dmf_forced", pa.float64(), "max |X| during forcing [-]"),
@@ -86,6 +100,16 @@ def result_schema(mode: str) -> pa.Schema:
         _field("envelope", pa.float64(), "envelope DMF at nu [-]"),
         _field("exceeds", pa.bool_(), "dmf > envelope"),
     ]
+    if scenario is not None and scenario.breakage:
+        fields += [
+            _field("load_pa", pa.float64(), "load on the pane L = p * dmf [Pa]"),
+            _field("load_duration_s", pa.float64(), "load duration t of the strength's duration scaling [s]"),
+            _field("p_break_normal", pa.float64(), "F_R(L): break probability of a normal pane [-]"),
+            _field("p_break_prestressed", pa.float64(), "F_R(L / c): break probability of a pre-stressed pane [-]"),
+            _field("p_break", pa.float64(), "(1 - f) F_R(L) + f F_R(L / c): this boom breaks this pane [-]"),
+            _field("log_p_break", pa.float64(), "ln p_break (exact below the smallest double) [-]"),
+            _field("broken", pa.bool_(), "U < p_break, U from the breakage design"),
+        ]
     return pa.schema(fields)
 
 
@@ -111,16 +135,22 @@ def _shard_metadata(scenario, shard, table):
             "sample_range": [lo, hi]}
 
 
-def _arrow_table(columns, schema) -> pa.Table:
-    """Columns in the schema's order; NaN delay (no second wave) stored as null."""
-    arrays = [pa.array(columns[f.name], type=f.type, from_pandas=f.nullable) for f in schema]
+def _arrow_table(columns, schema, scenario) -> pa.Table:
+    """Columns in the schema's order; NaN delay (no second wave) stored as null; pane class by name."""
+    arrays = []
+    for f in schema:
+        if f.name == "pane_class":
+            names = pa.array([p.name for p in scenario.panes], type=pa.string())
+            arrays.append(pa.DictionaryArray.from_arrays(pa.array(columns[f.name], type=pa.int16()), names))
+        else:
+            arrays.append(pa.array(columns[f.name], type=f.type, from_pandas=f.nullable))
     return pa.Table.from_arrays(arrays, schema=schema)
 
 
 def _design_table(scenario, shard) -> pa.Table:
     from boomrisk.sampling import sample_shard
 
-    return _arrow_table(sample_shard(scenario, shard), design_schema(scenario.mode))
+    return _arrow_table(sample_shard(scenario, shard), design_schema(scenario.mode, scenario), scenario)
 
 
 def write_design(scenario: Scenario, shard: int, path) -> int:
@@ -150,11 +180,36 @@ def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
     columns["dmf"] = result.total
     columns["envelope"] = scenario.envelope()(columns["nu"])
     columns["exceeds"] = columns["dmf"] > columns["envelope"]
+    if scenario.breakage:
+        columns.update(breakage_columns(scenario, columns))
     return columns
 
 
+def breakage_columns(scenario: Scenario, columns: dict) -> dict:
+    """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3)."""
+    from boomrisk.breakage import break_probability, normalised_load
+
+    load = columns["overpressure_pa"] * columns["dmf"]
+    setting = scenario.config["glass"]["load_duration"]
+    duration = columns["positive_duration_s"] if setting == "positive_phase" else np.full(load.shape, float(setting))
+    prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+    log_p = np.empty(load.shape)
+    normal = np.empty(load.shape)
+    weak = np.empty(load.shape)
+    index = columns["pane_class"]
+    for k, pane in enumerate(scenario.panes):
+        rows = index == k
+        total, part_normal, part_weak = break_probability(normalised_load(load[rows], duration[rows], pane), pane,
+                                                          prestressed["share"], prestressed["strength_factor"])
+        log_p[rows], normal[rows], weak[rows] = total, part_normal, part_weak
+    p_break = np.exp(log_p)
+    return {"load_pa": load, "load_duration_s": duration, "p_break_normal": np.exp(normal),
+            "p_break_prestressed": np.exp(weak), "p_break": p_break, "log_p_break": log_p,
+            "broken": columns["broken_uniform"] < p_break}
+
+
 def _write_result(scenario, shard, columns, path) -> int:
-    table = _arrow_table(columns, result_schema(scenario.mode))
+    table = _arrow_table(columns, result_schema(scenario.mode, scenario), scenario)
     if os.environ.get(FAULT_VARIABLE, "") == str(shard):
         raise RuntimeError(f"fault injected by {FAULT_VARIABLE}={shard} (shard {shard} not written)")
     write_parquet(table, path, _shard_metadata(scenario, shard, "samples"), row_group_size=ROW_GROUP_ROWS)
@@ -167,8 +222,14 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     if meta.get("table") != "design" or meta.get("scenario_sha256") != scenario.sha256():
         raise ShardError(f"{design_path}: not a design shard of scenario {scenario.name!r} "
                          f"(its table {meta.get('table')!r}, scenario hash {str(meta.get('scenario_sha256'))[:12]})")
+    from boomrisk.sampling import sample_shard
+
+    # The design file holds the inputs; the uniform behind `broken` is drawn again (same ids, same stream).
     table = pq.read_table(design_path)
-    design = {name: table.column(name).to_numpy(zero_copy_only=False) for name in table.column_names}
+    names = {"pane_class": [p.name for p in scenario.panes]}
+    design = {name: _numpy(table.column(name), names.get(name)) for name in table.column_names}
+    if scenario.breakage:
+        design["broken_uniform"] = sample_shard(scenario, int(meta["shard"]))["broken_uniform"]
     return _write_result(scenario, int(meta["shard"]), _solved_columns(scenario, design), path)
 
 
@@ -265,24 +326,47 @@ def remove_stale_shards(folder, keep) -> list[str]:
     return removed
 
 
-def read_columns(paths, columns) -> dict:
+def _numpy(column, categories=None) -> np.ndarray:
+    """A column as numpy; a dictionary column (pane_class) as the index of each value in ``categories``.
+
+    Parquet does not keep a dictionary's order (a reader rebuilds it from the values it meets),
+    so codes are mapped through the names, never used as they are.
+    """
+    if pa.types.is_dictionary(column.type):
+        out = []
+        for chunk in column.chunks:
+            names = chunk.dictionary.to_pylist()
+            missing = [n for n in names if n not in (categories or [])]
+            if missing:
+                raise ShardError(f"pane class {missing[0]!r} is not one of the scenario's ({', '.join(categories or [])})")
+            lookup = np.array([categories.index(n) for n in names], dtype=np.int16)
+            out.append(lookup[chunk.indices.to_numpy(zero_copy_only=False)] if len(names) else
+                       np.empty(0, dtype=np.int16))
+        return np.concatenate(out) if out else np.empty(0, dtype=np.int16)
+    return column.to_numpy(zero_copy_only=False)
+
+
+def read_columns(paths, columns, categories=None) -> dict:
     """Named columns of all shards, concatenated in the order given, as numpy arrays.
 
     Each column is filled into one preallocated array, shard by shard, so
-    reading costs little more memory than the result.
+    reading costs little more memory than the result. ``categories`` names the values of
+    dictionary columns (``{"pane_class": [names]}``), which are returned as indices into them.
     """
+    categories = categories or {}
     paths = list(paths)
     sizes = [pq.ParquetFile(p).metadata.num_rows for p in paths]
     schema = pq.read_schema(paths[0]) if paths else None
     out = {}
     for c in columns:
-        dtype = schema.field(c).type.to_pandas_dtype() if schema is not None else float
+        kind = schema.field(c).type if schema is not None else pa.float64()
+        dtype = np.int16 if pa.types.is_dictionary(kind) else kind.to_pandas_dtype()
         out[c] = np.empty(sum(sizes), dtype=dtype)
     start = 0
     for path, size in zip(paths, sizes):
         table = pq.read_table(path, columns=list(columns))
         for c in columns:
-            out[c][start:start + size] = table.column(c).to_numpy(zero_copy_only=False)
+            out[c][start:start + size] = _numpy(table.column(c), categories.get(c))
         start += size
         del table
     return out

@@ -3,6 +3,7 @@ rule aggregate:
     input:
         scenario=scenario_json,
         shards=shard_files,
+        merge=merged_summaries,
     output:
         tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
         summary="results/{scenario}/summary.json",
@@ -18,7 +19,7 @@ rule aggregate:
         tables=tables_folder,
     shell:
         "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
-        "--summary {output.summary:q} --remove-stale > {log:q} 2>&1"
+        "--summary {output.summary:q} --merge {input.merge:q} --remove-stale > {log:q} 2>&1"
 
 
 rule compare:

@@ -10,7 +10,15 @@ from pathlib import Path
 import boomrisk
 from boomrisk.envelope import fig20_path
 from boomrisk.io import atomic_path
-from boomrisk.layout import FIGURES, TABLES, shard_file
+from boomrisk.layout import (
+    BREAKAGE_FIGURES,
+    BREAKAGE_TABLES,
+    CAMPAIGN_TABLES,
+    FIGURES,
+    TABLES,
+    shard_file,
+    study_figures,
+)
 from boomrisk.scenario import ScenarioError, load_scenario, schema_path
 from snakemake.utils import validate
 
@@ -70,6 +78,14 @@ def shard_files(wildcards):
     return study_shards(wildcards.scenario)
 
 
+def merged_summaries(wildcards):
+    """The breakage and campaign steps' summaries that join summary.json (none without glass)."""
+    scenario = SCENARIOS[wildcards.scenario][1]
+    steps = ["breakage"] if scenario.breakage else []
+    steps += ["campaign"] if scenario.config.get("campaigns") else []
+    return [f"results/{wildcards.scenario}/steps/{step}.json" for step in steps]
+
+
 def tables_folder(wildcards, output):
     return str(Path(output.tables[0]).parent)
 
@@ -93,7 +109,10 @@ def final_targets():
     for name in SCENARIOS:
         targets += study_shards(name)
         targets.append(f"results/{name}/summary.json")
-        targets += [f"results/{name}/figures/{fig}.png" for fig in STUDY_FIGURES]
+        targets += [
+            f"results/{name}/figures/{fig}.png"
+            for fig in study_figures(SCENARIOS[name][1])
+        ]
     if len(SCENARIOS) > 1:
         targets.append("results/comparison/comparison.png")
     if config.get("paper", False):
