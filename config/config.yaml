@@ -7,4 +7,7 @@ scenarios:
   - config/scenarios/repeated-booms.yaml
   - config/scenarios/treated-windows.yaml
   - config/scenarios/spectrum-study.yaml
+  - config/scenarios/residential-breakage.yaml  # breakage: P_b per boom, fragility, campaign
+  - config/scenarios/okc-1964.yaml             # field comparison: Oklahoma City 1964
+  - config/scenarios/uk-1967.yaml              # field comparison: UK 1967
 paper: true          # also reproduce the paper (results/paper/)

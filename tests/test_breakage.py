@@ -231,7 +231,7 @@ BAD = [
     (("glass", "panes", 0, "strength"), {"model": "weibull"}, "the weibull model needs load_resistance_pa"),
     (("glass", "panes", 0, "strength"), {"model": "plate", "median_pa": 1.0}, "not a parameter of the plate model"),
     (("glass", "prestressed", "share"), 1.5, "prestressed.share = 1.5: must be at most 1"),
-    (("glass", "load_duration"), "equivalent", "'equivalent'"),
+    (("glass", "load_duration"), "sometimes", "load_duration = 'sometimes'"),
     (("boom", "overpressure_pa"), 100.0, "give boom.overpressure_pa or boom.overpressure_psf, not both"),
     (("boom", "overpressure_psf"), {"dist": "norm", "loc": 1.0, "scale": 1.0}, "boom.overpressure_psf: norm takes"),
     (("campaigns", 0, "regions", 0, "phases", 0, "booms"), 0, "booms = 0: must be at least 1"),
@@ -266,4 +266,38 @@ def test_glass_and_overpressure_come_together(breakage_config, change, message):
     if "glass" not in config:
         config.pop("campaigns")
     with pytest.raises(ScenarioError, match=message):
+        validate_config(config)
+
+
+@pytest.mark.parametrize("kw,nu", [(dict(s=1.8, r=0.05, damping=0.02), 1.5), (dict(s=2.0, damping=0.01), 0.45),
+                                   (dict(s=2.2, r=0.1, u=0.1, delay=1.5, amp=0.7, damping=0.05), 3.0)])
+def test_equivalent_duration_against_a_dense_trapezoid(kw, nu):
+    # t_eq = int (|X| / X_max)^16 dt: the kernel (Gauss-Legendre, pruned pieces, exact geometric free decay)
+    # against the trapezoid rule on 4000 points per period of the exact history, run until the free
+    # decay has fallen below 1e-13 of its start. Tolerance 1e-6 relative (measured: 5e-12 to 3e-10).
+    import boomrisk as br
+    from boomrisk.response import equivalent_duration
+    from boomrisk.signatures import n_wave
+
+    sig = n_wave(**{k: v for k, v in kw.items() if k != "damping"})
+    period = 2 * np.pi / (2 * np.pi * nu / (1 + kw.get("r", 0.0)))
+    decay = 30.0 / (16 * kw["damping"] * 2 * np.pi / period)  # 16 alpha t = 30
+    t = np.linspace(sig.times[0], sig.end_time + decay, int((sig.end_time + decay) / period * 4000))
+    x = br.response_history(sig, nu, kw["damping"], t)
+    reference = np.trapezoid((np.abs(x) / br.dmf(nu, **kw).total) ** 16, t)
+    assert equivalent_duration(nu, **kw) == pytest.approx(reference, rel=1e-6)
+    with pytest.raises(Exception, match="infinite"):
+        equivalent_duration(nu, **{**kw, "damping": 0.0})
+
+
+def test_equivalent_load_duration_in_a_study(tmp_path, breakage_config):
+    config = copy.deepcopy(breakage_config)
+    config["glass"]["load_duration"] = "equivalent"
+    scenario = validate_config(config)
+    simulate_shard(scenario, 0, tmp_path / "s.parquet")
+    rows = pd.read_parquet(tmp_path / "s.parquet")
+    assert np.all(rows["load_duration_s"] > 0) and np.all(rows["load_duration_s"] < rows["positive_duration_s"] * 10)
+    assert rows["load_duration_s"].median() < rows["positive_duration_s"].median()  # shorter than tau', as stated
+    config["window"]["damping"] = {"dist": "uniform", "loc": 0.0, "scale": 0.05}
+    with pytest.raises(ScenarioError, match="needs window.damping >= 0.001"):
         validate_config(config)

@@ -348,7 +348,7 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
 
 def breakage_aggregates(scenario: Scenario, shard_paths):
     """P_b per boom (conditional and plain), fragility curves and the breakage table; their summary entries."""
-    from boomrisk.fragility import breakage_table, fragility_table, mean_estimate
+    from boomrisk.fragility import COVERAGE_NOTE, breakage_table, fragility_table, mean_estimate
 
     analysis = scenario.analysis
     names = ["p_break", "broken", "dmf", "overpressure_pa", "load_duration_s", "pane_class", "nu", "peaked",
@@ -356,6 +356,7 @@ def breakage_aggregates(scenario: Scenario, shard_paths):
     data = read_columns(check_shards(scenario, shard_paths), names,
                         categories={"pane_class": [p.name for p in scenario.panes]})
     conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"])
+    conditional["coverage"] = COVERAGE_NOTE[scenario.design]
     k = int(np.count_nonzero(data["broken"]))
     n = int(data["broken"].size)
     low, high = binomial_interval(k, n, analysis["confidence"], analysis["interval"])

@@ -102,6 +102,7 @@ def nested_design(scenario: Scenario) -> NestedDesign:
     result = dmf(nu, **{k: out[k] for k in ("s", "r", "u", "h", "delay", "amp")},
                  damping=np.broadcast_to(out["damping"][:, None], nu.shape))
     out["dmf"] = result.total
+    out["nu"] = nu
     return out
 
 
@@ -145,6 +146,8 @@ def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
     label = order // b
     log_product = np.zeros((panes, phases * b))
     for k, n in enumerate(booms):
+        if n == 0:
+            continue
         count = np.cumsum(label == k, axis=1)  # loads of phase k at or below v_i
         with np.errstate(divide="ignore"):
             log_product += n * np.log(count / b)
@@ -156,11 +159,10 @@ def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
 
 def _campaign_loads(scenario, design, campaign, region, pane_index, scale=None):
     """Duration-normalised loads (panes of one class, phases, B), and the phases' boom counts."""
-    setting = scenario.config["glass"]["load_duration"]
     pane = scenario.panes[pane_index]
     rows = design["pane_class"] == pane_index
     dmf = design["dmf"][rows]
-    duration = design["positive_duration_s"][rows] if setting == "positive_phase" else float(setting)
+    duration = _durations(scenario, design, pane)[rows]
     gain = (duration / pane.reference_s) ** (1.0 / pane.duration_exponent)
     booms = [phase["booms"] for phase in region["phases"]]
     fatigue = float(sum(booms)) ** (1.0 / pane.duration_exponent) if campaign.get("fatigue", False) else 1.0
@@ -169,8 +171,26 @@ def _campaign_loads(scenario, design, campaign, region, pane_index, scale=None):
     return loads, booms, rows
 
 
-def _region_probabilities(scenario, design, campaign, region, booms_override=None):
-    """Per pane of the design: P_j (nested), and per class the pooled and independent values."""
+def _durations(scenario, design, pane):
+    """Load durations (s) of the design's pane-boom pairs for a class's duration exponent (cached in ``design``)."""
+    from boomrisk.shards import load_durations
+
+    setting = scenario.config["glass"]["load_duration"]
+    key = ("duration", setting, pane.duration_exponent if setting == "equivalent" else None)
+    if key not in design:
+        m, b = design["dmf"].shape
+        columns = {k: design[k] for k in ("s", "r", "u", "h", "delay", "amp", "positive_duration_s", "dmf")}
+        columns["damping"] = np.broadcast_to(design["damping"][:, None], (m, b))
+        columns["nu"] = design["nu"]
+        columns["pane_class"] = np.zeros((m, b), dtype=int)
+        one_class = copy.copy(scenario)
+        object.__setattr__(one_class, "panes", (pane,))
+        design[key] = load_durations(one_class, columns)
+    return design[key]
+
+
+def _region_probabilities(scenario, design, campaign, region, booms_override=None, bounds=True):
+    """Per pane of the design: P_j (nested), and per class (if ``bounds``) the pooled and independent values."""
     prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
     share, factor = prestressed["share"], prestressed["strength_factor"]
     per_pane = np.zeros(design["pane_class"].size)
@@ -182,6 +202,8 @@ def _region_probabilities(scenario, design, campaign, region, booms_override=Non
         booms = booms_override if booms_override is not None else booms
         cdf = lambda v, pane=pane: _log_cdf_mixture(v, pane, share, factor)  # noqa: E731
         per_pane[rows] = pane_campaign_probability(loads, booms, cdf)
+        if not bounds:
+            continue
         every = loads.transpose(1, 0, 2).reshape(1, loads.shape[1], -1)
         pooled[pane.name] = float(pane_campaign_probability(every, booms, cdf)[0])
         per_boom = np.exp(cdf(loads)).mean(axis=(0, 2))
@@ -212,7 +234,7 @@ def _poisson_interval(means, confidence):
     return quantile(alpha), quantile(1.0 - alpha)
 
 
-def campaign_table(scenario: Scenario, design: NestedDesign | None = None) -> tuple[pd.DataFrame, dict]:
+def campaign_table(scenario: Scenario, design: NestedDesign | None = None, bounds=True) -> tuple[pd.DataFrame, dict]:
     """Every campaign's regions: P(break at least once) per class and mix, its bounds, expected broken panes.
 
     Returns the table (one row per campaign, region and pane class or "all") and a summary
@@ -230,7 +252,7 @@ def campaign_table(scenario: Scenario, design: NestedDesign | None = None) -> tu
         expected_total = 0.0
         boot_total = np.zeros(n_boot)
         for region in campaign["regions"]:
-            per_pane, pooled, independent = _region_probabilities(scenario, design, campaign, region)
+            per_pane, pooled, independent = _region_probabilities(scenario, design, campaign, region, bounds=bounds)
             by_class = {p.name: float(per_pane[classes == k].mean()) if (classes == k).any() else 0.0
                         for k, p in enumerate(scenario.panes)}
             mix = _mix(scenario, by_class)
@@ -265,7 +287,7 @@ def campaign_table(scenario: Scenario, design: NestedDesign | None = None) -> tu
     return pd.DataFrame(rows), summary
 
 
-def campaign_curve(scenario: Scenario, design: NestedDesign, points=25) -> pd.DataFrame:
+def campaign_curve(scenario: Scenario, design: NestedDesign, points=16) -> pd.DataFrame:
     """Expected broken panes against the number of booms N, each phase scaled in proportion (N = 1 to its total)."""
     rows = []
     for campaign in scenario.config.get("campaigns", []):
@@ -275,8 +297,11 @@ def campaign_curve(scenario: Scenario, design: NestedDesign, points=25) -> pd.Da
             for region in campaign["regions"]:
                 counts = [phase["booms"] for phase in region["phases"]]
                 scale = n / max(total, 1)
-                booms = [max(1, int(round(c * scale))) for c in counts]
-                per_pane, _, _ = _region_probabilities(scenario, design, campaign, region, booms_override=booms)
+                booms = [int(round(c * scale)) for c in counts]
+                if sum(booms) == 0:
+                    booms[int(np.argmax(counts))] = 1
+                per_pane, _, _ = _region_probabilities(scenario, design, campaign, region, booms_override=booms,
+                                                       bounds=False)
                 classes = design["pane_class"]
                 by_class = {p.name: float(per_pane[classes == k].mean()) if (classes == k).any() else 0.0
                             for k, p in enumerate(scenario.panes)}
@@ -291,17 +316,19 @@ def _variant(config, change):
     return config
 
 
-def one_at_a_time(scenario: Scenario) -> pd.DataFrame:
+def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.DataFrame:
     """Expected broken panes of each campaign as each uncertain assumption moves over a stated range.
 
     The assumptions and ranges: panes per region x0.5 and x2; the overpressure spread (sigma of a
     log-normal ``s``) -0.1 and +0.1; the pre-stressed share x0.5 and x2 and its strength factor
     x0.75 and x1.25 (capped at 1); the Weibull shape 5 and 9 (7 is the GFPM's m; NCSEA's COV
-    0.22 is about 5.2); the load duration 0.007 s (about 0.1 / f for a 15 Hz pane, the
-    static-fatigue-equivalent scale of breakage.md 2.2) instead of the positive phase.
+    0.22 is about 5.2); the load duration: the static-fatigue-equivalent duration of the response
+    instead of the positive phase (or the reverse). One nested design serves every variant, since
+    none changes a pane's or a boom's inputs (the spread re-draws p from the same uniforms).
     """
     base_config = {k: v for k, v in scenario.config.items()}
-    baseline, _ = campaign_table(scenario)
+    design = nested_design(scenario) if design is None else design  # one design serves every variant
+    baseline, _ = campaign_table(scenario, design, bounds=False)
     base = baseline[baseline["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
     variants = []
 
@@ -318,8 +345,14 @@ def one_at_a_time(scenario: Scenario) -> pd.DataFrame:
         key = pressure.field.split(".")[1]
         for delta in (-0.1, 0.1):
             def change(c, delta=delta):
-                c["boom"][key]["s"] = max(0.01, c["boom"][key]["s"] + delta)
-            variants.append(("overpressure spread (sigma_ln)", f"{pressure.spec['s'] + delta:+.2f}".lstrip("+"), change))
+                # the study's overpressure and every phase's own log-normal one
+                specs = [c["boom"][key]] + [phase[k] for campaign in c.get("campaigns", [])
+                                            for region in campaign["regions"] for phase in region["phases"]
+                                            for k in ("overpressure_pa", "overpressure_psf")
+                                            if isinstance(phase.get(k), dict) and phase[k].get("dist") == "lognorm"]
+                for spec in specs:
+                    spec["s"] = max(0.01, spec["s"] + delta)
+            variants.append(("overpressure spread (sigma_ln)", f"{delta:+.1f}", change))
     if "prestressed" in scenario.config["glass"]:
         for factor in (0.5, 2.0):
             def change(c, factor=factor):
@@ -336,11 +369,14 @@ def one_at_a_time(scenario: Scenario) -> pd.DataFrame:
                 if pane["strength"]["model"] in ("weibull", "plate"):
                     pane["strength"]["shape"] = shape
         variants.append(("Weibull shape", f"{shape:g}", change))
-    variants.append(("load duration", "0.007 s", lambda c: c["glass"].__setitem__("load_duration", 0.007)))
+    alternative = "equivalent" if scenario.config["glass"]["load_duration"] != "equivalent" else "positive_phase"
+    if alternative != "equivalent" or scenario.parameters["window.damping"].attainable()[0] >= 1e-3:
+        variants.append(("load duration", alternative,
+                         lambda c: c["glass"].__setitem__("load_duration", alternative)))
     rows = []
     for assumption, value, change in variants:
         variant = validate_config(_variant(base_config, change), scenario.source)
-        table, _ = campaign_table(variant)
+        table, _ = campaign_table(variant, design, bounds=False)
         moved = table[table["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
         for name in base.index:
             rows.append({"campaign": name, "assumption": assumption, "value": value,
@@ -359,7 +395,7 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path, figure_path=No
     design = nested_design(scenario)
     table, summary = campaign_table(scenario, design)
     tables = {"campaign": table, "campaign_curve": campaign_curve(scenario, design),
-              "one_at_a_time": one_at_a_time(scenario)}
+              "one_at_a_time": one_at_a_time(scenario, design)}
     meta = provenance(scenario)
     for name, frame in tables.items():
         write_parquet(pa.Table.from_pandas(frame, preserve_index=False).replace_schema_metadata({}),

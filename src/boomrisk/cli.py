@@ -290,9 +290,23 @@ def _cmd_compare(args):
         for key, fields in COMPARED.items():
             row.update({f"{key}_{k}": s[key][k] for k in fields or ()})
         rows.append(row)
+    field = []
+    for s in summaries:
+        for name, c in s.get("campaigns", {}).items():
+            for label, count in c.get("observed", {}).get("counts", {}).items():
+                field.append({"scenario": s["scenario"], "campaign": name, "expected_broken_panes": c["expected_broken"],
+                              "ci_low": c["ci_low"], "ci_high": c["ci_high"], "interval": c["interval"],
+                              "prediction_low": c["prediction_low"], "prediction_high": c["prediction_high"],
+                              "stated": label, "stated_count": count,
+                              "stated_over_model": count / c["expected_broken"] if c["expected_broken"] > 0 else None,
+                              "source": c["observed"].get("source", ""), "caveat": c["observed"].get("caveat", "")})
     with all_or_nothing():
         write_table(pd.DataFrame(rows), args.table)
         plot_comparison(summaries, args.figure)
+        if args.field:
+            columns = ["scenario", "campaign", "expected_broken_panes", "ci_low", "ci_high", "interval", "prediction_low",
+                       "prediction_high", "stated", "stated_count", "stated_over_model", "source", "caveat"]
+            write_table(pd.DataFrame(field, columns=columns), args.field)
 
 
 def _cmd_envelope(args):
@@ -399,6 +413,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("summaries", nargs="+")
     p.add_argument("--table", required=True)
     p.add_argument("--figure", required=True)
+    p.add_argument("--field", help="also write the field comparison (campaigns with stated counts) to this table")
     p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("envelope", help="regenerate the Figure 20 reconstruction, or check an envelope file")

@@ -33,6 +33,10 @@ from boomrisk.glass import PSF
 __all__ = ["mean_estimate", "fragility_grid", "fragility_table", "breakage_table", "MEAN_METHOD"]
 
 MEAN_METHOD = "normal interval on the mean of p_break (conditional Monte Carlo)"
+#: What the interval's coverage is for each design (said beside every such estimate).
+COVERAGE_NOTE = {"random": "near-nominal for independent samples",
+                 "lhs": "usually conservative for a Latin hypercube design",
+                 "sobol": "usually conservative for a scrambled Sobol design (not guaranteed)"}
 
 
 def _z(confidence):

@@ -192,7 +192,7 @@ def plot_fragility(table, summary, title, path):
             ax.fill_between(part["overpressure_psf"][positive], low[positive], part["ci_high"][positive],
                             color=style["color"], alpha=0.15, lw=0)
         median = summary["overpressure_median_pa"] / 47.880
-        ax.axvline(median, color="C3", ls=":", lw=1, label=f"scenario median {median:.2g} psf")
+        ax.axvline(median, color="0.4", ls=":", lw=1, label=f"scenario median {median:.2g} psf")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("overpressure x [psf]")

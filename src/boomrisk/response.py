@@ -39,7 +39,7 @@ from numba import njit, prange
 from boomrisk._validation import PARAMETER_RANGES, ParameterError, check_parameter, check_range
 from boomrisk.signatures import MAX_SEGMENTS, Signature, nwave_segments
 
-__all__ = ["DMF", "dmf", "dmf_signature", "response_history", "PARAMETER_RANGES", "CHUNK"]
+__all__ = ["DMF", "dmf", "dmf_signature", "response_history", "equivalent_duration", "PARAMETER_RANGES", "CHUNK"]
 
 #: Cases handed to the compiled kernel per call; bounds the memory of broadcasting.
 CHUNK = 1 << 18
@@ -786,3 +786,148 @@ def response_history(signature: Signature, nu: float, damping: float, times) -> 
     result = np.empty_like(out)
     result[order] = out
     return result.reshape(times.shape)
+
+
+# Gauss-Legendre nodes and weights on [0, 1] (8 points): exact for polynomials of degree 15.
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+_GL_X = 0.5 * (_GL_X + 1.0)
+_GL_W = 0.5 * _GL_W
+#: Sub-intervals per damped period of the static-fatigue integral.
+_EQ_PIECES = 8
+#: Sub-intervals whose bound on |X| / X_max is below this are skipped: they add under
+#: 0.3^n (4e-9 at n = 16) of their length, against t_eq of order 0.05 periods.
+_EQ_SKIP = 0.3
+
+
+@njit(cache=True)
+def _merged_segments(seg_t, seg_p, seg_b, n1, delay, amp, out_t, out_a, out_b):
+    """Start, value and slope of the segments of a load plus its delayed copy (spec 2.4); returns their count."""
+    two = not (math.isnan(delay) or amp == 0.0)
+    m = 0
+    i = 0
+    j = -1
+    t_cur = seg_t[0]
+    while True:
+        next_1 = seg_t[i + 1] if i + 1 < n1 else np.inf
+        next_2 = seg_t[j + 1] + delay if two and j + 1 < n1 else np.inf
+        t_next = min(next_1, next_2)
+        if t_next == np.inf:
+            break
+        value = seg_p[i] + seg_b[i] * (t_cur - seg_t[i])
+        slope = seg_b[i]
+        if j >= 0:
+            value += amp * (seg_p[j] + seg_b[j] * (t_cur - (seg_t[j] + delay)))
+            slope += amp * seg_b[j]
+        if t_next > t_cur:
+            out_t[m], out_a[m], out_b[m] = t_cur, value, slope
+            m += 1
+        if next_1 == t_next:
+            i += 1
+        if next_2 == t_next:
+            j += 1
+        t_cur = t_next
+    out_t[m] = t_cur
+    return m
+
+
+@njit(cache=True, inline="always")
+def _power_integral(x0, v0, a, b, t0, length, om, omd, alpha, xmax, exponent):
+    """Integral of (|X| / xmax)^n over [t0, t0 + length] of a segment, by 8-point Gauss-Legendre."""
+    total = 0.0
+    for g in range(8):
+        x = _state_at(x0, v0, a, b, t0 + _GL_X[g] * length, om, omd, alpha)[0]
+        total += _GL_W[g] * (abs(x) / xmax) ** exponent
+    return total * length
+
+
+@njit(cache=True)
+def _equivalent_one(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, xmax, exponent, mt, ma, mb):
+    sin_b = math.sqrt(1.0 - damping * damping)
+    om = omd / sin_b
+    alpha = damping * om
+    m = _merged_segments(seg_t, seg_p, seg_b, n1, delay, amp, mt, ma, mb)
+    piece = 2.0 * math.pi / omd / _EQ_PIECES
+    x, v = 0.0, 0.0
+    total = 0.0
+    for k in range(m):
+        a, b, L = ma[k], mb[k], mt[k + 1] - mt[k]
+        q, C, D = _coefficients(x, v, a, b, om, omd, alpha)
+        R = math.hypot(C, D)
+        count = max(1, int(math.ceil(L / piece)))
+        h = L / count
+        for p in range(count):
+            t0 = p * h
+            # |X| <= |q + b t| + R e^(-alpha t), convex in t: its larger end value bounds the piece.
+            bound = max(abs(q + b * t0) + R * math.exp(-alpha * t0), abs(q + b * (t0 + h)) + R * math.exp(-alpha * (t0 + h)))
+            if R <= _STEEP and bound < _EQ_SKIP * xmax:
+                continue
+            total += _power_integral(x, v, a, b, t0, h, om, omd, alpha, xmax, exponent)
+        x, v = _state_at(x, v, a, b, L, om, omd, alpha)
+    # Free motion: X(t + T_d) = e^(-alpha T_d) X(t) exactly, so the rest is one period's integral
+    # summed as a geometric series.
+    period = 2.0 * math.pi / omd
+    one = 0.0
+    for p in range(_EQ_PIECES):
+        one += _power_integral(x, v, 0.0, 0.0, p * piece, piece, om, omd, alpha, xmax, exponent)
+    return total + one / (-math.expm1(-exponent * alpha * period))
+
+
+@njit(parallel=True, cache=True)
+def _equivalent_kernel(nu, s, r, u, h, delay, amp, damping, xmax, exponent, out):
+    n = out.size
+    block = 256
+    for blk in prange((n + block - 1) // block):
+        seg_t = np.empty(MAX_SEGMENTS)
+        seg_p = np.empty(MAX_SEGMENTS)
+        seg_b = np.empty(MAX_SEGMENTS)
+        mt = np.empty(_MAX_MERGED + 1)
+        ma = np.empty(_MAX_MERGED)
+        mb = np.empty(_MAX_MERGED)
+        for k in range(blk * block, min(n, (blk + 1) * block)):
+            rk = _pick(r, k)
+            n_seg = nwave_segments(_pick(s, k), rk, _pick(u, k), _pick(h, k), seg_t, seg_p, seg_b)
+            omd = 2.0 * math.pi * _pick(nu, k) / (1.0 + rk)
+            out[k] = _equivalent_one(seg_t, seg_p, seg_b, n_seg, _pick(delay, k), _pick(amp, k), omd,
+                                     _pick(damping, k), _pick(xmax, k), _pick(exponent, k), mt, ma, mb)
+
+
+def equivalent_duration(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.02, exponent=16.0,
+                        dmf_total=None):
+    """Static-fatigue-equivalent duration t_eq = integral of (|X(t)| / X_max)^n dt over the response, in tau.
+
+    The duration of a constant load at the response's peak that does the same static-fatigue
+    damage (breakage.md 2.2): with strength scaling as t^(-1/n), a load history X(t) acts like
+    its peak held for t_eq. X is the exact response of :func:`dmf` (spec 7), X_max its DMF.
+
+    Accuracy: 8-point Gauss-Legendre on eight pieces per damped period (pieces whose bound on
+    |X| is below 0.3 X_max skipped); the free decay exactly, as a geometric series over periods
+    (so damping must be > 0: undamped, t_eq is infinite). Against a dense trapezoid rule on the
+    exact history the relative error is below 1e-6 (tests/test_breakage.py). Multiply by
+    tau = tau' / (1 + r) for seconds.
+
+    Parameters
+    ----------
+    nu, s, r, u, h, delay, amp, damping : array_like
+        As for :func:`dmf`; damping > 0.
+    exponent : array_like
+        The static-fatigue exponent n (16 for annealed glass). [-]
+    dmf_total : array_like, optional
+        The DMF of the same cases, if already computed.
+    """
+    params = {"nu": nu, "s": s, "r": r, "u": u, "h": h, "delay": delay, "amp": amp, "damping": damping}
+    arrays = {name: check_parameter(name, value) for name, value in params.items()}
+    if np.any(arrays["damping"] <= 0):
+        raise ParameterError("damping = 0: the static-fatigue-equivalent duration of undamped motion is infinite; "
+                             "give damping > 0")
+    arrays["exponent"] = check_range("exponent", exponent, 0.0, low_open=True)
+    if dmf_total is None:
+        dmf_total = dmf(nu, s=s, r=r, u=u, h=h, delay=delay, amp=amp, damping=damping).total
+    arrays["xmax"] = np.asarray(dmf_total, dtype=float)
+    shape = _broadcast_shape(arrays)
+    n = int(np.prod(shape))
+    out = np.empty(n)
+    order = ("nu", "s", "r", "u", "h", "delay", "amp", "damping", "xmax", "exponent")
+    for lo in range(0, n, CHUNK):
+        hi = min(n, lo + CHUNK)
+        _equivalent_kernel(*[_flat_chunk(arrays[k], shape, lo, hi) for k in order], out[lo:hi])
+    return out.reshape(shape) if shape else out[0]

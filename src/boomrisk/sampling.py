@@ -118,7 +118,13 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
         engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 3))))
         if lo:
             engine.fast_forward(lo)
-        u = engine.random(hi - lo)
+        import warnings
+
+        with warnings.catch_warnings():
+            # A shard takes rows [lo, hi) of the whole design, whose size is a power of two; scipy
+            # warns about the part's size, which does not matter for the whole.
+            warnings.filterwarnings("ignore", message="The balance properties of Sobol")
+            u = engine.random(hi - lo)
     else:
         raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
     return np.clip(u, _EPS, 1.0 - _EPS)

@@ -489,6 +489,10 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
         raise ScenarioError(f"{source}: shards = {config['shards']} exceeds samples = {config['samples']}")
     if not spectrum:
         _check_nu_range(parameters, panes, source)
+    if panes and config["glass"]["load_duration"] == "equivalent" and not parameters["window.damping"].attainable()[0] >= 1e-3:
+        raise ScenarioError(f"{source}: glass.load_duration = 'equivalent' needs window.damping >= 0.001 everywhere "
+                            f"(the static-fatigue-equivalent duration of undamped ringing is infinite, and below "
+                            f"0.001 the free decay outlasts any boom's period by far); bound the damping")
     try:
         load_envelope(config["envelope"])
         envelope_sha256 = hashlib.sha256(Path(config["envelope"]).read_bytes()).hexdigest()
@@ -547,9 +551,6 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
         except ValueError as exc:
             raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {exc}") from None
     config["glass"] = {"load_duration": "positive_phase", **glass_section}
-    if config["glass"]["load_duration"] == "equivalent":
-        raise ScenarioError(f"{source}: glass.load_duration = 'equivalent' (the static-fatigue-equivalent duration "
-                            f"of the response) is not available yet; use positive_phase or a duration in seconds")
     config["analysis"] = {**{k: copy.deepcopy(v) for k, v in BREAKAGE_ANALYSIS.items()}, **config["analysis"]}
     analysis = config["analysis"]
     analysis["fragility"] = {**BREAKAGE_ANALYSIS["fragility"], **analysis["fragility"]}

@@ -185,13 +185,28 @@ def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
     return columns
 
 
+def load_durations(scenario: Scenario, columns: dict) -> np.ndarray:
+    """t of the strength's duration scaling per sample, s: tau', a constant, or the static-fatigue-equivalent
+    duration of the exact response (:func:`boomrisk.response.equivalent_duration`, with each class's n)."""
+    setting = scenario.config["glass"]["load_duration"]
+    if setting == "positive_phase":
+        return np.asarray(columns["positive_duration_s"], dtype=float)
+    if setting != "equivalent":
+        return np.full(np.shape(columns["dmf"]), float(setting))
+    from boomrisk.response import equivalent_duration
+
+    exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
+    t_eq = equivalent_duration(columns["nu"], **{k: columns[k] for k in ("s", "r", "u", "h", "delay", "amp", "damping")},
+                               exponent=exponent, dmf_total=columns["dmf"])
+    return t_eq * columns["positive_duration_s"] / (1.0 + columns["r"])
+
+
 def breakage_columns(scenario: Scenario, columns: dict) -> dict:
     """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3)."""
     from boomrisk.breakage import break_probability, normalised_load
 
     load = columns["overpressure_pa"] * columns["dmf"]
-    setting = scenario.config["glass"]["load_duration"]
-    duration = columns["positive_duration_s"] if setting == "positive_phase" else np.full(load.shape, float(setting))
+    duration = load_durations(scenario, columns)
     prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
     log_p = np.empty(load.shape)
     normal = np.empty(load.shape)

@@ -33,7 +33,13 @@ rule compare:
             caption="../report/comparison.rst",
             category="Scenario comparison",
         ),
+        field=report(
+            "results/comparison/field_comparison.csv",
+            caption="../report/field_comparison.rst",
+            category="Field comparison",
+        ),
     log:
         "logs/comparison.log",
     shell:
-        "boomrisk compare {input:q} --table {output.table:q} --figure {output.figure:q} > {log:q} 2>&1"
+        "boomrisk compare {input:q} --table {output.table:q} --figure {output.figure:q} "
+        "--field {output.field:q} > {log:q} 2>&1"
