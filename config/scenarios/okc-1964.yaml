@@ -40,6 +40,7 @@ glass:
   prestressed: {share: 0.01, strength_factor: 0.3}
 campaigns:
   - name: okc-1964
+    one_at_a_time: true
     description: 1,253 booms over Oklahoma City in two phases (stated); 6 million panes (assumed)
     regions:
       - name: oklahoma-city

@@ -38,6 +38,7 @@ glass:
   prestressed: {share: 0.01, strength_factor: 0.3}
 campaigns:
   - name: uk-1967
+    one_at_a_time: true
     description: 11 booms over three regions (stated); 8 panes per person (assumed)
     regions:
       - {name: dorset, panes: 2000000, phases: [{booms: 2}]}          # 250,000 people [stated] x 8

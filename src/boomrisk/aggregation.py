@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from boomrisk.layout import TABLES
+from boomrisk.layout import BREAKAGE_TABLES, TABLES
 from boomrisk.sampling import COLUMNS, design_dimensions
 from boomrisk.scenario import Scenario
 from boomrisk.shards import check_shards, read_columns
@@ -424,15 +424,11 @@ def write_breakage(scenario: Scenario, shard_paths, tables_dir, summary_path) ->
     return entries
 
 
-def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, merge=()) -> dict:
+def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, breakage=False) -> dict:
     """Compute the aggregates and write them (Parquet tables, summary JSON), with provenance.
 
-    ``merge``: summaries of the breakage and campaign steps (paths) whose entries join summary.json;
-    each must carry this scenario's hash.
+    ``breakage``: also the breakage tables and entries (:func:`breakage_aggregates`), in the same process.
     """
-    import json
-
-    from boomrisk.io import InputError
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet
@@ -440,16 +436,12 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
 
     result = aggregate(scenario, shard_paths)
     meta = provenance(scenario)
-    for path in merge:
-        try:
-            extra = json.loads(open(path).read())
-        except (OSError, ValueError) as exc:
-            raise InputError(f"{path}: cannot read ({exc})") from None
-        if extra.pop("provenance", {}).get("scenario_sha256") != scenario.sha256():
-            raise InputError(f"{path}: written for another study (scenario hash differs); run it again")
-        result["summary"]["warnings"] += extra.pop("warnings", [])
-        result["summary"].update(extra)
-    for name in TABLES:
+    if breakage:
+        tables, entries = breakage_aggregates(scenario, shard_paths)
+        result["tables"].update(tables)
+        result["summary"]["warnings"] += entries.pop("warnings")
+        result["summary"].update(entries)
+    for name in TABLES + (tuple(BREAKAGE_TABLES) if breakage else ()):
         table = pa.Table.from_pandas(result["tables"][name], preserve_index=False)
         write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet", meta)
     summary = {**result["summary"], "provenance": meta}

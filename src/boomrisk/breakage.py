@@ -23,10 +23,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit, prange
 
 from boomrisk import glass
 
-__all__ = ["PaneClass", "pane_class", "normalised_load", "log_strength_cdf", "break_probability"]
+__all__ = ["PaneClass", "pane_class", "normalised_load", "log_strength_cdf", "break_probability",
+           "sample_break_probability"]
 
 
 @dataclass(frozen=True)
@@ -126,6 +128,70 @@ def log_strength_cdf(normalised_pa, pane: PaneClass):
     if pane.model == "weibull":
         return glass.weibull_log_cdf(normalised_pa, pane.scale_pa, pane.shape)
     return glass.lognormal_log_cdf(normalised_pa, pane.scale_pa, pane.shape)
+
+
+@njit(parallel=True, cache=True)
+def _weibull_break(load, duration, index, reference, exponent, scale, shape, share, factor, log_p, normal, weak):
+    """The Weibull path of :func:`sample_break_probability`, compiled: one pass over all classes.
+
+    ln z = beta (ln L + ln(t / t_ref) / n - ln q0) with the sample's class parameters;
+    F = -expm1(-z), exact for tiny z; its log is ln F, or ln z where F underflows. The
+    pre-stressed part has ln z - beta ln c. Rows whose class is not Weibull (scale NaN) are left.
+    """
+    for i in prange(load.size):
+        k = index[i]
+        if math.isnan(scale[k]):
+            continue
+        if load[i] <= 0.0:
+            log_p[i], normal[i], weak[i] = -np.inf, 0.0, 0.0
+            continue
+        log_z = shape[k] * (math.log(load[i]) + math.log(duration[i] / reference[k]) / exponent[k]
+                            - math.log(scale[k]))
+        f = -math.expm1(-math.exp(min(log_z, 700.0)))
+        log_f = math.log(f) if f > 1e-300 else log_z
+        normal[i] = f
+        if share <= 0.0:
+            weak[i] = 0.0
+            log_p[i] = log_f
+            continue
+        log_zw = log_z - shape[k] * math.log(factor)
+        fw = -math.expm1(-math.exp(min(log_zw, 700.0)))
+        weak[i] = fw
+        p = (1.0 - share) * f + share * fw
+        if p > 1e-300:
+            log_p[i] = math.log(p)
+        else:
+            log_fw = math.log(fw) if fw > 1e-300 else log_zw
+            a = math.log1p(-share) + log_f if share < 1.0 else -np.inf
+            b = math.log(share) + log_fw
+            top = max(a, b)
+            log_p[i] = top + math.log(math.exp(a - top) + math.exp(b - top))
+
+
+def sample_break_probability(load_pa, duration_s, index, panes, prestressed_share=0.0, strength_factor=1.0):
+    """(ln p_break, F_R(L*), F_R(L* / c)) for loads L (Pa) of durations t (s) on panes of classes ``index``.
+
+    The same numbers as :func:`break_probability` of :func:`normalised_load` per class, in one
+    pass for the Weibull classes (compiled); the parts are probabilities (they may underflow to
+    0; the log does not).
+    """
+    load = np.ascontiguousarray(load_pa, dtype=float).ravel()
+    duration = np.ascontiguousarray(np.broadcast_to(np.asarray(duration_s, dtype=float), np.shape(load_pa))).ravel()
+    index = np.ascontiguousarray(index, dtype=np.int64).ravel()
+    log_p, normal, weak = np.empty(load.size), np.empty(load.size), np.empty(load.size)
+    weibull = [p.model == "weibull" for p in panes]
+    field = lambda name: np.array([getattr(p, name) if w else np.nan for p, w in zip(panes, weibull)])  # noqa: E731
+    _weibull_break(load, duration, index, field("reference_s"), field("duration_exponent"), field("scale_pa"),
+                   field("shape"), float(prestressed_share), float(strength_factor), log_p, normal, weak)
+    for k, pane in enumerate(panes):
+        if weibull[k]:
+            continue
+        rows = index == k
+        total, part_normal, part_weak = break_probability(normalised_load(load[rows], duration[rows], pane), pane,
+                                                          prestressed_share, strength_factor)
+        log_p[rows], normal[rows], weak[rows] = total, np.exp(part_normal), np.exp(part_weak)
+    shape = np.shape(load_pa)
+    return log_p.reshape(shape), normal.reshape(shape), weak.reshape(shape)
 
 
 def break_probability(normalised_pa, pane: PaneClass, prestressed_share=0.0, strength_factor=1.0):

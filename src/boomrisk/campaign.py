@@ -394,8 +394,10 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path, figure_path=No
 
     design = nested_design(scenario)
     table, summary = campaign_table(scenario, design)
+    oat = [c for c in scenario.config["campaigns"] if c.get("one_at_a_time", False)]
     tables = {"campaign": table, "campaign_curve": campaign_curve(scenario, design),
-              "one_at_a_time": one_at_a_time(scenario, design)}
+              "one_at_a_time": one_at_a_time(scenario, design) if oat else pd.DataFrame(
+                  columns=["campaign", "assumption", "value", "expected_broken", "baseline", "ratio"])}
     meta = provenance(scenario)
     for name, frame in tables.items():
         write_parquet(pa.Table.from_pandas(frame, preserve_index=False).replace_schema_metadata({}),

@@ -205,7 +205,10 @@ def _cmd_aggregate(args):
     from boomrisk.scenario import load_scenario
     from boomrisk.shards import remove_stale_shards
 
-    summary = write_aggregates(load_scenario(args.scenario), args.shards, args.tables, args.summary, args.merge)
+    scenario = load_scenario(args.scenario)
+    if args.breakage and not scenario.breakage:
+        raise CommandError(f"{args.scenario}: --breakage: the scenario has no glass: section")
+    summary = write_aggregates(scenario, args.shards, args.tables, args.summary, args.breakage)
     if args.remove_stale:
         folders = {str(Path(p).parent) for p in args.shards}
         for folder in sorted(folders):
@@ -282,8 +285,17 @@ def _cmd_compare(args):
     from boomrisk.io import all_or_nothing, check_output_path, write_table
     from boomrisk.plots import plot_comparison
 
+    import json
+
     check_output_path(args.table)
     summaries = [_read_summary(path) for path in args.summaries]
+    campaigns = {}
+    for path in args.campaigns:
+        try:
+            entries = json.loads(open(path).read())
+            campaigns[entries["provenance"]["scenario_name"]] = entries["campaigns"]
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise CommandError(f"{path}: not a campaign summary of boomrisk campaign ({exc})") from None
     rows = []
     for s in summaries:
         row = {key: s[key] for key, fields in COMPARED.items() if fields is None}
@@ -292,7 +304,7 @@ def _cmd_compare(args):
         rows.append(row)
     field = []
     for s in summaries:
-        for name, c in s.get("campaigns", {}).items():
+        for name, c in campaigns.get(s["scenario"], {}).items():
             for label, count in c.get("observed", {}).get("counts", {}).items():
                 field.append({"scenario": s["scenario"], "campaign": name, "expected_broken_panes": c["expected_broken"],
                               "ci_low": c["ci_low"], "ci_high": c["ci_high"], "interval": c["interval"],
@@ -383,7 +395,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("shards", nargs="+")
     p.add_argument("--tables", required=True, help="output folder of the aggregate tables")
     p.add_argument("--summary", required=True, help="output summary JSON")
-    p.add_argument("--merge", nargs="*", default=[], help="summaries of the breakage and campaign steps to include")
+    p.add_argument("--breakage", action="store_true", help="also P_b, the fragility curves and the breakage table")
     p.add_argument("--remove-stale", action="store_true",
                    help="delete other shard-*.parquet files in the shards' folder (left by a run with more shards)")
     p.set_defaults(func=_cmd_aggregate)
@@ -414,6 +426,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--table", required=True)
     p.add_argument("--figure", required=True)
     p.add_argument("--field", help="also write the field comparison (campaigns with stated counts) to this table")
+    p.add_argument("--campaigns", nargs="*", default=[], help="campaign.json files of the scenarios (for --field)")
     p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("envelope", help="regenerate the Figure 20 reconstruction, or check an envelope file")

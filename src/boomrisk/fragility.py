@@ -72,16 +72,23 @@ def fragility_grid(analysis, median_psf) -> np.ndarray:
     return np.unique(np.concatenate([points, grid["at_psf"], [median_psf]]))
 
 
-def _class_probability(unit_load, x_pa, pane: PaneClass, share, factor):
-    """Mixture F of loads x * unit_load (already duration-normalised per Pa of overpressure)."""
+def _unit_terms(unit_load, pane: PaneClass):
+    """Per-sample factors of the class's CDF that do not depend on x: w = (L1 / q0)^beta (Weibull),
+    or (ln L1 - ln median) / sigma (log-normal), L1 the duration-normalised load per Pa."""
+    with np.errstate(divide="ignore", over="ignore"):
+        if pane.model == "weibull":
+            return np.exp(pane.shape * (np.log(unit_load) - math.log(pane.scale_pa)))
+        return (np.log(unit_load) - math.log(pane.scale_pa)) / pane.shape
+
+
+def _class_probability(terms, x_pa, pane: PaneClass, share, factor):
+    """Mixture F at loads x * L1 from :func:`_unit_terms` (one multiplication and one or two expm1 a sample)."""
     if pane.model == "weibull":
-        with np.errstate(divide="ignore", over="ignore"):
-            z = np.exp(pane.shape * (math.log(x_pa) + np.log(unit_load) - math.log(pane.scale_pa)))
+        z = terms * x_pa**pane.shape
         normal = -np.expm1(-z)
         weak = -np.expm1(-z * factor ** (-pane.shape)) if share > 0 else 0.0
     else:
-        with np.errstate(divide="ignore"):
-            arg = (math.log(x_pa) + np.log(unit_load) - math.log(pane.scale_pa)) / pane.shape
+        arg = terms + math.log(x_pa) / pane.shape
         normal = special.ndtr(arg)
         weak = special.ndtr(arg - math.log(factor) / pane.shape) if share > 0 else 0.0
     return (1.0 - share) * normal + share * weak
@@ -107,7 +114,7 @@ def fragility_table(data, panes, prestressed, median_pa, analysis) -> pd.DataFra
             unit = data["dmf"][mask] * gain
             if curve == "nominal":
                 unit = unit * data["overpressure_pa"][mask] / median_pa
-            units.append((mask, unit))
+            units.append((mask, _unit_terms(unit, pane)))
         values = np.empty(data["dmf"].size)  # one grid point at a time: memory of one column
         for x in grid_psf:
             for (mask, unit), pane in zip(units, panes):

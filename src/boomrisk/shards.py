@@ -203,23 +203,16 @@ def load_durations(scenario: Scenario, columns: dict) -> np.ndarray:
 
 def breakage_columns(scenario: Scenario, columns: dict) -> dict:
     """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3)."""
-    from boomrisk.breakage import break_probability, normalised_load
+    from boomrisk.breakage import sample_break_probability
 
     load = columns["overpressure_pa"] * columns["dmf"]
     duration = load_durations(scenario, columns)
     prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
-    log_p = np.empty(load.shape)
-    normal = np.empty(load.shape)
-    weak = np.empty(load.shape)
-    index = columns["pane_class"]
-    for k, pane in enumerate(scenario.panes):
-        rows = index == k
-        total, part_normal, part_weak = break_probability(normalised_load(load[rows], duration[rows], pane), pane,
-                                                          prestressed["share"], prestressed["strength_factor"])
-        log_p[rows], normal[rows], weak[rows] = total, part_normal, part_weak
-    p_break = np.exp(log_p)
-    return {"load_pa": load, "load_duration_s": duration, "p_break_normal": np.exp(normal),
-            "p_break_prestressed": np.exp(weak), "p_break": p_break, "log_p_break": log_p,
+    log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], scenario.panes,
+                                                   prestressed["share"], prestressed["strength_factor"])
+    p_break = (1.0 - prestressed["share"]) * normal + prestressed["share"] * weak
+    return {"load_pa": load, "load_duration_s": duration, "p_break_normal": normal,
+            "p_break_prestressed": weak, "p_break": p_break, "log_p_break": log_p,
             "broken": columns["broken_uniform"] < p_break}
 
 

@@ -3,7 +3,6 @@ rule aggregate:
     input:
         scenario=scenario_json,
         shards=shard_files,
-        merge=merged_summaries,
     output:
         tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
         summary="results/{scenario}/summary.json",
@@ -11,6 +10,8 @@ rule aggregate:
         "logs/{scenario}/aggregate.log",
     benchmark:
         "results/{scenario}/benchmarks/aggregate.tsv"
+    wildcard_constraints:
+        scenario=PLAIN_SCENARIOS,
     resources:
         mem_mb=1000,
         runtime=30,
@@ -19,13 +20,42 @@ rule aggregate:
         tables=tables_folder,
     shell:
         "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
-        "--summary {output.summary:q} --merge {input.merge:q} --remove-stale > {log:q} 2>&1"
+        "--summary {output.summary:q} --remove-stale > {log:q} 2>&1"
+
+
+rule aggregate_breakage:
+    """The aggregates, and P_b per boom, the fragility curves and the breakage table, in one job."""
+    input:
+        scenario=scenario_json,
+        shards=shard_files,
+    output:
+        tables=expand(
+            "results/{{scenario}}/tables/{table}.parquet",
+            table=STUDY_TABLES + list(BREAKAGE_TABLES),
+        ),
+        summary="results/{scenario}/summary.json",
+    log:
+        "logs/{scenario}/aggregate.log",
+    benchmark:
+        "results/{scenario}/benchmarks/aggregate.tsv"
+    wildcard_constraints:
+        scenario=GLASS_SCENARIOS,
+    resources:
+        mem_mb=1000,
+        runtime=30,
+    params:
+        version=VERSION,
+        tables=tables_folder,
+    shell:
+        "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
+        "--summary {output.summary:q} --breakage --remove-stale > {log:q} 2>&1"
 
 
 rule compare:
     """One table and figure comparing the headline probabilities of every configured scenario."""
     input:
-        expand("results/{scenario}/summary.json", scenario=list(SCENARIOS)),
+        summaries=expand("results/{scenario}/summary.json", scenario=list(SCENARIOS)),
+        campaigns=campaign_summaries(),
     output:
         table="results/comparison/comparison.csv",
         figure=report(
@@ -41,5 +71,5 @@ rule compare:
     log:
         "logs/comparison.log",
     shell:
-        "boomrisk compare {input:q} --table {output.table:q} --figure {output.figure:q} "
-        "--field {output.field:q} > {log:q} 2>&1"
+        "boomrisk compare {input.summaries:q} --table {output.table:q} --figure {output.figure:q} "
+        "--field {output.field:q} --campaigns {input.campaigns:q} > {log:q} 2>&1"

@@ -1,28 +1,3 @@
-rule breakage:
-    """P_b per boom with its precision, both fragility curves, and where the risk comes from."""
-    input:
-        scenario=scenario_json,
-        shards=shard_files,
-    output:
-        tables=expand(
-            "results/{{scenario}}/tables/{table}.parquet", table=BREAKAGE_TABLES
-        ),
-        summary="results/{scenario}/steps/breakage.json",
-    log:
-        "logs/{scenario}/breakage.log",
-    benchmark:
-        "results/{scenario}/benchmarks/breakage.tsv"
-    resources:
-        mem_mb=1000,
-        runtime=30,
-    params:
-        version=VERSION,
-        tables=tables_folder,
-    shell:
-        "boomrisk breakage {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
-        "--summary {output.summary:q} > {log:q} 2>&1"
-
-
 rule campaign:
     """Campaigns on fixed panes: nested design, exact integral over strength, bounds, one-at-a-time table."""
     input:
@@ -31,7 +6,7 @@ rule campaign:
         tables=expand(
             "results/{{scenario}}/tables/{table}.parquet", table=CAMPAIGN_TABLES
         ),
-        summary="results/{scenario}/steps/campaign.json",
+        summary="results/{scenario}/campaign.json",
         figure=report(
             "results/{scenario}/figures/campaign.png",
             caption="../report/campaign.rst",
@@ -54,7 +29,7 @@ rule campaign:
 
 
 rule plot_breakage:
-    """The fragility curves and the shares of P_b."""
+    """The fragility curves and the shares of P_b of a study with breakage."""
     input:
         scenario=scenario_json,
         tables=expand(
@@ -73,6 +48,10 @@ rule plot_breakage:
         },
     log:
         "logs/{scenario}/plot_breakage.log",
+    benchmark:
+        "results/{scenario}/benchmarks/plot_breakage.tsv"
+    wildcard_constraints:
+        scenario=GLASS_SCENARIOS,
     resources:
         mem_mb=1000,
         runtime=20,

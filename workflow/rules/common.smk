@@ -4,6 +4,7 @@
 # (re)written only when the parsed scenario changes, so that a comment-only edit of a
 # YAML file, or a touched envelope file, re-runs nothing; the jobs read that file.
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -78,12 +79,24 @@ def shard_files(wildcards):
     return study_shards(wildcards.scenario)
 
 
-def merged_summaries(wildcards):
-    """The breakage and campaign steps' summaries that join summary.json (none without glass)."""
-    scenario = SCENARIOS[wildcards.scenario][1]
-    steps = ["breakage"] if scenario.breakage else []
-    steps += ["campaign"] if scenario.config.get("campaigns") else []
-    return [f"results/{wildcards.scenario}/steps/{step}.json" for step in steps]
+def _alternation(names):
+    # A pattern matching exactly these names (or nothing): a rule for scenarios of one kind.
+    return "|".join(re.escape(n) for n in names) or "(?!)"
+
+
+PLAIN_SCENARIOS = _alternation(
+    [n for n, (_, sc) in SCENARIOS.items() if not sc.breakage]
+)
+GLASS_SCENARIOS = _alternation([n for n, (_, sc) in SCENARIOS.items() if sc.breakage])
+
+
+def campaign_summaries():
+    """The campaign.json of every scenario with campaigns."""
+    return [
+        f"results/{name}/campaign.json"
+        for name, (_, sc) in SCENARIOS.items()
+        if sc.config.get("campaigns")
+    ]
 
 
 def tables_folder(wildcards, output):
@@ -113,6 +126,8 @@ def final_targets():
             f"results/{name}/figures/{fig}.png"
             for fig in study_figures(SCENARIOS[name][1])
         ]
+        if SCENARIOS[name][1].config.get("campaigns"):
+            targets.append(f"results/{name}/campaign.json")
     if len(SCENARIOS) > 1:
         targets.append("results/comparison/comparison.png")
     if config.get("paper", False):

@@ -1,0 +1,146 @@
+"""Breakage costs, measured side by side in one run (issue 9's speed and size goals).
+
+1. The solve step per sample with and without breakage: the same 262,144 samples of the default
+   study (``sst-residential``) and of ``residential-breakage`` (the same inputs plus an overpressure
+   and panes), solved in-process, medians of 5 alternated runs, and the equivalent-duration option.
+2. Memory of the breakage and campaign jobs at 10 million samples (the breakage study's inputs with
+   ``samples: 10000000``): peak RSS of ``boomrisk breakage`` and ``boomrisk campaign``.
+3. End to end through Snakemake: the default breakage scenario against the same scenario without
+   its breakage section (``sst-residential``), each from a fresh folder, one after the other.
+
+Usage: python benchmarks/bench_breakage.py [--skip-10m]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import os
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+sys.path.insert(0, str(REPO / "src"))
+
+
+def _scenario(name, **changes):
+    config = yaml.safe_load((REPO / "config/scenarios" / f"{name}.yaml").read_text())
+    config.update(changes)
+    config["envelope"] = str(REPO / config["envelope"])
+    return config
+
+
+def solve_step():
+    from boomrisk.sampling import sample_shard
+    from boomrisk.scenario import validate_config
+    from boomrisk.shards import _solved_columns
+
+    plain = validate_config(_scenario("sst-residential"))
+    breakage = validate_config(_scenario("residential-breakage"))
+    equivalent_config = _scenario("residential-breakage")
+    equivalent_config["glass"]["load_duration"] = "equivalent"
+    equivalent = validate_config(equivalent_config)
+    designs = {name: sample_shard(sc, 0) for name, sc in
+               (("without breakage", plain), ("with breakage", breakage), ("with breakage, equivalent duration",
+                                                                           equivalent))}
+    scenarios = {"without breakage": plain, "with breakage": breakage, "with breakage, equivalent duration": equivalent}
+    for name in designs:  # warm the compiled kernels
+        _solved_columns(scenarios[name], {k: v[:1000] for k, v in designs[name].items()})
+    times = {name: [] for name in designs}
+    for _ in range(5):
+        for name, design in designs.items():
+            start = time.perf_counter()
+            _solved_columns(scenarios[name], dict(design))
+            times[name].append(time.perf_counter() - start)
+    n = plain.samples
+    base = statistics.median(times["without breakage"])
+    print(f"\n### Solve step, {n:,} samples (medians of 5)\n")
+    print("| solve step | s | us per sample | against without breakage |")
+    print("|---|---:|---:|---:|")
+    for name, values in times.items():
+        med = statistics.median(values)
+        print(f"| {name} | {med:.3f} | {1e6 * med / n:.2f} | {med / base:.2f}x (+{100 * (med / base - 1):.0f}%) |")
+
+
+def _peak_rss(cmd, cwd):
+    start = time.perf_counter()
+    result = subprocess.run(["/usr/bin/time", "-f", "%M", *cmd], cwd=cwd, capture_output=True, text=True)
+    if result.returncode:
+        sys.exit(result.stderr[-2000:])
+    return float(result.stderr.strip().splitlines()[-1]) / 1024, time.perf_counter() - start
+
+
+def ten_million():
+    work = Path(tempfile.mkdtemp(prefix="bench-breakage-"))
+    config = _scenario("residential-breakage", samples=10_000_000, design="random", name="b10m")
+    path = work / "b10m.yaml"
+    path.write_text(yaml.safe_dump(config))
+    from boomrisk.scenario import load_scenario
+
+    shards = [work / f"samples/shard-{k:04d}.parquet" for k in range(load_scenario(path).shards)]
+    sim = []
+    for k, shard in enumerate(shards):
+        sim.append(_peak_rss([str(BIN / "boomrisk"), "simulate", str(path), "--shard", str(k), "-o", str(shard)], work))
+    brk = _peak_rss([str(BIN / "boomrisk"), "breakage", str(path), *map(str, shards), "--tables", str(work / "t"),
+                     "--summary", str(work / "b.json")], work)
+    camp = _peak_rss([str(BIN / "boomrisk"), "campaign", str(path), "--tables", str(work / "t"), "--summary",
+                      str(work / "c.json")], work)
+    shutil.rmtree(work)
+    print("\n### 10 million samples with breakage (random design, shards: auto)\n")
+    print("| job | peak RSS | wall |")
+    print("|---|---:|---:|")
+    print(f"| simulate (each of {len(sim)} shards, largest) | {max(r for r, _ in sim):.0f} MB | "
+          f"{max(t for _, t in sim):.1f} s |")
+    print(f"| breakage (P_b, fragility curves, breakdown over all samples) | {brk[0]:.0f} MB | {brk[1]:.1f} s |")
+    print(f"| campaign (nested design, independent of the sample count) | {camp[0]:.0f} MB | {camp[1]:.1f} s |")
+
+
+def end_to_end():
+    rows = []
+    for name in ("sst-residential", "residential-breakage"):
+        work = Path(tempfile.mkdtemp(prefix="bench-e2e-"))
+        (work / "config/envelopes").mkdir(parents=True)
+        shutil.copy(REPO / "config/envelopes/crocker_hudson_1969_fig20.csv", work / "config/envelopes")
+        config = yaml.safe_load((REPO / "config/scenarios" / f"{name}.yaml").read_text())
+        (work / "config/s.yaml").write_text(yaml.safe_dump(config))
+        (work / "config/config.yaml").write_text(yaml.safe_dump({"scenarios": ["config/s.yaml"], "paper": False}))
+        env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ['PATH']}")
+        cmd = [str(BIN / "python"), "-W", "ignore:coroutine:RuntimeWarning", "-m", "snakemake", "-s",
+               str(REPO / "Snakefile"), "--directory", str(work), "--cores", "2", "--report",
+               str(work / "report.html"), "--report-after-run"]
+        start = time.perf_counter()
+        result = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        wall = time.perf_counter() - start
+        if result.returncode:
+            sys.exit(result.stderr[-3000:])
+        shutil.rmtree(work)
+        rows.append((name, wall))
+    print("\n### End to end, report included (2 cores)\n")
+    print("| scenario | wall |")
+    print("|---|---:|")
+    for name, wall in rows:
+        print(f"| {name} | {wall:.2f} s |")
+    print(f"\nbreakage adds {100 * (rows[1][1] / rows[0][1] - 1):.0f}% end to end")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--skip-10m", action="store_true", help="leave out the 10-million-sample memory check")
+    args = parser.parse_args(argv)
+    solve_step()
+    end_to_end()
+    if not args.skip_10m:
+        ten_million()
+
+
+if __name__ == "__main__":
+    main()
