@@ -41,6 +41,7 @@ test: install
 bench: install
 	$(BIN)/python benchmarks/bench_solver.py
 	$(BIN)/python benchmarks/bench_pipeline.py
+	$(BIN)/python benchmarks/bench_breakage.py
 
 # After a hard kill Snakemake keeps its lock; this removes it (only when no run is going on).
 unlock: install

@@ -32,8 +32,8 @@ BIN = Path(sys.executable).parent
 sys.path.insert(0, str(REPO / "src"))
 
 
-def _scenario(name, **changes):
-    config = yaml.safe_load((REPO / "config/scenarios" / f"{name}.yaml").read_text())
+def _scenario(file_name, **changes):
+    config = yaml.safe_load((REPO / "config/scenarios" / f"{file_name}.yaml").read_text())
     config.update(changes)
     config["envelope"] = str(REPO / config["envelope"])
     return config

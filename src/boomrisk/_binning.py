@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit, prange
 
-__all__ = ["bin_counts"]
+__all__ = ["bin_counts", "fragility_moments"]
 
 
 @njit(cache=True)
@@ -62,3 +64,104 @@ def bin_counts(values, events, edges):
     _counts(np.ascontiguousarray(values, dtype=np.float64), np.ascontiguousarray(events, dtype=np.bool_),
             edges, n, k)
     return k, n
+
+
+@njit(cache=True)
+def _merge(n_a, mean_a, m2_a, n_b, mean_b, m2_b):
+    """Chan's merge of (count, mean, sum of squared deviations) of two parts."""
+    n = n_a + n_b
+    if n == 0:
+        return 0.0, 0.0, 0.0
+    delta = mean_b - mean_a
+    mean = mean_a + delta * n_b / n
+    return n, mean, m2_a + m2_b + delta * delta * n_a * n_b / n
+
+
+@njit(cache=True, parallel=True)
+def _fragility_chunks(terms, group, weibull, shape, x_power, log_x, share, shift, groups, out):
+    # One pass a chunk (Welford's update per sample), partial moments per chunk and class.
+    chunks = (terms.size + _CHUNK - 1) // _CHUNK
+    for c in prange(chunks):
+        lo, hi = c * _CHUNK, min(terms.size, (c + 1) * _CHUNK)
+        n = np.zeros(groups)
+        mean = np.zeros(groups)
+        m2 = np.zeros(groups)
+        for i in range(lo, hi):
+            g = group[i]
+            value = _mixture(terms[i], weibull[g], shape[g], x_power[g], log_x, share, shift[g])
+            n[g] += 1.0
+            delta = value - mean[g]
+            mean[g] += delta / n[g]
+            m2[g] += delta * (value - mean[g])
+        for g in range(groups):
+            out[c, g, 0], out[c, g, 1], out[c, g, 2] = n[g], mean[g], m2[g]
+
+
+@njit(cache=True, inline="always")
+def _mixture(term, weibull, shape, x_power, log_x, share, shift):
+    """(1 - f) F + f F_weak at x: Weibull F = -expm1(-w x^beta); log-normal F = Phi(t + ln x / sigma)."""
+    if weibull:
+        z = term * x_power
+        normal = -math.expm1(-z)
+        weak = -math.expm1(-z * shift) if share > 0.0 else 0.0
+    else:
+        arg = term + log_x / shape
+        normal = 0.5 * math.erfc(-arg / math.sqrt(2.0))
+        weak = 0.5 * math.erfc(-(arg - shift) / math.sqrt(2.0)) if share > 0.0 else 0.0
+    return (1.0 - share) * normal + share * weak
+
+
+def fragility_moments(terms, group, classes, x_pa, share, factor):
+    """(n, mean, sum of squared deviations) of the mixture CDF at overpressure x for each class.
+
+    ``terms``: per-sample factors (w = (L1 / q0)^beta for Weibull classes, (ln L1 - ln median) /
+    sigma for log-normal ones), ``group``: each sample's class, ``classes``: (is_weibull, shape)
+    per class. Computed per fixed chunk of samples in parallel and merged in chunk order, so
+    the result does not depend on the number of threads.
+    """
+    groups = len(classes)
+    weibull = np.array([c[0] for c in classes], dtype=np.bool_)
+    shape = np.array([c[1] for c in classes], dtype=np.float64)
+    x_power = np.where(weibull, x_pa**shape, 0.0)
+    shift = np.where(weibull, factor ** (-shape), np.log(factor) / shape)
+    chunks = (terms.size + _CHUNK - 1) // _CHUNK
+    out = np.zeros((chunks, groups, 3))
+    _fragility_chunks(np.ascontiguousarray(terms, dtype=np.float64), np.ascontiguousarray(group),
+                      weibull, shape, x_power, math.log(x_pa), float(share), shift, groups, out)
+    result = []
+    for g in range(groups):
+        n, mean, m2 = 0.0, 0.0, 0.0
+        for c in range(chunks):
+            n, mean, m2 = _merge(n, mean, m2, *out[c, g])
+        result.append((n, mean, m2))
+    return result
+
+
+@njit(cache=True, parallel=True)
+def _terms(dmf, duration, pressure, group, weibull, shape, reference, exponent, scale, out):
+    many = pressure.size > 1
+    for i in prange(dmf.size):
+        g = group[i]
+        scale_i = pressure[i] if many else pressure[0]
+        load = dmf[i] * (duration[i] / reference[g]) ** (1.0 / exponent[g]) * scale_i
+        log_ratio = math.log(load) - math.log(scale[g]) if load > 0.0 else -np.inf
+        out[i] = math.exp(shape[g] * log_ratio) if weibull[g] else log_ratio / shape[g]
+
+
+def fragility_terms(dmf, duration, pressure, group, panes):
+    """Per-sample factors of the fragility integrand in one pass (no temporaries).
+
+    With L1 = dmf (t / t_ref)^(1/n) * pressure (the duration-normalised load per Pa of the
+    overpressure scale x; ``pressure`` is 1, or p / median for the nominal curve): w = (L1 / q0)^beta
+    for a Weibull class, (ln L1 - ln median) / sigma for a log-normal one.
+    """
+    def field(name):
+        return np.array([getattr(p, name) for p in panes], dtype=np.float64)
+
+    weibull = np.array([p.model == "weibull" for p in panes], dtype=np.bool_)
+    out = np.empty(np.size(dmf))
+    pressure = np.ascontiguousarray(np.atleast_1d(np.asarray(pressure, dtype=np.float64)))
+    _terms(np.ascontiguousarray(dmf, dtype=np.float64), np.ascontiguousarray(duration, dtype=np.float64),
+           pressure, np.ascontiguousarray(group), weibull, field("shape"),
+           field("reference_s"), field("duration_exponent"), field("scale_pa"), out)
+    return out

@@ -351,10 +351,17 @@ def breakage_aggregates(scenario: Scenario, shard_paths):
     from boomrisk.fragility import COVERAGE_NOTE, breakage_table, fragility_table, mean_estimate
 
     analysis = scenario.analysis
-    names = ["p_break", "broken", "dmf", "overpressure_pa", "load_duration_s", "pane_class", "nu", "peaked",
-             "repeated"]
-    data = read_columns(check_shards(scenario, shard_paths), names,
-                        categories={"pane_class": [p.name for p in scenario.panes]})
+    paths = check_shards(scenario, shard_paths)
+    categories = {"pane_class": [p.name for p in scenario.panes]}
+    # Two passes over the columns, so that at most five whole columns are held at once (1 GB at 10M rows).
+    data = read_columns(paths, ["dmf", "overpressure_pa", "load_duration_s", "pane_class"], categories=categories)
+    prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+    pressure, to_pa = scenario.overpressure
+    median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
+    fragility = fragility_table(data, scenario.panes, prestressed, median_pa, analysis)
+    del data
+    data = read_columns(paths, ["p_break", "broken", "overpressure_pa", "pane_class", "nu", "peaked", "repeated"],
+                        categories=categories)
     conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"])
     conditional["coverage"] = COVERAGE_NOTE[scenario.design]
     k = int(np.count_nonzero(data["broken"]))
@@ -362,10 +369,6 @@ def breakage_aggregates(scenario: Scenario, shard_paths):
     low, high = binomial_interval(k, n, analysis["confidence"], analysis["interval"])
     plain = {"p": k / n, "ci_low": float(low), "ci_high": float(high), "k": k, "n": n,
              "method": f"{analysis['interval']} interval on the count of broken panes"}
-    prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
-    pressure, to_pa = scenario.overpressure
-    median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
-    fragility = fragility_table(data, scenario.panes, prestressed, median_pa, analysis)
     tables = {"breakage": breakage_table(data, scenario.panes, analysis), "fragility": fragility}
 
     def curve_points(curve):

@@ -43,6 +43,21 @@ def _z(confidence):
     return float(special.ndtri(0.5 + confidence / 2.0))
 
 
+def estimate_from_moments(n, mean, m2, confidence=0.95, min_effective=100.0) -> dict:
+    """:func:`mean_estimate` from the count, mean and sum of squared deviations of the values."""
+    n = int(n)
+    if n == 0:
+        return {"p": math.nan, "ci_low": math.nan, "ci_high": math.nan, "n": 0, "relative_half_width": math.nan,
+                "effective_n": 0.0, "flagged": True, "method": MEAN_METHOD}
+    sd = math.sqrt(m2 / (n - 1)) if n > 1 else math.inf
+    half = _z(confidence) * sd / math.sqrt(n)
+    squares = m2 + n * mean * mean
+    effective = (n * mean) ** 2 / squares if squares > 0 else 0.0
+    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": mean + half, "n": n,
+            "relative_half_width": half / mean if mean > 0 else math.inf, "effective_n": effective,
+            "flagged": bool(effective < min_effective), "method": MEAN_METHOD}
+
+
 def mean_estimate(values, confidence=0.95, min_effective=100.0) -> dict:
     """Mean of probabilities with a normal interval, relative half-width and effective sample size.
 
@@ -50,19 +65,11 @@ def mean_estimate(values, confidence=0.95, min_effective=100.0) -> dict:
     lower limit is truncated at 0. ``flagged``: effective_n below ``min_effective``.
     """
     values = np.asarray(values, dtype=float)
-    n = values.size
-    if n == 0:
-        return {"p": math.nan, "ci_low": math.nan, "ci_high": math.nan, "n": 0, "relative_half_width": math.nan,
-                "effective_n": 0.0, "flagged": True, "method": MEAN_METHOD}
-    total = float(np.sum(values))
-    mean = total / n
-    sd = float(np.std(values, ddof=1)) if n > 1 else math.inf
-    half = _z(confidence) * sd / math.sqrt(n)
-    squares = float(np.sum(values * values))
-    effective = total * total / squares if squares > 0 else 0.0
-    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": mean + half, "n": int(n),
-            "relative_half_width": half / mean if mean > 0 else math.inf, "effective_n": effective,
-            "flagged": bool(effective < min_effective), "method": MEAN_METHOD}
+    if values.size == 0:
+        return estimate_from_moments(0, 0.0, 0.0, confidence, min_effective)
+    mean = float(np.mean(values))
+    m2 = float(np.sum((values - mean) ** 2))
+    return estimate_from_moments(values.size, mean, m2, confidence, min_effective)
 
 
 def fragility_grid(analysis, median_psf) -> np.ndarray:
@@ -72,57 +79,36 @@ def fragility_grid(analysis, median_psf) -> np.ndarray:
     return np.unique(np.concatenate([points, grid["at_psf"], [median_psf]]))
 
 
-def _unit_terms(unit_load, pane: PaneClass):
-    """Per-sample factors of the class's CDF that do not depend on x: w = (L1 / q0)^beta (Weibull),
-    or (ln L1 - ln median) / sigma (log-normal), L1 the duration-normalised load per Pa."""
-    with np.errstate(divide="ignore", over="ignore"):
-        if pane.model == "weibull":
-            return np.exp(pane.shape * (np.log(unit_load) - math.log(pane.scale_pa)))
-        return (np.log(unit_load) - math.log(pane.scale_pa)) / pane.shape
-
-
-def _class_probability(terms, x_pa, pane: PaneClass, share, factor):
-    """Mixture F at loads x * L1 from :func:`_unit_terms` (one multiplication and one or two expm1 a sample)."""
-    if pane.model == "weibull":
-        z = terms * x_pa**pane.shape
-        normal = -np.expm1(-z)
-        weak = -np.expm1(-z * factor ** (-pane.shape)) if share > 0 else 0.0
-    else:
-        arg = terms + math.log(x_pa) / pane.shape
-        normal = special.ndtr(arg)
-        weak = special.ndtr(arg - math.log(factor) / pane.shape) if share > 0 else 0.0
-    return (1.0 - share) * normal + share * weak
-
-
 def fragility_table(data, panes, prestressed, median_pa, analysis) -> pd.DataFrame:
     """Both fragility curves per pane class and for the mix, with intervals, over :func:`fragility_grid`.
 
     ``data`` holds per-sample ``dmf``, ``overpressure_pa``, ``load_duration_s`` and ``pane_class``
     (index). Columns: curve (fixed | nominal), pane_class (a name or "all"), overpressure_psf,
-    overpressure_pa, and the fields of :func:`mean_estimate`.
+    overpressure_pa, and the fields of :func:`mean_estimate`. One compiled pass per grid point
+    (:func:`boomrisk._binning.fragility_moments`): the memory of one column, and the same
+    numbers whatever the number of threads.
     """
+    from boomrisk._binning import _merge, fragility_moments, fragility_terms
+
     share, factor = prestressed["share"], prestressed["strength_factor"]
     confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
     grid_psf = fragility_grid(analysis, median_pa / PSF)
+    group = data["pane_class"]
+    classes = [(p.model == "weibull", p.shape) for p in panes]
     rows = []
-    groups = [("all", slice(None))] + [(p.name, data["pane_class"] == k) for k, p in enumerate(panes)]
     for curve in ("fixed", "nominal"):
-        units = []
-        for k, pane in enumerate(panes):
-            mask = data["pane_class"] == k
-            gain = (data["load_duration_s"][mask] / pane.reference_s) ** (1.0 / pane.duration_exponent)
-            unit = data["dmf"][mask] * gain
-            if curve == "nominal":
-                unit = unit * data["overpressure_pa"][mask] / median_pa
-            units.append((mask, _unit_terms(unit, pane)))
-        values = np.empty(data["dmf"].size)  # one grid point at a time: memory of one column
+        pressure = 1.0 if curve == "fixed" else data["overpressure_pa"] / median_pa
+        terms = fragility_terms(data["dmf"], data["load_duration_s"], pressure, group, panes)
+        del pressure
         for x in grid_psf:
-            for (mask, unit), pane in zip(units, panes):
-                values[mask] = _class_probability(unit, x * PSF, pane, share, factor)
-            for name, mask in groups:
-                est = mean_estimate(values[mask], confidence, min_effective)
+            moments = fragility_moments(terms, group, classes, x * PSF, share, factor)
+            total = (0.0, 0.0, 0.0)
+            for m in moments:
+                total = _merge(*total, *m)
+            for name, m in [("all", total)] + [(p.name, moments[k]) for k, p in enumerate(panes)]:
                 rows.append({"curve": curve, "pane_class": name, "overpressure_psf": float(x),
-                             "overpressure_pa": float(x * PSF), **est})
+                             "overpressure_pa": float(x * PSF),
+                             **estimate_from_moments(*m, confidence, min_effective)})
     return pd.DataFrame(rows)
 
 
@@ -135,22 +121,26 @@ def breakage_table(data, panes, analysis) -> pd.DataFrame:
     p = data["p_break"]
     total = float(np.sum(p))
     confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
-    groups = [("overall", "all", np.ones(p.size, dtype=bool))]
-    groups += [("pane class", pane.name, data["pane_class"] == k) for k, pane in enumerate(panes)]
-    edges = analysis["nu_bands"]
-    for a, b in zip(edges[:-1], edges[1:]):
-        groups.append(("nu band", f"{a:g} <= nu < {'inf' if b >= 1e8 else f'{b:g}'}", (data["nu"] >= a) & (data["nu"] < b)))
-    peaked, repeated = data["peaked"], data["repeated"]
-    for label, mask in (("plain", ~peaked & ~repeated), ("peaked", peaked & ~repeated),
-                        ("repeated", ~peaked & repeated), ("peaked and repeated", peaked & repeated)):
-        groups.append(("effect group", label, mask))
-    psf = data["overpressure_pa"] / PSF
-    edges = analysis["overpressure_bands_psf"]
-    for a, b in zip(edges[:-1], edges[1:]):
-        label = f"{a:g} <= p < {'inf' if b >= 1e8 else f'{b:g}'} psf"
-        groups.append(("overpressure band", label, (psf >= a) & (psf < b)))
+
+    def groups():  # one mask at a time (memory)
+        yield "overall", "all", np.ones(p.size, dtype=bool)
+        for k, pane in enumerate(panes):
+            yield "pane class", pane.name, data["pane_class"] == k
+        edges = analysis["nu_bands"]
+        for a, b in zip(edges[:-1], edges[1:]):
+            yield "nu band", f"{a:g} <= nu < {'inf' if b >= 1e8 else f'{b:g}'}", (data["nu"] >= a) & (data["nu"] < b)
+        peaked, repeated = data["peaked"], data["repeated"]
+        yield "effect group", "plain", ~peaked & ~repeated
+        yield "effect group", "peaked", peaked & ~repeated
+        yield "effect group", "repeated", ~peaked & repeated
+        yield "effect group", "peaked and repeated", peaked & repeated
+        edges = np.asarray(analysis["overpressure_bands_psf"]) * PSF
+        for a, b in zip(edges[:-1], edges[1:]):
+            label = f"{a / PSF:g} <= p < {'inf' if b >= 1e8 * PSF else f'{b / PSF:g}'} psf"
+            yield "overpressure band", label, (data["overpressure_pa"] >= a) & (data["overpressure_pa"] < b)
+
     rows = []
-    for grouping, label, mask in groups:
+    for grouping, label, mask in groups():
         if not mask.any():
             continue
         est = mean_estimate(p[mask], confidence, min_effective)

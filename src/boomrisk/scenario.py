@@ -76,6 +76,8 @@ RESERVED_NAMES = ("paper", "comparison", "report.html", "logs", "benchmarks")
 #: The count depends on the scenario only, never on the machine, so the DAG, the shard files
 #: and resuming do not either.
 ROWS_PER_SHARD = 2_500_000
+#: The same cap for a scenario with breakage, whose rows carry eleven more columns.
+ROWS_PER_SHARD_BREAKAGE = 2_000_000
 
 # Uniforms of the designs lie in [2^-53, 1 - 2^-53] (boomrisk.sampling); the values a
 # parameter can take are its inverse CDF there.
@@ -278,7 +280,8 @@ class Scenario:
     def shards(self) -> int:
         """The shard count: as given, or for ``auto`` the fewest shards of at most ROWS_PER_SHARD rows."""
         if self.config["shards"] == "auto":
-            return max(1, -(-self.rows // ROWS_PER_SHARD))
+            cap = ROWS_PER_SHARD_BREAKAGE if self.breakage else ROWS_PER_SHARD
+            return max(1, -(-self.rows // cap))
         return self.config["shards"]
 
     @property

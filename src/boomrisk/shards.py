@@ -377,4 +377,7 @@ def read_columns(paths, columns, categories=None) -> dict:
             out[c][start:start + size] = _numpy(table.column(c), categories.get(c))
         start += size
         del table
+        # Arrow's allocator keeps freed buffers for reuse; hand them back, since the columns now
+        # live in numpy arrays and a job's peak memory is what counts (1 GB).
+        pa.default_memory_pool().release_unused()
     return out
