@@ -92,6 +92,8 @@ def ten_million():
         sim.append(_peak_rss([str(BIN / "boomrisk"), "simulate", str(path), "--shard", str(k), "-o", str(shard)], work))
     brk = _peak_rss([str(BIN / "boomrisk"), "breakage", str(path), *map(str, shards), "--tables", str(work / "t"),
                      "--summary", str(work / "b.json")], work)
+    both = _peak_rss([str(BIN / "boomrisk"), "aggregate", str(path), *map(str, shards), "--tables",
+                      str(work / "t2"), "--summary", str(work / "s.json"), "--breakage"], work)
     camp = _peak_rss([str(BIN / "boomrisk"), "campaign", str(path), "--tables", str(work / "t"), "--summary",
                       str(work / "c.json")], work)
     shutil.rmtree(work)
@@ -101,6 +103,8 @@ def ten_million():
     print(f"| simulate (each of {len(sim)} shards, largest) | {max(r for r, _ in sim):.0f} MB | "
           f"{max(t for _, t in sim):.1f} s |")
     print(f"| breakage (P_b, fragility curves, breakdown over all samples) | {brk[0]:.0f} MB | {brk[1]:.1f} s |")
+    print(f"| aggregate --breakage (the workflow's job: every aggregate and the above) | {both[0]:.0f} MB | "
+          f"{both[1]:.1f} s |")
     print(f"| campaign (nested design, independent of the sample count) | {camp[0]:.0f} MB | {camp[1]:.1f} s |")
 
 

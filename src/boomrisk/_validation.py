@@ -72,7 +72,7 @@ def check_range(
     if raw.dtype.kind not in "iuf":
         raise ParameterError(f"{name} must be real numbers (int or float), got {raw.dtype} values such as "
                              f"{raw.flat[0]!r}" if raw.size else f"{name} must be real numbers, got {raw.dtype}")
-    arr = raw.astype(float)
+    arr = np.asarray(raw, dtype=float)  # no copy when already float64
     finite = np.isfinite(arr)
     bad = ~finite
     if allow_nan:

@@ -69,7 +69,7 @@ _TINY_PHASE = 1e-20
 @njit(cache=True, inline="always")
 def _coefficients(x0, v0, a, b, om, omd, alpha):
     """q, C, D of X(t) = q + b t + e^(-alpha t) (C cos omd t + D sin omd t) (spec 7)."""
-    q = a - 2.0 * (alpha / om) / om * b  # alpha / om^2 without squaring om (no underflow)
+    q = a - 2.0 * alpha / (om * om) * b  # off the impulsive path om > 1e-27: om^2 does not underflow
     C = x0 - q
     D = (v0 - b + alpha * C) * (1.0 / omd)
     return q, C, D
@@ -192,7 +192,9 @@ def _propagate(x0, v0, a, b, L, c, sn, om, omd, alpha):
     """
     q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
     e = math.exp(-alpha * L)
-    R = math.hypot(C, D)
+    # No overflow: slopes are below 1e104 (rise times >= 1e-100) and omega_d above 1e-27 off the
+    # impulsive path, so D^2 stays below 1e260; hypot would cost a quarter of the kernel's time.
+    R = math.sqrt(C * C + D * D)
     bound = max(abs(q) + R, abs(q + b * L) + R * e)
     if R > _STEEP:
         xL, vL = _state_at(x0, v0, a, b, L, om, omd, alpha)
@@ -259,7 +261,7 @@ def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rh
     Seeds must already hold the segment's end values. Spec section 7.
     """
     q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
-    R = math.hypot(C, D)
+    R = math.sqrt(C * C + D * D)  # no overflow (see _propagate)
     if R > _STEEP and L * omd < math.pi:
         return _search_steep(x0, v0, a, b, L, xL, vL, om, alpha, omd, fmax, fmin, signed)
     lin_L = q + b * L
@@ -379,23 +381,25 @@ def _apex_beats(tA, xA, vA, tB, xB, vB, fmax, fmin):
 
 
 @njit(cache=True, inline="always")
-def _free_supremum(x, w, damping):
+def _free_supremum(x, w, damping, sin_b, beta):
     """sup |X(t)| of free motion from X = x, X' = omega w (w = X' / omega), spec 7.
 
     Written in w rather than X' so that it depends on the frequency only through
     the state: the free motion's extrema are at fixed phases, and successive ones
     shrink by exp(-pi delta / sqrt(1 - delta^2)), so the supremum is |x| or the
-    first stationary point after t_end.
+    first stationary point after t_end. ``sin_b`` = sqrt(1 - delta^2), ``beta`` =
+    pi/2 + asin(delta). Tiny states (the impulsive limit) take hypot, whose squares
+    do not underflow.
     """
+    tiny = abs(x) + abs(w) < 1e-150
     if damping == 0.0:
-        return math.hypot(x, w)
-    sin_b = math.sqrt(1.0 - damping * damping)
+        return math.hypot(x, w) if tiny else math.sqrt(x * x + w * w)
     C = x
     D = (w + damping * x) / sin_b
-    R = math.hypot(C, D)
+    R = math.hypot(C, D) if tiny else math.sqrt(C * C + D * D)
     psi = math.atan2(D, C)
     # First zero of X' after t_end, as the phase omega_d t: phase - psi + beta = pi/2 + k pi.
-    base = -math.asin(damping)
+    base = 0.5 * math.pi - beta
     k = math.ceil((-psi - base) * _INV_PI)
     phase = base + k * math.pi + psi
     return max(abs(x), R * sin_b * math.exp(-damping / sin_b * max(phase, 0.0)))
@@ -432,33 +436,16 @@ def _impulsive_segment(P1, P2, a, b, L, fmax, fmin, signed):
 _MAX_MERGED = 2 * MAX_SEGMENTS
 
 
-@njit(cache=True)
-def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, cis):
-    """Extremes of X for a load and, optionally, its delayed copy.
+@njit(cache=True, inline="always")
+def _first_pass(seg_t, seg_p, seg_b, n1, delay, amp, om, omd, alpha, impulsive, signed, rows, cis):
+    """The first pass of :func:`_extremes`: the state across every merged segment (spec 7).
 
-    The load is the segments (seg_t, seg_p, seg_b)[:n1] (start, value, slope)
-    plus, unless ``delay`` is NaN or ``amp`` is 0, the same load delayed by
-    ``delay`` and scaled by ``amp`` (spec 2.4). Returns (max X, min X) during
-    forcing if ``signed``, else (max |X|, -max |X|), and sup |X| after the
-    load. ``rows`` (one per merged segment, 9 columns) and ``cis`` (n1 rows,
-    2 columns) are scratch space.
-
-    Two passes: the first propagates the state across every segment (spec 7)
-    and seeds the running extremes with all segment ends; the second searches
-    inside the segments whose bound on |X| can still beat the running max.
-    The rotation of each segment, (cos, sin)(omd L), is the ratio of the unit
-    phasors at its ends; those of the delayed copy are the first ones times
-    the delay's phasor, so a repeated wave costs no extra sine or cosine.
+    Walks the segments of the load and of its delayed copy side by side, writes each merged
+    segment's (x0, v0, value, slope, L, xL, vL, e^(-alpha L), bound) into ``rows`` and seeds the
+    running extremes with the segment ends. On the impulsive path x and v hold P2 and P1 and
+    ``rows`` is not written. Returns (rows written, x, v, fmax, fmin) at the end of the load.
     """
-    sin_b = math.sqrt(1.0 - damping * damping)
-    cos_b = -damping
-    om = omd / sin_b
-    alpha = damping * om
-    beta = 0.5 * math.pi + math.asin(damping)
-    rho = math.exp(-math.pi * damping / sin_b)  # decay per lattice step, pi / omd
     two = not (math.isnan(delay) or amp == 0.0)
-    span = seg_t[n1 - 1] - seg_t[0] + (delay if two else 0.0)
-    impulsive = omd * span < _TINY_PHASE
     c_delay = math.cos(omd * delay) if two else 1.0
     s_delay = math.sin(omd * delay) if two else 0.0
     x = 0.0
@@ -513,15 +500,47 @@ def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, c
         t_cur = t_next
         c_cur = c_next
         s_cur = s_next
+    return n_rows, x, v, fmax, fmin
+
+
+@njit(cache=True)
+def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, cis):
+    """Extremes of X for a load and, optionally, its delayed copy.
+
+    The load is the segments (seg_t, seg_p, seg_b)[:n1] (start, value, slope)
+    plus, unless ``delay`` is NaN or ``amp`` is 0, the same load delayed by
+    ``delay`` and scaled by ``amp`` (spec 2.4). Returns (max X, min X) during
+    forcing if ``signed``, else (max |X|, -max |X|), and sup |X| after the
+    load. ``rows`` (one per merged segment, 9 columns) and ``cis`` (n1 rows,
+    2 columns) are scratch space.
+
+    Two passes: the first propagates the state across every segment (spec 7)
+    and seeds the running extremes with all segment ends; the second searches
+    inside the segments whose bound on |X| can still beat the running max.
+    The rotation of each segment, (cos, sin)(omd L), is the ratio of the unit
+    phasors at its ends; those of the delayed copy are the first ones times
+    the delay's phasor, so a repeated wave costs no extra sine or cosine.
+    """
+    sin_b = math.sqrt(1.0 - damping * damping)
+    cos_b = -damping
+    om = omd / sin_b
+    alpha = damping * om
+    beta = 0.5 * math.pi + math.asin(damping)
+    rho = math.exp(-math.pi * damping / sin_b)  # decay per lattice step, pi / omd
+    two = not (math.isnan(delay) or amp == 0.0)
+    span = seg_t[n1 - 1] - seg_t[0] + (delay if two else 0.0)
+    impulsive = omd * span < _TINY_PHASE
+    n_rows, x, v, fmax, fmin = _first_pass(seg_t, seg_p, seg_b, n1, delay, amp, om, omd, alpha, impulsive, signed,
+                                           rows, cis)
     if impulsive:
         # X = omega^2 P2 + O(omega^3), X' = omega^2 P1 (eq 2 with omega -> 0): the impulsive limit.
         # Scaled as om * (om * P) so that nothing underflows before the result itself does.
         fmax, fmin = om * (om * fmax), om * (om * fmin)
-        free = _free_supremum(om * (om * x), om * v, damping)
+        free = _free_supremum(om * (om * x), om * v, damping, sin_b, beta)
         if not signed:
             fmin = -fmax
         return fmax, fmin, free
-    free = _free_supremum(x, v / om, damping)
+    free = _free_supremum(x, v / om, damping, sin_b, beta)
     for k in range(n_rows):
         row = rows[k]
         if not signed and row[8] <= fmax:
@@ -538,20 +557,31 @@ def _pick(a, k):
     return a[k] if a.size > 1 else a[0]
 
 
+@njit(cache=True, inline="always")
+def _scratch():
+    """Per-thread scratch space of the N-wave kernels: the segments, the merged rows, the phasors."""
+    return (np.empty(MAX_SEGMENTS), np.empty(MAX_SEGMENTS), np.empty(MAX_SEGMENTS), np.empty((_MAX_MERGED, 9)),
+            np.empty((MAX_SEGMENTS, 2)))
+
+
+@njit(cache=True, inline="always")
+def _case(nu, s, r, u, h, k, seg_t, seg_p, seg_b):
+    """Case k's N-wave segments (written into seg_*) and its omega_d in 1/tau: (count, omega_d)."""
+    rk = _pick(r, k)
+    n_seg = nwave_segments(_pick(s, k), rk, _pick(u, k), _pick(h, k), seg_t, seg_p, seg_b)
+    return n_seg, 2.0 * math.pi * _pick(nu, k) / (1.0 + rk)
+
+
+_BLOCK = 256
+
+
 @njit(parallel=True, cache=True)
 def _nwave_kernel(nu, s, r, u, h, delay, amp, damping, signed, out_max, out_min, out_free):
     n = out_max.size
-    block = 256
-    for blk in prange((n + block - 1) // block):
-        seg_t = np.empty(MAX_SEGMENTS)
-        seg_p = np.empty(MAX_SEGMENTS)
-        seg_b = np.empty(MAX_SEGMENTS)
-        rows = np.empty((_MAX_MERGED, 9))
-        cis = np.empty((MAX_SEGMENTS, 2))
-        for k in range(blk * block, min(n, (blk + 1) * block)):
-            rk = _pick(r, k)
-            n_seg = nwave_segments(_pick(s, k), rk, _pick(u, k), _pick(h, k), seg_t, seg_p, seg_b)
-            omd = 2.0 * math.pi * _pick(nu, k) / (1.0 + rk)
+    for blk in prange((n + _BLOCK - 1) // _BLOCK):
+        seg_t, seg_p, seg_b, rows, cis = _scratch()
+        for k in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
+            n_seg, omd = _case(nu, s, r, u, h, k, seg_t, seg_p, seg_b)
             out_max[k], out_min[k], out_free[k] = _extremes(
                 seg_t, seg_p, seg_b, n_seg, _pick(delay, k), _pick(amp, k), omd, _pick(damping, k),
                 signed, rows, cis,
@@ -799,37 +829,6 @@ _EQ_PIECES = 8
 _EQ_SKIP = 0.3
 
 
-@njit(cache=True)
-def _merged_segments(seg_t, seg_p, seg_b, n1, delay, amp, out_t, out_a, out_b):
-    """Start, value and slope of the segments of a load plus its delayed copy (spec 2.4); returns their count."""
-    two = not (math.isnan(delay) or amp == 0.0)
-    m = 0
-    i = 0
-    j = -1
-    t_cur = seg_t[0]
-    while True:
-        next_1 = seg_t[i + 1] if i + 1 < n1 else np.inf
-        next_2 = seg_t[j + 1] + delay if two and j + 1 < n1 else np.inf
-        t_next = min(next_1, next_2)
-        if t_next == np.inf:
-            break
-        value = seg_p[i] + seg_b[i] * (t_cur - seg_t[i])
-        slope = seg_b[i]
-        if j >= 0:
-            value += amp * (seg_p[j] + seg_b[j] * (t_cur - (seg_t[j] + delay)))
-            slope += amp * seg_b[j]
-        if t_next > t_cur:
-            out_t[m], out_a[m], out_b[m] = t_cur, value, slope
-            m += 1
-        if next_1 == t_next:
-            i += 1
-        if next_2 == t_next:
-            j += 1
-        t_cur = t_next
-    out_t[m] = t_cur
-    return m
-
-
 @njit(cache=True, inline="always")
 def _power_integral(x0, v0, a, b, t0, length, om, omd, alpha, xmax, exponent):
     """Integral of (|X| / xmax)^n over [t0, t0 + length] of a segment, by 8-point Gauss-Legendre."""
@@ -841,17 +840,16 @@ def _power_integral(x0, v0, a, b, t0, length, om, omd, alpha, xmax, exponent):
 
 
 @njit(cache=True)
-def _equivalent_one(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, xmax, exponent, mt, ma, mb):
+def _equivalent_one(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, xmax, exponent, rows, cis):
     sin_b = math.sqrt(1.0 - damping * damping)
     om = omd / sin_b
     alpha = damping * om
-    m = _merged_segments(seg_t, seg_p, seg_b, n1, delay, amp, mt, ma, mb)
+    m, x, v, _, _ = _first_pass(seg_t, seg_p, seg_b, n1, delay, amp, om, omd, alpha, False, False, rows, cis)
     piece = 2.0 * math.pi / omd / _EQ_PIECES
-    x, v = 0.0, 0.0
     total = 0.0
     for k in range(m):
-        a, b, L = ma[k], mb[k], mt[k + 1] - mt[k]
-        q, C, D = _coefficients(x, v, a, b, om, omd, alpha)
+        x0, v0, a, b, L = rows[k, 0], rows[k, 1], rows[k, 2], rows[k, 3], rows[k, 4]
+        q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
         R = math.hypot(C, D)
         count = max(1, int(math.ceil(L / piece)))
         h = L / count
@@ -861,8 +859,7 @@ def _equivalent_one(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, xmax, exp
             bound = max(abs(q + b * t0) + R * math.exp(-alpha * t0), abs(q + b * (t0 + h)) + R * math.exp(-alpha * (t0 + h)))
             if R <= _STEEP and bound < _EQ_SKIP * xmax:
                 continue
-            total += _power_integral(x, v, a, b, t0, h, om, omd, alpha, xmax, exponent)
-        x, v = _state_at(x, v, a, b, L, om, omd, alpha)
+            total += _power_integral(x0, v0, a, b, t0, h, om, omd, alpha, xmax, exponent)
     # Free motion: X(t + T_d) = e^(-alpha T_d) X(t) exactly, so the rest is one period's integral
     # summed as a geometric series.
     period = 2.0 * math.pi / omd
@@ -875,20 +872,12 @@ def _equivalent_one(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, xmax, exp
 @njit(parallel=True, cache=True)
 def _equivalent_kernel(nu, s, r, u, h, delay, amp, damping, xmax, exponent, out):
     n = out.size
-    block = 256
-    for blk in prange((n + block - 1) // block):
-        seg_t = np.empty(MAX_SEGMENTS)
-        seg_p = np.empty(MAX_SEGMENTS)
-        seg_b = np.empty(MAX_SEGMENTS)
-        mt = np.empty(_MAX_MERGED + 1)
-        ma = np.empty(_MAX_MERGED)
-        mb = np.empty(_MAX_MERGED)
-        for k in range(blk * block, min(n, (blk + 1) * block)):
-            rk = _pick(r, k)
-            n_seg = nwave_segments(_pick(s, k), rk, _pick(u, k), _pick(h, k), seg_t, seg_p, seg_b)
-            omd = 2.0 * math.pi * _pick(nu, k) / (1.0 + rk)
+    for blk in prange((n + _BLOCK - 1) // _BLOCK):
+        seg_t, seg_p, seg_b, rows, cis = _scratch()
+        for k in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
+            n_seg, omd = _case(nu, s, r, u, h, k, seg_t, seg_p, seg_b)
             out[k] = _equivalent_one(seg_t, seg_p, seg_b, n_seg, _pick(delay, k), _pick(amp, k), omd,
-                                     _pick(damping, k), _pick(xmax, k), _pick(exponent, k), mt, ma, mb)
+                                     _pick(damping, k), _pick(xmax, k), _pick(exponent, k), rows, cis)
 
 
 def equivalent_duration(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.02, exponent=16.0,
