@@ -58,11 +58,17 @@ def job_stats(log):
     return stats
 
 
-def test_tiny_scenario_end_to_end(tmp_path, example_config):
+def test_tiny_scenario_end_to_end(tmp_path, example_config, monkeypatch):
     wd = workdir(tmp_path, tiny(example_config))
     snakemake(wd)
     out = wd / "results" / "tiny"
     summary = json.loads((out / "summary.json").read_text())
+    # The workflow's provenance is the scenario's own hash (Snakemake's validation fills in no default).
+    from boomrisk.scenario import load_scenario
+
+    monkeypatch.chdir(wd)
+    assert summary["provenance"]["scenario_sha256"] == load_scenario("config/tiny.yaml").sha256()
+    monkeypatch.chdir(REPO)
     assert summary["samples"] == 4096 and summary["p_exceed"]["n"] == 4096
     assert 0 <= summary["p_exceed"]["ci_low"] <= summary["p_exceed"]["p"] <= summary["p_exceed"]["ci_high"] <= 1
     assert summary["provenance"]["seed"] == example_config["seed"]
@@ -206,9 +212,25 @@ def test_dot_test_config_runs_the_whole_workflow(tmp_path):
     shutil.copytree(REPO / "config/envelopes", work / "config/envelopes")
     result = snakemake(work / ".test", "--report", "results/report.html", "--report-after-run")
     out = work / ".test/results"
-    for name in ("tiny", "tiny-spectrum"):
+    for name in ("tiny", "tiny-spectrum", "tiny-breakage"):
         assert json.loads((out / name / "summary.json").read_text())["scenario"] == name
     assert (out / "comparison/comparison.csv").is_file() and (out / "paper/checks.csv").is_file()
+    # The breakage study: its tables, figures, campaign, and a provenance hash that is the scenario's own
+    # (Snakemake's validation fills in no default of the nested campaign keys).
+    summary = json.loads((out / "tiny-breakage/summary.json").read_text())
+    assert summary["p_break"]["n"] == 4096 and 0 < summary["p_break"]["p"] < 1e-3
+    for name in ("breakage", "fragility", "campaign", "campaign_curve", "one_at_a_time"):
+        assert (out / f"tiny-breakage/tables/{name}.parquet").is_file(), name
+    for name in ("fragility", "breakage_shares", "campaign", "dmf_density"):
+        assert (out / f"tiny-breakage/figures/{name}.png").stat().st_size > 5000, name
+    from boomrisk.scenario import load_scenario
+
+    cwd = os.getcwd()
+    os.chdir(work / ".test")
+    try:
+        assert summary["provenance"]["scenario_sha256"] == load_scenario("config/scenarios/tiny-breakage.yaml").sha256()
+    finally:
+        os.chdir(cwd)
     assert (out / "report.html").stat().st_size > 100_000, result.stderr[-2000:]
 
 

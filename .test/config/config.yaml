@@ -4,5 +4,6 @@
 scenarios:
   - config/scenarios/tiny.yaml
   - config/scenarios/tiny-spectrum.yaml
+  - config/scenarios/tiny-breakage.yaml
 paper: true
 paper_quick: true

@@ -200,8 +200,25 @@ def plot_fragility(table, summary, title, path):
         ax.grid(alpha=0.3, which="both")
     axes[0].set_ylabel("P(pane breaks | one boom)")
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"{title}\nbands: normal intervals on the mean of F_R (conditional Monte Carlo)", fontsize=9)
+    fig.suptitle(f"{title}\n{_strength_line(summary)}\nbands: normal intervals on the mean of F_R "
+                 f"(conditional Monte Carlo)", fontsize=8)
     save_figure(fig, path)
+
+
+def _strength_line(summary):
+    """What the strength model was, for the figure (so that the report says it)."""
+    glass = summary["glass"]
+    classes = "; ".join(
+        f"{p['name']}: {p['strength_model']}"
+        + (f" shape {p['weibull_shape']:g}" if "weibull_shape" in p else f" sigma_ln {p['sigma_ln']:g}")
+        + f", n {p['duration_exponent']:g}" + (" (lower bound)" if p["strength_model"] == "plate" else "")
+        for p in glass["panes"])
+    duration = glass["load_duration"]
+    duration = "tau' [uncertain; conservative]" if duration == "positive_phase" else (
+        "static-fatigue-equivalent" if duration == "equivalent" else f"{duration:g} s")
+    pre = glass["prestressed"]
+    return (f"{classes}; load duration {duration}; pre-stressed {100 * pre['share']:g}% at x{pre['strength_factor']:g}"
+            if pre["share"] else f"{classes}; load duration {duration}")
 
 
 def plot_breakage_shares(table, title, path):
@@ -241,7 +258,9 @@ def plot_campaign(curve, summary, title, path):
     ax.set_ylabel("expected broken panes")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
-    ax.set_title(f"{title}: interval = percentile bootstrap over panes", fontsize=9)
+    fatigue = ", ".join(f"{name}: static fatigue {'on (N^(-1/n), an assumption)' if c['fatigue'] else 'ignored'}"
+                        for name, c in summary.items())
+    ax.set_title(f"{title}: interval = percentile bootstrap over panes\n{fatigue}", fontsize=8)
     save_figure(fig, path)
 
 

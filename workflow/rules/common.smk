@@ -29,7 +29,8 @@ SCENARIOS = {}
 for _path in config["scenarios"]:
     try:
         _scenario = load_scenario(_path)
-        validate(_scenario.config, schema=schema_path())
+        # (load_scenario has validated it already; this only checks, it fills in no default)
+        validate(_scenario.config, schema=schema_path(), set_default=False)
     except ScenarioError as _error:
         sys.exit(f"boomrisk: invalid scenario: {_error}")
     if _scenario.name in SCENARIOS:
