@@ -202,6 +202,7 @@ def plot_fragility(table, summary, title, path):
     axes[0].legend(fontsize=7)
     fig.suptitle(f"{title}\n{_strength_line(summary)}\nbands: normal intervals on the mean of F_R "
                  f"(conditional Monte Carlo)", fontsize=8)
+    fig.subplots_adjust(top=0.80)
     save_figure(fig, path)
 
 
