@@ -261,9 +261,13 @@ def convergence(indicator, analysis) -> pd.DataFrame:
 
 def aggregate(scenario: Scenario, shard_paths) -> dict:
     """Every aggregate table of a study, and the headline numbers for its summary."""
+    return _aggregate(scenario, check_shards(scenario, shard_paths))
+
+
+def _aggregate(scenario: Scenario, shard_paths) -> dict:
+    """:func:`aggregate` of shards already checked (:func:`boomrisk.shards.check_shards`), in sample order."""
     analysis = scenario.analysis
     sampled = [COLUMNS[f] for f in design_dimensions(scenario) if not f.startswith("present:")]
-    shard_paths = check_shards(scenario, shard_paths)
     # Whole columns are read a few at a time and dropped when done, so that a study of
     # 10 million rows aggregates in under 1 GB.
     data = read_columns(shard_paths, ["nu", "exceeds", "damping", "peaked", "repeated"])
@@ -348,14 +352,18 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
 
 def breakage_aggregates(scenario: Scenario, shard_paths):
     """P_b per boom (conditional and plain), fragility curves and the breakage table; their summary entries."""
+    return _breakage_aggregates(scenario, check_shards(scenario, shard_paths))
+
+
+def _breakage_aggregates(scenario: Scenario, paths):
+    """:func:`breakage_aggregates` of shards already checked, in sample order."""
     from boomrisk.fragility import COVERAGE_NOTE, breakage_table, fragility_table, mean_estimate
 
     analysis = scenario.analysis
-    paths = check_shards(scenario, shard_paths)
     categories = {"pane_class": [p.name for p in scenario.panes]}
     # Two passes over the columns, so that at most five whole columns are held at once (1 GB at 10M rows).
     data = read_columns(paths, ["dmf", "overpressure_pa", "load_duration_s", "pane_class"], categories=categories)
-    prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+    prestressed = scenario.prestressed
     pressure, to_pa = scenario.overpressure
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
     fragility = fragility_table(data, scenario.panes, prestressed, median_pa, analysis)
@@ -437,10 +445,11 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
     from boomrisk.io import write_json, write_parquet
     from boomrisk.shards import provenance
 
-    result = aggregate(scenario, shard_paths)
+    paths = check_shards(scenario, shard_paths)  # once for both passes (it reads every shard's ids)
+    result = _aggregate(scenario, paths)
     meta = provenance(scenario)
     if breakage:
-        tables, entries = breakage_aggregates(scenario, shard_paths)
+        tables, entries = _breakage_aggregates(scenario, paths)
         result["tables"].update(tables)
         result["summary"]["warnings"] += entries.pop("warnings")
         result["summary"].update(entries)

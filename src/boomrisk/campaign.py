@@ -157,8 +157,11 @@ def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
     return cdf[:, 0] + np.sum(steps * g[:, :-1], axis=1)
 
 
-def _campaign_loads(scenario, design, campaign, region, pane_index, scale=None):
-    """Duration-normalised loads (panes of one class, phases, B), and the phases' boom counts."""
+def _campaign_loads(scenario, design, campaign, region, pane_index, pressures):
+    """Duration-normalised loads (panes of one class, phases, B), and the phases' boom counts.
+
+    ``pressures``: each phase's overpressures (Pa) over the whole design (:func:`_phase_pressure`).
+    """
     pane = scenario.panes[pane_index]
     rows = design["pane_class"] == pane_index
     dmf = design["dmf"][rows]
@@ -166,8 +169,7 @@ def _campaign_loads(scenario, design, campaign, region, pane_index, scale=None):
     gain = (duration / pane.reference_s) ** (1.0 / pane.duration_exponent)
     booms = [phase["booms"] for phase in region["phases"]]
     fatigue = float(sum(booms)) ** (1.0 / pane.duration_exponent) if campaign.get("fatigue", False) else 1.0
-    loads = np.stack([_phase_pressure(scenario, design, phase)[rows] * dmf * gain * fatigue * (scale or 1.0)
-                      for phase in region["phases"]], axis=1)
+    loads = np.stack([pressure[rows] * dmf * gain * fatigue for pressure in pressures], axis=1)
     return loads, booms, rows
 
 
@@ -179,24 +181,20 @@ def _durations(scenario, design, pane):
     key = ("duration", setting, pane.duration_exponent if setting == "equivalent" else None)
     if key not in design:
         m, b = design["dmf"].shape
-        columns = {k: design[k] for k in ("s", "r", "u", "h", "delay", "amp", "positive_duration_s", "dmf")}
+        columns = {k: design[k] for k in ("s", "r", "u", "h", "delay", "amp", "positive_duration_s", "dmf", "nu")}
         columns["damping"] = np.broadcast_to(design["damping"][:, None], (m, b))
-        columns["nu"] = design["nu"]
-        columns["pane_class"] = np.zeros((m, b), dtype=int)
-        one_class = copy.copy(scenario)
-        object.__setattr__(one_class, "panes", (pane,))
-        design[key] = load_durations(one_class, columns)
+        design[key] = load_durations(setting, columns, pane.duration_exponent)
     return design[key]
 
 
 def _region_probabilities(scenario, design, campaign, region, booms_override=None, bounds=True):
     """Per pane of the design: P_j (nested), and per class (if ``bounds``) the pooled and independent values."""
-    prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
-    share, factor = prestressed["share"], prestressed["strength_factor"]
+    share, factor = scenario.prestressed["share"], scenario.prestressed["strength_factor"]
+    pressures = [_phase_pressure(scenario, design, phase) for phase in region["phases"]]
     per_pane = np.zeros(design["pane_class"].size)
     pooled, independent = {}, {}
     for k, pane in enumerate(scenario.panes):
-        loads, booms, rows = _campaign_loads(scenario, design, campaign, region, k)
+        loads, booms, rows = _campaign_loads(scenario, design, campaign, region, k, pressures)
         if not rows.any():
             continue
         booms = booms_override if booms_override is not None else booms

@@ -38,7 +38,6 @@ __all__ = [
     "weibull_scale",
     "weibull_log_cdf",
     "lognormal_log_cdf",
-    "probability_from_log",
 ]
 
 #: One pound per square foot in Pa, as the data sheet and the issue state it (breakage.md 1).
@@ -169,7 +168,3 @@ def lognormal_log_cdf(load, median, sigma_ln):
     with np.errstate(divide="ignore"):
         return special.log_ndtr((np.log(q) - np.log(median)) / sigma_ln)
 
-
-def probability_from_log(log_p):
-    """exp(ln p), which underflows to 0 below about 1e-308 (keep ln p for those)."""
-    return np.exp(log_p)

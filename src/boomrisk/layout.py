@@ -23,15 +23,6 @@ BREAKAGE_FIGURES = ("fragility", "breakage_shares")
 CAMPAIGN_FIGURES = ("campaign",)
 
 
-def study_tables(scenario) -> tuple:
-    """The aggregate tables of a scenario (the campaign step's tables not included)."""
-    return TABLES + (BREAKAGE_TABLES if scenario.breakage else ())
-
-
-def campaign_tables(scenario) -> tuple:
-    return CAMPAIGN_TABLES if scenario.config.get("campaigns") else ()
-
-
 def study_figures(scenario) -> tuple:
     """The figures of a scenario."""
     return (FIGURES + (BREAKAGE_FIGURES if scenario.breakage else ())

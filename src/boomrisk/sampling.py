@@ -28,7 +28,8 @@ import numpy as np
 
 from boomrisk.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
 
-__all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "BREAKAGE_STREAM"]
+__all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
+           "BREAKAGE_STREAM"]
 
 #: Stream of the breakage design: its seed tags are those of the first design behind this prefix.
 BREAKAGE_STREAM = 1
@@ -130,7 +131,7 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
     return np.clip(u, _EPS, 1.0 - _EPS)
 
 
-def _breakage_columns(scenario: Scenario, lo: int, hi: int) -> dict:
+def sample_breakage(scenario: Scenario, lo: int, hi: int) -> dict:
     """Overpressure (Pa), pane class (index), frequency factor, the pane frequency, the uniform of ``broken``."""
     dims = breakage_dimensions(scenario)
     u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE_STREAM)
@@ -182,7 +183,7 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
     table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
     table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
     if scenario.breakage:
-        table.update(_breakage_columns(scenario, lo, hi))
+        table.update(sample_breakage(scenario, lo, hi))
     if scenario.mode == "population":
         f_damped = table["frequency_hz"] * np.sqrt(1.0 - table["damping"] ** 2)
         table["nu"] = f_damped * table["positive_duration_s"]

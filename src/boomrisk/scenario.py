@@ -251,6 +251,11 @@ class Scenario:
         return self.parameters["boom.overpressure_psf"], PSF
 
     @property
+    def prestressed(self) -> dict:
+        """``glass.prestressed`` ({share, strength_factor}), or no pre-stressed panes."""
+        return self.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+
+    @property
     def frequency_from_pane(self) -> bool:
         """True when the window frequency is the pane's plate frequency times frequency_factor."""
         return self.breakage and "window.frequency_hz" not in self.parameters

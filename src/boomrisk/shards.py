@@ -23,6 +23,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from boomrisk import __version__
+from boomrisk._validation import PARAMETER_DEFAULTS
 from boomrisk.io import InputError, read_parquet_metadata, write_parquet
 from boomrisk.scenario import Scenario
 
@@ -37,6 +38,9 @@ SCHEMA_VERSION = 2
 FAULT_VARIABLE = "BOOMRISK_FAIL_SHARD"
 
 ROW_GROUP_ROWS = 1 << 20
+
+#: The signature and window columns :func:`boomrisk.dmf` takes besides nu.
+SOLVER_INPUTS = tuple(PARAMETER_DEFAULTS)
 
 _PARAMETERS = [
     ("s", "total to positive duration ratio [-]"),
@@ -172,7 +176,7 @@ def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
         columns = {k: np.repeat(v, grid.size) for k, v in columns.items()}
         columns["nu"] = np.tile(grid, len(design["sample"]))
     start = time.perf_counter()
-    result = dmf(columns["nu"], **{k: columns[k] for k in ("s", "r", "u", "h", "delay", "amp", "damping")})
+    result = dmf(columns["nu"], **{k: columns[k] for k in SOLVER_INPUTS})
     if stages is not None:
         stages["kernel"] = time.perf_counter() - start
     columns["dmf_forced"] = result.forced
@@ -185,19 +189,18 @@ def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
     return columns
 
 
-def load_durations(scenario: Scenario, columns: dict) -> np.ndarray:
-    """t of the strength's duration scaling per sample, s: tau', a constant, or the static-fatigue-equivalent
-    duration of the exact response (:func:`boomrisk.response.equivalent_duration`, with each class's n)."""
-    setting = scenario.config["glass"]["load_duration"]
+def load_durations(setting, columns: dict, exponent) -> np.ndarray:
+    """t of the strength's duration scaling per sample, s: tau' (``positive_phase``), a constant, or the
+    static-fatigue-equivalent duration of the exact response (``equivalent``:
+    :func:`boomrisk.response.equivalent_duration` with the static-fatigue exponent n, per sample or one)."""
     if setting == "positive_phase":
         return np.asarray(columns["positive_duration_s"], dtype=float)
     if setting != "equivalent":
         return np.full(np.shape(columns["dmf"]), float(setting))
     from boomrisk.response import equivalent_duration
 
-    exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
-    t_eq = equivalent_duration(columns["nu"], **{k: columns[k] for k in ("s", "r", "u", "h", "delay", "amp", "damping")},
-                               exponent=exponent, dmf_total=columns["dmf"])
+    t_eq = equivalent_duration(columns["nu"], **{k: columns[k] for k in SOLVER_INPUTS}, exponent=exponent,
+                               dmf_total=columns["dmf"])
     return t_eq * columns["positive_duration_s"] / (1.0 + columns["r"])
 
 
@@ -206,8 +209,9 @@ def breakage_columns(scenario: Scenario, columns: dict) -> dict:
     from boomrisk.breakage import sample_break_probability
 
     load = columns["overpressure_pa"] * columns["dmf"]
-    duration = load_durations(scenario, columns)
-    prestressed = scenario.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+    exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
+    duration = load_durations(scenario.config["glass"]["load_duration"], columns, exponent)
+    prestressed = scenario.prestressed
     log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], scenario.panes,
                                                    prestressed["share"], prestressed["strength_factor"])
     p_break = (1.0 - prestressed["share"]) * normal + prestressed["share"] * weak
@@ -230,14 +234,16 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     if meta.get("table") != "design" or meta.get("scenario_sha256") != scenario.sha256():
         raise ShardError(f"{design_path}: not a design shard of scenario {scenario.name!r} "
                          f"(its table {meta.get('table')!r}, scenario hash {str(meta.get('scenario_sha256'))[:12]})")
-    from boomrisk.sampling import sample_shard
+    from boomrisk.sampling import sample_breakage
 
-    # The design file holds the inputs; the uniform behind `broken` is drawn again (same ids, same stream).
+    # The design file holds the inputs; the uniform behind `broken` is drawn again from the breakage
+    # design alone (same ids, same stream).
     table = pq.read_table(design_path)
     names = {"pane_class": [p.name for p in scenario.panes]}
     design = {name: _numpy(table.column(name), names.get(name)) for name in table.column_names}
     if scenario.breakage:
-        design["broken_uniform"] = sample_shard(scenario, int(meta["shard"]))["broken_uniform"]
+        design["broken_uniform"] = sample_breakage(scenario, *scenario.shard_range(int(meta["shard"])))[
+            "broken_uniform"]
     return _write_result(scenario, int(meta["shard"]), _solved_columns(scenario, design), path)
 
 
