@@ -112,12 +112,17 @@ def test_all_lognormal_closed_form_and_plain_count(tmp_path, example_config):
     tables, entries = breakage_aggregates(scenario, [path])
     dmf = float(br.dmf(15.0 * math.sqrt(1 - 0.02**2) * 0.15, damping=0.02).total)
     exact = stats.norm.cdf((math.log(30.0 * 47.880 * dmf) - math.log(3000.0)) / math.hypot(0.4, 0.3))
+    # One DMF: with p integrated out by quadrature the estimate has no sampling error, only the
+    # quadrature's (measured, about 1e-6), which its interval holds.
     p = entries["p_break"]
-    standard_error = (p["ci_high"] - p["p"]) / 1.959964
-    assert abs(p["p"] - exact) < 3 * standard_error, (p, exact)  # random design, n = 4096, P_b about 0.16
+    assert p["quadrature_error"] < 1e-5 and p["ci_low"] <= exact <= p["ci_high"], (p, exact)
+    assert p["p"] == pytest.approx(exact, rel=2 * p["quadrature_error"])
+    sampled = entries["p_break_sampled"]  # p sampled: conditional Monte Carlo over p
+    standard_error = (sampled["ci_high"] - sampled["p"]) / 1.959964
+    assert abs(sampled["p"] - exact) < 3 * standard_error, (sampled, exact)  # random design, n = 4096, P_b 0.35
     plain = entries["p_break_plain"]
     assert plain["k"] >= 100 and plain["ci_low"] <= exact <= plain["ci_high"]
-    assert plain["ci_low"] <= p["p"] <= plain["ci_high"] and p["ci_low"] <= plain["p"] <= p["ci_high"]
+    assert plain["ci_low"] <= sampled["p"] <= plain["ci_high"] and sampled["ci_low"] <= plain["p"] <= sampled["ci_high"]
     # the fragility curve at the scenario's own median equals P_b (the same loads)
     frag = tables["fragility"]
     at = frag[(frag["curve"] == "nominal") & (frag["pane_class"] == "all")]

@@ -75,7 +75,40 @@ def test_lhs_has_one_point_per_stratum():
 def test_shard_tables_concatenate_to_the_one_design(example_config):
     import pandas as pd
 
-    one = pd.DataFrame(sample_shard(scenario(example_config, "lhs", 3000, shards=1), 0))
-    parts = scenario(example_config, "lhs", 3000, shards=7)
+    one = pd.DataFrame(sample_shard(scenario(example_config, "lhs", 3200, shards=1), 0))
+    parts = scenario(example_config, "lhs", 3200, shards=7)
     many = pd.concat([pd.DataFrame(sample_shard(parts, k)) for k in range(7)], ignore_index=True)
     pd.testing.assert_frame_equal(one, many, check_exact=True)
+
+
+@pytest.mark.parametrize("design", ["lhs", "sobol"])
+def test_replicates_are_independent_designs_whatever_the_cuts(design):
+    n, d, r = 2**14, 4, 16
+    m = n // r
+    whole = unit_design(design, 5, n, d, 0, n, replicates=r)
+    cuts = [0, 1, 1000, m, m + 3, 5 * m - 1, 9000, n]
+    pieces = np.concatenate([unit_design(design, 5, n, d, a, b, replicates=r) for a, b in zip(cuts[:-1], cuts[1:])])
+    assert np.array_equal(whole, pieces)
+    blocks = whole.reshape(r, m, d)
+    if design == "lhs":  # each replicate is a Latin hypercube of m points of its own
+        for k in range(r):
+            assert np.array_equal(np.sort(np.floor(blocks[k] * m), axis=0), np.tile(np.arange(m)[:, None], (1, d)))
+    else:  # each replicate is a whole scrambled Sobol design: its first m points fill each 1/m stratum once
+        for k in (0, 7, 15):
+            assert np.array_equal(np.sort(np.floor(blocks[k] * m), axis=0), np.tile(np.arange(m)[:, None], (1, d)))
+    # different scrambles: no two replicates share a point
+    assert not np.array_equal(blocks[0], blocks[1])
+    # one replicate is version 1's design of its own seed tag only when R = 1
+    assert np.array_equal(unit_design(design, 5, n, d, 0, n, replicates=1), unit_design(design, 5, n, d, 0, n))
+
+
+def test_replicate_means_are_independent():
+    # 64 replicates of a smooth integrand: their means scatter like independent draws (the
+    # lag-1 correlation of consecutive replicate means is within 4 / sqrt(64) of 0).
+    n, r = 2**16, 64
+    u = unit_design("sobol", 9, n, 3, 0, n, replicates=r)
+    f = np.exp(u.sum(axis=1))
+    means = f.reshape(r, -1).mean(axis=1)
+    c = np.corrcoef(means[:-1], means[1:])[0, 1]
+    assert abs(c) < 4 / np.sqrt(r)
+    assert np.std(means) > 0

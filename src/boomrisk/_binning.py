@@ -78,22 +78,29 @@ def _merge(n_a, mean_a, m2_a, n_b, mean_b, m2_b):
 
 
 @njit(cache=True, parallel=True)
-def _fragility_chunks(terms, group, weibull, shape, x_power, log_x, share, shift, groups, out):
-    # One pass a chunk (Welford's update per sample), partial moments per chunk and class.
+def _fragility_chunks(terms, group, groups, replicate_size, weibull, shape, x_power, log_x, share, shift, tables,
+                      table_start, table_step, integrated, out):
+    # One pass a chunk (Welford's update per sample), partial moments per chunk, replicate and class.
     chunks = (terms.size + _CHUNK - 1) // _CHUNK
     for c in prange(chunks):
         lo, hi = c * _CHUNK, min(terms.size, (c + 1) * _CHUNK)
-        n = np.zeros(groups)
-        mean = np.zeros(groups)
-        m2 = np.zeros(groups)
+        cells = out.shape[1]
+        n = np.zeros(cells)
+        mean = np.zeros(cells)
+        m2 = np.zeros(cells)
         for i in range(lo, hi):
             g = group[i]
-            value = _mixture(terms[i], weibull[g], shape[g], x_power[g], log_x, share, shift[g])
-            n[g] += 1.0
-            delta = value - mean[g]
-            mean[g] += delta / n[g]
-            m2[g] += delta * (value - mean[g])
-        for g in range(groups):
+            cell = (i // replicate_size) * groups + g
+            if integrated:
+                value = _integrated_mixture(terms[i], weibull[g], shape[g], log_x, share, shift[g], tables[g],
+                                            table_start[g], table_step)
+            else:
+                value = _mixture(terms[i], weibull[g], shape[g], x_power[g], log_x, share, shift[g])
+            n[cell] += 1.0
+            delta = value - mean[cell]
+            mean[cell] += delta / n[cell]
+            m2[cell] += delta * (value - mean[cell])
+        for g in range(cells):
             out[c, g, 0], out[c, g, 1], out[c, g, 2] = n[g], mean[g], m2[g]
 
 
@@ -111,13 +118,44 @@ def _mixture(term, weibull, shape, x_power, log_x, share, shift):
     return (1.0 - share) * normal + share * weak
 
 
-def fragility_moments(terms, group, classes, x_pa, share, factor):
-    """(n, mean, sum of squared deviations) of the mixture CDF at overpressure x for each class.
+@njit(cache=True, inline="always")
+def _read_table(s, log_g, start, step, weibull):
+    """G at s from a table of ln G (boomrisk.quadrature): linear in ln G, the asymptotes outside."""
+    pos = (s - start) / step
+    last = log_g.size - 1
+    if not pos >= 0.0:  # also -inf
+        return math.exp(log_g[0] + (s - start)) if weibull else 0.0
+    if pos >= last:
+        return math.exp(log_g[last])
+    i = int(pos)
+    f = pos - i
+    return math.exp(log_g[i] * (1.0 - f) + log_g[i + 1] * f)
+
+
+@njit(cache=True, inline="always")
+def _integrated_mixture(term, weibull, shape, log_x, share, shift, log_g, start, step):
+    """(1 - f) G + f G_weak at median x: the overpressure integrated out (boomrisk.quadrature)."""
+    if weibull:
+        s = (math.log(term) if term > 0.0 else -np.inf) + shape * log_x
+        normal = _read_table(s, log_g, start, step, True)
+        weak = _read_table(s + math.log(shift), log_g, start, step, True) if share > 0.0 else 0.0
+    else:
+        arg = term + log_x / shape
+        normal = _read_table(arg, log_g, start, step, False)
+        weak = _read_table(arg - shift, log_g, start, step, False) if share > 0.0 else 0.0
+    return (1.0 - share) * normal + share * weak
+
+
+def fragility_moments(terms, group, classes, x_pa, share, factor, tables=None, replicates=1):
+    """(n, mean, sum of squared deviations) of the mixture CDF at overpressure x, per replicate and class.
 
     ``terms``: per-sample factors (w = (L1 / q0)^beta for Weibull classes, (ln L1 - ln median) /
     sigma for log-normal ones), ``group``: each sample's class, ``classes``: (is_weibull, shape)
-    per class. Computed per fixed chunk of samples in parallel and merged in chunk order, so
-    the result does not depend on the number of threads.
+    per class. ``tables``: None for F_R at a fixed x, or a
+    :class:`boomrisk.quadrature.StrengthIntegral` per class for the overpressure integrated out
+    with median x. Rows are in sample order, n / ``replicates`` per replicate. Computed per
+    fixed chunk of samples in parallel and merged in chunk order, so the result does not depend
+    on the number of threads. Returns an array (replicates, classes, 3).
     """
     groups = len(classes)
     weibull = np.array([c[0] for c in classes], dtype=np.bool_)
@@ -125,16 +163,26 @@ def fragility_moments(terms, group, classes, x_pa, share, factor):
     x_power = np.where(weibull, x_pa**shape, 0.0)
     shift = np.where(weibull, factor ** (-shape), np.log(factor) / shape)
     chunks = (terms.size + _CHUNK - 1) // _CHUNK
-    out = np.zeros((chunks, groups, 3))
-    _fragility_chunks(np.ascontiguousarray(terms, dtype=np.float64), np.ascontiguousarray(group),
-                      weibull, shape, x_power, math.log(x_pa), float(share), shift, groups, out)
-    result = []
-    for g in range(groups):
+    out = np.zeros((chunks, replicates * groups, 3))
+    if tables is None:
+        log_g, start, step = np.zeros((groups, 1)), np.zeros(groups), 1.0
+    else:
+        size = max(t.log_g.size for t in tables)
+        log_g = np.full((groups, size), tables[0].log_g[-1])
+        for g, t in enumerate(tables):
+            log_g[g, :t.log_g.size] = t.log_g
+            log_g[g, t.log_g.size:] = t.log_g[-1]
+        start, step = np.array([t.start for t in tables]), tables[0].step
+    _fragility_chunks(np.ascontiguousarray(terms, dtype=np.float64), np.ascontiguousarray(group), groups,
+                      max(1, terms.size // replicates), weibull, shape, x_power, math.log(x_pa), float(share), shift,
+                      log_g, start, float(step), tables is not None, out)
+    result = np.zeros((replicates * groups, 3))
+    for g in range(replicates * groups):
         n, mean, m2 = 0.0, 0.0, 0.0
         for c in range(chunks):
             n, mean, m2 = _merge(n, mean, m2, *out[c, g])
-        result.append((n, mean, m2))
-    return result
+        result[g] = n, mean, m2
+    return result.reshape(replicates, groups, 3)
 
 
 @njit(cache=True, parallel=True)

@@ -20,6 +20,8 @@ References
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 from scipy import stats
@@ -117,23 +119,58 @@ def _by_bins(values, exceeds, edges):
     return bin_counts(values, exceeds, edges)
 
 
-def exceedance_groups(data, analysis) -> pd.DataFrame:
-    """P(DMF > envelope) overall, by nu band, by effect group and by damping band."""
-    exceeds = data["exceeds"]
-    tables = [proportion_table(["all"], [exceeds.sum()], [exceeds.size], analysis).assign(grouping="overall")]
-    for name, column in (("nu", "nu"), ("damping", "damping")):
+def _group_counts(data, analysis, lo=0, hi=None):
+    """(grouping, labels, k, n) per grouping of the exceedance table, over rows [lo, hi)."""
+    rows = slice(lo, hi)
+    exceeds = data["exceeds"][rows]
+    out = [("overall", ["all"], np.array([exceeds.sum()]), np.array([exceeds.size]))]
+    for name in ("nu", "damping"):
         edges = analysis[f"{name}_bands"]
-        k, n = _by_bins(data[column], exceeds, edges)
-        tables.append(proportion_table(_band_labels(edges, name), k, n, analysis).assign(grouping=f"{name} band"))
-    peaked, repeated = data["peaked"], data["repeated"]
+        k, n = _by_bins(data[name][rows], exceeds, edges)
+        out.append((f"{name} band", _band_labels(edges, name), k, n))
+    peaked, repeated = data["peaked"][rows], data["repeated"][rows]
     groups = {
         "plain": ~peaked & ~repeated,
         "peaked": peaked & ~repeated,
         "repeated": ~peaked & repeated,
         "peaked and repeated": peaked & repeated,
     }
-    tables.append(proportion_table(list(groups), [exceeds[m].sum() for m in groups.values()],
-                                   [m.sum() for m in groups.values()], analysis).assign(grouping="effect group"))
+    out.append(("effect group", list(groups), np.array([exceeds[m].sum() for m in groups.values()]),
+                np.array([m.sum() for m in groups.values()])))
+    return out
+
+
+def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
+    """P(DMF > envelope) overall, by nu band, by effect group and by damping band.
+
+    With R > 1 replicates (rows in sample order) each row also carries ``ci_low_rqmc``,
+    ``ci_high_rqmc`` and ``method_rqmc``: the Student-t interval over the replicates'
+    proportions (truncated at 0), or the binomial interval when the group has fewer events
+    than replicates (:func:`boomrisk.precision.rqmc_proportion`).
+    """
+    from boomrisk.precision import replicate_interval
+
+    whole = _group_counts(data, analysis)
+    tables = [proportion_table(labels, k, n, analysis).assign(grouping=grouping) for grouping, labels, k, n in whole]
+    if replicates > 1:
+        size = data["exceeds"].size // replicates
+        parts = [_group_counts(data, analysis, r * size, (r + 1) * size) for r in range(replicates)]
+        for g, (table, (_, _, k, n)) in enumerate(zip(tables, whole)):
+            kept = np.flatnonzero(n > 0)
+            k_r = np.array([parts[r][g][2] for r in range(replicates)])[:, kept]
+            n_r = np.array([parts[r][g][3] for r in range(replicates)])[:, kept]
+            low, high, method = [], [], []
+            for j in range(kept.size):
+                if k[kept[j]] < replicates:
+                    low.append(table["ci_low"].iloc[j])
+                    high.append(table["ci_high"].iloc[j])
+                    method.append(f"{analysis['interval']} (fewer events than replicates)")
+                    continue
+                interval = replicate_interval(k_r[:, j], n_r[:, j], analysis["confidence"])
+                low.append(interval["ci_low"])
+                high.append(min(1.0, interval["ci_high"]))
+                method.append(interval["method"])
+            table["ci_low_rqmc"], table["ci_high_rqmc"], table["method_rqmc"] = low, high, method
     table = pd.concat(tables, ignore_index=True)
     return table[["grouping"] + [c for c in table.columns if c != "grouping"]]
 
@@ -272,7 +309,7 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
     # 10 million rows aggregates in under 1 GB.
     data = read_columns(shard_paths, ["nu", "exceeds", "damping", "peaked", "repeated"])
     n_rows = data["exceeds"].size
-    out = {"exceedance": exceedance_groups(data, analysis)}
+    out = {"exceedance": exceedance_groups(data, analysis, scenario.replicates)}
     nu, exceeds = data["nu"], data["exceeds"]
     del data
     dmf = read_columns(shard_paths, ["dmf"])["dmf"]
@@ -322,8 +359,17 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
         )
     last = out["convergence"].iloc[-1]
 
+    from boomrisk.precision import rqmc_proportion, with_target
+
+    target = analysis.get("target_relative_error")
+
     def estimate(row):
-        return {"k": int(row["k"]), "n": int(row["n"]), **{k: float(row[k]) for k in ("p", "ci_low", "ci_high")}}
+        p = float(row["p"])
+        half = (float(row["ci_high"]) - float(row["ci_low"])) / 2
+        return with_target({"k": int(row["k"]), "n": int(row["n"]), **{k: float(row[k]) for k in ("p", "ci_low", "ci_high")},
+                            "relative_half_width": half / p if p > 0 else math.inf,
+                            "method": f"{analysis['interval']} interval on the count"},
+                           int(row["n"]), target, scenario.design)
 
     def level(x):
         return estimate(curve[(curve["quantity"] == "dmf") & np.isclose(curve["x"], x)].iloc[0])
@@ -336,6 +382,11 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
         "samples": scenario.samples,
         "rows": int(n_rows),
         "p_exceed": estimate(overall),
+        "p_exceed_rqmc": with_target(rqmc_proportion(exceeds, scenario.replicates, analysis["confidence"],
+                                                     float(overall["ci_low"]), float(overall["ci_high"])),
+                                     exceeds.size, target, scenario.design),
+        "replicates": scenario.replicates,
+        "design_version": scenario.design_version,
         "interval": {"method": analysis["interval"], "confidence": analysis["confidence"]},
         "p_dmf_gt_2.0": level(2.0),
         "p_dmf_gt_2.5": level(2.5),
@@ -357,40 +408,54 @@ def breakage_aggregates(scenario: Scenario, shard_paths):
 
 def _breakage_aggregates(scenario: Scenario, paths):
     """:func:`breakage_aggregates` of shards already checked, in sample order."""
-    from boomrisk.fragility import COVERAGE_NOTE, breakage_table, fragility_table, mean_estimate
+    from boomrisk.fragility import breakage_table, coverage_note, fragility_table, mean_estimate
+    from boomrisk.precision import with_target
 
     analysis = scenario.analysis
+    replicates, target = scenario.replicates, analysis.get("target_relative_error")
     categories = {"pane_class": [p.name for p in scenario.panes]}
     # Two passes over the columns, so that at most five whole columns are held at once (1 GB at 10M rows).
-    data = read_columns(paths, ["dmf", "overpressure_pa", "load_duration_s", "pane_class"], categories=categories)
+    data = read_columns(paths, ["dmf", "load_duration_s", "pane_class"], categories=categories)
     prestressed = scenario.prestressed
     pressure, to_pa = scenario.overpressure
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
-    fragility = fragility_table(data, scenario.panes, prestressed, median_pa, analysis)
+    fragility = fragility_table(data, scenario.panes, prestressed, scenario.overpressure, analysis, replicates)
     del data
+    n = scenario.samples
+    coverage = coverage_note(scenario.design, replicates)
+    nominal = fragility[(fragility["curve"] == "nominal") & (fragility["pane_class"] == "all")]
+    at_median = nominal.iloc[int(np.argmin(np.abs(nominal["overpressure_pa"] - median_pa)))]
+    integrated = {key: _plain(at_median[key]) for key in ("p", "ci_low", "ci_high", "n", "relative_half_width",
+                                                          "effective_n", "flagged", "method")}
+    integrated["method"] += ", overpressure integrated out by quadrature"
+    integrated["quadrature_error"] = float(at_median["quadrature_error"])
+    integrated = with_target({**integrated, "coverage": coverage}, n, target, scenario.design)
     data = read_columns(paths, ["p_break", "broken", "overpressure_pa", "pane_class", "nu", "peaked", "repeated"],
                         categories=categories)
-    conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"])
-    conditional["coverage"] = COVERAGE_NOTE[scenario.design]
+    conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"],
+                                replicates)
+    conditional = with_target({**conditional, "coverage": coverage}, n, target, scenario.design)
     k = int(np.count_nonzero(data["broken"]))
-    n = int(data["broken"].size)
     low, high = binomial_interval(k, n, analysis["confidence"], analysis["interval"])
-    plain = {"p": k / n, "ci_low": float(low), "ci_high": float(high), "k": k, "n": n,
-             "method": f"{analysis['interval']} interval on the count of broken panes"}
-    tables = {"breakage": breakage_table(data, scenario.panes, analysis), "fragility": fragility}
+    plain = with_target({"p": k / n, "ci_low": float(low), "ci_high": float(high), "k": k, "n": n,
+                         "relative_half_width": (float(high) - float(low)) / 2 / (k / n) if k else math.inf,
+                         "method": f"{analysis['interval']} interval on the count of broken panes"},
+                        n, target, scenario.design)
+    tables = {"breakage": breakage_table(data, scenario.panes, analysis, replicates), "fragility": fragility}
 
     def curve_points(curve):
         rows = fragility[(fragility["curve"] == curve) & (fragility["pane_class"] == "all")]
         out = {}
         for x in analysis["fragility"]["at_psf"]:
             row = rows.iloc[int(np.argmin(np.abs(rows["overpressure_psf"] - x)))]
-            out[f"{x:g}"] = {key: float(row[key]) for key in ("p", "ci_low", "ci_high", "relative_half_width",
-                                                              "effective_n")}
+            out[f"{x:g}"] = with_target({key: _plain(row[key]) for key in ("p", "ci_low", "ci_high",
+                                                                             "relative_half_width", "effective_n",
+                                                                             "method")}, n, target, scenario.design)
         return out
 
     warnings = []
-    if conditional["flagged"]:
-        warnings.append(f"P_b's effective sample size is {conditional['effective_n']:.1f} (< "
+    if integrated["flagged"]:
+        warnings.append(f"P_b's effective sample size is {integrated['effective_n']:.1f} (< "
                         f"{analysis['min_effective_samples']:g}): a mean carried by a few samples; its interval "
                         f"undercovers. Run more samples")
     panes = [{"name": p.name, "share": p.share, "type": p.glass_type, "width_m": p.width_m, "height_m": p.height_m,
@@ -401,7 +466,8 @@ def _breakage_aggregates(scenario: Scenario, paths):
               **({"note": "plate preset: a lower bound on strength (small-deflection stress; conservative)"}
                  if p.from_plate else {})} for p in scenario.panes]
     entries = {
-        "p_break": conditional,
+        "p_break": integrated,
+        "p_break_sampled": conditional,
         "p_break_plain": plain,
         "fragility_fixed": curve_points("fixed"),
         "fragility_nominal": curve_points("nominal"),
@@ -417,6 +483,11 @@ def _breakage_aggregates(scenario: Scenario, paths):
         "warnings": warnings,
     }
     return tables, entries
+
+
+def _plain(value):
+    """A table cell as a JSON value (numpy scalars to Python)."""
+    return value.item() if hasattr(value, "item") else value
 
 
 def write_breakage(scenario: Scenario, shard_paths, tables_dir, summary_path) -> dict:

@@ -1,18 +1,21 @@
 """Breakage statistics of a study: P_b per boom with its precision, fragility curves, where the risk comes from.
 
-The per-boom breakage probability is the mean of the samples' ``p_break`` (conditional Monte
-Carlo, breakage.md 3), reported with a normal interval on the mean (the sample standard
-deviation over sqrt(n)), its relative half-width and its effective sample size
-(sum p)^2 / sum p^2, which says how many samples carry the mean: below
-``analysis.min_effective_samples`` (default 100) the interval is flagged, since a mean carried
-by a handful of samples has an interval that undercovers. The interval assumes independent
-samples: exact in the limit for the random design, and usually conservative for Latin
-hypercube and scrambled Sobol designs (not guaranteed for Sobol). The plain count of ``broken``
+The per-boom breakage probability is a mean over the samples (conditional Monte Carlo,
+breakage.md 3): of ``p_break`` = F_R(p L), or, the headline number, of G(L1) with the
+overpressure integrated out by quadrature (:mod:`boomrisk.quadrature`), exact in the far tail
+of p. Each carries its interval: the Student-t one over the design's R independent replicate
+means (valid for every design, :mod:`boomrisk.precision`), or with R = 1 the normal one on the
+mean (exact in the limit for the random design, usually conservative for a single Latin
+hypercube or Sobol design). Beside it: the relative half-width and the effective sample size
+(sum p)^2 / sum p^2, which says how many samples carry the mean; below
+``analysis.min_effective_samples`` (default 100) the estimate is flagged, since a mean carried
+by a handful of samples has an interval that undercovers. The plain count of ``broken``
 panes, with the study's binomial interval, stands beside it.
 
 Fragility curves need no solver call: DMF does not depend on p, so P(break | p = x) =
-E[F_R(x DMF)] is an average over the same samples for every x ("fixed"), and the curve "at
-nominal overpressure" scales each sample's p by x / median(p), keeping the scenario's scatter.
+E[F_R(x L1)] is an average over the same samples for every x ("fixed"), and the curve "at
+nominal overpressure" is P_b when the median of p is x, with the scenario's scatter of p
+integrated out ("nominal").
 
 References
 ----------
@@ -30,13 +33,19 @@ from scipy import special
 from boomrisk.breakage import PaneClass
 from boomrisk.glass import PSF
 
-__all__ = ["mean_estimate", "fragility_grid", "fragility_table", "breakage_table", "MEAN_METHOD"]
+__all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates", "fragility_grid", "fragility_table",
+           "breakage_table", "coverage_note", "MEAN_METHOD"]
 
-MEAN_METHOD = "normal interval on the mean of p_break (conditional Monte Carlo)"
-#: What the interval's coverage is for each design (said beside every such estimate).
-COVERAGE_NOTE = {"random": "near-nominal for independent samples",
-                 "lhs": "usually conservative for a Latin hypercube design",
-                 "sobol": "usually conservative for a scrambled Sobol design (not guaranteed)"}
+MEAN_METHOD = "normal interval on the mean (conditional Monte Carlo)"
+
+
+def coverage_note(design: str, replicates: int) -> str:
+    """What the interval's coverage is for a design (said beside every mean-type estimate)."""
+    if replicates > 1:
+        return f"valid for any design: Student-t over {replicates} independent replicates"
+    return {"random": "near-nominal for independent samples",
+            "lhs": "usually conservative for a single Latin hypercube design (not guaranteed)",
+            "sobol": "usually conservative for a single scrambled Sobol design (not guaranteed)"}[design]
 
 
 def _z(confidence):
@@ -58,18 +67,31 @@ def estimate_from_moments(n, mean, m2, confidence=0.95, min_effective=100.0) -> 
             "flagged": bool(effective < min_effective), "method": MEAN_METHOD}
 
 
-def mean_estimate(values, confidence=0.95, min_effective=100.0) -> dict:
-    """Mean of probabilities with a normal interval, relative half-width and effective sample size.
+def mean_estimate(values, confidence=0.95, min_effective=100.0, replicates=1, mask=None) -> dict:
+    """Mean of probabilities with its interval, relative half-width and effective sample size.
 
-    Returns ``{p, ci_low, ci_high, n, relative_half_width, effective_n, flagged, method}``; the
-    lower limit is truncated at 0. ``flagged``: effective_n below ``min_effective``.
+    With ``replicates`` R > 1 (``values`` in sample order, n / R per replicate) the interval is
+    the Student-t one over the replicate means (:func:`boomrisk.precision.replicate_interval`),
+    otherwise the normal one on the mean. ``mask`` keeps a subset of the rows.
+
+    Returns ``{p, ci_low, ci_high, n, relative_half_width, effective_n, flagged, method}``
+    (and ``replicates``); the lower limit is truncated at 0. ``flagged``: effective_n below
+    ``min_effective``.
     """
+    from boomrisk.precision import replicate_interval, replicate_means
+
     values = np.asarray(values, dtype=float)
-    if values.size == 0:
+    part = values if mask is None else values[mask]
+    if part.size == 0:
         return estimate_from_moments(0, 0.0, 0.0, confidence, min_effective)
-    mean = float(np.mean(values))
-    m2 = float(np.sum((values - mean) ** 2))
-    return estimate_from_moments(values.size, mean, m2, confidence, min_effective)
+    mean = float(np.mean(part))
+    m2 = float(np.sum((part - mean) ** 2))
+    estimate = estimate_from_moments(part.size, mean, m2, confidence, min_effective)
+    if replicates > 1:
+        interval = replicate_interval(*replicate_means(values, replicates, mask), confidence)
+        estimate.update({k: interval[k] for k in ("ci_low", "ci_high", "relative_half_width", "replicates", "method")})
+        estimate["method"] += ", conditional Monte Carlo"
+    return estimate
 
 
 def fragility_grid(analysis, median_psf) -> np.ndarray:
@@ -79,40 +101,83 @@ def fragility_grid(analysis, median_psf) -> np.ndarray:
     return np.unique(np.concatenate([points, grid["at_psf"], [median_psf]]))
 
 
-def fragility_table(data, panes, prestressed, median_pa, analysis) -> pd.DataFrame:
+def estimate_from_replicates(moments, confidence=0.95, min_effective=100.0, replicates=1) -> dict:
+    """:func:`estimate_from_moments` of the pooled moments, with the replicate t-interval when R > 1.
+
+    ``moments``: (R, 3) array of (count, mean, sum of squared deviations) per replicate.
+    """
+    from boomrisk.precision import replicate_interval
+
+    moments = np.asarray(moments, dtype=float).reshape(-1, 3)
+    estimate = estimate_from_moments(*_merged(moments), confidence, min_effective)
+    if replicates > 1 and estimate["n"] > 0:
+        interval = replicate_interval(moments[:, 0] * moments[:, 1], moments[:, 0], confidence)
+        estimate.update({k: interval[k] for k in ("ci_low", "ci_high", "relative_half_width", "replicates", "method")})
+        estimate["method"] += ", conditional Monte Carlo"
+    return estimate
+
+
+def fragility_table(data, panes, prestressed, overpressure, analysis, replicates=1) -> pd.DataFrame:
     """Both fragility curves per pane class and for the mix, with intervals, over :func:`fragility_grid`.
 
-    ``data`` holds per-sample ``dmf``, ``overpressure_pa``, ``load_duration_s`` and ``pane_class``
-    (index). Columns: curve (fixed | nominal), pane_class (a name or "all"), overpressure_psf,
-    overpressure_pa, and the fields of :func:`mean_estimate`. One compiled pass per grid point
-    (:func:`boomrisk._binning.fragility_moments`): the memory of one column, and the same
+    ``data`` holds per-sample ``dmf``, ``load_duration_s`` and ``pane_class`` (index), in sample
+    order; ``overpressure`` is the scenario's (:class:`boomrisk.scenario.Parameter`, factor to Pa).
+    Curves: ``fixed``, P(break | p = x) = E[F_R(x L1)]; ``nominal``, P(break) when the median of p
+    is x and its scatter is the scenario's, the overpressure integrated out by quadrature
+    (:mod:`boomrisk.quadrature`), so that the far tail of p is exact. Columns: curve,
+    pane_class (a name or "all"), overpressure_psf, overpressure_pa, the fields of
+    :func:`estimate_from_replicates` and ``quadrature_error`` (nominal). One compiled pass per grid
+    point (:func:`boomrisk._binning.fragility_moments`): the memory of one column, and the same
     numbers whatever the number of threads.
     """
-    from boomrisk._binning import _merge, fragility_moments, fragility_terms
+    from boomrisk._binning import fragility_moments, fragility_terms
+    from boomrisk.quadrature import strength_integral
 
     share, factor = prestressed["share"], prestressed["strength_factor"]
     confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
+    pressure, to_pa = overpressure
+    median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
     grid_psf = fragility_grid(analysis, median_pa / PSF)
     group = data["pane_class"]
     classes = [(p.model == "weibull", p.shape) for p in panes]
+    integrals = {}
+    for c in classes:  # one table per strength model and shape
+        if c not in integrals:
+            integrals[c] = strength_integral(c[0], c[1], pressure, to_pa)
+    tables = [integrals[c] for c in classes]
+    quadrature_error = max(table.error for table in tables)
+    terms = fragility_terms(data["dmf"], data["load_duration_s"], 1.0, group, panes)
     rows = []
     for curve in ("fixed", "nominal"):
-        pressure = 1.0 if curve == "fixed" else data["overpressure_pa"] / median_pa
-        terms = fragility_terms(data["dmf"], data["load_duration_s"], pressure, group, panes)
-        del pressure
         for x in grid_psf:
-            moments = fragility_moments(terms, group, classes, x * PSF, share, factor)
-            total = (0.0, 0.0, 0.0)
-            for m in moments:
-                total = _merge(*total, *m)
-            for name, m in [("all", total)] + [(p.name, moments[k]) for k, p in enumerate(panes)]:
+            moments = fragility_moments(terms, group, classes, x * PSF, share, factor,
+                                        tables if curve == "nominal" else None, replicates)
+            cells = [("all", moments.reshape(replicates, -1, 3))] + [(p.name, moments[:, k]) for k, p in
+                                                                    enumerate(panes)]
+            for name, m in cells:
+                if m.ndim == 3:  # the mix: each replicate's classes merged
+                    m = np.array([_merged(r) for r in m])
+                estimate = estimate_from_replicates(m, confidence, min_effective, replicates)
+                if curve == "nominal":  # the interval also holds the quadrature's error bound
+                    bound = estimate["p"] * quadrature_error
+                    estimate.update(ci_low=max(0.0, estimate["ci_low"] - bound), ci_high=estimate["ci_high"] + bound,
+                                    relative_half_width=estimate["relative_half_width"] + quadrature_error)
                 rows.append({"curve": curve, "pane_class": name, "overpressure_psf": float(x),
-                             "overpressure_pa": float(x * PSF),
-                             **estimate_from_moments(*m, confidence, min_effective)})
+                             "overpressure_pa": float(x * PSF), **estimate,
+                             "quadrature_error": quadrature_error if curve == "nominal" else 0.0})
     return pd.DataFrame(rows)
 
 
-def breakage_table(data, panes, analysis) -> pd.DataFrame:
+def _merged(moments):
+    from boomrisk._binning import _merge
+
+    total = (0.0, 0.0, 0.0)
+    for m in moments:
+        total = _merge(*total, *m)
+    return total
+
+
+def breakage_table(data, panes, analysis, replicates=1) -> pd.DataFrame:
     """P_b by pane class, nu band, effect group and overpressure band, and the share of P_b each carries.
 
     Columns: grouping, label, the fields of :func:`mean_estimate`, ``share_of_p_break`` (the
@@ -143,7 +208,7 @@ def breakage_table(data, panes, analysis) -> pd.DataFrame:
     for grouping, label, mask in groups():
         if not mask.any():
             continue
-        est = mean_estimate(p[mask], confidence, min_effective)
+        est = mean_estimate(p, confidence, min_effective, replicates, mask)
         rows.append({"grouping": grouping, "label": label, **est,
                      "share_of_p_break": float(np.sum(p[mask])) / total if total > 0 else math.nan,
                      "k_broken": int(np.count_nonzero(data["broken"][mask])),

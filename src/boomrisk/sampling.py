@@ -12,6 +12,11 @@ or cores produce them.
 * sobol: scipy.stats.qmc.Sobol, scrambled from stream ``(seed, (3,))``,
   fast-forwarded to ``lo`` (n must be a power of two for its balance properties).
 
+Replicates (``analysis.replicates`` = R, design version 2): the n samples are R independent
+designs of n / R points, sample i in replicate i // (n / R), each with its own scramble or
+permutations, so that mean-type estimates get a Student-t interval over R independent
+replicate means. R = 1 is the single design above (design version 1).
+
 Each sampled parameter takes one dimension, in the order of
 :data:`boomrisk.scenario.PARAMETER_DOMAINS`, then each optional effect takes one
 more for its presence (U < probability means present).
@@ -85,8 +90,15 @@ def _block_uniforms(seed, tag, lo, hi, d, stream=0):
     return out
 
 
-def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream: int = 0) -> np.ndarray:
-    """Rows [lo, hi) of an n-point design in [0, 1)^d.
+def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream: int = 0,
+                replicates: int = 1) -> np.ndarray:
+    """Rows [lo, hi) of an n-point design in [0, 1)^d, made of ``replicates`` independent designs.
+
+    With R replicates, row i belongs to replicate k = i // (n / R) at index j = i mod (n / R);
+    replicate k is an (n / R)-point design with its own scramble (Sobol, seed tag (4, k)) or
+    permutations (LHS, tags (5, k, j)), so that replicate means are independent and
+    identically distributed whatever the shards (randomised QMC, Owen [2]). R = 1 is the
+    single design of design version 1, bit for bit.
 
     Parameters
     ----------
@@ -102,9 +114,18 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
     stream : int
         0 for the study's design; another number for an independent design of the same kind
         over the same sample ids (the breakage design is :data:`BREAKAGE_STREAM`).
+    replicates : int
+        R, a divisor of n.
     """
     if d == 0:
         return np.empty((hi - lo, 0))
+    if replicates > 1:
+        m = n // replicates
+        parts = []
+        for k in range(lo // m, (hi - 1) // m + 1):
+            a, b = max(lo, k * m), min(hi, (k + 1) * m)
+            parts.append(_replicate_design(design, seed, m, d, k, a - k * m, b - k * m, k * m, stream))
+        return np.concatenate(parts)
     if design == "random":
         u = _block_uniforms(seed, 0, lo, hi, d, stream)
     elif design == "lhs":
@@ -114,27 +135,49 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
             perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 1, j))).permutation(n)
             u[:, j] = (perm[lo:hi] + jitter[:, j]) / n
     elif design == "sobol":
-        from scipy.stats import qmc
-
-        engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 3))))
-        if lo:
-            engine.fast_forward(lo)
-        import warnings
-
-        with warnings.catch_warnings():
-            # A shard takes rows [lo, hi) of the whole design, whose size is a power of two; scipy
-            # warns about the part's size, which does not matter for the whole.
-            warnings.filterwarnings("ignore", message="The balance properties of Sobol")
-            u = engine.random(hi - lo)
+        u = _sobol_rows(d, _key(stream, 3), seed, lo, hi)
     else:
         raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
     return np.clip(u, _EPS, 1.0 - _EPS)
 
 
+def _replicate_design(design, seed, m, d, k, lo, hi, offset, stream):
+    """Rows [lo, hi) of replicate k (an m-point design) whose row 0 is sample id ``offset``."""
+    if design == "random":
+        u = _block_uniforms(seed, 0, offset + lo, offset + hi, d, stream)
+    elif design == "lhs":
+        jitter = _block_uniforms(seed, 2, offset + lo, offset + hi, d, stream)
+        u = np.empty((hi - lo, d))
+        for j in range(d):
+            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 5, k, j))).permutation(m)
+            u[:, j] = (perm[lo:hi] + jitter[:, j]) / m
+    elif design == "sobol":
+        u = _sobol_rows(d, _key(stream, 4, k), seed, lo, hi)
+    else:
+        raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
+    return np.clip(u, _EPS, 1.0 - _EPS)
+
+
+def _sobol_rows(d, key, seed, lo, hi):
+    import warnings
+
+    from scipy.stats import qmc
+
+    engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key)))
+    if lo:
+        engine.fast_forward(lo)
+    with warnings.catch_warnings():
+        # A shard takes rows [lo, hi) of a whole design whose size is a power of two; scipy
+        # warns about the part's size, which does not matter for the whole.
+        warnings.filterwarnings("ignore", message="The balance properties of Sobol")
+        return engine.random(hi - lo)
+
+
 def sample_breakage(scenario: Scenario, lo: int, hi: int) -> dict:
     """Overpressure (Pa), pane class (index), frequency factor, the pane frequency, the uniform of ``broken``."""
     dims = breakage_dimensions(scenario)
-    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE_STREAM)
+    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE_STREAM,
+                    scenario.replicates)
     column = {name: u[:, k] for k, name in enumerate(dims)}
     pressure, to_pa = scenario.overpressure
     out = {"overpressure_pa": _draw(pressure, column, hi - lo) * to_pa}
@@ -169,7 +212,8 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
     """
     lo, hi = scenario.shard_range(shard)
     dims = design_dimensions(scenario)
-    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi)
+    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi,
+                    replicates=scenario.replicates)
     column_of = {name: k for k, name in enumerate(dims)}
     table = {"sample": np.arange(lo, hi, dtype=np.int64)}
     for field, parameter in scenario.parameters.items():

@@ -301,6 +301,16 @@ class Scenario:
     def analysis(self) -> dict:
         return self.config["analysis"]
 
+    @property
+    def replicates(self) -> int:
+        """Independent replicates of the design (analysis.replicates)."""
+        return self.config["analysis"]["replicates"]
+
+    @property
+    def design_version(self) -> int:
+        """2: R > 1 independent replicates (:func:`boomrisk.sampling.unit_design`); 1: one design, as before."""
+        return DESIGN_VERSION if self.replicates > 1 and self.design != "random" else 1
+
     def science(self) -> dict:
         """What the results depend on: the scenario without its run settings (shards), and the
         envelope's content hash (so an edited envelope file is a new study, a moved one is not)."""
@@ -493,10 +503,18 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
             f"{source}: samples = {config['samples']} must be a power of two for design: sobol "
             f"(nearest: {2 ** int(np.round(np.log2(config['samples'])))})"
         )
+    _check_replicates(config, source)
     if config["shards"] != "auto" and config["shards"] > config["samples"]:
         raise ScenarioError(f"{source}: shards = {config['shards']} exceeds samples = {config['samples']}")
     if not spectrum:
         _check_nu_range(parameters, panes, source)
+    if "sensitivity" in config["analysis"]:
+        if spectrum:
+            raise ScenarioError(f"{source}: analysis.sensitivity: population mode only (spectrum mode has no "
+                                f"sampled nu to attribute)")
+        if not any(p.sampled or p.probability < 1 for p in parameters.values()) and len(panes) < 2:
+            raise ScenarioError(f"{source}: analysis.sensitivity: every input is a constant; there is nothing "
+                                f"to attribute the variance to")
     if panes and config["glass"]["load_duration"] == "equivalent" and not parameters["window.damping"].attainable()[0] >= 1e-3:
         raise ScenarioError(f"{source}: glass.load_duration = 'equivalent' needs window.damping >= 0.001 everywhere "
                             f"(the static-fatigue-equivalent duration of undamped ringing is infinite, and below "
@@ -508,6 +526,38 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
         raise ScenarioError(f"{source}: envelope: {exc}") from None
     return Scenario(config, parameters, "spectrum" if spectrum else "population", nu_grid, source, envelope_sha256,
                     panes)
+
+
+#: Default replicates of the randomised QMC designs (lhs, sobol); random takes 1.
+DEFAULT_REPLICATES = 16
+#: Fewest samples a replicate may have.
+MIN_PER_REPLICATE = 8
+#: Design version: 2 is the replicate design (analysis.replicates); replicates 1 is version 1's design.
+DESIGN_VERSION = 2
+
+
+def _check_replicates(config, source):
+    """Fill in analysis.replicates and check that the samples split into whole replicates."""
+    analysis = config["analysis"]
+    given = "replicates" in analysis
+    analysis.setdefault("replicates", 1 if config["design"] == "random" else DEFAULT_REPLICATES)
+    r, n = analysis["replicates"], config["samples"]
+    where = f"analysis.replicates = {r}" + ("" if given else " (the default for design: " + config["design"] + ")")
+    if n % r:
+        raise ScenarioError(f"{source}: {where} does not divide samples = {n}; give a divisor of samples "
+                            f"(1 keeps a single design)")
+    if n // r < MIN_PER_REPLICATE:
+        raise ScenarioError(f"{source}: {where} leaves {n // r} samples per replicate; at least {MIN_PER_REPLICATE} "
+                            f"are needed (fewer replicates, or more samples)")
+    if config["design"] == "sobol" and (n // r) & (n // r - 1):
+        raise ScenarioError(f"{source}: {where} leaves {n // r} samples per replicate, not a power of two "
+                            f"(design: sobol); give a power of two")
+    sensitivity = analysis.get("sensitivity")
+    if sensitivity is not None:
+        sensitivity.setdefault("bootstrap", 200)
+        if sensitivity["n"] & (sensitivity["n"] - 1):
+            raise ScenarioError(f"{source}: analysis.sensitivity.n = {sensitivity['n']} is not a power of two "
+                                f"(nearest: {2 ** int(np.round(np.log2(sensitivity['n'])))})")
 
 
 #: Defaults of the breakage analysis keys (added only to scenarios with glass, so that the hash

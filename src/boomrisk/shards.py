@@ -129,6 +129,8 @@ def provenance(scenario: Scenario) -> dict:
         "envelope_sha256": scenario.envelope_sha256,
         "seed": scenario.seed,
         "design": scenario.design,
+        "design_version": scenario.design_version,
+        "replicates": scenario.replicates,
         "mode": scenario.mode,
     }
 

@@ -4,6 +4,7 @@ description: Spectrum mode, 64 booms over 20 nu values (workflow test)
 samples: 64
 seed: 7
 design: lhs
+analysis: {replicates: 4}   # 16 points per replicate
 nu_grid: {start: 0.05, stop: 3.0, num: 20}
 boom:
   s:     {dist: uniform, loc: 1.6, scale: 0.6}

@@ -1,0 +1,186 @@
+"""The overpressure integrated out: P(break | sample) = ∫ F_R(x L1) f_p(x) dx by quadrature.
+
+DMF, the load duration and the pane class do not depend on the overpressure p, and p is
+drawn independently of them (its own design, outside flight mode), so
+
+    P_b = E[ F_R(p L1) ] = E[ G(L1) ],   G(L1) = ∫ F_R(x L1) f_p(x) dx,
+
+with L1 = DMF (t / t_ref)^(1/n) the duration-normalised load per pascal (breakage.md 3,
+fragility.py). G needs no extra solver call and no weights: the far tail of p, which
+carries P_b at low overpressure, is integrated rather than sampled, so P_b of 1e-10 and below
+is as precise as the DMF sample allows.
+
+G depends on a sample through one number: for a Weibull strength F_R(x L1) = 1 - exp(-w y^beta)
+with w = (L1 x_m / q0)^beta and y = p / x_m (x_m the median of p), and for a log-normal
+strength F_R = Phi(t + ln y / sigma_R) with t = (ln(L1 x_m) - ln median_R) / sigma_R. Each class's
+G is tabulated once over ln w (or t) and read by linear interpolation of ln G; the nominal
+fragility curve at a median x moves w by (x / x_m)^beta (t by ln(x / x_m) / sigma_R).
+
+The integral over y is the trapezoid rule in the normal score z of p, y_k = F_p^-1(Phi(z_k)) / x_m
+(the upper tail through the survival function, so that it is exact far out): for an integrand
+analytic and decaying like the normal density the rule converges geometrically in 1 / h
+(Trefethen and Weideman [2]), and it holds for any distribution of p (bounded, truncated or
+heavy-tailed). Its error is measured, not assumed: the step is halved until two rules agree,
+and that difference plus the grid's interpolation error, where G > 1e-30, is reported as
+``quadrature_error``.
+
+Below the table's start the Weibull G is linear in w (G = w E[y^beta], relative error below
+1e-12 there), the log-normal G is below 1e-300 and taken as 0; above its end G is 1 to rounding.
+
+References
+----------
+.. [1] ``shared/docs/breakage.md``, section 3 (conditional Monte Carlo, the all-log-normal
+   closed form used to check this).
+.. [2] L. N. Trefethen and J. A. C. Weideman, "The exponentially convergent trapezoidal rule",
+   SIAM Review 56, 385-458, 2014 (section 5: integrals over the real line).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import special
+
+__all__ = ["StrengthIntegral", "score_rule", "strength_integral", "integrated_break_probability"]
+
+#: The rule covers normal scores |z| <= this.
+SCORE_LIMIT = 38.0
+#: Grid step of the tables in ln w (Weibull) or t (log-normal).
+STEP = 0.005
+#: Table ranges: Weibull ln w, log-normal t.
+WEIBULL_RANGE = (-60.0, 20.0)
+LOGNORMAL_RANGE = (-120.0, 12.0)
+#: The error is measured where G is above this (a smaller value moves no mean a study reports;
+#: far below it the rule's outermost nodes no longer reach the integrand's mass).
+ERROR_FLOOR = 1e-30
+#: ln G where G is zero in doubles.
+LOG_ZERO = -1500.0
+
+
+@dataclass(frozen=True)
+class StrengthIntegral:
+    """G tabulated for one strength class: ln G on a uniform grid.
+
+    Attributes
+    ----------
+    weibull : bool
+    shape : float
+        Weibull beta, or the log-normal sigma_R.
+    start, step : float
+        The grid: ``start + i step`` in ln w (Weibull) or t (log-normal).
+    log_g : ndarray
+        ln G at the grid points.
+    error : float
+        The measured relative error of G (quadrature and interpolation; module docstring).
+    """
+
+    weibull: bool
+    shape: float
+    start: float
+    step: float
+    log_g: np.ndarray
+    error: float
+
+
+def score_rule(parameter, to_pa=1.0, step=0.1):
+    """Nodes y_k = x_k / median and weights of the trapezoid rule in the normal score z of p.
+
+    z_k = k h over [-Z, Z] (Z = 38: beyond it the normal weight is below 1e-313) and weights
+    phi(z_k) h, normalised to sum 1; x_k = F_p^-1(Phi(z_k)) on the truncated range, through the
+    survival function above the median. ``parameter``: the overpressure
+    :class:`boomrisk.scenario.Parameter` (a constant gives one node, y = 1). Returns
+    (y, weights, median in Pa).
+    """
+    median = float(parameter.ppf(np.array([0.5]))[0]) * to_pa
+    if not parameter.sampled:
+        return np.ones(1), np.ones(1), median
+    half = int(round(SCORE_LIMIT / step))
+    z = step * np.arange(-half, half + 1)
+    w = np.exp(-0.5 * z * z)
+    lo, hi = parameter.cdf_range
+    dist = parameter.dist
+    with np.errstate(all="ignore"):
+        lower = dist.ppf(lo + special.ndtr(z) * (hi - lo))
+        upper = dist.isf((1.0 - hi) + special.ndtr(-z) * (hi - lo))
+    x = np.where(z <= 0, lower, upper) * to_pa
+    keep = (w > 0) & np.isfinite(x) & (x > 0)
+    return x[keep] / median, w[keep] / w.sum(), median
+
+
+def _weibull_g(log_w, y, weight, beta):
+    # G(w) = sum_k weight_k (1 - exp(-w y_k^beta)), in rows to bound memory.
+    out = np.empty(log_w.size)
+    log_y_beta = beta * np.log(y)
+    for a in range(0, log_w.size, 1024):
+        arg = np.exp(np.minimum(log_w[a:a + 1024, None] + log_y_beta[None, :], 700.0))
+        out[a:a + 1024] = -np.expm1(-arg) @ weight
+    return out
+
+
+def _lognormal_g(t, y, weight, sigma):
+    out = np.empty(t.size)
+    shift = np.log(y) / sigma
+    for a in range(0, t.size, 1024):
+        out[a:a + 1024] = special.ndtr(t[a:a + 1024, None] + shift[None, :]) @ weight
+    return out
+
+
+def _table(weibull, shape, y, weight):
+    start, stop = WEIBULL_RANGE if weibull else LOGNORMAL_RANGE
+    grid = start + STEP * np.arange(int(round((stop - start) / STEP)) + 1)
+    g = (_weibull_g if weibull else _lognormal_g)(grid, y, weight, shape)
+    # G below 1e-650 (zero in doubles) is kept as ln G = -1500, so that interpolation stays finite.
+    with np.errstate(divide="ignore"):
+        return grid, np.maximum(np.log(g), LOG_ZERO)
+
+
+def strength_integral(weibull: bool, shape: float, parameter, to_pa=1.0) -> StrengthIntegral:
+    """G of one strength class (Weibull shape beta, or log-normal sigma_R) over the overpressure ``parameter``.
+
+    The score step starts at 0.1 and is halved until two rules agree to 1e-9 relative (or the step
+    reaches 0.1 / 32); ``error`` is the last difference plus the interpolation error of the grid,
+    max |second difference of ln G| / 8, both where G > 1e-30.
+    """
+    step, previous = 0.1, None
+    while True:
+        y, weight, _ = score_rule(parameter, to_pa, step)
+        grid, log_g = _table(weibull, shape, y, weight)
+        if previous is not None:
+            ok = log_g > math.log(ERROR_FLOOR)
+            quadrature = float(np.max(np.abs(np.expm1(previous[ok] - log_g[ok])))) if ok.any() else 0.0
+            if quadrature < 1e-9 or step <= 0.1 / 32 or not parameter.sampled:
+                break
+        previous, step = log_g, step / 2
+    ok = log_g > math.log(ERROR_FLOOR)
+    curvature = np.abs(np.diff(log_g, 2)) / 8.0
+    interpolation = float(np.max(curvature[ok[1:-1]])) if ok[1:-1].any() else 0.0
+    return StrengthIntegral(weibull, float(shape), float(grid[0]), STEP, log_g, quadrature + interpolation)
+
+
+def _read(table: StrengthIntegral, s):
+    """ln G at s by linear interpolation (and the asymptotes beyond the table)."""
+    s = np.asarray(s, dtype=float)
+    pos = (s - table.start) / table.step
+    last = table.log_g.size - 1
+    i = np.clip(np.floor(pos).astype(np.int64), 0, last - 1)
+    f = np.clip(pos - i, 0.0, 1.0)
+    inside = table.log_g[i] * (1.0 - f) + table.log_g[i + 1] * f
+    below = table.log_g[0] + (s - table.start) if table.weibull else np.full(s.shape, -np.inf)
+    return np.where(pos < 0, below, np.where(pos > last, table.log_g[-1], inside))
+
+
+def integrated_break_probability(term, table: StrengthIntegral, log_scale=0.0):
+    """G per sample: ``term`` is w (Weibull) or t (log-normal) at the median; ``log_scale`` = ln(x / x_m).
+
+    The scalar version of what the compiled fragility pass does (:mod:`boomrisk._binning`),
+    for checks and small studies.
+    """
+    term = np.asarray(term, dtype=float)
+    if table.weibull:
+        with np.errstate(divide="ignore"):
+            s = np.log(term) + table.shape * log_scale
+    else:
+        s = term + log_scale / table.shape
+    return np.exp(_read(table, s))
