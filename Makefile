@@ -38,10 +38,14 @@ run: install
 test: install
 	$(BIN)/python -m pytest
 
+# The benchmarks also need the bench extra (OpenTURNS, the rare-event alternatives).
 bench: install
+	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test,bench]"
 	$(BIN)/python benchmarks/bench_solver.py
 	$(BIN)/python benchmarks/bench_pipeline.py
 	$(BIN)/python benchmarks/bench_breakage.py
+	$(BIN)/python benchmarks/bench_rare.py
+	$(BIN)/python benchmarks/coverage.py
 
 # After a hard kill Snakemake keeps its lock; this removes it (only when no run is going on).
 unlock: install

@@ -211,6 +211,17 @@ SCENARIOS = [
     (("boom", "delay"), {"dist": "lognorm", "s": 1.0, "scale": 1.0}, "boom.delay: lognorm takes values in"),
     (("window", "damping"), {"value": 0.995}, "window.damping.value = 0.995 is outside the allowed range [0, 0.99]"),
     (("design",), "halton", "design = 'halton': must be one of random, lhs, sobol"),
+    (("analysis",), {"replicates": 0}, "analysis.replicates = 0: must be at least 1"),
+    (("analysis",), {"replicates": 3}, "analysis.replicates = 3 does not divide samples = 1024"),
+    (("analysis",), {"replicates": 256}, "analysis.replicates = 256 leaves 4 samples per replicate; at least 8"),
+    (("analysis",), {"replicates": 4097}, "analysis.replicates = 4097: must be at most 4096"),
+    (("analysis",), {"replicates": 2.0}, "analysis.replicates = 2.0: must be a whole number"),
+    (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0: must be greater than 0"),
+    (("analysis",), {"target_relative_error": 1.0}, "analysis.target_relative_error = 1.0: must be less than 1"),
+    (("analysis",), {"target_relative_error": -0.1}, "analysis.target_relative_error = -0.1"),
+    (("analysis",), {"sensitivity": {"n": 1000}}, "analysis.sensitivity.n = 1000 is not a power of two (nearest: 1024)"),
+    (("analysis",), {"sensitivity": {"n": 32}}, "analysis.sensitivity.n = 32: must be at least 64"),
+    (("analysis",), {"sensitivity": {}}, "analysis.sensitivity"),
 ]
 
 
@@ -357,3 +368,22 @@ def test_paper_finds_its_envelope_from_any_folder_and_writes_all_or_nothing(tmp_
     with pytest.raises(RuntimeError):
         reproduce(tmp_path / "paper", quick=True, progress=fail_late)
     assert len(calls) > 3 and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("change,message", [
+    ({"design": "lhs", "samples": 1000}, "analysis.replicates = 16 (the default for design: lhs) does not divide "
+                                         "samples = 1000"),
+    ({"samples": 64}, "analysis.replicates = 16 (the default for design: sobol) leaves 4 samples per replicate"),
+    ({"nu_grid": {"start": 0.1, "stop": 2.0, "num": 10}, "analysis": {"sensitivity": {"n": 64}}},
+     "analysis.sensitivity: population mode only"),
+    ({"boom": {"s": 2.0, "positive_duration_s": 0.15}, "window": {"damping": 0.02, "frequency_hz": 15.0},
+      "analysis": {"sensitivity": {"n": 64}}}, "analysis.sensitivity: every input is a constant"),
+])
+def test_replicates_and_sensitivity_refused(tmp_path, capsys, base, change, message):
+    config = {**copy.deepcopy(base), **change}
+    if "nu_grid" in config:
+        del config["boom"]["positive_duration_s"], config["window"]["frequency_hz"]
+    scenario = write_yaml(tmp_path / "s.yaml", config)
+    assert main(["validate", str(scenario)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err

@@ -219,10 +219,15 @@ def test_dot_test_config_runs_the_whole_workflow(tmp_path):
     # (Snakemake's validation fills in no default of the nested campaign keys).
     summary = json.loads((out / "tiny-breakage/summary.json").read_text())
     assert summary["p_break"]["n"] == 4096 and 0 < summary["p_break"]["p"] < 1e-3
-    for name in ("breakage", "fragility", "campaign", "campaign_curve", "one_at_a_time"):
+    for name in ("breakage", "fragility", "failure_shift", "campaign", "campaign_curve", "one_at_a_time",
+                 "sensitivity"):
         assert (out / f"tiny-breakage/tables/{name}.parquet").is_file(), name
-    for name in ("fragility", "breakage_shares", "campaign", "dmf_density"):
+    for name in ("fragility", "breakage_shares", "failure_shift", "sensitivity", "campaign", "dmf_density"):
         assert (out / f"tiny-breakage/figures/{name}.png").stat().st_size > 5000, name
+    # The sensitivity step ran through its own shard job, and its top inputs are in the summary.
+    assert (out / "tiny-breakage/sensitivity/shard-0000.parquet").is_file()
+    assert set(summary["sensitivity_top"]) >= {"dmf", "dmf / envelope", "log p_break"}
+    assert summary["p_exceed_rqmc"]["replicates"] == 16 and summary["design_version"] == 2
     from boomrisk.scenario import load_scenario
 
     cwd = os.getcwd()

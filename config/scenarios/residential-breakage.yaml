@@ -12,6 +12,8 @@
 #   load duration: the positive phase tau' [uncertain; conservative]
 #   pre-stressed share 1% at strength factor 0.3 [uncertain: breakage.md 2.5]
 #   campaign: a year of two booms a day over a town of 100,000 panes [uncertain; illustrative]
+#   design: 16 independent scrambled Sobol replicates of 16,384 points (the default), so that every
+#     mean-type estimate carries a Student-t interval over the replicates
 name: residential-breakage
 description: SST-type overflight over a residential pane mix (assumed distributions; breakage on)
 samples: 262144
@@ -44,4 +46,7 @@ campaigns:
     description: two booms a day for a year over a town of 100,000 panes (illustrative)
     regions:
       - {name: town, panes: 100000, phases: [{booms: 730}]}
+analysis:
+  target_relative_error: 0.1   # every probability says whether it reaches a 10% half-width
+  sensitivity: {n: 8192}       # Sobol indices from 8192 x 12 solver runs
 envelope: config/envelopes/crocker_hudson_1969_fig20.csv

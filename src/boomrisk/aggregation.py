@@ -408,7 +408,7 @@ def breakage_aggregates(scenario: Scenario, shard_paths):
 
 def _breakage_aggregates(scenario: Scenario, paths):
     """:func:`breakage_aggregates` of shards already checked, in sample order."""
-    from boomrisk.fragility import breakage_table, coverage_note, fragility_table, mean_estimate
+    from boomrisk.fragility import breakage_table, coverage_note, failure_shift, fragility_table, mean_estimate
     from boomrisk.precision import with_target
 
     analysis = scenario.analysis
@@ -419,7 +419,8 @@ def _breakage_aggregates(scenario: Scenario, paths):
     prestressed = scenario.prestressed
     pressure, to_pa = scenario.overpressure
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
-    fragility = fragility_table(data, scenario.panes, prestressed, scenario.overpressure, analysis, replicates)
+    fragility, integrated_weights = fragility_table(data, scenario.panes, prestressed, scenario.overpressure, analysis,
+                                                    replicates, per_sample=True)
     del data
     n = scenario.samples
     coverage = coverage_note(scenario.design, replicates)
@@ -441,7 +442,20 @@ def _breakage_aggregates(scenario: Scenario, paths):
                          "relative_half_width": (float(high) - float(low)) / 2 / (k / n) if k else math.inf,
                          "method": f"{analysis['interval']} interval on the count of broken panes"},
                         n, target, scenario.design)
-    tables = {"breakage": breakage_table(data, scenario.panes, analysis, replicates), "fragility": fragility}
+    if target is not None:
+        half = fragility["relative_half_width"].to_numpy()
+        fragility["target_met"] = half <= target
+        fragility["samples_needed"] = np.where(half <= target, 0, np.ceil(n * (np.minimum(half, 1e6) / target) ** 2))
+    tables = {"breakage": breakage_table(data, scenario.panes, analysis, replicates, integrated_weights),
+              "fragility": fragility}
+    weights = data["p_break"]
+    del data
+    names = [COLUMNS[f] for f in design_dimensions(scenario) if not f.startswith("present:")]
+    names += ["nu", "overpressure_pa"] + (["frequency_hz"] if scenario.frequency_from_pane else [])
+    names += ["peaked", "repeated"]
+    tables["failure_shift"] = failure_shift(lambda name: read_columns(paths, [name])[name], names, weights,
+                                            integrated_weights)
+    del weights, integrated_weights
 
     def curve_points(curve):
         rows = fragility[(fragility["curve"] == curve) & (fragility["pane_class"] == "all")]
@@ -454,6 +468,15 @@ def _breakage_aggregates(scenario: Scenario, paths):
         return out
 
     warnings = []
+    if conditional["flagged"] and not integrated["flagged"]:
+        warnings.append(f"P_b from the sampled overpressure (p_break_sampled) rests on {conditional['effective_n']:.0f} "
+                        f"effective samples ({conditional['effective_n'] / replicates:.0f} per replicate): its "
+                        f"interval may undercover; read p_break, with the overpressure integrated out")
+    if target is not None:
+        missed = fragility[fragility["relative_half_width"] > target]
+        if len(missed):
+            warnings.append(f"{len(missed)} of {len(fragility)} fragility points miss the target relative error "
+                            f"{target:g} (target_met false in tables/fragility.parquet)")
     if integrated["flagged"]:
         warnings.append(f"P_b's effective sample size is {integrated['effective_n']:.1f} (< "
                         f"{analysis['min_effective_samples']:g}): a mean carried by a few samples; its interval "
@@ -506,10 +529,12 @@ def write_breakage(scenario: Scenario, shard_paths, tables_dir, summary_path) ->
     return entries
 
 
-def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, breakage=False) -> dict:
+def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, breakage=False,
+                     extra=None) -> dict:
     """Compute the aggregates and write them (Parquet tables, summary JSON), with provenance.
 
-    ``breakage``: also the breakage tables and entries (:func:`breakage_aggregates`), in the same process.
+    ``breakage``: also the breakage tables and entries (:func:`breakage_aggregates`), in the same
+    process. ``extra``: entries computed elsewhere (the sensitivity step's) added to the summary.
     """
     import pyarrow as pa
 
@@ -527,6 +552,6 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
     for name in TABLES + (tuple(BREAKAGE_TABLES) if breakage else ()):
         table = pa.Table.from_pandas(result["tables"][name], preserve_index=False)
         write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet", meta)
-    summary = {**result["summary"], "provenance": meta}
+    summary = {**result["summary"], **(extra or {}), "provenance": meta}
     write_json(summary, summary_path)
     return summary

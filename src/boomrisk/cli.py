@@ -208,7 +208,10 @@ def _cmd_aggregate(args):
     scenario = load_scenario(args.scenario)
     if args.breakage and not scenario.breakage:
         raise CommandError(f"{args.scenario}: --breakage: the scenario has no glass: section")
-    summary = write_aggregates(scenario, args.shards, args.tables, args.summary, args.breakage)
+    extra = {}
+    if args.sensitivity:
+        extra = _read_sensitivity(scenario, args.sensitivity)
+    summary = write_aggregates(scenario, args.shards, args.tables, args.summary, args.breakage, extra)
     if args.remove_stale:
         folders = {str(Path(p).parent) for p in args.shards}
         for folder in sorted(folders):
@@ -219,6 +222,19 @@ def _cmd_aggregate(args):
           f"(k = {p['k']} of n = {p['n']})")
     for warning in summary["warnings"]:
         print(f"warning: {warning}", file=sys.stderr)
+
+
+def _read_sensitivity(scenario, path) -> dict:
+    """The sensitivity entries of a study (written by ``boomrisk sensitivity``), checked to be its own."""
+    import json
+
+    try:
+        entries = json.loads(Path(path).read_text())
+    except (OSError, ValueError) as exc:
+        raise CommandError(f"{path}: cannot read the sensitivity summary ({exc})") from None
+    if entries.get("provenance", {}).get("scenario_sha256") != scenario.sha256():
+        raise CommandError(f"{path}: the sensitivity summary of another study (scenario hash differs)")
+    return {k: entries[k] for k in ("sensitivity_top", "sensitivity")}
 
 
 def _cmd_breakage(args):
@@ -245,6 +261,34 @@ def _cmd_campaign(args):
     for name, c in entries["campaigns"].items():
         print(f"{name}: expected broken panes {c['expected_broken']:.4g} [{c['ci_low']:.4g}, {c['ci_high']:.4g}] "
               f"({c['interval']}); realised count in [{c['prediction_low']}, {c['prediction_high']}]")
+
+
+def _cmd_sensitivity_shard(args):
+    from boomrisk.scenario import load_scenario
+    from boomrisk.sensitivity import write_shard
+
+    scenario = load_scenario(args.scenario)
+    if "sensitivity" not in scenario.analysis:
+        raise CommandError(f"{args.scenario}: the scenario has no analysis.sensitivity")
+    rows = write_shard(scenario, args.shard, args.output)
+    print(f"{scenario.name}: sensitivity shard {args.shard}: {rows} rows solved -> {args.output}")
+
+
+def _cmd_sensitivity(args):
+    from boomrisk.plots import plot_sensitivity
+    from boomrisk.scenario import load_scenario
+    from boomrisk.sensitivity import write_sensitivity
+
+    scenario = load_scenario(args.scenario)
+    if "sensitivity" not in scenario.analysis:
+        raise CommandError(f"{args.scenario}: the scenario has no analysis.sensitivity")
+    entries, table = write_sensitivity(scenario, args.shards, args.table, args.summary)
+    if args.figure:
+        info = entries["sensitivity"]
+        plot_sensitivity(table, info["notes"],
+                         f"{scenario.name}: {info['solver_runs']:,} solver runs (Saltelli design)", args.figure)
+    for output, top in entries["sensitivity_top"].items():
+        print(f"{output}: " + ", ".join(f"{e['input']} {e['total_order']:.2f}" for e in top))
 
 
 def _cmd_plot(args):
@@ -396,6 +440,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tables", required=True, help="output folder of the aggregate tables")
     p.add_argument("--summary", required=True, help="output summary JSON")
     p.add_argument("--breakage", action="store_true", help="also P_b, the fragility curves and the breakage table")
+    p.add_argument("--sensitivity", help="the study's sensitivity JSON, whose top inputs go into the summary")
     p.add_argument("--remove-stale", action="store_true",
                    help="delete other shard-*.parquet files in the shards' folder (left by a run with more shards)")
     p.set_defaults(func=_cmd_aggregate)
@@ -413,6 +458,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--summary", required=True, help="output JSON of the campaign entries")
     p.add_argument("--figure", help="figure of expected broken panes against the number of booms")
     p.set_defaults(func=_cmd_campaign)
+
+    p = sub.add_parser("sensitivity-shard", help="solve one shard of a scenario's Saltelli (sensitivity) design")
+    p.add_argument("scenario")
+    p.add_argument("--shard", type=int, required=True)
+    p.add_argument("-o", "--output", required=True, help="output Parquet file")
+    p.set_defaults(func=_cmd_sensitivity_shard)
+
+    p = sub.add_parser("sensitivity", help="Sobol indices (first order, total) with intervals from the design's shards")
+    p.add_argument("scenario")
+    p.add_argument("shards", nargs="+")
+    p.add_argument("--table", required=True, help="output Parquet table of the indices")
+    p.add_argument("--summary", required=True, help="output JSON (the top inputs per output)")
+    p.add_argument("--figure", help="figure of the indices")
+    p.set_defaults(func=_cmd_sensitivity)
 
     p = sub.add_parser("plot", help="the figures of a study (from its tables and summary)")
     p.add_argument("scenario")

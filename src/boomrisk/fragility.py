@@ -76,7 +76,7 @@ def mean_estimate(values, confidence=0.95, min_effective=100.0, replicates=1, ma
 
     Returns ``{p, ci_low, ci_high, n, relative_half_width, effective_n, flagged, method}``
     (and ``replicates``); the lower limit is truncated at 0. ``flagged``: effective_n below
-    ``min_effective``.
+    ``min_effective`` (with replicates: per replicate).
     """
     from boomrisk.precision import replicate_interval, replicate_means
 
@@ -89,8 +89,7 @@ def mean_estimate(values, confidence=0.95, min_effective=100.0, replicates=1, ma
     estimate = estimate_from_moments(part.size, mean, m2, confidence, min_effective)
     if replicates > 1:
         interval = replicate_interval(*replicate_means(values, replicates, mask), confidence)
-        estimate.update({k: interval[k] for k in ("ci_low", "ci_high", "relative_half_width", "replicates", "method")})
-        estimate["method"] += ", conditional Monte Carlo"
+        _replicate_update(estimate, interval, replicates, min_effective)
     return estimate
 
 
@@ -112,12 +111,19 @@ def estimate_from_replicates(moments, confidence=0.95, min_effective=100.0, repl
     estimate = estimate_from_moments(*_merged(moments), confidence, min_effective)
     if replicates > 1 and estimate["n"] > 0:
         interval = replicate_interval(moments[:, 0] * moments[:, 1], moments[:, 0], confidence)
-        estimate.update({k: interval[k] for k in ("ci_low", "ci_high", "relative_half_width", "replicates", "method")})
-        estimate["method"] += ", conditional Monte Carlo"
+        _replicate_update(estimate, interval, replicates, min_effective)
     return estimate
 
 
-def fragility_table(data, panes, prestressed, overpressure, analysis, replicates=1) -> pd.DataFrame:
+def _replicate_update(estimate, interval, replicates, min_effective):
+    """Take the replicate interval; flag a mean carried by fewer than ``min_effective`` samples per replicate
+    (each replicate mean must itself be near-normal for the t-interval to hold)."""
+    estimate.update({k: interval[k] for k in ("ci_low", "ci_high", "relative_half_width", "replicates", "method")})
+    estimate["method"] += ", conditional Monte Carlo"
+    estimate["flagged"] = bool(estimate["effective_n"] / replicates < min_effective)
+
+
+def fragility_table(data, panes, prestressed, overpressure, analysis, replicates=1, per_sample=False):
     """Both fragility curves per pane class and for the mix, with intervals, over :func:`fragility_grid`.
 
     ``data`` holds per-sample ``dmf``, ``load_duration_s`` and ``pane_class`` (index), in sample
@@ -128,7 +134,9 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
     pane_class (a name or "all"), overpressure_psf, overpressure_pa, the fields of
     :func:`estimate_from_replicates` and ``quadrature_error`` (nominal). One compiled pass per grid
     point (:func:`boomrisk._binning.fragility_moments`): the memory of one column, and the same
-    numbers whatever the number of threads.
+    numbers whatever the number of threads. With ``per_sample``, also each sample's probability
+    of breaking with the overpressure integrated out at the scenario's median (float32; the
+    weights of :func:`failure_shift`).
     """
     from boomrisk._binning import fragility_moments, fragility_terms
     from boomrisk.quadrature import strength_integral
@@ -165,7 +173,26 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
                 rows.append({"curve": curve, "pane_class": name, "overpressure_psf": float(x),
                              "overpressure_pa": float(x * PSF), **estimate,
                              "quadrature_error": quadrature_error if curve == "nominal" else 0.0})
-    return pd.DataFrame(rows)
+    if not per_sample:
+        return pd.DataFrame(rows)
+    return pd.DataFrame(rows), _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor)
+
+
+def _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor):
+    """(1 - f) G(L1) + f G_weak(L1) per sample at the median overpressure (boomrisk.quadrature)."""
+    from boomrisk.quadrature import integrated_break_probability
+
+    out = np.empty(terms.size, dtype=np.float32)
+    log_x = math.log(median_pa)
+    for k, (pane, table) in enumerate(zip(panes, tables)):
+        rows = group == k
+        normal = integrated_break_probability(terms[rows], table, log_x)
+        if share > 0:
+            weak_scale = log_x - math.log(factor)
+            weak = integrated_break_probability(terms[rows], table, weak_scale)
+            normal = (1.0 - share) * normal + share * weak
+        out[rows] = normal
+    return out
 
 
 def _merged(moments):
@@ -177,18 +204,21 @@ def _merged(moments):
     return total
 
 
-def breakage_table(data, panes, analysis, replicates=1) -> pd.DataFrame:
+def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.DataFrame:
     """P_b by pane class, nu band, effect group and overpressure band, and the share of P_b each carries.
 
     Columns: grouping, label, the fields of :func:`mean_estimate`, ``share_of_p_break`` (the
-    group's sum of p_break over the study's), ``k_broken`` (the plain count) and ``sampled_share``.
+    group's sum of the values over the study's), ``k_broken`` (the plain count), ``sampled_share``
+    and ``values``: the per-sample probabilities with the overpressure integrated out
+    (``integrated``, the more precise) for every grouping but the overpressure bands, which
+    need the sampled overpressure (``p_break``).
     """
-    p = data["p_break"]
-    total = float(np.sum(p))
+    sampled = data["p_break"]
+    integrated = sampled if integrated is None else np.asarray(integrated, dtype=float)
     confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
 
     def groups():  # one mask at a time (memory)
-        yield "overall", "all", np.ones(p.size, dtype=bool)
+        yield "overall", "all", np.ones(sampled.size, dtype=bool)
         for k, pane in enumerate(panes):
             yield "pane class", pane.name, data["pane_class"] == k
         edges = analysis["nu_bands"]
@@ -208,9 +238,49 @@ def breakage_table(data, panes, analysis, replicates=1) -> pd.DataFrame:
     for grouping, label, mask in groups():
         if not mask.any():
             continue
+        p = sampled if grouping == "overpressure band" else integrated
+        total = float(np.sum(p))
         est = mean_estimate(p, confidence, min_effective, replicates, mask)
         rows.append({"grouping": grouping, "label": label, **est,
                      "share_of_p_break": float(np.sum(p[mask])) / total if total > 0 else math.nan,
                      "k_broken": int(np.count_nonzero(data["broken"][mask])),
-                     "sampled_share": float(mask.mean())})
+                     "sampled_share": float(mask.mean()),
+                     "values": "p_break (sampled overpressure)" if p is sampled else "overpressure integrated out"})
+    return pd.DataFrame(rows)
+
+
+def failure_shift(column, names, weights, integrated=None, sampled_only=("overpressure_pa",)) -> pd.DataFrame:
+    """How the inputs of broken panes differ from all samples': each input's law weighted by P(break | sample).
+
+    The law of an input X given a break is the sample's law reweighted by P(break | X) (Bayes: the
+    density of X given a break is f(x) P(break | x) / P_b), so no solver run is needed. The
+    weights are ``integrated`` (the overpressure integrated out: the more precise) for every
+    input but those in ``sampled_only``, which take ``weights`` (p_break at the sampled
+    overpressure), and the rows say which (``weights`` column). Per
+    input, over the rows where it is defined (a delay only where the wave is repeated): mean
+    and median, their values given a break, the shift of the mean in standard deviations of X,
+    and the weights' effective sample size (sum w)^2 / sum w^2, which says how many samples
+    carry the conditional law. ``column(name)`` returns one input's values. Two more rows give
+    the presence of the effects (``peaked``, ``repeated``) as 0/1 variables.
+    """
+    weights = np.asarray(weights, dtype=float)
+    rows = []
+    for name in names:
+        values = np.asarray(column(name), dtype=float)
+        defined = np.isfinite(values)
+        use_integrated = integrated is not None and name not in sampled_only
+        x, w = values[defined], (integrated if use_integrated else weights)[defined].astype(float)
+        if x.size == 0 or x.min() == x.max() or not w.sum() > 0:
+            continue
+        mean, sd = float(x.mean()), float(x.std())
+        w_mean = float(np.dot(w, x) / w.sum())
+        order = np.argsort(x, kind="stable")
+        cumulative = np.cumsum(w[order])
+        rows.append({"parameter": name, "n": int(x.size), "mean": mean, "mean_given_break": w_mean,
+                     "shift_sd": (w_mean - mean) / sd if sd > 0 else 0.0, "median": float(np.median(x)),
+                     "median_given_break": float(x[order][np.searchsorted(cumulative, 0.5 * cumulative[-1])]),
+                     "q90_given_break": float(x[order][np.searchsorted(cumulative, 0.9 * cumulative[-1])]),
+                     "effective_n": float(w.sum() ** 2 / np.sum(w * w)),
+                     "weights": "overpressure integrated out" if use_integrated else "p_break (sampled overpressure)"})
+        del values, x, w, order, cumulative
     return pd.DataFrame(rows)

@@ -13,17 +13,23 @@ def shard_file(shard: int) -> str:
     return f"shard-{shard:04d}.parquet"
 
 #: Tables of a study with breakage (``glass:``), beside :data:`TABLES`.
-BREAKAGE_TABLES = ("breakage", "fragility")
+BREAKAGE_TABLES = ("breakage", "fragility", "failure_shift")
 
 #: Tables of a study with campaigns, written by the campaign step.
 CAMPAIGN_TABLES = ("campaign", "campaign_curve", "one_at_a_time")
 
 #: Figures of a study with breakage, and with campaigns.
-BREAKAGE_FIGURES = ("fragility", "breakage_shares")
+BREAKAGE_FIGURES = ("fragility", "breakage_shares", "failure_shift")
 CAMPAIGN_FIGURES = ("campaign",)
+
+
+#: The sensitivity step's table and figure (a scenario with analysis.sensitivity).
+SENSITIVITY_TABLE = "sensitivity"
+SENSITIVITY_FIGURE = "sensitivity"
 
 
 def study_figures(scenario) -> tuple:
     """The figures of a scenario."""
     return (FIGURES + (BREAKAGE_FIGURES if scenario.breakage else ())
-            + (CAMPAIGN_FIGURES if scenario.config.get("campaigns") else ()))
+            + (CAMPAIGN_FIGURES if scenario.config.get("campaigns") else ())
+            + ((SENSITIVITY_FIGURE,) if "sensitivity" in scenario.analysis else ()))

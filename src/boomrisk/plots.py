@@ -180,7 +180,7 @@ def plot_fragility(table, summary, title, path):
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
     for ax, curve, label in ((axes[0], "fixed", "at fixed overpressure p = x"),
-                             (axes[1], "nominal", "at nominal overpressure x (the scenario's scatter kept)")):
+                             (axes[1], "nominal", "at median overpressure x (the scenario's scatter integrated)")):
         rows = table[table["curve"] == curve]
         for k, (name, part) in enumerate(rows.groupby("pane_class", sort=False)):
             part = part.sort_values("overpressure_psf")
@@ -200,8 +200,10 @@ def plot_fragility(table, summary, title, path):
         ax.grid(alpha=0.3, which="both")
     axes[0].set_ylabel("P(pane breaks | one boom)")
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"{title}\n{_strength_line(summary)}\nbands: normal intervals on the mean of F_R "
-                 f"(conditional Monte Carlo)", fontsize=8)
+    method = table["method"].iloc[0] if "method" in table and len(table) else "normal interval on the mean"
+    error = float(table["quadrature_error"].max()) if "quadrature_error" in table else 0.0
+    fig.suptitle(f"{title}\n{_strength_line(summary)}\nbands: {method}; nominal curve: p integrated out by "
+                 f"quadrature (error {error:.1g}, in the band)", fontsize=8)
     fig.subplots_adjust(top=0.80)
     save_figure(fig, path)
 
@@ -238,6 +240,55 @@ def plot_breakage_shares(table, title, path):
         ax.grid(alpha=0.3, axis="x")
     axes[0].legend(fontsize=7)
     fig.suptitle(title, fontsize=9)
+    save_figure(fig, path)
+
+
+def plot_failure_shift(table, title, path):
+    """How the inputs of broken panes differ: the shift of each input's mean given a break, in its standard deviations."""
+    import numpy as np
+
+    fig, ax = plt.subplots(figsize=(7, 0.35 * len(table) + 1.6))
+    y = np.arange(len(table))
+    ax.barh(y, table["shift_sd"], color=np.where(table["shift_sd"] >= 0, "C3", "C0"))
+    labels = [f"{r.parameter}  (ESS {r.effective_n:.0f})" for r in table.itertuples()]
+    ax.set_yticks(y, labels, fontsize=7)
+    ax.axvline(0, color="k", lw=0.8)
+    ax.invert_yaxis()
+    ax.set_xlabel("(mean given a break - mean) / standard deviation")
+    ax.grid(alpha=0.3, axis="x")
+    ax.set_title(f"{title}\ninputs of broken panes: the sample reweighted by p_break (no extra solver run)",
+                 fontsize=8)
+    save_figure(fig, path)
+
+
+def plot_sensitivity(table, notes, title, path):
+    """First-order and total Sobol indices with their intervals, one panel per output."""
+    import numpy as np
+
+    outputs = list(dict.fromkeys(table["output"]))
+    fig, axes = plt.subplots(1, max(1, len(outputs)), figsize=(3.4 * max(1, len(outputs)) + 1.5,
+                                                                 0.32 * table["input"].nunique() + 2.2),
+                             sharey=True, squeeze=False)
+    for ax, name in zip(axes[0], outputs):
+        rows = table[table["output"] == name]
+        y = np.arange(len(rows))
+        for offset, key, color, label in ((-0.18, "first", "C0", "first order"), (0.18, "total", "C3", "total")):
+            value = rows[f"{key}_order"].to_numpy()
+            low, high = rows[f"{key}_low"].to_numpy(), rows[f"{key}_high"].to_numpy()
+            ax.barh(y + offset, value, height=0.36, color=color, label=label)
+            ax.errorbar(value, y + offset, xerr=[np.maximum(value - low, 0), np.maximum(high - value, 0)], fmt="none",
+                        ecolor="k", lw=0.8, capsize=2)
+        ax.set_yticks(y, rows["input"], fontsize=7)
+        flag = rows["flag"].iloc[0]
+        ax.set_title(name + (" (noisy)" if flag else ""), fontsize=9)
+        ax.set_xlim(-0.05, 1.05)
+        ax.grid(alpha=0.3, axis="x")
+    axes[0][0].invert_yaxis()
+    axes[0][0].legend(fontsize=7)
+    method = table["method"].iloc[0] if len(table) else ""
+    left = "; ".join(f"{k}: {v}" for k, v in notes.items())
+    fig.suptitle(f"{title}\nSobol indices, {method}" + (f"\n{left}" if left else ""), fontsize=8)
+    fig.tight_layout()
     save_figure(fig, path)
 
 
@@ -314,6 +365,7 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False):
     if breakage:
         plot_fragility(table("fragility"), summary, head, figures_dir / "fragility.png")
         plot_breakage_shares(table("breakage"), head, figures_dir / "breakage_shares.png")
+        plot_failure_shift(table("failure_shift"), head, figures_dir / "failure_shift.png")
         return
     plot_dmf_density(*density_grid(table("dmf_density"), summary["density_grid"]), table("quantiles"), scenario.envelope(), head, figures_dir / "dmf_density.png")
     plot_exceedance_vs_nu(table("exceedance_nu"), head, figures_dir / "exceedance_vs_nu.png")

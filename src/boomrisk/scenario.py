@@ -549,9 +549,7 @@ def _check_replicates(config, source):
     if n // r < MIN_PER_REPLICATE:
         raise ScenarioError(f"{source}: {where} leaves {n // r} samples per replicate; at least {MIN_PER_REPLICATE} "
                             f"are needed (fewer replicates, or more samples)")
-    if config["design"] == "sobol" and (n // r) & (n // r - 1):
-        raise ScenarioError(f"{source}: {where} leaves {n // r} samples per replicate, not a power of two "
-                            f"(design: sobol); give a power of two")
+    # (design: sobol has samples a power of two, so a divisor leaves a power of two per replicate)
     sensitivity = analysis.get("sensitivity")
     if sensitivity is not None:
         sensitivity.setdefault("bootstrap", 200)

@@ -3,6 +3,7 @@ rule aggregate:
     input:
         scenario=scenario_json,
         shards=shard_files,
+        sensitivity=sensitivity_summary,
     output:
         tables=expand("results/{{scenario}}/tables/{table}.parquet", table=STUDY_TABLES),
         summary="results/{scenario}/summary.json",
@@ -18,9 +19,10 @@ rule aggregate:
     params:
         version=VERSION,
         tables=tables_folder,
+        sensitivity=sensitivity_flag,
     shell:
         "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
-        "--summary {output.summary:q} --remove-stale > {log:q} 2>&1"
+        "--summary {output.summary:q} {params.sensitivity} --remove-stale > {log:q} 2>&1"
 
 
 rule aggregate_breakage:
@@ -28,6 +30,7 @@ rule aggregate_breakage:
     input:
         scenario=scenario_json,
         shards=shard_files,
+        sensitivity=sensitivity_summary,
     output:
         tables=expand(
             "results/{{scenario}}/tables/{table}.parquet",
@@ -46,9 +49,10 @@ rule aggregate_breakage:
     params:
         version=VERSION,
         tables=tables_folder,
+        sensitivity=sensitivity_flag,
     shell:
         "boomrisk aggregate {input.scenario:q} {input.shards:q} --tables {params.tables:q} "
-        "--summary {output.summary:q} --breakage --remove-stale > {log:q} 2>&1"
+        "--summary {output.summary:q} {params.sensitivity} --breakage --remove-stale > {log:q} 2>&1"
 
 
 rule compare:

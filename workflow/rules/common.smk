@@ -91,6 +91,27 @@ PLAIN_SCENARIOS = _alternation(
 GLASS_SCENARIOS = _alternation([n for n, (_, sc) in SCENARIOS.items() if sc.breakage])
 
 
+def sensitivity_shard_files(wildcards):
+    from boomrisk.sensitivity import sensitivity_shards
+
+    scenario = SCENARIOS[wildcards.scenario][1]
+    return [
+        f"results/{wildcards.scenario}/sensitivity/{shard_file(i)}"
+        for i in range(sensitivity_shards(scenario))
+    ]
+
+
+def sensitivity_summary(wildcards):
+    """The study's sensitivity.json, when it asks for sensitivity (its top inputs go into summary.json)."""
+    if "sensitivity" in SCENARIOS[wildcards.scenario][1].analysis:
+        return f"results/{wildcards.scenario}/sensitivity.json"
+    return []
+
+
+def sensitivity_flag(wildcards, input):
+    return f"--sensitivity {input.sensitivity}" if input.sensitivity else ""
+
+
 def campaign_summaries():
     """The campaign.json of every scenario with campaigns."""
     return [

@@ -25,4 +25,6 @@ campaigns:
       - {name: town, panes: 1000, phases: [{booms: 10}, {booms: 4, overpressure_scale: 1.5}]}
 analysis:
   campaign_design: {panes: 64, booms: 32, bootstrap: 50}
+  target_relative_error: 0.2
+  sensitivity: {n: 128, bootstrap: 50}
 envelope: ../config/envelopes/crocker_hudson_1969_fig20.csv

@@ -1,0 +1,169 @@
+"""Precision: replicate intervals, the overpressure quadrature, importance sampling, against closed forms."""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+from scipy import special, stats
+
+from boomrisk._binning import fragility_moments, fragility_terms
+from boomrisk.breakage import pane_class
+from boomrisk.fragility import estimate_from_replicates
+from boomrisk.precision import (importance_sampling_estimate, lognormal_proposal, proposal_draws, replicate_interval,
+                                replicate_means, rqmc_proportion, with_target)
+from boomrisk.quadrature import integrated_break_probability, strength_integral
+from boomrisk.sampling import unit_design
+from boomrisk.scenario import _parameter, validate_config
+
+# sigma_D 0.1: the upper tail of the default study's DMF (its 99.9th percentile is 1.53 times its median, a
+# log-normal with sigma 0.14 there; its 99th, 1.14 times, sigma 0.06).
+SIGMA_P, SIGMA_D, SIGMA_R = 0.3, 0.1, 0.25
+MEDIAN_P = 1.5 * 47.880  # Pa
+
+
+def _lognormal_pane(median_pa):
+    return pane_class({"name": "p", "share": 1.0, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3,
+                       "type": "annealed", "strength": {"model": "lognormal", "median_pa": median_pa,
+                                                        "sigma_ln": SIGMA_R, "duration_s": 1.0}})
+
+
+def _all_lognormal(p_target, seed, n=2**16, replicates=16, table=None, design="sobol"):
+    """P_b estimated by boomrisk's estimator for ln DMF ~ N(0.4, 0.1^2), ln p ~ N(ln 71.8, 0.3^2), ln R ~
+    N(mu_R, 0.25^2), with mu_R chosen so that the closed form (breakage.md 3) is p_target.
+
+    ln DMF is the scaled sum of four standard normal inputs, since a study's DMF depends on several
+    inputs (a one-input DMF puts its whole tail in the design's last stratum). p is integrated out by
+    quadrature and R by the conditional estimator, as in a study."""
+    total_sd = math.sqrt(SIGMA_P**2 + SIGMA_D**2 + SIGMA_R**2)
+    mu_r = math.log(MEDIAN_P) + 0.4 - special.ndtri(p_target) * total_sd
+    pane = _lognormal_pane(math.exp(mu_r))
+    u = unit_design(design, seed, n, 4, 0, n, replicates=replicates)
+    dmf = np.exp(0.4 + SIGMA_D * special.ndtri(u).sum(axis=1) / 2.0)
+    group = np.zeros(n, dtype=np.int16)
+    terms = fragility_terms(dmf, np.ones(n), 1.0, group, [pane])
+    pressure = _parameter("boom.overpressure_pa", {"dist": "lognorm", "s": SIGMA_P, "scale": MEDIAN_P})
+    table = table or strength_integral(False, SIGMA_R, pressure)
+    moments = fragility_moments(terms, group, [(False, SIGMA_R)], MEDIAN_P, 0.0, 1.0, [table], replicates)
+    estimate = estimate_from_replicates(moments[:, 0], 0.95, 100.0, replicates)
+    bound = estimate["p"] * table.error  # the quadrature's bound, as the fragility table adds it
+    return estimate["p"], estimate["ci_low"] - bound, estimate["ci_high"] + bound, table
+
+
+@pytest.mark.parametrize("p_target", [1e-4, 1e-7, 1e-10])
+def test_all_lognormal_closed_form_down_to_1e_minus_10(p_target):
+    # 2^18 samples (at most 1e6, as asked), 16 Sobol replicates: the estimate is inside its interval of
+    # the exact value, and at 1e-10 within 5% of it (measured: 0.9%, its interval 1.7% wide).
+    p, low, high, table = _all_lognormal(p_target, seed=3, n=2**18)
+    assert table.error < 1e-5
+    assert low <= p_target <= high, (p, low, high)
+    assert abs(p / p_target - 1) < 0.05
+    assert (high - low) / 2 / p < 0.05  # the interval itself is that narrow
+
+
+def test_replicate_t_interval_covers_the_closed_form():
+    # Estimator-level coverage at 1e-4: 200 seeds of 16 replicates of 256 points. The 95% t-interval
+    # covers the exact value in 95% of seeds; with 200 seeds the binomial sd is 1.5%, so [0.89, 0.99]
+    # is a 4-sigma band. (benchmarks/coverage.py runs 1000 seeds at 1e-4, 1e-7 and 1e-10 and a
+    # discontinuous 10-dimensional integrand.)
+    table = None
+    covered = 0
+    for seed in range(200):
+        p, low, high, table = _all_lognormal(1e-4, seed=1000 + seed, n=16 * 256, table=table)
+        covered += low <= 1e-4 <= high
+    assert 0.89 <= covered / 200 <= 0.99, covered
+
+
+def test_quadrature_matches_the_lognormal_closed_form_per_sample():
+    pressure = _parameter("boom.overpressure_psf", {"dist": "lognorm", "s": SIGMA_P, "scale": 1.5})
+    table = strength_integral(False, SIGMA_R, pressure, 47.880)
+    t = np.linspace(-60, 8, 200)
+    exact = special.ndtr(t / math.sqrt(1 + (SIGMA_P / SIGMA_R) ** 2))
+    keep = exact > 1e-30
+    got = integrated_break_probability(t, table)
+    assert np.max(np.abs(got[keep] / exact[keep] - 1)) <= table.error <= 1e-5
+    # a Weibull strength in its linear regime: G = w E[y^beta] = w exp(beta^2 sigma^2 / 2) exactly
+    weibull = strength_integral(True, 7.0, pressure, 47.880)
+    w = np.array([1e-40, 1e-30, 1e-20, 1e-15])
+    np.testing.assert_allclose(integrated_break_probability(w, weibull), w * math.exp(49 * SIGMA_P**2 / 2),
+                               rtol=1e-9)
+
+
+@pytest.mark.parametrize("spec", [{"dist": "uniform", "loc": 0.5, "scale": 2.0},
+                                  {"dist": "gamma", "a": 2.0, "scale": 1.0},
+                                  {"dist": "lognorm", "s": 0.3, "scale": 1.5, "bounds": [0.8, 4.0]}])
+def test_quadrature_for_other_overpressure_laws_against_adaptive_integration(spec):
+    from scipy import integrate
+
+    pressure = _parameter("boom.overpressure_psf", spec)
+    table = strength_integral(True, 7.0, pressure, 47.880)
+    median = float(pressure.ppf(np.array([0.5]))[0])
+    lo, hi = pressure.support()
+    mass = pressure.cdf_range[1] - pressure.cdf_range[0]
+    for w in (1e-6, 0.3, 5.0):
+        exact = integrate.quad(lambda x: -math.expm1(-w * (x / median) ** 7) * pressure.dist.pdf(x) / mass,
+                               lo, hi, epsabs=0, epsrel=1e-12, limit=400)[0]
+        assert integrated_break_probability(w, table) == pytest.approx(exact, rel=max(table.error, 1e-9) * 2)
+
+
+def test_quadrature_and_sampled_estimates_agree_where_both_are_precise(example_config):
+    # An overpressure where P_b is about 1e-2: both conditional estimates are precise and agree
+    # within their intervals.
+    from boomrisk.aggregation import breakage_aggregates
+    from boomrisk.shards import simulate_shard
+
+    config = copy.deepcopy(example_config)
+    config.update(name="both", samples=2**15)
+    config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 25.0}
+    config["glass"] = {"panes": [{"name": "p", "share": 1.0, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3,
+                                  "type": "annealed", "strength": {"model": "weibull", "load_resistance_pa": 2300}}]}
+    scenario = validate_config(config)
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as folder:
+        simulate_shard(scenario, 0, f"{folder}/s.parquet")
+        _, entries = breakage_aggregates(scenario, [f"{folder}/s.parquet"])
+    a, b = entries["p_break"], entries["p_break_sampled"]
+    assert b["effective_n"] / 16 > 50 and 1e-3 < a["p"] < 1e-1, (a, b)
+    assert b["ci_low"] <= a["p"] <= b["ci_high"], (a, b)
+    assert a["relative_half_width"] < b["relative_half_width"]  # integrating p out is the more precise
+
+
+def test_replicate_interval_and_fallbacks():
+    rng = np.random.default_rng(0)
+    x = rng.random(16 * 100)
+    est = replicate_interval(*replicate_means(x, 16))
+    means = x.reshape(16, -1).mean(axis=1)
+    half = stats.t.ppf(0.975, 15) * means.std(ddof=1) / 4
+    assert est["p"] == pytest.approx(x.mean()) and est["ci_high"] - est["p"] == pytest.approx(half)
+    assert est["replicates"] == 16 and "Student-t over 16" in est["method"]
+    # fewer events than replicates: the binomial interval
+    events = np.zeros(1600, dtype=bool)
+    events[[3, 500]] = True
+    fallback = rqmc_proportion(events, 16, 0.95, 0.0001, 0.004)
+    assert fallback["ci_low"] == 0.0001 and "fewer events" in fallback["method"]
+    # the t interval is truncated at 0 and at 1
+    events[::7] = True
+    rq = rqmc_proportion(events, 16, 0.95, 0.0, 1.0)
+    assert 0.0 <= rq["ci_low"] <= rq["p"] <= rq["ci_high"] <= 1.0
+
+
+def test_target_and_samples_needed():
+    est = with_target({"p": 1e-3, "relative_half_width": 0.2}, 10_000, 0.1, "sobol")
+    assert not est["target_met"] and est["samples_needed"] == 40_000 and "conservative for QMC" in (
+        est["samples_needed_note"])
+    assert with_target({"p": 1e-3, "relative_half_width": 0.05}, 10_000, 0.1, "random")["target_met"]
+    assert with_target({"p": 1.0}, 10, None, "random") == {"p": 1.0}
+
+
+def test_importance_sampling_weights_average_to_one_and_estimate_a_tail():
+    # P(X > 3) for a median-1 log-normal scatter factor, sigma 0.25: exact 1 - Phi(ln 3 / 0.25) = 5.6e-6.
+    sigma, n = 0.25, 20_000
+    proposal = lognormal_proposal(sigma, math.log(3.0))
+    u = unit_design("random", 5, n, 1, 0, n)[:, 0]
+    x, log_w = proposal_draws(proposal, u)
+    est = importance_sampling_estimate(x > 3.0, log_w, proposal=proposal)
+    exact = special.ndtr(-math.log(3.0) / sigma)
+    assert est["ci_low"] <= exact <= est["ci_high"] and est["relative_half_width"] < 0.05
+    assert abs(est["weights_mean"] - 1.0) < 4 * est["weights_mean_se"]
+    assert 0 < est["effective_n"] < n and est["proposal"] == proposal

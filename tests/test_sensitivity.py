@@ -1,0 +1,113 @@
+"""Sobol indices: the index code on the Ishigami function, SALib's estimators, the study's Saltelli design."""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from boomrisk.sampling import unit_design
+from boomrisk.scenario import validate_config
+from boomrisk.sensitivity import (STREAM, bootstrap_indices, ishigami, ishigami_indices, sample_rows, saltelli_rows,
+                                  sensitivity_inputs, sobol_table, solve_rows)
+
+ANALYSIS = {"confidence": 0.95, "sensitivity": {"n": 2**14, "bootstrap": 100}}
+
+
+def _ishigami_sample(n=2**14, seed=1):
+    base = unit_design("sobol", seed, n, 6, 0, n, STREAM)
+    a, b = (base[:, :3] * 2 - 1) * math.pi, (base[:, 3:] * 2 - 1) * math.pi
+    ab = np.stack([np.where(np.arange(3) == i, b, a) for i in range(3)])
+    return ishigami(a), ishigami(b), ishigami(ab)
+
+
+def test_ishigami_indices_are_reproduced():
+    # Fixed seed, n = 2^14: the analytic indices (S1 = 0.314, 0.442, 0; ST = 0.558, 0.442, 0.244) to an
+    # absolute 0.02 (the bootstrap standard errors are about 0.007), each inside its 95% interval or
+    # within 0.02 of it.
+    f_a, f_b, f_ab = _ishigami_sample()
+    values = np.concatenate([f_a, f_b, f_ab.ravel()])
+    table, notes = sobol_table({"ishigami": values}, ["x1", "x2", "x3"], 2**14, ANALYSIS, seed=1)
+    first, total = ishigami_indices()
+    np.testing.assert_allclose(table["first_order"], first, atol=0.02)
+    np.testing.assert_allclose(table["total_order"], total, atol=0.02)
+    assert np.all(table["first_low"] - 0.02 <= first) and np.all(first <= table["first_high"] + 0.02)
+    assert np.all(table["total_low"] <= table["total_order"]) and np.all(table["total_order"] <= table["total_high"])
+    assert not notes
+
+
+def test_salib_estimators_agree_on_the_same_sample():
+    # SALib (a test dependency only) on the same A, B, AB_i: its Saltelli 2010 first-order and Jansen total
+    # estimators standardise Y over every row, scipy centres by the mean over A and B. They agree to well
+    # within Monte Carlo error (measured: below 1e-9 absolute here; bootstrap standard errors about 7e-3).
+    from SALib.analyze import sobol
+    from scipy.stats import sobol_indices
+
+    f_a, f_b, f_ab = _ishigami_sample()
+    n, d = f_a.size, 3
+    ours = sobol_indices(func={"f_A": f_a[None], "f_B": f_b[None], "f_AB": f_ab[:, None, :]}, n=n)
+    y = np.empty((n, d + 2))
+    y[:, 0], y[:, 1:d + 1], y[:, d + 1] = f_a, f_ab.T, f_b
+    problem = {"num_vars": d, "names": ["x1", "x2", "x3"], "bounds": [[-math.pi, math.pi]] * d}
+    theirs = sobol.analyze(problem, y.ravel(), calc_second_order=False, print_to_console=False, seed=1)
+    _, (first_se, total_se) = bootstrap_indices(f_a, f_b, f_ab, 100, 0.95, seed=1)
+    assert np.all(np.abs(theirs["S1"] - ours.first_order) < first_se)
+    assert np.all(np.abs(theirs["ST"] - ours.total_order) < total_se)
+
+
+def test_our_point_estimates_are_scipys():
+    from scipy.stats import sobol_indices
+
+    from boomrisk.sensitivity import _saltelli
+
+    f_a, f_b, f_ab = _ishigami_sample(n=2**10, seed=4)
+    ours = _saltelli(f_a, f_b, f_ab)
+    theirs = sobol_indices(func={"f_A": f_a[None], "f_B": f_b[None], "f_AB": f_ab[:, None, :]}, n=2**10)
+    np.testing.assert_allclose(ours[0], theirs.first_order, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(ours[1], theirs.total_order, rtol=1e-12, atol=1e-15)
+
+
+def _breakage_config(example_config, n=256):
+    from test_breakage import PANE
+
+    config = copy.deepcopy(example_config)
+    config.update(name="sens", samples=1024)
+    config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
+    del config["window"]["frequency_hz"]
+    config["glass"] = {"panes": [PANE, {**PANE, "name": "q", "thickness_mm": 6, "width_m": 2.4, "height_m": 1.5}]}
+    config["glass"]["panes"][0]["share"] = 0.6
+    config["glass"]["panes"][1]["share"] = 0.4
+    config["analysis"] = {"sensitivity": {"n": n, "bootstrap": 30}}
+    return config
+
+
+def test_saltelli_rows_mix_a_and_b_column_by_column(example_config):
+    scenario = validate_config(_breakage_config(example_config))
+    inputs = sensitivity_inputs(scenario)
+    assert inputs == ["boom.s", "boom.r", "boom.u", "boom.delay", "boom.amp", "boom.positive_duration_s",
+                      "window.damping", "boom.overpressure_psf", "pane_class"]
+    n, d = 256, len(inputs)
+    assert saltelli_rows(scenario) == n * (d + 2)
+    rows = sample_rows(scenario, 0, n * (d + 2))
+    s = rows["s"].reshape(d + 2, n)
+    assert np.array_equal(s[2], s[1]) and all(np.array_equal(s[2 + i], s[0]) for i in range(1, d))  # AB_0 takes s from B
+    # the optional spike: present in about 30% of rows, its value drawn from the rest of the uniform
+    assert 0.2 < np.mean(rows["u"][:n] > 0) < 0.4 and np.all((rows["u"] == 0) | (rows["u"] >= 0.05))
+    # pane class by its shares, and the frequency from the class's plate
+    assert 0.5 < np.mean(rows["pane_class"][:n] == 0) < 0.7
+    # rows of a shard are the same rows of the whole design
+    part = sample_rows(scenario, 300, 700)
+    assert np.array_equal(part["s"], rows["s"][300:700]) and np.array_equal(part["nu"], rows["nu"][300:700])
+
+
+def test_study_indices_have_sense(example_config):
+    # The overpressure drives log p_break, not the DMF: its DMF indices are 0 (within bootstrap noise)
+    scenario = validate_config(_breakage_config(example_config, n=512))
+    out = solve_rows(scenario, 0, saltelli_rows(scenario))
+    out.pop("row")
+    inputs = sensitivity_inputs(scenario)
+    table, notes = sobol_table(out, inputs, 512, scenario.analysis, scenario.seed)
+    row = lambda o, i: table[(table["output"] == o) & (table["input"] == i)].iloc[0]  # noqa: E731
+    assert abs(row("dmf", "boom.overpressure_psf")["total_order"]) < 1e-12
+    assert row("log p_break", "boom.overpressure_psf")["total_order"] > 0.2
+    assert "exceeds" in notes and "fewer than 500" in notes["exceeds"]
