@@ -167,3 +167,14 @@ def test_importance_sampling_weights_average_to_one_and_estimate_a_tail():
     assert est["ci_low"] <= exact <= est["ci_high"] and est["relative_half_width"] < 0.05
     assert abs(est["weights_mean"] - 1.0) < 4 * est["weights_mean_se"]
     assert 0 < est["effective_n"] < n and est["proposal"] == proposal
+
+
+def test_summaries_are_strict_json(tmp_path):
+    # A zero estimate has an infinite relative half-width; strict JSON has no Infinity, so it is null.
+    import json
+
+    from boomrisk.io import write_json
+
+    write_json({"rhw": math.inf, "nan": math.nan, "x": np.float64(1.5), "a": np.arange(2)}, tmp_path / "s.json")
+    text = (tmp_path / "s.json").read_text()
+    assert json.loads(text) == {"rhw": None, "nan": None, "x": 1.5, "a": [0, 1]} and "Infinity" not in text

@@ -228,6 +228,9 @@ def test_dot_test_config_runs_the_whole_workflow(tmp_path):
     assert (out / "tiny-breakage/sensitivity/shard-0000.parquet").is_file()
     assert set(summary["sensitivity_top"]) >= {"dmf", "dmf / envelope", "log p_break"}
     assert summary["p_exceed_rqmc"]["replicates"] == 16 and summary["design_version"] == 2
+    # Every probability with its interval's method and precision, for the report.
+    precision = (out / "tiny-breakage/precision.csv").read_text()
+    assert "p_break," in precision and "Student-t over 16" in precision and "target_met" in precision
     from boomrisk.scenario import load_scenario
 
     cwd = os.getcwd()

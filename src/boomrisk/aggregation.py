@@ -428,7 +428,6 @@ def _breakage_aggregates(scenario: Scenario, paths):
     at_median = nominal.iloc[int(np.argmin(np.abs(nominal["overpressure_pa"] - median_pa)))]
     integrated = {key: _plain(at_median[key]) for key in ("p", "ci_low", "ci_high", "n", "relative_half_width",
                                                           "effective_n", "flagged", "method")}
-    integrated["method"] += ", overpressure integrated out by quadrature"
     integrated["quadrature_error"] = float(at_median["quadrature_error"])
     integrated = with_target({**integrated, "coverage": coverage}, n, target, scenario.design)
     data = read_columns(paths, ["p_break", "broken", "overpressure_pa", "pane_class", "nu", "peaked", "repeated"],

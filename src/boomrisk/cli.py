@@ -295,7 +295,8 @@ def _cmd_plot(args):
     from boomrisk.plots import plot_study
     from boomrisk.scenario import load_scenario
 
-    plot_study(load_scenario(args.scenario), args.tables, args.figures, breakage=args.breakage)
+    plot_study(load_scenario(args.scenario), args.tables, args.figures, breakage=args.breakage,
+               precision=args.precision)
 
 
 #: What ``boomrisk compare`` reads from each summary.
@@ -475,7 +476,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plot", help="the figures of a study (from its tables and summary)")
     p.add_argument("scenario")
-    p.add_argument("--breakage", action="store_true", help="the breakage figures (fragility, shares) only")
+    p.add_argument("--breakage", action="store_true", help="the breakage figures (fragility, shares, shift) only")
+    p.add_argument("--precision", help="also write every probability of the summary with its interval and precision "
+                                       "(CSV)")
     p.add_argument("--tables", required=True)
     p.add_argument("--figures", required=True)
     p.set_defaults(func=_cmd_plot)

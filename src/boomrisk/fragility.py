@@ -167,6 +167,7 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
                     m = np.array([_merged(r) for r in m])
                 estimate = estimate_from_replicates(m, confidence, min_effective, replicates)
                 if curve == "nominal":  # the interval also holds the quadrature's error bound
+                    estimate["method"] += ", overpressure integrated out by quadrature"
                     bound = estimate["p"] * quadrature_error
                     estimate.update(ci_low=max(0.0, estimate["ci_low"] - bound), ci_high=estimate["ci_high"] + bound,
                                     relative_half_width=estimate["relative_half_width"] + quadrature_error)

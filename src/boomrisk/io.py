@@ -14,6 +14,7 @@ import contextlib
 import contextvars
 import csv
 import json
+import math
 import os
 import secrets
 from dataclasses import dataclass
@@ -278,10 +279,26 @@ def write_table(frame, path, metadata: dict | None = None) -> None:
         frame.to_csv(tmp, index=False, float_format="%.17g")
 
 
+def _strict(obj):
+    """The object with every non-finite float as None: strict JSON has no NaN or Infinity."""
+    if isinstance(obj, dict):
+        return {k: _strict(v) for k, v in obj.items()}
+    if isinstance(obj, np.ndarray):
+        return _strict(obj.tolist())
+    if isinstance(obj, (list, tuple)):
+        return [_strict(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if hasattr(obj, "item") and not isinstance(obj, (str, bytes)):  # numpy scalars
+        return _strict(obj.item())
+    return obj
+
+
 def write_json(obj, path) -> None:
-    """Write JSON atomically (sorted keys, indented)."""
+    """Write strict JSON atomically (sorted keys, indented; a non-finite number, such as the relative
+    half-width of a zero estimate, is written as null)."""
     with atomic_path(path) as tmp:
-        tmp.write_text(json.dumps(obj, indent=2, sort_keys=True, default=float) + "\n")
+        tmp.write_text(json.dumps(_strict(obj), indent=2, sort_keys=True, allow_nan=False) + "\n")
 
 
 def read_parquet_metadata(path) -> dict:

@@ -341,9 +341,11 @@ def plot_comparison(summaries, path):
 
 
 
-def plot_study(scenario, tables_dir, figures_dir, breakage=False):
+def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None):
     """The figures of a study from its tables and summary (no shard is read): the common five, or
-    with ``breakage`` the fragility and risk-share figures."""
+    with ``breakage`` the fragility, risk-share and failure-shift figures. ``precision``: also write
+    the summary's probabilities with their intervals and precision as CSV
+    (:func:`boomrisk.precision.precision_rows`)."""
     import json
 
     import pandas as pd
@@ -362,6 +364,11 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False):
     p = summary["p_exceed"]
     head = (f"{scenario.name}: {scenario.samples:,} samples ({scenario.design}), "
             f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")
+    if precision:
+        from boomrisk.io import write_table
+        from boomrisk.precision import precision_rows
+
+        write_table(precision_rows(summary), precision)
     if breakage:
         plot_fragility(table("fragility"), summary, head, figures_dir / "fragility.png")
         plot_breakage_shares(table("breakage"), head, figures_dir / "breakage_shares.png")

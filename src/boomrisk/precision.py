@@ -161,3 +161,26 @@ def importance_sampling_estimate(values, log_weights, confidence=0.95, proposal=
             "weights_mean": w_mean, "weights_mean_se": float(w.std(ddof=1) / math.sqrt(n)),
             "effective_n": float(w.sum() ** 2 / np.sum(w * w)), "n": n, "proposal": proposal,
             "method": "importance sampling, likelihood-ratio weights, normal interval on the weighted mean"}
+
+
+def precision_rows(summary: dict):
+    """Every probability of a study summary as rows: estimate, interval, its method, relative half-width, target.
+
+    The table the report shows (``results/<name>/precision.csv``): ``quantity``, ``p``,
+    ``ci_low``, ``ci_high``, ``method``, ``relative_half_width``, ``target_met``,
+    ``samples_needed``.
+    """
+    import pandas as pd
+
+    entries = [(key, summary[key]) for key in ("p_exceed", "p_exceed_rqmc", "p_dmf_gt_2.0", "p_dmf_gt_2.5",
+                                               "p_curve_crosses_envelope", "p_break", "p_break_sampled",
+                                               "p_break_plain") if key in summary]
+    for curve in ("fragility_fixed", "fragility_nominal"):
+        for x, entry in summary.get(curve, {}).items():
+            entries.append((f"{curve} at {x} psf", entry))
+    rows = []
+    for name, e in entries:
+        rows.append({"quantity": name, "p": e["p"], "ci_low": e["ci_low"], "ci_high": e["ci_high"],
+                     "method": e.get("method", ""), "relative_half_width": e.get("relative_half_width", math.nan),
+                     "target_met": e.get("target_met"), "samples_needed": e.get("samples_needed")})
+    return pd.DataFrame(rows)

@@ -14,6 +14,12 @@ rule plot:
             )
             for fig in STUDY_FIGURES
         },
+        precision=report(
+            "results/{scenario}/precision.csv",
+            caption="../report/precision.rst",
+            category="{scenario}",
+            labels={"scenario": "{scenario}", "figure": "precision"},
+        ),
     log:
         "logs/{scenario}/plot.log",
     benchmark:
@@ -26,4 +32,4 @@ rule plot:
         figures=figures_folder,
     shell:
         "boomrisk plot {input.scenario:q} --tables {params.tables:q} "
-        "--figures {params.figures:q} > {log:q} 2>&1"
+        "--figures {params.figures:q} --precision {output.precision:q} > {log:q} 2>&1"
