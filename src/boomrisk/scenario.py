@@ -333,14 +333,19 @@ class Scenario:
 
     def shard_range(self, shard: int) -> tuple[int, int]:
         """Sample ids [lo, hi) of a shard: contiguous, sizes differing by at most one."""
-        if not 0 <= shard < self.shards:
-            raise ScenarioError(f"shard = {shard} is outside the allowed range [0, {self.shards - 1}]")
-        base, extra = divmod(self.samples, self.shards)
-        lo = shard * base + min(shard, extra)
-        return lo, lo + base + (1 if shard < extra else 0)
+        return split_range(self.samples, self.shards, shard)
 
     def envelope(self):
         return load_envelope(self.config["envelope"])
+
+
+def split_range(total: int, parts: int, part: int) -> tuple[int, int]:
+    """Rows [lo, hi) of part ``part`` of ``total`` rows cut into ``parts`` contiguous parts differing by at most one."""
+    if not 0 <= part < parts:
+        raise ScenarioError(f"shard = {part} is outside the allowed range [0, {parts - 1}]")
+    base, extra = divmod(total, parts)
+    lo = part * base + min(part, extra)
+    return lo, lo + base + (1 if part < extra else 0)
 
 
 DEFAULT_ANALYSIS = {

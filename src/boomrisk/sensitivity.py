@@ -262,12 +262,9 @@ def sensitivity_shards(scenario: Scenario) -> int:
 
 def shard_rows(scenario: Scenario, shard: int) -> tuple[int, int]:
     """Rows [lo, hi) of a shard of the Saltelli design (contiguous, sizes differing by at most one)."""
-    shards = sensitivity_shards(scenario)
-    if not 0 <= shard < shards:
-        raise ValueError(f"shard = {shard} is outside the allowed range [0, {shards - 1}]")
-    base, extra = divmod(saltelli_rows(scenario), shards)
-    lo = shard * base + min(shard, extra)
-    return lo, lo + base + (1 if shard < extra else 0)
+    from boomrisk.scenario import split_range
+
+    return split_range(saltelli_rows(scenario), sensitivity_shards(scenario), shard)
 
 
 def solve_rows(scenario: Scenario, lo: int, hi: int) -> dict:
