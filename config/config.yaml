@@ -10,4 +10,5 @@ scenarios:
   - config/scenarios/residential-breakage.yaml  # breakage: P_b per boom, fragility, campaign
   - config/scenarios/okc-1964.yaml             # field comparison: Oklahoma City 1964
   - config/scenarios/uk-1967.yaml              # field comparison: UK 1967
+  - config/scenarios/fighter-overflight-breakage.yaml  # a flight: Carlson boom over the carpet, breakage
 paper: true          # also reproduce the paper (results/paper/)

@@ -212,8 +212,12 @@ def test_dot_test_config_runs_the_whole_workflow(tmp_path):
     shutil.copytree(REPO / "config/envelopes", work / "config/envelopes")
     result = snakemake(work / ".test", "--report", "results/report.html", "--report-after-run")
     out = work / ".test/results"
-    for name in ("tiny", "tiny-spectrum", "tiny-breakage"):
+    for name in ("tiny", "tiny-spectrum", "tiny-breakage", "tiny-flight"):
         assert json.loads((out / name / "summary.json").read_text())["scenario"] == name
+    # A study that starts from a flight: its carpet figure, and booms past the cutoff count as no boom.
+    flight = json.loads((out / "tiny-flight/summary.json").read_text())
+    assert (out / "tiny-flight/figures/carpet.png").stat().st_size > 5000
+    assert 0 < flight["flight"]["heard"] < 1024 and flight["p_break_per_boom_heard"]["p"] > flight["p_break"]["p"]
     assert (out / "comparison/comparison.csv").is_file() and (out / "paper/checks.csv").is_file()
     # The breakage study: its tables, figures, campaign, and a provenance hash that is the scenario's own
     # (Snakemake's validation fills in no default of the nested campaign keys).

@@ -5,5 +5,6 @@ scenarios:
   - config/scenarios/tiny.yaml
   - config/scenarios/tiny-spectrum.yaml
   - config/scenarios/tiny-breakage.yaml
+  - config/scenarios/tiny-flight.yaml
 paper: true
 paper_quick: true

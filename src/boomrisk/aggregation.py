@@ -398,7 +398,81 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
     }
     if scenario.mode == "spectrum":
         summary["p_curve_crosses_envelope"] = estimate(last)
+    if scenario.flight:
+        entries, flight_warnings = _flight_entries(scenario, shard_paths)
+        summary.update(entries)
+        summary["warnings"] += flight_warnings
+        summary["p_exceed"]["per"] = "flight-window pair (no boom heard: no exceedance)"
     return {"tables": out, "summary": summary}
+
+
+def nominal_flight(scenario: Scenario) -> dict:
+    """The flight's inputs at their medians (the flight the carpet figure and the summary describe)."""
+    from boomrisk.flight import WEIGHT_KG_TO_N
+
+    median = {}
+    for field, parameter in scenario.parameters.items():
+        if field.startswith("flight.") and field not in ("flight.overpressure_scatter", "flight.duration_scatter",
+                                                         "flight.carpet_position", "flight.lateral_offset_m"):
+            median[field.split(".")[1]] = float(parameter.ppf(np.array([0.5]))[0])
+    if "weight_kg" in median:
+        median["weight_n"] = median.pop("weight_kg") * WEIGHT_KG_TO_N
+    return median
+
+
+def flight_carpet(scenario: Scenario, points=101):
+    """The nominal flight's boom across the carpet: a table from the track to the cutoff, and the two half-widths."""
+    from boomrisk.flight import carlson_boom, carpet_half_widths
+
+    f = nominal_flight(scenario)
+    valid, cutoff = (float(v) for v in carpet_half_widths(f["mach"], f["altitude_m"], f["ground_elevation_m"]))
+    if f["flight_path_angle_deg"] != 0.0:
+        valid = cutoff = 0.0  # on the track only
+    y = np.linspace(0.0, cutoff, points)
+    boom = carlson_boom(f["mach"], f["altitude_m"], f["length_m"], f["weight_n"], aircraft_class=scenario.aircraft_class,
+                        shape=f.get("shape_factor"), ground_m=f["ground_elevation_m"], lateral_offset_m=y,
+                        flight_path_deg=f["flight_path_angle_deg"], reflection_factor=f["reflection_factor"])
+    table = pd.DataFrame({"lateral_offset_m": y, "overpressure_pa": boom.overpressure_pa,
+                          "overpressure_psf": boom.overpressure_pa / 47.880, "duration_s": boom.duration_s,
+                          "positive_duration_s": boom.positive_duration_s, "effective_mach": boom.effective_mach,
+                          "flags": boom.flags})
+    return table, valid, cutoff
+
+
+def _flight_entries(scenario: Scenario, paths) -> dict:
+    """The flight's summary: its nominal boom on the track, the carpet, and how the samples fell on it."""
+    from boomrisk.flight import FLAGS
+
+    table, valid, cutoff = flight_carpet(scenario, points=2)
+    data = read_columns(paths, ["boom_heard", "boom_flags", "overpressure_nominal_pa", "positive_duration_s"])
+    heard, flags = data["boom_heard"], data["boom_flags"]
+    n = heard.size
+    counts = {text: int(np.count_nonzero(flags & bit)) for bit, text in FLAGS.items()}
+    nominal = data["overpressure_nominal_pa"][heard]
+    entries = {"flight": {
+        "nominal": nominal_flight(scenario), "aircraft_class": scenario.aircraft_class,
+        "on_track": {"overpressure_pa": float(table["overpressure_pa"].iloc[0]),
+                     "overpressure_psf": float(table["overpressure_psf"].iloc[0]),
+                     "duration_s": float(table["duration_s"].iloc[0])},
+        "carpet_half_width_chart_valid_m": valid, "carpet_half_width_cutoff_m": cutoff,
+        "carpet_note": "chart-valid: M_e >= 1.2; cutoff: M_e a_v = a_g (derived criterion, straight rays, wind ignored)",
+        "samples": n, "heard": int(heard.sum()), "flag_counts": counts,
+        "beyond_chart": scenario.config["flight"]["beyond_chart"],
+        "dropped": int(np.count_nonzero((flags & 1) & ~(flags & 2))) if scenario.config["flight"][
+            "beyond_chart"] == "drop" else 0,
+        "overpressure_nominal_psf_quantiles": {f"q{100 * q:g}": float(v) / 47.880 for q, v in
+                                               zip((0.05, 0.5, 0.95), np.quantile(nominal, (0.05, 0.5, 0.95)))}
+        if nominal.size else {},
+        "positive_duration_s_quantiles": {f"q{100 * q:g}": float(v) for q, v in
+                                          zip((0.05, 0.5, 0.95), np.quantile(data["positive_duration_s"],
+                                                                              (0.05, 0.5, 0.95)))},
+    }}
+    warnings = []
+    if counts[FLAGS[4]]:
+        warnings.append(f"{counts[FLAGS[4]]} samples have a lift parameter outside the K_S chart (read at its edge)")
+    if counts[FLAGS[8]]:
+        warnings.append(f"{counts[FLAGS[8]]} samples have a vehicle altitude outside a chart (read at its top)")
+    return entries, warnings
 
 
 def breakage_aggregates(scenario: Scenario, shard_paths):
@@ -418,8 +492,15 @@ def _breakage_aggregates(scenario: Scenario, paths):
     data = read_columns(paths, ["dmf", "load_duration_s", "pane_class"], categories=categories)
     prestressed = scenario.prestressed
     pressure, to_pa = scenario.overpressure
+    heard = None
+    if scenario.flight:  # the scatter about each sample's nominal overpressure is integrated out
+        nominal = read_columns(paths, ["overpressure_nominal_pa"])["overpressure_nominal_pa"]
+        heard = nominal > 0
+        to_pa = float(np.median(nominal[heard])) if heard.any() else 1.0
+        data["pressure_scale"] = nominal / to_pa
+        del nominal
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
-    fragility, integrated_weights = fragility_table(data, scenario.panes, prestressed, scenario.overpressure, analysis,
+    fragility, integrated_weights = fragility_table(data, scenario.panes, prestressed, (pressure, to_pa), analysis,
                                                     replicates, per_sample=True)
     del data
     n = scenario.samples
@@ -430,6 +511,14 @@ def _breakage_aggregates(scenario: Scenario, paths):
                                                           "effective_n", "flagged", "method")}
     integrated["quadrature_error"] = float(at_median["quadrature_error"])
     integrated = with_target({**integrated, "coverage": coverage}, n, target, scenario.design)
+    per_boom_heard = None
+    if heard is not None:
+        per_boom_heard = mean_estimate(integrated_weights, analysis["confidence"], analysis["min_effective_samples"],
+                                       replicates, heard)
+        per_boom_heard["method"] += ", overpressure scatter integrated out by quadrature; samples with a boom only"
+        per_boom_heard = with_target({**per_boom_heard, "heard_share": float(heard.mean())}, n, target,
+                                     scenario.design)
+        del heard
     data = read_columns(paths, ["p_break", "broken", "overpressure_pa", "pane_class", "nu", "peaked", "repeated"],
                         categories=categories)
     conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"],
@@ -487,8 +576,11 @@ def _breakage_aggregates(scenario: Scenario, paths):
               "duration_exponent": p.duration_exponent,
               **({"note": "plate preset: a lower bound on strength (small-deflection stress; conservative)"}
                  if p.from_plate else {})} for p in scenario.panes]
+    if per_boom_heard is not None:
+        integrated["per"] = "flight-pane pair (no boom heard: no break)"
     entries = {
         "p_break": integrated,
+        **({"p_break_per_boom_heard": per_boom_heard} if per_boom_heard is not None else {}),
         "p_break_sampled": conditional,
         "p_break_plain": plain,
         "fragility_fixed": curve_points("fixed"),

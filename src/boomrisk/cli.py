@@ -10,6 +10,7 @@ only by the commands that use them.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -295,8 +296,15 @@ def _cmd_plot(args):
     from boomrisk.plots import plot_study
     from boomrisk.scenario import load_scenario
 
-    plot_study(load_scenario(args.scenario), args.tables, args.figures, breakage=args.breakage,
-               precision=args.precision)
+    scenario = load_scenario(args.scenario)
+    if args.flight:
+        from boomrisk.plots import plot_flight
+
+        if not scenario.flight:
+            raise CommandError(f"{args.scenario}: --flight: the scenario has no flight: section")
+        plot_flight(scenario, args.figures)
+        return
+    plot_study(scenario, args.tables, args.figures, breakage=args.breakage, precision=args.precision)
 
 
 #: What ``boomrisk compare`` reads from each summary.
@@ -377,6 +385,149 @@ def _cmd_envelope(args):
         env = load_envelope(args.path)
         print(f"{args.path}: valid envelope, {env.nu.size} points, nu in [{env.nu[0]:g}, {env.nu[-1]:g}], "
               f"max {env.dmf.max():g} at nu = {env.nu[env.dmf.argmax()]:g}")
+
+
+#: Columns of a CSV of flights for ``boomrisk boom --flights`` (one of each pair; the rest optional).
+FLIGHT_COLUMNS = {"mach": True, "altitude_m": True, "length_m": True, "weight_kg": None, "weight_n": None,
+                  "class": None, "shape_factor": None, "ground_m": False, "reflection_factor": False,
+                  "flight_path_deg": False}
+
+
+def _flights_from_csv(path) -> list[dict]:
+    """The flights of a CSV file, each checked field by field (the message names the row and the column)."""
+    import csv
+
+    from boomrisk.flight import AIRCRAFT_CLASSES
+    from boomrisk.io import InputError
+
+    try:
+        with open(path, newline="") as handle:
+            rows = list(csv.DictReader(handle))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise InputError(f"{path}: cannot read the flights ({exc})") from None
+    if not rows:
+        raise InputError(f"{path}: no flights (a header line and one row per flight are needed)")
+    unknown = sorted(set(rows[0]) - set(FLIGHT_COLUMNS))
+    if unknown:
+        raise InputError(f"{path}: unknown column {unknown[0]!r} (allowed: {', '.join(FLIGHT_COLUMNS)})")
+    flights = []
+    for k, row in enumerate(rows, start=1):
+        where = f"{path}: row {k}"
+        flight = {}
+        for column, value in row.items():
+            if value is None or value == "":
+                continue
+            if column == "class":
+                if value not in AIRCRAFT_CLASSES:
+                    raise InputError(f"{where}: class = {value!r} is not one of {', '.join(AIRCRAFT_CLASSES)}")
+                flight[column] = value
+                continue
+            try:
+                number = float(value)
+            except ValueError:
+                raise InputError(f"{where}: {column} = {value!r} is not a number") from None
+            if not math.isfinite(number):
+                raise InputError(f"{where}: {column} = {value!r}: a finite number is needed")
+            flight[column] = number
+        for column, required in FLIGHT_COLUMNS.items():
+            if required and column not in flight:
+                raise InputError(f"{where}: {column} is required")
+        for a, b in (("weight_kg", "weight_n"), ("class", "shape_factor")):
+            if (a in flight) == (b in flight):
+                raise InputError(f"{where}: give {a} or {b} (exactly one)")
+        flights.append(flight)
+    return flights
+
+
+def _carpet_rows(flight, points):
+    """One flight's boom from the track (first row) to the carpet's cutoff edge, as a DataFrame."""
+    import numpy as np
+    import pandas as pd
+
+    from boomrisk.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths
+
+    weight = flight["weight_n"] if "weight_n" in flight else flight["weight_kg"] * WEIGHT_KG_TO_N
+    ground = flight.get("ground_m", 0.0)
+    gamma = flight.get("flight_path_deg", 0.0)
+    common = dict(aircraft_class=flight.get("class"), shape=flight.get("shape_factor"), ground_m=ground,
+                  flight_path_deg=gamma, reflection_factor=flight.get("reflection_factor", 1.9))
+    carlson_boom(flight["mach"], flight["altitude_m"], flight["length_m"], weight, **common)  # checks the inputs
+    valid, cutoff = (float(v) for v in carpet_half_widths(flight["mach"], flight["altitude_m"], ground))
+    y = np.linspace(0.0, cutoff, points) if gamma == 0.0 and cutoff > 0 else np.zeros(1)
+    boom = carlson_boom(flight["mach"], flight["altitude_m"], flight["length_m"], weight, lateral_offset_m=y, **common)
+    return pd.DataFrame({
+        "lateral_offset_m": y, "azimuth_deg": boom.azimuth_deg, "effective_mach": boom.effective_mach,
+        "effective_altitude_m": boom.effective_altitude_m, "K_L": boom.lift, "K_S": boom.shape, "K_p": boom.pressure,
+        "K_t": boom.duration, "K_d": boom.distance, "overpressure_pa": boom.overpressure_pa,
+        "overpressure_psf": boom.overpressure_pa / 47.880, "duration_s": boom.duration_s,
+        "positive_duration_s": boom.positive_duration_s, "valid": boom.valid, "flag": boom.reasons(),
+    }), valid, cutoff
+
+
+def _cmd_boom(args):
+    import pandas as pd
+
+    from boomrisk.io import check_output_path
+
+    if args.output:
+        check_output_path(args.output, *([args.flights] if args.flights else []))
+    if args.flights:
+        given = [f for f in ("mach", "altitude_m", "length_m", "weight_kg", "weight_n", "aircraft_class",
+                             "shape_factor") if getattr(args, f) is not None]
+        if given:
+            raise CommandError(f"--flights: give the flights in the file or by flags, not both (also got "
+                               f"--{given[0].replace('_', '-')})")
+        flights = _flights_from_csv(args.flights)
+    else:
+        missing = [f for f in ("mach", "altitude_m", "length_m") if getattr(args, f) is None]
+        if missing:
+            raise CommandError(f"--{missing[0].replace('_', '-')} is required (or give --flights FILE)")
+        if (args.weight_kg is None) == (args.weight_n is None):
+            raise CommandError("give --weight-kg or --weight-n (exactly one)")
+        if (args.aircraft_class is None) == (args.shape_factor is None):
+            raise CommandError("give --class or --shape-factor (exactly one)")
+        flight = {"mach": args.mach, "altitude_m": args.altitude_m, "length_m": args.length_m,
+                  "ground_m": args.ground_m, "reflection_factor": args.reflection_factor,
+                  "flight_path_deg": args.flight_path_deg}
+        flight.update({k: v for k, v in (("weight_kg", args.weight_kg), ("weight_n", args.weight_n),
+                                          ("class", args.aircraft_class), ("shape_factor", args.shape_factor))
+                       if v is not None})
+        flights = [flight]
+    if args.points < 2:
+        raise CommandError(f"--points = {args.points}: at least 2 (the track and the carpet's edge)")
+    tables, edges = [], []
+    for k, flight in enumerate(flights):
+        try:
+            table, valid, cutoff = _carpet_rows(flight, args.points)
+        except ValueError as exc:
+            raise CommandError(f"{'flight ' + str(k + 1) + ': ' if args.flights else ''}{exc}") from None
+        tables.append(table.assign(flight=k + 1) if args.flights else table)
+        edges.append((valid, cutoff))
+    table = pd.concat(tables, ignore_index=True)
+    if args.flights:
+        table = table[["flight"] + [c for c in table.columns if c != "flight"]]
+    if args.output:
+        from boomrisk.io import write_table
+
+        write_table(table, args.output)
+    if args.plot:
+        from boomrisk.plots import plot_carpet
+
+        plot_carpet(tables, edges, args.plot)
+    for k, (valid, cutoff) in enumerate(edges):
+        label = f"flight {k + 1}: " if args.flights else ""
+        print(f"{label}carpet half-width {valid:,.0f} m chart-valid (M_e >= 1.2), {cutoff:,.0f} m to the cutoff "
+              f"(M_e a_v = a_g; derived, straight rays, wind ignored)")
+    if not args.output:
+        shown = table[[c for c in ("flight", "lateral_offset_m", "effective_mach", "overpressure_pa", "overpressure_psf",
+                                   "duration_s", "positive_duration_s", "valid") if c in table]].copy()
+        shown["flag"] = ["; ".join(part.split(" (")[0] for part in f.split("; ")) if f else "" for f in table["flag"]]
+        formats = {"lateral_offset_m": lambda v: f"{v:.0f}", "overpressure_pa": lambda v: f"{v:.2f}",
+                   "overpressure_psf": lambda v: f"{v:.3f}", "duration_s": lambda v: f"{v:.4f}",
+                   "positive_duration_s": lambda v: f"{v:.4f}", "effective_mach": lambda v: f"{v:.3f}"}
+        print(shown.to_string(index=False, formatters=formats))
+    else:
+        print(f"wrote {len(table)} rows to {args.output}")
 
 
 def _cmd_paper(args):
@@ -477,6 +628,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("plot", help="the figures of a study (from its tables and summary)")
     p.add_argument("scenario")
     p.add_argument("--breakage", action="store_true", help="the breakage figures (fragility, shares, shift) only")
+    p.add_argument("--flight", action="store_true", help="the carpet figure of a flight's study only")
     p.add_argument("--precision", help="also write every probability of the summary with its interval and precision "
                                        "(CSV)")
     p.add_argument("--tables", required=True)
@@ -498,6 +650,35 @@ def build_parser() -> argparse.ArgumentParser:
     q = env.add_parser("check", help="validate an envelope file")
     q.add_argument("path")
     p.set_defaults(func=_cmd_envelope)
+
+    p = sub.add_parser(
+        "boom", help="a flight's nominal ground boom across its carpet (Carlson, NASA TP-1122)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="The nominal ground N wave of a supersonic flight by Carlson's simplified method, from the "
+                    "track (first row) to the carpet's cutoff edge: overpressure (Pa, psf), total and "
+                    "positive-phase duration (s), and the validity flag of each row.",
+        epilog=("example:\n  boomrisk boom --mach 1.4 --altitude-m 9754 --length-m 17.1 --weight-kg 15000 "
+                "--class large-fighter --reflection-factor 2.0\n  boomrisk boom --flights flights.csv -o carpet.csv "
+                "--plot carpet.png\n\nA CSV of flights has the columns mach, altitude_m, length_m, weight_kg or "
+                "weight_n, class or shape_factor,\nand optionally ground_m, reflection_factor, flight_path_deg."))
+    p.add_argument("--mach", type=float, help="flight Mach number (> 1)")
+    p.add_argument("--altitude-m", type=float, help="aircraft altitude above mean sea level, m")
+    p.add_argument("--ground-m", type=float, default=0.0, help="ground elevation above mean sea level, m (default 0)")
+    p.add_argument("--length-m", type=float, help="aircraft length, m")
+    p.add_argument("--weight-kg", type=float, help="aircraft weight, kg")
+    p.add_argument("--weight-n", type=float, help="aircraft weight, N")
+    p.add_argument("--class", dest="aircraft_class", help="K_S chart class: large-fighter, small-fighter, "
+                                                            "medium-bomber, large-bomber")
+    p.add_argument("--shape-factor", type=float, help="a user K_S instead of the chart")
+    p.add_argument("--reflection-factor", type=float, default=1.9,
+                   help="ground reflection factor K_R (default 1.9 [uncertain]; 2.0 rigid ground)")
+    p.add_argument("--flight-path-deg", type=float, default=0.0,
+                   help="climb (+) or descent (-) angle, deg (not 0: on the track only)")
+    p.add_argument("--flights", help="a CSV of flights instead of the flags")
+    p.add_argument("--points", type=int, default=21, help="lateral offsets from the track to the cutoff (default 21)")
+    p.add_argument("-o", "--output", help="write the table (CSV or Parquet, by extension)")
+    p.add_argument("--plot", help="draw overpressure and duration against lateral offset (PNG)")
+    p.set_defaults(func=_cmd_boom)
 
     p = sub.add_parser("paper", help="reproduce the paper's figures and checks")
     p.add_argument("--out-dir", default="results/paper")

@@ -128,6 +128,10 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
 
     ``data`` holds per-sample ``dmf``, ``load_duration_s`` and ``pane_class`` (index), in sample
     order; ``overpressure`` is the scenario's (:class:`boomrisk.scenario.Parameter`, factor to Pa).
+    A flight's study also gives ``pressure_scale``, each sample's nominal overpressure over their
+    median (0 where no boom is heard), with ``overpressure`` = (its scatter, that median in Pa):
+    the scatter is integrated out, the flight's own variation sampled; both curves are then
+    per flight-pane pair (no boom, no break).
     Curves: ``fixed``, P(break | p = x) = E[F_R(x L1)]; ``nominal``, P(break) when the median of p
     is x and its scatter is the scenario's, the overpressure integrated out by quadrature
     (:mod:`boomrisk.quadrature`), so that the far tail of p is exact. Columns: curve,
@@ -154,12 +158,15 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
             integrals[c] = strength_integral(c[0], c[1], pressure, to_pa)
     tables = [integrals[c] for c in classes]
     quadrature_error = max(table.error for table in tables)
-    terms = fragility_terms(data["dmf"], data["load_duration_s"], 1.0, group, panes)
+    scale = data.get("pressure_scale")  # a flight: each sample's nominal overpressure over their median
+    terms = fragility_terms(data["dmf"], data["load_duration_s"], 1.0 if scale is None else scale, group, panes)
+    fixed_terms = terms if scale is None else fragility_terms(data["dmf"], data["load_duration_s"],
+                                                              (scale > 0).astype(float), group, panes)
     rows = []
     for curve in ("fixed", "nominal"):
         for x in grid_psf:
-            moments = fragility_moments(terms, group, classes, x * PSF, share, factor,
-                                        tables if curve == "nominal" else None, replicates)
+            moments = fragility_moments(terms if curve == "nominal" else fixed_terms, group, classes, x * PSF, share,
+                                        factor, tables if curve == "nominal" else None, replicates)
             cells = [("all", moments.reshape(replicates, -1, 3))] + [(p.name, moments[:, k]) for k, p in
                                                                     enumerate(panes)]
             for name, m in cells:

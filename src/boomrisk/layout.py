@@ -23,6 +23,9 @@ BREAKAGE_FIGURES = ("fragility", "breakage_shares", "failure_shift")
 CAMPAIGN_FIGURES = ("campaign",)
 
 
+#: Figures of a study that starts from a flight.
+FLIGHT_FIGURES = ("carpet",)
+
 #: The sensitivity step's table and figure (a scenario with analysis.sensitivity).
 SENSITIVITY_TABLE = "sensitivity"
 SENSITIVITY_FIGURE = "sensitivity"
@@ -32,4 +35,5 @@ def study_figures(scenario) -> tuple:
     """The figures of a scenario."""
     return (FIGURES + (BREAKAGE_FIGURES if scenario.breakage else ())
             + (CAMPAIGN_FIGURES if scenario.config.get("campaigns") else ())
-            + ((SENSITIVITY_FIGURE,) if "sensitivity" in scenario.analysis else ()))
+            + ((SENSITIVITY_FIGURE,) if "sensitivity" in scenario.analysis else ())
+            + (FLIGHT_FIGURES if scenario.flight else ()))

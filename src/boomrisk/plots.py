@@ -292,6 +292,32 @@ def plot_sensitivity(table, notes, title, path):
     save_figure(fig, path)
 
 
+def plot_carpet(tables, edges, path, title=None):
+    """Overpressure and positive-phase duration against lateral offset, per flight, with the carpet's edges."""
+    fig, (ax_p, ax_t) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, (table, (valid, cutoff)) in enumerate(zip(tables, edges)):
+        color = f"C{k}"
+        heard = table["overpressure_pa"] > 0
+        for ax, column in ((ax_p, "overpressure_psf"), (ax_t, "positive_duration_s")):
+            charted = table["valid"]
+            ax.plot(table["lateral_offset_m"][charted] / 1000, table[column][charted], color=color,
+                    label=f"flight {k + 1}" if len(tables) > 1 else "charted (M_e >= 1.2)")
+            band = ~charted & heard
+            ax.plot(table["lateral_offset_m"][band] / 1000, table[column][band], color=color, ls="--",
+                    label="uncharted (K_p at M_e = 1.2)" if k == 0 else None)
+            ax.axvline(valid / 1000, color=color, ls=":", lw=1)
+            ax.axvline(cutoff / 1000, color=color, ls="-.", lw=1)
+    ax_p.set_ylabel("nominal peak overpressure [psf]")
+    ax_t.set_ylabel("positive phase dt / 2 [s]")
+    for ax in (ax_p, ax_t):
+        ax.set_xlabel("lateral offset from the track [km]")
+        ax.grid(alpha=0.3)
+    ax_p.legend(fontsize=7)
+    fig.suptitle((title + "\n" if title else "") + "Carlson (NASA TP-1122), straight rays; dotted: chart-valid edge "
+                 "(M_e = 1.2); dash-dot: cutoff (M_e a_v = a_g, derived, wind ignored)", fontsize=8)
+    save_figure(fig, path)
+
+
 def plot_campaign(curve, summary, title, path):
     """Expected broken panes against the number of booms, per campaign, with the campaign's own point and interval."""
     fig, ax = plt.subplots(figsize=(7, 4.2))
@@ -339,6 +365,20 @@ def plot_comparison(summaries, path):
     fig.tight_layout()
     save_figure(fig, path)
 
+
+
+def plot_flight(scenario, figures_dir):
+    """The carpet figure of a study that starts from a flight: its nominal flight from the track to the cutoff."""
+    from boomrisk.aggregation import flight_carpet
+
+    table, valid, cutoff = flight_carpet(scenario)
+    table["valid"] = table["flags"] == 0
+    cls = scenario.aircraft_class or "user shape factor"
+    f = table.iloc[0]
+    title = (f"{scenario.name}: nominal flight ({cls}); on the track {f['overpressure_psf']:.3g} psf, "
+             f"{1000 * f['duration_s']:.0f} ms; carpet half-width {valid / 1000:.2f} km charted, "
+             f"{cutoff / 1000:.2f} km to the cutoff")
+    plot_carpet([table], [(valid, cutoff)], Path(figures_dir) / "carpet.png", title)
 
 
 def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None):

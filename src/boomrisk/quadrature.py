@@ -164,7 +164,7 @@ def _read(table: StrengthIntegral, s):
     s = np.asarray(s, dtype=float)
     pos = (s - table.start) / table.step
     last = table.log_g.size - 1
-    i = np.clip(np.floor(pos).astype(np.int64), 0, last - 1)
+    i = np.clip(np.floor(np.nan_to_num(pos, neginf=-1.0, posinf=last)).astype(np.int64), 0, last - 1)
     f = np.clip(pos - i, 0.0, 1.0)
     inside = table.log_g[i] * (1.0 - f) + table.log_g[i + 1] * f
     below = table.log_g[0] + (s - table.start) if table.weibull else np.full(s.shape, -np.inf)

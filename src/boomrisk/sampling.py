@@ -34,7 +34,7 @@ import numpy as np
 from boomrisk.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
 
 __all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
-           "BREAKAGE_STREAM"]
+           "apply_flight", "BREAKAGE_STREAM", "FLIGHT_COLUMNS"]
 
 #: Stream of the breakage design: its seed tags are those of the first design behind this prefix.
 BREAKAGE_STREAM = 1
@@ -55,7 +55,22 @@ COLUMNS = {  # sample-table column of each scenario field
     "boom.positive_duration_s": "positive_duration_s",
     "window.damping": "damping",
     "window.frequency_hz": "frequency_hz",
+    "flight.mach": "mach",
+    "flight.altitude_m": "altitude_m",
+    "flight.ground_elevation_m": "ground_elevation_m",
+    "flight.flight_path_angle_deg": "flight_path_angle_deg",
+    "flight.length_m": "length_m",
+    "flight.weight_n": "weight_n",
+    "flight.weight_kg": "weight_n",  # converted to N
+    "flight.shape_factor": "shape_factor",
+    "flight.reflection_factor": "reflection_factor",
+    "flight.lateral_offset_m": "lateral_offset_m",
+    "flight.carpet_position": "lateral_offset_m",  # a position in [-1, 1] across the carpet, then metres
+    "flight.duration_scatter": "duration_scatter",
 }
+
+#: Columns a flight adds to a sample table (besides its inputs).
+FLIGHT_COLUMNS = ("overpressure_nominal_pa", "boom_duration_s", "boom_heard", "boom_flags")
 
 
 def design_dimensions(scenario: Scenario) -> list[str]:
@@ -173,14 +188,54 @@ def _sobol_rows(d, key, seed, lo, hi):
         return engine.random(hi - lo)
 
 
-def sample_breakage(scenario: Scenario, lo: int, hi: int) -> dict:
-    """Overpressure (Pa), pane class (index), frequency factor, the pane frequency, the uniform of ``broken``."""
+def apply_flight(scenario: Scenario, table: dict) -> dict:
+    """A flight's boom per sample (boomrisk.flight): nominal overpressure, durations, heard, flags.
+
+    ``table`` holds the flight's inputs (and s, r) as columns; the carpet position (in [-1, 1])
+    becomes a lateral offset over the sample's chart-valid half-width. Fills
+    ``positive_duration_s`` = (1 + r) dt eta / (s + 2r), with dt the flight's total duration
+    and eta the duration scatter (flight.md 1), and the :data:`FLIGHT_COLUMNS`. With
+    ``beyond_chart: drop`` an uncharted boom counts as not heard.
+    """
+    from boomrisk.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths, positive_phase_duration
+
+    if "flight.weight_kg" in scenario.parameters:
+        table["weight_n"] = table["weight_n"] * WEIGHT_KG_TO_N
+    if "flight.carpet_position" in scenario.parameters:
+        valid, _ = carpet_half_widths(table["mach"], table["altitude_m"], table["ground_elevation_m"])
+        table["lateral_offset_m"] = table["lateral_offset_m"] * valid
+    klass = scenario.aircraft_class
+    boom = carlson_boom(table["mach"], table["altitude_m"], table["length_m"], table["weight_n"],
+                        aircraft_class=klass, shape=None if klass else table["shape_factor"],
+                        ground_m=table["ground_elevation_m"], lateral_offset_m=table["lateral_offset_m"],
+                        flight_path_deg=table["flight_path_angle_deg"], reflection_factor=table["reflection_factor"])
+    heard = boom.heard.copy()
+    if scenario.config["flight"]["beyond_chart"] == "drop":
+        heard &= (boom.flags & 1) == 0
+    table["overpressure_nominal_pa"] = np.where(heard, boom.overpressure_pa, 0.0)
+    table["boom_duration_s"] = boom.duration_s
+    table["boom_heard"] = heard
+    table["boom_flags"] = boom.flags.astype(np.int16)
+    table["positive_duration_s"] = positive_phase_duration(boom.duration_s * table["duration_scatter"], table["s"],
+                                                           table["r"])
+    return table
+
+
+def sample_breakage(scenario: Scenario, lo: int, hi: int, nominal_pa=None) -> dict:
+    """Overpressure (Pa), pane class (index), frequency factor, the pane frequency, the uniform of ``broken``.
+
+    With a flight the overpressure is ``nominal_pa`` (the flight's, per sample) times the sampled scatter.
+    """
     dims = breakage_dimensions(scenario)
     u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE_STREAM,
                     scenario.replicates)
     column = {name: u[:, k] for k, name in enumerate(dims)}
     pressure, to_pa = scenario.overpressure
-    out = {"overpressure_pa": _draw(pressure, column, hi - lo) * to_pa}
+    if scenario.flight:
+        scatter = _draw(pressure, column, hi - lo)
+        out = {"overpressure_scatter": scatter, "overpressure_pa": scatter * nominal_pa}
+    else:
+        out = {"overpressure_pa": _draw(pressure, column, hi - lo) * to_pa}
     shares = np.cumsum([p.share for p in scenario.panes])
     if "pane_class" in column:
         index = np.minimum(np.searchsorted(shares / shares[-1], column["pane_class"], side="right"),
@@ -226,8 +281,10 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
         table[COLUMNS[field]] = values.astype(float)
     table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
     table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
+    if scenario.flight:
+        apply_flight(scenario, table)
     if scenario.breakage:
-        table.update(sample_breakage(scenario, lo, hi))
+        table.update(sample_breakage(scenario, lo, hi, table.get("overpressure_nominal_pa")))
     if scenario.mode == "population":
         f_damped = table["frequency_hz"] * np.sqrt(1.0 - table["damping"] ** 2)
         table["nu"] = f_damped * table["positive_duration_s"]

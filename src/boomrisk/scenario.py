@@ -51,11 +51,35 @@ PARAMETER_DOMAINS = {
     "boom.overpressure_pa": (0.0, np.inf, False, False),
     "boom.overpressure_psf": (0.0, np.inf, False, False),
     "window.frequency_factor": (0.0, np.inf, True, False),
+    # A flight (boomrisk.flight): its inputs, in this order, after every field above.
+    "flight.mach": (1.0, 50.0, True, False),
+    "flight.altitude_m": (-5000.0, 86_000.0, False, False),
+    "flight.ground_elevation_m": (-5000.0, 86_000.0, False, False),
+    "flight.flight_path_angle_deg": (-45.0, 45.0, False, False),
+    "flight.length_m": (0.0, np.inf, True, False),
+    "flight.weight_n": (0.0, np.inf, True, False),
+    "flight.weight_kg": (0.0, np.inf, True, False),
+    "flight.shape_factor": (0.0, np.inf, True, False),
+    "flight.reflection_factor": (0.0, 3.0, True, False),
+    "flight.lateral_offset_m": (-np.inf, np.inf, False, False),
+    "flight.carpet_position": (-1.0, 1.0, False, False),
+    "flight.duration_scatter": (0.0, np.inf, True, False),
+    "flight.overpressure_scatter": (0.0, np.inf, True, False),
 }
 
 #: Parameters of the breakage design (a second design with its own seed tag and the same sample
 #: ids), so that adding breakage leaves every column of the first design bit-identical.
-BREAKAGE_FIELDS = ("boom.overpressure_pa", "boom.overpressure_psf", "window.frequency_factor")
+BREAKAGE_FIELDS = ("boom.overpressure_pa", "boom.overpressure_psf", "window.frequency_factor",
+                   "flight.overpressure_scatter")
+
+#: Defaults of a flight's optional inputs (flight.md; the scatters are [uncertain] assumptions).
+FLIGHT_DEFAULTS = {
+    "flight.ground_elevation_m": {"value": 0.0},
+    "flight.flight_path_angle_deg": {"value": 0.0},
+    "flight.reflection_factor": {"value": 1.9},
+    "flight.overpressure_scatter": {"dist": "lognorm", "s": 0.25, "scale": 1.0},
+    "flight.duration_scatter": {"dist": "lognorm", "s": 0.05, "scale": 1.0},
+}
 
 #: Defaults of the signature parameters a scenario may leave out (delay: no second wave).
 DEFAULTS = {f"boom.{k}": v for k, v in PARAMETER_DEFAULTS.items() if k != "damping"}
@@ -78,6 +102,8 @@ RESERVED_NAMES = ("paper", "comparison", "report.html", "logs", "benchmarks")
 ROWS_PER_SHARD = 2_500_000
 #: The same cap for a scenario with breakage, whose rows carry eleven more columns.
 ROWS_PER_SHARD_BREAKAGE = 2_000_000
+#: And for a scenario that starts from a flight (fourteen more again).
+ROWS_PER_SHARD_FLIGHT = 1_500_000
 
 # Uniforms of the designs lie in [2^-53, 1 - 2^-53] (boomrisk.sampling); the values a
 # parameter can take are its inverse CDF there.
@@ -243,9 +269,12 @@ class Scenario:
 
     @property
     def overpressure(self):
-        """The overpressure :class:`Parameter` and its factor to Pa (1, or 47.880 for psf)."""
+        """The overpressure :class:`Parameter` and its factor to Pa (1, or 47.880 for psf); with a flight,
+        the overpressure scatter (a factor on each sample's nominal overpressure) and None."""
         from boomrisk.glass import PSF
 
+        if self.flight:
+            return self.parameters["flight.overpressure_scatter"], None
         if "boom.overpressure_pa" in self.parameters:
             return self.parameters["boom.overpressure_pa"], 1.0
         return self.parameters["boom.overpressure_psf"], PSF
@@ -254,6 +283,16 @@ class Scenario:
     def prestressed(self) -> dict:
         """``glass.prestressed`` ({share, strength_factor}), or no pre-stressed panes."""
         return self.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+
+    @property
+    def flight(self) -> bool:
+        """Whether the scenario starts from a flight (``flight:``; boomrisk.flight fills p and tau')."""
+        return "flight" in self.config
+
+    @property
+    def aircraft_class(self):
+        """The K_S chart class of the flight's aircraft (None with a user shape factor)."""
+        return self.config["flight"]["aircraft"].get("class")
 
     @property
     def frequency_from_pane(self) -> bool:
@@ -285,7 +324,7 @@ class Scenario:
     def shards(self) -> int:
         """The shard count: as given, or for ``auto`` the fewest shards of at most ROWS_PER_SHARD rows."""
         if self.config["shards"] == "auto":
-            cap = ROWS_PER_SHARD_BREAKAGE if self.breakage else ROWS_PER_SHARD
+            cap = ROWS_PER_SHARD_FLIGHT if self.flight else ROWS_PER_SHARD_BREAKAGE if self.breakage else ROWS_PER_SHARD
             return max(1, -(-self.rows // cap))
         return self.config["shards"]
 
@@ -468,6 +507,10 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
 
     spectrum = "nu_grid" in config
     present = {f"{group}.{key}" for group in ("boom", "window") for key in config.get(group, {})}
+    sections = {group: config.get(group, {}) for group in ("boom", "window")}
+    if "flight" in config:
+        sections["flight"] = _check_flight(config, present, spectrum, source)
+        present |= {"boom.positive_duration_s"}
     panes = _check_breakage(config, present, spectrum, source)
     if panes:
         present.add("window.frequency_hz")  # from the panes when not given
@@ -491,11 +534,11 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
     parameters = {}
     for field in PARAMETER_DOMAINS:
         group, key = field.split(".")
-        if key in config.get(group, {}):
+        if key in sections.get(group, {}):
             try:
-                parameters[field] = _parameter(field, config[group][key])
+                parameters[field] = _parameter(field, sections[group][key])
             except ScenarioError as exc:
-                raise ScenarioError(f"{source}: {exc}") from None
+                raise ScenarioError(f"{source}: {_flight_name(exc)}") from None
         elif field in DEFAULTS:
             default = DEFAULTS[field]
             parameters[field] = Parameter(field, default, None, (0.0, 1.0), 1.0, {"value": default})
@@ -511,7 +554,9 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
     _check_replicates(config, source)
     if config["shards"] != "auto" and config["shards"] > config["samples"]:
         raise ScenarioError(f"{source}: shards = {config['shards']} exceeds samples = {config['samples']}")
-    if not spectrum:
+    if "flight" in config:
+        _check_flight_ranges(parameters, source)
+    elif not spectrum:
         _check_nu_range(parameters, panes, source)
     if "sensitivity" in config["analysis"]:
         if spectrum:
@@ -573,6 +618,61 @@ BREAKAGE_ANALYSIS = {
 }
 
 
+def _flight_name(exc) -> str:
+    """A parameter message with the aircraft's fields named as written (flight.aircraft.length_m)."""
+    text = str(exc)
+    for key in ("length_m", "weight_n", "weight_kg", "shape_factor"):
+        text = text.replace(f"flight.{key}", f"flight.aircraft.{key}")
+    return text
+
+
+def _check_flight(config, present, spectrum, source) -> dict:
+    """Check ``flight:`` against the rest of the scenario; its inputs as one flat section, defaults filled in."""
+    flight = config["flight"]
+    given = [f for f in ("boom.positive_duration_s", "boom.overpressure_pa", "boom.overpressure_psf") if f in present]
+    if given:
+        raise ScenarioError(f"{source}: {given[0]}: the flight gives the overpressure and the positive-phase "
+                            f"duration; give flight: or {given[0]}, not both")
+    if spectrum:
+        raise ScenarioError(f"{source}: flight: is for population mode (nu_grid samples nu itself)")
+    if "campaigns" in config:
+        raise ScenarioError(f"{source}: campaigns: not available with flight: yet (a campaign's booms would each need "
+                            f"their own flight geometry); run the campaign with boom.overpressure_*")
+    aircraft = flight["aircraft"]
+    weights = [k for k in ("weight_n", "weight_kg") if k in aircraft]
+    if len(weights) != 1:
+        raise ScenarioError(f"{source}: flight.aircraft: give weight_n or weight_kg (exactly one)")
+    shapes = [k for k in ("class", "shape_factor") if k in aircraft]
+    if len(shapes) != 1:
+        raise ScenarioError(f"{source}: flight.aircraft: give class or shape_factor (exactly one)")
+    flat = {key: value for key, value in flight.items() if key not in ("aircraft", "beyond_chart")}
+    flat.update({key: value for key, value in aircraft.items() if key != "class"})
+    for field, default in FLIGHT_DEFAULTS.items():
+        flat.setdefault(field.split(".")[1], default)
+    if flat.get("lateral_offset_m", "carpet") == "carpet":
+        flat.pop("lateral_offset_m", None)
+        flat["carpet_position"] = {"dist": "uniform", "loc": -1.0, "scale": 2.0}
+    config["flight"] = {"beyond_chart": "flag", "lateral_offset_m": "carpet", **flight}
+    return flat
+
+
+def _check_flight_ranges(parameters, source):
+    """Across the values the designs can draw: the aircraft above the ground, level flight off the track."""
+    low_altitude = parameters["flight.altitude_m"].attainable()[0]
+    high_ground = parameters["flight.ground_elevation_m"].attainable()[1]
+    if not low_altitude > high_ground:
+        raise ScenarioError(f"{source}: flight.altitude_m reaches {low_altitude:g} m, not above "
+                            f"flight.ground_elevation_m (up to {high_ground:g} m)")
+    angle = parameters["flight.flight_path_angle_deg"]
+    off_track = "flight.carpet_position" in parameters or parameters["flight.lateral_offset_m"].attainable() != (0.0, 0.0)
+    if angle.attainable() != (0.0, 0.0) and off_track:
+        raise ScenarioError(f"{source}: flight.flight_path_angle_deg: a climbing or descending flight is predicted on "
+                            f"the track only (Carlson's on-track geometry); set lateral_offset_m: 0, or level flight")
+    if parameters["flight.mach"].attainable()[0] < 1.2:
+        raise ScenarioError(f"{source}: flight.mach reaches {parameters['flight.mach'].attainable()[0]:g}; Carlson's "
+                            f"charts start at M = 1.2 (below it no part of the carpet is charted)")
+
+
 def _check_breakage(config, present, spectrum, source) -> tuple:
     """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ()."""
     from boomrisk.breakage import pane_class
@@ -593,8 +693,8 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
     if spectrum:
         raise ScenarioError(f"{source}: glass: is for population mode (each sample one boom on one pane); "
                             f"spectrum mode (nu_grid) has no windows to break")
-    if not pressures:
-        raise ScenarioError(f"{source}: glass: needs boom.overpressure_pa or boom.overpressure_psf")
+    if not pressures and "flight" not in config:
+        raise ScenarioError(f"{source}: glass: needs boom.overpressure_pa or boom.overpressure_psf, or a flight:")
     if "window.frequency_hz" in present and "window.frequency_factor" in present:
         raise ScenarioError(f"{source}: window.frequency_factor scales the panes' plate frequency; with "
                             f"window.frequency_hz given it has no effect: give one of the two")

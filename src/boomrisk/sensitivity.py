@@ -106,9 +106,14 @@ def inputs_from_uniforms(scenario: Scenario, u, first_row=0) -> dict:
         table[COLUMNS[field]] = _value(field, parameter, column.get(field), rows)
     table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
     table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
+    if scenario.flight:
+        from boomrisk.sampling import apply_flight
+
+        apply_flight(scenario, table)
     if scenario.breakage:
         pressure, to_pa = scenario.overpressure
-        table["overpressure_pa"] = _value(pressure.field, pressure, column.get(pressure.field), rows) * to_pa
+        scale = table["overpressure_nominal_pa"] if scenario.flight else to_pa
+        table["overpressure_pa"] = _value(pressure.field, pressure, column.get(pressure.field), rows) * scale
         shares = np.cumsum([p.share for p in scenario.panes])
         if "pane_class" in column:
             index = np.minimum(np.searchsorted(shares / shares[-1], column["pane_class"], side="right"),

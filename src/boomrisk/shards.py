@@ -69,8 +69,33 @@ def _breakage_design_fields(scenario) -> list:
         return []
     fields = [_field("overpressure_pa", pa.float64(), "peak overpressure at the pane p [Pa]"),
               _field("pane_class", PANE_CLASS_TYPE, "pane class (glass.panes name)")]
+    if scenario.flight:
+        fields.insert(0, _field("overpressure_scatter", pa.float64(), "multiplicative overpressure scatter about "
+                                                                       "the flight's nominal [-]"))
     if scenario.frequency_from_pane:
         fields.append(_field("frequency_factor", pa.float64(), "multiplier on the pane's plate frequency [-]"))
+    return fields
+
+
+def _flight_fields(scenario) -> list:
+    if scenario is None or not scenario.flight:
+        return []
+    fields = [_field("mach", pa.float64(), "flight Mach number [-]"),
+              _field("altitude_m", pa.float64(), "aircraft altitude above mean sea level [m]"),
+              _field("ground_elevation_m", pa.float64(), "ground elevation above mean sea level [m]"),
+              _field("flight_path_angle_deg", pa.float64(), "climb (+) or descent (-) angle [deg]"),
+              _field("length_m", pa.float64(), "aircraft length [m]"),
+              _field("weight_n", pa.float64(), "aircraft weight [N]")]
+    if scenario.aircraft_class is None:
+        fields.append(_field("shape_factor", pa.float64(), "aircraft shape factor K_S [-]"))
+    fields += [_field("reflection_factor", pa.float64(), "ground reflection factor K_R [-]"),
+               _field("lateral_offset_m", pa.float64(), "ground distance from the track [m]"),
+               _field("duration_scatter", pa.float64(), "multiplicative duration scatter [-]"),
+               _field("overpressure_nominal_pa", pa.float64(), "the flight's nominal ground overpressure, 0 if no "
+                                                                "boom [Pa]"),
+               _field("boom_duration_s", pa.float64(), "the flight's nominal total N-wave duration dt [s]"),
+               _field("boom_heard", pa.bool_(), "the boom reaches this point (inside the cutoff, not dropped)"),
+               _field("boom_flags", pa.int16(), "validity flags of boomrisk.flight.FLAGS (0: charted)")]
     return fields
 
 
@@ -87,6 +112,7 @@ def design_schema(mode: str, scenario: Scenario | None = None) -> pa.Schema:
         _field("peaked", pa.bool_(), "reflection spikes present"),
         _field("repeated", pa.bool_(), "second wave present"),
     ]
+    fields += _flight_fields(scenario)
     fields += _breakage_design_fields(scenario)
     if mode == "population":
         fields.append(_field("nu", pa.float64(), "f_d * tau' [-]"))
@@ -186,6 +212,8 @@ def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
     columns["dmf"] = result.total
     columns["envelope"] = scenario.envelope()(columns["nu"])
     columns["exceeds"] = columns["dmf"] > columns["envelope"]
+    if scenario.flight:  # no boom, no response
+        columns["exceeds"] &= columns["boom_heard"]
     if scenario.breakage:
         columns.update(breakage_columns(scenario, columns))
     return columns

@@ -89,6 +89,7 @@ PLAIN_SCENARIOS = _alternation(
     [n for n, (_, sc) in SCENARIOS.items() if not sc.breakage]
 )
 GLASS_SCENARIOS = _alternation([n for n, (_, sc) in SCENARIOS.items() if sc.breakage])
+FLIGHT_SCENARIOS = _alternation([n for n, (_, sc) in SCENARIOS.items() if sc.flight])
 
 
 def sensitivity_shard_files(wildcards):
@@ -144,6 +145,7 @@ def final_targets():
     for name in SCENARIOS:
         targets += study_shards(name)
         targets.append(f"results/{name}/summary.json")
+        targets.append(f"results/{name}/precision.csv")
         targets += [
             f"results/{name}/figures/{fig}.png"
             for fig in study_figures(SCENARIOS[name][1])

@@ -33,3 +33,29 @@ rule plot:
     shell:
         "boomrisk plot {input.scenario:q} --tables {params.tables:q} "
         "--figures {params.figures:q} --precision {output.precision:q} > {log:q} 2>&1"
+
+
+rule plot_flight:
+    """The carpet figure of a study that starts from a flight (its nominal flight, track to cutoff)."""
+    input:
+        scenario=scenario_json,
+        summary="results/{scenario}/summary.json",
+    output:
+        report(
+            "results/{scenario}/figures/carpet.png",
+            caption="../report/carpet.rst",
+            category="{scenario}",
+            labels={"scenario": "{scenario}", "figure": "carpet"},
+        ),
+    log:
+        "logs/{scenario}/plot_flight.log",
+    wildcard_constraints:
+        scenario=FLIGHT_SCENARIOS,
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    params:
+        figures=figures_folder,
+    shell:
+        "boomrisk plot {input.scenario:q} --flight --tables unused "
+        "--figures {params.figures:q} > {log:q} 2>&1"

@@ -1,0 +1,102 @@
+"""The US 1976 standard atmosphere up to 84.852 km geopotential: temperature, pressure, speed of sound.
+
+Seven layers of constant lapse rate in geopotential altitude H (flight.md section 3; ISO 2533):
+base altitudes 0, 11, 20, 32, 47, 51 and 71 km, lapse rates -6.5, 0, +1, +2.8, 0, -2.8 and
+-2.0 K/km, sea level 288.15 K and 101,325 Pa. Each layer's base pressure is derived from the layer
+below (hydrostatic equation, ideal gas), so the profile is continuous to rounding; the data
+sheet's rounded base pressures (22,632.06, 5,474.889 and 868.019 Pa) are reproduced to 4e-7.
+A geometric altitude z above mean sea level is converted with H = r0 z / (r0 + z),
+r0 = 6,356,766 m.
+
+References
+----------
+.. [1] U.S. Standard Atmosphere, 1976 (NOAA, NASA, USAF), section 1.2.
+.. [2] ``shared/docs/flight.md``, section 3.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["geopotential_altitude", "temperature", "pressure", "speed_of_sound", "standard_atmosphere",
+           "TOP_GEOPOTENTIAL_M", "G0", "R_AIR", "GAMMA_AIR"]
+
+#: Standard gravity, m/s^2.
+G0 = 9.80665
+#: Specific gas constant of dry air, J/(kg K): the standard's R* = 8.31432 J/(mol K) over its molar mass
+#: M0 = 28.9644 g/mol (flight.md section 3 writes it rounded, 287.053).
+R_AIR = 8.31432 / 0.0289644
+#: Ratio of specific heats of air.
+GAMMA_AIR = 1.4
+#: Earth radius of the geopotential conversion, m.
+EARTH_RADIUS_M = 6_356_766.0
+#: Top of the tabulated standard, geopotential m.
+TOP_GEOPOTENTIAL_M = 84_852.0
+
+_BASE_H = np.array([0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0])
+_LAPSE = np.array([-0.0065, 0.0, 0.001, 0.0028, 0.0, -0.0028, -0.002])  # K per geopotential m
+
+
+def _layer_bases():
+    """Base temperature and pressure of each layer, each derived from the layer below."""
+    t = [288.15]
+    p = [101_325.0]
+    for k in range(len(_BASE_H) - 1):
+        dh = _BASE_H[k + 1] - _BASE_H[k]
+        t_top = t[k] + _LAPSE[k] * dh
+        p.append(_pressure_in_layer(p[k], t[k], _LAPSE[k], dh))
+        t.append(t_top)
+    return np.array(t), np.array(p)
+
+
+def _pressure_in_layer(p_base, t_base, lapse, dh):
+    if lapse == 0.0:
+        return p_base * np.exp(-G0 * dh / (R_AIR * t_base))
+    return p_base * ((t_base + lapse * dh) / t_base) ** (-G0 / (lapse * R_AIR))
+
+
+_BASE_T, _BASE_P = _layer_bases()
+
+
+def geopotential_altitude(z_m):
+    """H = r0 z / (r0 + z): geopotential altitude (m) of a geometric altitude z (m) above mean sea level."""
+    z = np.asarray(z_m, dtype=float)
+    return EARTH_RADIUS_M * z / (EARTH_RADIUS_M + z)
+
+
+def _layers(z_m):
+    h = geopotential_altitude(z_m)
+    if np.any(~np.isfinite(h)) or np.any(h < -5000.0) or np.any(h > TOP_GEOPOTENTIAL_M):
+        bad = np.asarray(z_m, dtype=float)[~((h >= -5000.0) & (h <= TOP_GEOPOTENTIAL_M))].ravel()
+        raise ValueError(f"altitude = {bad[0]:g} m is outside the standard atmosphere's range "
+                         f"[-5000, {TOP_GEOPOTENTIAL_M * EARTH_RADIUS_M / (EARTH_RADIUS_M - TOP_GEOPOTENTIAL_M):.0f}] m "
+                         f"(geometric; 84,852 m geopotential)")
+    k = np.clip(np.searchsorted(_BASE_H, h, side="right") - 1, 0, len(_BASE_H) - 1)
+    return h, k
+
+
+def temperature(z_m):
+    """T (K) at geometric altitude z (m) above mean sea level."""
+    h, k = _layers(z_m)
+    return _BASE_T[k] + _LAPSE[k] * (h - _BASE_H[k])
+
+
+def pressure(z_m):
+    """p (Pa) at geometric altitude z (m) above mean sea level."""
+    h, k = _layers(z_m)
+    dh = h - _BASE_H[k]
+    lapse, t_base, p_base = _LAPSE[k], _BASE_T[k], _BASE_P[k]
+    isothermal = p_base * np.exp(-G0 * dh / (R_AIR * t_base))
+    safe = np.where(lapse == 0.0, 1.0, lapse)
+    graded = p_base * ((t_base + lapse * dh) / t_base) ** (-G0 / (safe * R_AIR))
+    return np.where(lapse == 0.0, isothermal, graded)
+
+
+def speed_of_sound(z_m):
+    """a = sqrt(gamma R T) (m/s) at geometric altitude z (m) above mean sea level."""
+    return np.sqrt(GAMMA_AIR * R_AIR * temperature(z_m))
+
+
+def standard_atmosphere(z_m):
+    """(T in K, p in Pa, a in m/s) at geometric altitudes z (m), arrays in, arrays out."""
+    return temperature(z_m), pressure(z_m), speed_of_sound(z_m)
