@@ -45,6 +45,7 @@ bench: install
 	$(BIN)/python benchmarks/bench_pipeline.py
 	$(BIN)/python benchmarks/bench_breakage.py
 	$(BIN)/python benchmarks/bench_rare.py
+	$(BIN)/python benchmarks/bench_flight.py
 	$(BIN)/python benchmarks/coverage.py
 
 # After a hard kill Snakemake keeps its lock; this removes it (only when no run is going on).

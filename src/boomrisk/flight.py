@@ -203,8 +203,8 @@ def carpet_half_widths(mach, altitude_m, ground_m=0.0):
     """
     m = np.asarray(mach, dtype=float)
     h = np.asarray(altitude_m, dtype=float) - np.asarray(ground_m, dtype=float)
-    a_v = atmosphere.speed_of_sound(altitude_m)
-    a_g = atmosphere.speed_of_sound(ground_m)
+    a_v = _once_if_constant(atmosphere.speed_of_sound, np.asarray(altitude_m, dtype=float))
+    a_g = _once_if_constant(atmosphere.speed_of_sound, np.asarray(ground_m, dtype=float))
     beta2 = m * m - 1.0
 
     def half_width(edge_mach):
@@ -260,6 +260,19 @@ class CarlsonBoom:
                         dtype=object).reshape(np.shape(self.flags))
 
 
+def _once_if_constant(function, *arrays):
+    """``function`` of arrays of one shape, evaluated once when every array is constant (a study's flight
+    often is: one altitude, one Mach number), broadcast back; otherwise element by element."""
+    flat = [np.ravel(a) for a in arrays]
+    if not all(f.size and f[0] == f.min() == f.max() for f in flat):
+        return function(*arrays)
+    result = function(*(f[:1] for f in flat))
+    shape = np.shape(arrays[0])
+    if isinstance(result, tuple):
+        return tuple(np.broadcast_to(np.ravel(v)[0], shape) for v in result)
+    return np.broadcast_to(np.ravel(result)[0], shape)
+
+
 def _check(name, values, low, low_open=True, high=math.inf):
     values = np.asarray(values, dtype=float)
     bad = ~np.isfinite(values) | ((values <= low) if low_open else (values < low)) | (values > high)
@@ -269,7 +282,8 @@ def _check(name, values, low, low_open=True, high=math.inf):
 
 
 def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None, ground_m=0.0,
-                 lateral_offset_m=0.0, flight_path_deg=0.0, reflection_factor=REFLECTION_FACTOR) -> CarlsonBoom:
+                 lateral_offset_m=0.0, flight_path_deg=0.0, reflection_factor=REFLECTION_FACTOR,
+                 distance=True) -> CarlsonBoom:
     """The nominal ground boom of flights by Carlson's method, vectorised over cases (arrays broadcast).
 
     Parameters
@@ -292,6 +306,8 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
         Climb (+) or descent (-) angle gamma; on the track only when not 0. [deg]
     reflection_factor : array_like
         K_R, 2 for rigid ground (default 1.9 [uncertain]).
+    distance : bool
+        Also read K_d for level flight (it only locates the boom; a study does not need it).
 
     Returns
     -------
@@ -320,9 +336,9 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
     if np.any((g_deg != 0) & (y != 0)):
         raise ValueError("lateral_offset_m: off-track cases need level flight (flight_path_deg = 0); a climbing or "
                          "descending flight is predicted on the track only")
-    _, p_v, a_v = atmosphere.standard_atmosphere(h_v)
-    p_g = atmosphere.pressure(h_g)
-    a_g = atmosphere.speed_of_sound(h_g)
+    _, p_v, a_v = _once_if_constant(atmosphere.standard_atmosphere, h_v)
+    p_g = _once_if_constant(atmosphere.pressure, h_g)
+    a_g = _once_if_constant(atmosphere.speed_of_sound, h_g)
     gamma = np.radians(g_deg)
     theta = np.arctan2(np.abs(y), h)
     m_e = effective_mach(m, theta, gamma)
@@ -336,8 +352,9 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
         k_s = np.broadcast_to(np.asarray(shape, dtype=float), m.shape)
         _check("shape_factor", k_s, 0.0)
     k_p, p_outside = pressure_factor(h_v / 1000.0, m_e)
-    k_t, t_outside = duration_factor(h_v / 1000.0, m)
-    k_d = distance_factor(h_v / 1000.0, m_e)
+    k_t, t_outside = _once_if_constant(duration_factor, h_v / 1000.0, m)
+    climbing = gamma != 0.0
+    k_d = distance_factor(h_v / 1000.0, m_e) if distance or np.any(climbing) else np.full(m.shape, np.nan)
     flags |= np.where(p_outside | t_outside, 8, 0)
     flags |= np.where(m_e < MIN_EFFECTIVE_MACH, 1, 0)
     heard = m_e * a_v > a_g

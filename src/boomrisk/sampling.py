@@ -208,7 +208,8 @@ def apply_flight(scenario: Scenario, table: dict) -> dict:
     boom = carlson_boom(table["mach"], table["altitude_m"], table["length_m"], table["weight_n"],
                         aircraft_class=klass, shape=None if klass else table["shape_factor"],
                         ground_m=table["ground_elevation_m"], lateral_offset_m=table["lateral_offset_m"],
-                        flight_path_deg=table["flight_path_angle_deg"], reflection_factor=table["reflection_factor"])
+                        flight_path_deg=table["flight_path_angle_deg"], reflection_factor=table["reflection_factor"],
+                        distance=False)
     heard = boom.heard.copy()
     if scenario.config["flight"]["beyond_chart"] == "drop":
         heard &= (boom.flags & 1) == 0
