@@ -18,7 +18,7 @@ install: $(STAMP)
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test]"
-	$(BIN)/python -c "import boomrisk, boomrisk._binning as b; boomrisk.dmf(0.5, delay=1.0, u=0.1, r=0.1); boomrisk.dmf(0.5, extremes=True); b.bin_counts([0.5], [True], [0.0, 1.0])"
+	$(BIN)/python -c "import boomrisk, boomrisk.study._binning as b; boomrisk.dmf(0.5, delay=1.0, u=0.1, r=0.1); boomrisk.dmf(0.5, extremes=True); b.bin_counts([0.5], [True], [0.0, 1.0])"
 	touch $(STAMP)
 
 # SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml, and

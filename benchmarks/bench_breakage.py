@@ -40,9 +40,9 @@ def _scenario(file_name, **changes):
 
 
 def solve_step():
-    from boomrisk.sampling import sample_shard
-    from boomrisk.scenario import validate_config
-    from boomrisk.shards import _solved_columns
+    from boomrisk.study.sampling import sample_shard
+    from boomrisk.study.scenario import validate_config
+    from boomrisk.study.shards import _solved_columns
 
     plain = validate_config(_scenario("sst-residential"))
     breakage = validate_config(_scenario("residential-breakage"))
@@ -84,7 +84,7 @@ def ten_million():
     config = _scenario("residential-breakage", samples=10_000_000, design="random", name="b10m")
     path = work / "b10m.yaml"
     path.write_text(yaml.safe_dump(config))
-    from boomrisk.scenario import load_scenario
+    from boomrisk.study.scenario import load_scenario
 
     shards = [work / f"samples/shard-{k:04d}.parquet" for k in range(load_scenario(path).shards)]
     sim = []

@@ -3,7 +3,7 @@
 In one run, medians of 7 alternated repeats, on the example flight study
 (``config/scenarios/fighter-overflight-breakage.yaml``, 262,144 samples, one shard):
 
-* the flight step alone (:func:`boomrisk.sampling.apply_flight` on the shard's sampled inputs);
+* the flight step alone (:func:`boomrisk.study.sampling.apply_flight` on the shard's sampled inputs);
 * the whole shard job in-process (sample, flight, solve, breakage, write), and the same job of the
   default breakage study (``residential-breakage.yaml``: the same inputs with the overpressure and
   duration sampled instead), the baseline re-measured beside it.
@@ -25,9 +25,9 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from boomrisk.sampling import apply_flight, sample_shard  # noqa: E402
-from boomrisk.scenario import validate_config  # noqa: E402
-from boomrisk.shards import simulate_shard  # noqa: E402
+from boomrisk.study.sampling import apply_flight, sample_shard  # noqa: E402
+from boomrisk.study.scenario import validate_config  # noqa: E402
+from boomrisk.study.shards import simulate_shard  # noqa: E402
 
 
 def scenario(name):

@@ -16,7 +16,7 @@ Methods, measured side by side in one run:
   its CoV-0.1 size, (1 - P) / (0.01 P) calls; beyond 1e-4 that count computed analytically.
 * **OpenTURNS SubsetSampling** around the same solver (conditional probability 0.1, 2,000
   samples per step), on the same inputs encoded as uniforms exactly as the sensitivity design
-  does (:func:`boomrisk.sensitivity.inputs_from_uniforms`): an optional effect with probability
+  does (:func:`boomrisk.study.sensitivity.inputs_from_uniforms`): an optional effect with probability
   q is absent for U < 1 - q and takes F^-1((U - 1 + q) / q) otherwise; the pane class is the
   inverse CDF of U over the shares; two more uniforms give the strength (Weibull inverse CDF)
   and whether the pane is pre-stressed (U < share). The discrete parts make the limit state
@@ -48,12 +48,12 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from boomrisk.fragility import fragility_table  # noqa: E402
-from boomrisk.glass import PSF  # noqa: E402
-from boomrisk.sampling import sample_shard  # noqa: E402
-from boomrisk.scenario import validate_config  # noqa: E402
-from boomrisk.sensitivity import inputs_from_uniforms, sensitivity_inputs  # noqa: E402
-from boomrisk.shards import _solved_columns  # noqa: E402
+from boomrisk.study.fragility import fragility_table  # noqa: E402
+from boomrisk.physics.glass import PSF  # noqa: E402
+from boomrisk.study.sampling import sample_shard  # noqa: E402
+from boomrisk.study.scenario import validate_config  # noqa: E402
+from boomrisk.study.sensitivity import inputs_from_uniforms, sensitivity_inputs  # noqa: E402
+from boomrisk.study.shards import _solved_columns  # noqa: E402
 
 TARGET_COV = 0.1
 LEVELS = (1e-4, 1e-6, 1e-8)

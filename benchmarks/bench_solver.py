@@ -34,7 +34,7 @@ from scipy import signal
 from scipy.integrate import solve_ivp
 
 import boomrisk as br
-from boomrisk.signatures import MAX_SEGMENTS, n_wave, nwave_segments
+from boomrisk.physics.signatures import MAX_SEGMENTS, n_wave, nwave_segments
 
 
 def draw_cases(rng, n, nu=None, omega_tau=None):

@@ -30,8 +30,8 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 sys.path.insert(0, str(REPO / "tests"))
 
-from boomrisk.precision import replicate_interval, replicate_means  # noqa: E402
-from boomrisk.sampling import unit_design  # noqa: E402
+from boomrisk.study.precision import replicate_interval, replicate_means  # noqa: E402
+from boomrisk.study.sampling import unit_design  # noqa: E402
 from test_precision import _all_lognormal  # noqa: E402  (the tests' own estimator-level case)
 
 

@@ -1,6 +1,6 @@
 """An independent reference for the solver, used only by the tests.
 
-It shares no code with ``boomrisk.response``: X(t) is a Duhamel superposition
+It shares no code with ``boomrisk.physics.response``: X(t) is a Duhamel superposition
 of the closed-form step and ramp responses of the damped oscillator, one per
 breakpoint of the load (its jump and its change of slope), and the extrema are found by brute force (a dense grid of
 256 points per period, then golden-section refinement of the best candidates).

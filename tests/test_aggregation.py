@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from boomrisk.aggregation import binomial_interval, convergence, exceedance_curve, quantile_curves
+from boomrisk.study.aggregation import binomial_interval, convergence, exceedance_curve, quantile_curves
 
 ANALYSIS = {"confidence": 0.95, "interval": "wilson"}
 

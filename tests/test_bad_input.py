@@ -21,8 +21,8 @@ import pytest
 
 import boomrisk as br
 from boomrisk.cli import main
-from boomrisk.scenario import load_scenario, validate_config
-from boomrisk.shards import simulate_shard, write_design
+from boomrisk.study.scenario import load_scenario, validate_config
+from boomrisk.study.shards import simulate_shard, write_design
 
 from conftest import REPO, write_yaml
 
@@ -351,8 +351,8 @@ def test_envelope_files_are_checked(tmp_path, capsys, text, message):
 def test_paper_finds_its_envelope_from_any_folder_and_writes_all_or_nothing(tmp_path, monkeypatch):
     # The packaged reconstruction is found from the package (the .test workflow run reproduces the
     # paper in a folder without config/envelopes); a failing reproduction writes nothing.
-    from boomrisk.envelope import EnvelopeError, fig20_path
-    from boomrisk.paper import reproduce
+    from boomrisk.physics.envelope import EnvelopeError, fig20_path
+    from boomrisk.report.paper import reproduce
 
     monkeypatch.chdir(tmp_path)
     assert fig20_path().is_absolute() and fig20_path().read_text().startswith("#")

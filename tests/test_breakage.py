@@ -13,13 +13,13 @@ import pandas as pd
 import pytest
 from scipy import special, stats
 
-from boomrisk import glass
-from boomrisk.aggregation import breakage_aggregates
-from boomrisk.breakage import pane_class
-from boomrisk.campaign import campaign_curve, campaign_table, nested_design, pane_campaign_probability
+from boomrisk.physics import glass
+from boomrisk.study.aggregation import breakage_aggregates
+from boomrisk.physics.breakage import pane_class
+from boomrisk.study.campaign import campaign_curve, campaign_table, nested_design, pane_campaign_probability
 from boomrisk.cli import main
-from boomrisk.scenario import ScenarioError, validate_config
-from boomrisk.shards import simulate_shard
+from boomrisk.study.scenario import ScenarioError, validate_config
+from boomrisk.study.shards import simulate_shard
 
 from conftest import write_yaml
 
@@ -193,7 +193,7 @@ def test_campaign_table_bounds_and_curve(breakage_config):
     one = copy.deepcopy(breakage_config)
     one["campaigns"][0]["regions"][0]["phases"] = [{"booms": 1}]
     one_table, _ = campaign_table(validate_config(one), design)
-    from boomrisk.breakage import break_probability, normalised_load
+    from boomrisk.physics.breakage import break_probability, normalised_load
 
     # N = 1: the nested design's own mean per-boom probability
     expected = 0.0
@@ -281,8 +281,8 @@ def test_equivalent_duration_against_a_dense_trapezoid(kw, nu):
     # against the trapezoid rule on 4000 points per period of the exact history, run until the free
     # decay has fallen below 1e-13 of its start. Tolerance 1e-6 relative (measured: 5e-12 to 3e-10).
     import boomrisk as br
-    from boomrisk.response import equivalent_duration
-    from boomrisk.signatures import n_wave
+    from boomrisk.physics.response import equivalent_duration
+    from boomrisk.physics.signatures import n_wave
 
     sig = n_wave(**{k: v for k, v in kw.items() if k != "damping"})
     period = 2 * np.pi / (2 * np.pi * nu / (1 + kw.get("r", 0.0)))

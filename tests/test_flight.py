@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from boomrisk import atmosphere
-from boomrisk.flight import (AIRCRAFT_CLASSES, WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths, chart,
+from boomrisk.physics import atmosphere
+from boomrisk.physics.flight import (AIRCRAFT_CLASSES, WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths, chart,
                              duration_factor, effective_mach, positive_phase_duration, pressure_factor, shape_factor)
 
 
@@ -194,9 +194,9 @@ def _flight_config(example_config, **flight):
 def test_flight_fills_overpressure_and_positive_phase(example_config, tmp_path):
     import pandas as pd
 
-    from boomrisk.aggregation import breakage_aggregates
-    from boomrisk.scenario import validate_config
-    from boomrisk.shards import simulate_shard
+    from boomrisk.study.aggregation import breakage_aggregates
+    from boomrisk.study.scenario import validate_config
+    from boomrisk.study.shards import simulate_shard
 
     config = _flight_config(example_config, lateral_offset_m={"dist": "uniform", "loc": -13000, "scale": 26000})
     scenario = validate_config(config)
@@ -222,8 +222,8 @@ def test_flight_fills_overpressure_and_positive_phase(example_config, tmp_path):
 def test_carpet_offsets_stay_on_the_charted_carpet(example_config, tmp_path):
     import pandas as pd
 
-    from boomrisk.scenario import validate_config
-    from boomrisk.shards import simulate_shard
+    from boomrisk.study.scenario import validate_config
+    from boomrisk.study.shards import simulate_shard
 
     scenario = validate_config(_flight_config(example_config))  # lateral_offset_m: carpet (the default)
     simulate_shard(scenario, 0, tmp_path / "s.parquet")

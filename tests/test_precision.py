@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 from scipy import special, stats
 
-from boomrisk._binning import fragility_moments, fragility_terms
-from boomrisk.breakage import pane_class
-from boomrisk.fragility import estimate_from_replicates
-from boomrisk.precision import (importance_sampling_estimate, lognormal_proposal, proposal_draws, replicate_interval,
+from boomrisk.study._binning import fragility_moments, fragility_terms
+from boomrisk.physics.breakage import pane_class
+from boomrisk.study.fragility import estimate_from_replicates
+from boomrisk.study.precision import (importance_sampling_estimate, lognormal_proposal, proposal_draws, replicate_interval,
                                 replicate_means, rqmc_proportion, with_target)
-from boomrisk.quadrature import integrated_break_probability, strength_integral
-from boomrisk.sampling import unit_design
-from boomrisk.scenario import _parameter, validate_config
+from boomrisk.physics.quadrature import integrated_break_probability, strength_integral
+from boomrisk.study.sampling import unit_design
+from boomrisk.study.scenario import _parameter, validate_config
 
 # sigma_D 0.1: the upper tail of the default study's DMF (its 99.9th percentile is 1.53 times its median, a
 # log-normal with sigma 0.14 there; its 99th, 1.14 times, sigma 0.06).
@@ -109,8 +109,8 @@ def test_quadrature_for_other_overpressure_laws_against_adaptive_integration(spe
 def test_quadrature_and_sampled_estimates_agree_where_both_are_precise(example_config):
     # An overpressure where P_b is about 1e-2: both conditional estimates are precise and agree
     # within their intervals.
-    from boomrisk.aggregation import breakage_aggregates
-    from boomrisk.shards import simulate_shard
+    from boomrisk.study.aggregation import breakage_aggregates
+    from boomrisk.study.shards import simulate_shard
 
     config = copy.deepcopy(example_config)
     config.update(name="both", samples=2**15)

@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import boomrisk as br
-from boomrisk.signatures import n_wave
+from boomrisk.physics.signatures import n_wave
 
 import reference
 
@@ -326,7 +326,7 @@ def test_tiny_nu_is_the_impulsive_limit(nu, s):
 def test_impulsive_limit_joins_the_exact_solution():
     # Across the switch at omega_d T = 1e-20 the DMF scales as nu (free, with net impulse) or
     # nu^2 (forced): the scaled values on both sides agree to rounding (1e-12 relative).
-    from boomrisk.response import _TINY_PHASE
+    from boomrisk.physics.response import _TINY_PHASE
 
     for kw in (dict(s=1.6), dict(s=1.8, r=0.1, u=0.1, damping=0.05),
                dict(s=2.2, r=0.3, u=0.2, delay=1.5, amp=0.7, damping=0.3), dict(s=1.7, damping=0.99)):

@@ -6,8 +6,8 @@ import pandas as pd
 from scipy import stats
 from scipy.stats import qmc
 
-from boomrisk.sampling import BLOCK, sample_shard, unit_design
-from boomrisk.scenario import validate_config
+from boomrisk.study.sampling import BLOCK, sample_shard, unit_design
+from boomrisk.study.scenario import validate_config
 
 
 def scenario(config, design, samples, shards=1):

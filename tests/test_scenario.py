@@ -3,7 +3,7 @@
 import pytest
 
 from boomrisk.cli import main
-from boomrisk.scenario import ScenarioError, load_scenario, validate_config
+from boomrisk.study.scenario import ScenarioError, load_scenario, validate_config
 
 from conftest import EXAMPLE, write_yaml
 

@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from boomrisk.sampling import unit_design
-from boomrisk.scenario import validate_config
-from boomrisk.sensitivity import (STREAM, bootstrap_indices, ishigami, ishigami_indices, sample_rows, saltelli_rows,
+from boomrisk.study.sampling import unit_design
+from boomrisk.study.scenario import validate_config
+from boomrisk.study.sensitivity import (STREAM, bootstrap_indices, ishigami, ishigami_indices, sample_rows, saltelli_rows,
                                   sensitivity_inputs, sobol_table, solve_rows)
 
 ANALYSIS = {"confidence": 0.95, "sensitivity": {"n": 2**14, "bootstrap": 100}}
@@ -58,7 +58,7 @@ def test_salib_estimators_agree_on_the_same_sample():
 def test_our_point_estimates_are_scipys():
     from scipy.stats import sobol_indices
 
-    from boomrisk.sensitivity import _saltelli
+    from boomrisk.study.sensitivity import _saltelli
 
     f_a, f_b, f_ab = _ishigami_sample(n=2**10, seed=4)
     ours = _saltelli(f_a, f_b, f_ab)

@@ -5,7 +5,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import boomrisk as br
-from boomrisk.signatures import n_wave
+from boomrisk.physics.signatures import n_wave
 
 
 def test_sharp_asymmetric_n_wave_eq4():

@@ -64,7 +64,7 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config, monkeypatch):
     out = wd / "results" / "tiny"
     summary = json.loads((out / "summary.json").read_text())
     # The workflow's provenance is the scenario's own hash (Snakemake's validation fills in no default).
-    from boomrisk.scenario import load_scenario
+    from boomrisk.study.scenario import load_scenario
 
     monkeypatch.chdir(wd)
     assert summary["provenance"]["scenario_sha256"] == load_scenario("config/tiny.yaml").sha256()
@@ -90,7 +90,7 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config, monkeypatch):
     import pandas as pd
 
     import boomrisk as br
-    from boomrisk.envelope import load_envelope
+    from boomrisk.physics.envelope import load_envelope
 
     rows = pd.read_parquet(shard)
     envelope = load_envelope(wd / "config/envelopes/crocker_hudson_1969_fig20.csv")
@@ -235,7 +235,7 @@ def test_dot_test_config_runs_the_whole_workflow(tmp_path):
     # Every probability with its interval's method and precision, for the report.
     precision = (out / "tiny-breakage/precision.csv").read_text()
     assert "p_break," in precision and "Student-t over 16" in precision and "target_met" in precision
-    from boomrisk.scenario import load_scenario
+    from boomrisk.study.scenario import load_scenario
 
     cwd = os.getcwd()
     os.chdir(work / ".test")

@@ -7,14 +7,14 @@ from boomrisk._validation import ParameterError
 # The solver and signatures are compiled with numba on first use; import them lazily so
 # that commands which do not solve anything (sample, aggregate, plot) start quickly.
 _LAZY = {
-    "DMF": "boomrisk.response",
-    "dmf": "boomrisk.response",
-    "dmf_signature": "boomrisk.response",
-    "response_history": "boomrisk.response",
-    "Signature": "boomrisk.signatures",
-    "from_breakpoints": "boomrisk.signatures",
-    "n_wave": "boomrisk.signatures",
-    "sine_pulse": "boomrisk.signatures",
+    "DMF": "boomrisk.physics.response",
+    "dmf": "boomrisk.physics.response",
+    "dmf_signature": "boomrisk.physics.response",
+    "response_history": "boomrisk.physics.response",
+    "Signature": "boomrisk.physics.signatures",
+    "from_breakpoints": "boomrisk.physics.signatures",
+    "n_wave": "boomrisk.physics.signatures",
+    "sine_pulse": "boomrisk.physics.signatures",
 }
 
 

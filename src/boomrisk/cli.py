@@ -62,7 +62,7 @@ def dmf_table(table) -> dict:
             i = int(np.flatnonzero(bad)[0])
             raise CommandError(f"{table.path}, {table.row_label(i)}, column {name!r}: {float(values[i])!r} is outside "
                                f"the allowed range {describe_range(name)}")
-    from boomrisk.response import CHUNK, dmf
+    from boomrisk.physics.response import CHUNK, dmf
 
     n = len(table)
     out = {name: np.empty(n) for name in ("dmf_forced", "dmf_free", "dmf")}
@@ -123,7 +123,7 @@ def _cmd_spectrum(args):
         raise CommandError(f"--plot {args.plot}: use a .png, .svg or .pdf file name")
     grid = np.geomspace if args.log else np.linspace
     nu = grid(args.nu_min, args.nu_max, args.num)
-    from boomrisk.response import dmf
+    from boomrisk.physics.response import dmf
 
     result = dmf(nu, extremes=True, **params)
     table = pd.DataFrame(
@@ -138,7 +138,7 @@ def _cmd_spectrum(args):
     )
     with all_or_nothing():
         if args.plot:
-            from boomrisk.plots import plot_spectrum
+            from boomrisk.report.plots import plot_spectrum
 
             plot_spectrum(table, params, args.plot)
         if args.output:
@@ -154,7 +154,7 @@ def _cmd_spectrum(args):
 
 
 def _cmd_validate(args):
-    from boomrisk.scenario import load_scenario
+    from boomrisk.study.scenario import load_scenario
 
     for path in args.scenarios:
         sc = load_scenario(path)
@@ -169,8 +169,8 @@ def _cmd_validate(args):
 def _cmd_simulate(args):
     import time
 
-    from boomrisk.scenario import load_scenario
-    from boomrisk.shards import simulate_shard
+    from boomrisk.study.scenario import load_scenario
+    from boomrisk.study.shards import simulate_shard
 
     scenario = load_scenario(args.scenario)
     if not 0 <= args.shard < scenario.shards:
@@ -182,8 +182,8 @@ def _cmd_simulate(args):
 
 
 def _cmd_sample(args):
-    from boomrisk.scenario import load_scenario
-    from boomrisk.shards import write_design
+    from boomrisk.study.scenario import load_scenario
+    from boomrisk.study.shards import write_design
 
     rows = write_design(load_scenario(args.scenario), args.shard, args.output)
     print(f"wrote {rows} design rows to {args.output}")
@@ -192,8 +192,8 @@ def _cmd_sample(args):
 def _cmd_solve(args):
     import time
 
-    from boomrisk.scenario import load_scenario
-    from boomrisk.shards import solve_design
+    from boomrisk.study.scenario import load_scenario
+    from boomrisk.study.shards import solve_design
 
     start = time.perf_counter()
     rows = solve_design(load_scenario(args.scenario), args.design, args.output)
@@ -202,9 +202,9 @@ def _cmd_solve(args):
 
 
 def _cmd_aggregate(args):
-    from boomrisk.aggregation import write_aggregates
-    from boomrisk.scenario import load_scenario
-    from boomrisk.shards import remove_stale_shards
+    from boomrisk.study.aggregation import write_aggregates
+    from boomrisk.study.scenario import load_scenario
+    from boomrisk.study.shards import remove_stale_shards
 
     scenario = load_scenario(args.scenario)
     if args.breakage and not scenario.breakage:
@@ -239,8 +239,8 @@ def _read_sensitivity(scenario, path) -> dict:
 
 
 def _cmd_breakage(args):
-    from boomrisk.aggregation import write_breakage
-    from boomrisk.scenario import load_scenario
+    from boomrisk.study.aggregation import write_breakage
+    from boomrisk.study.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
     if not scenario.breakage:
@@ -252,21 +252,25 @@ def _cmd_breakage(args):
 
 
 def _cmd_campaign(args):
-    from boomrisk.campaign import write_campaigns
-    from boomrisk.scenario import load_scenario
+    from boomrisk.study.campaign import write_campaigns
+    from boomrisk.study.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
     if not scenario.config.get("campaigns"):
         raise CommandError(f"{args.scenario}: the scenario has no campaigns:")
-    entries = write_campaigns(scenario, args.tables, args.summary, args.figure)
+    entries, tables = write_campaigns(scenario, args.tables, args.summary)
+    if args.figure:
+        from boomrisk.report.plots import plot_campaign
+
+        plot_campaign(tables["campaign_curve"], entries["campaigns"], scenario.name, args.figure)
     for name, c in entries["campaigns"].items():
         print(f"{name}: expected broken panes {c['expected_broken']:.4g} [{c['ci_low']:.4g}, {c['ci_high']:.4g}] "
               f"({c['interval']}); realised count in [{c['prediction_low']}, {c['prediction_high']}]")
 
 
 def _cmd_sensitivity_shard(args):
-    from boomrisk.scenario import load_scenario
-    from boomrisk.sensitivity import write_shard
+    from boomrisk.study.scenario import load_scenario
+    from boomrisk.study.sensitivity import write_shard
 
     scenario = load_scenario(args.scenario)
     if "sensitivity" not in scenario.analysis:
@@ -276,9 +280,9 @@ def _cmd_sensitivity_shard(args):
 
 
 def _cmd_sensitivity(args):
-    from boomrisk.plots import plot_sensitivity
-    from boomrisk.scenario import load_scenario
-    from boomrisk.sensitivity import write_sensitivity
+    from boomrisk.report.plots import plot_sensitivity
+    from boomrisk.study.scenario import load_scenario
+    from boomrisk.study.sensitivity import write_sensitivity
 
     scenario = load_scenario(args.scenario)
     if "sensitivity" not in scenario.analysis:
@@ -293,12 +297,12 @@ def _cmd_sensitivity(args):
 
 
 def _cmd_plot(args):
-    from boomrisk.plots import plot_study
-    from boomrisk.scenario import load_scenario
+    from boomrisk.report.plots import plot_study
+    from boomrisk.study.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
     if args.flight:
-        from boomrisk.plots import plot_flight
+        from boomrisk.report.plots import plot_flight
 
         if not scenario.flight:
             raise CommandError(f"{args.scenario}: --flight: the scenario has no flight: section")
@@ -336,7 +340,7 @@ def _cmd_compare(args):
     import pandas as pd
 
     from boomrisk.io import all_or_nothing, check_output_path, write_table
-    from boomrisk.plots import plot_comparison
+    from boomrisk.report.plots import plot_comparison
 
     import json
 
@@ -375,7 +379,7 @@ def _cmd_compare(args):
 
 
 def _cmd_envelope(args):
-    from boomrisk.envelope import fig20_header, load_envelope, reconstruct_fig20, write_envelope
+    from boomrisk.physics.envelope import fig20_header, load_envelope, reconstruct_fig20, write_envelope
 
     if args.action == "fig20":
         knots, values, info = reconstruct_fig20()
@@ -397,7 +401,7 @@ def _flights_from_csv(path) -> list[dict]:
     """The flights of a CSV file, each checked field by field (the message names the row and the column)."""
     import csv
 
-    from boomrisk.flight import AIRCRAFT_CLASSES
+    from boomrisk.physics.flight import AIRCRAFT_CLASSES
     from boomrisk.io import InputError
 
     try:
@@ -444,7 +448,7 @@ def _carpet_rows(flight, points):
     import numpy as np
     import pandas as pd
 
-    from boomrisk.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths
+    from boomrisk.physics.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths
 
     weight = flight["weight_n"] if "weight_n" in flight else flight["weight_kg"] * WEIGHT_KG_TO_N
     ground = flight.get("ground_m", 0.0)
@@ -511,7 +515,7 @@ def _cmd_boom(args):
 
         write_table(table, args.output)
     if args.plot:
-        from boomrisk.plots import plot_carpet
+        from boomrisk.report.plots import plot_carpet
 
         plot_carpet(tables, edges, args.plot)
     for k, (valid, cutoff) in enumerate(edges):
@@ -531,7 +535,7 @@ def _cmd_boom(args):
 
 
 def _cmd_paper(args):
-    from boomrisk.paper import STEPS, reproduce
+    from boomrisk.report.paper import STEPS, reproduce
 
     with _progress(STEPS, "step", "paper") as bar:
         checks = reproduce(args.out_dir, quick=args.quick, progress=lambda label: (bar.set_postfix_str(label),

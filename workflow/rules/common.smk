@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 import boomrisk
-from boomrisk.envelope import fig20_path
+from boomrisk.physics.envelope import fig20_path
 from boomrisk.io import atomic_path
 from boomrisk.layout import (
     BREAKAGE_FIGURES,
@@ -20,7 +20,7 @@ from boomrisk.layout import (
     shard_file,
     study_figures,
 )
-from boomrisk.scenario import ScenarioError, load_scenario, schema_path
+from boomrisk.study.scenario import ScenarioError, load_scenario, schema_path
 from snakemake.utils import validate
 
 validate(config, schema="../schemas/config.schema.yaml")
@@ -93,7 +93,7 @@ FLIGHT_SCENARIOS = _alternation([n for n, (_, sc) in SCENARIOS.items() if sc.fli
 
 
 def sensitivity_shard_files(wildcards):
-    from boomrisk.sensitivity import sensitivity_shards
+    from boomrisk.study.sensitivity import sensitivity_shards
 
     scenario = SCENARIOS[wildcards.scenario][1]
     return [

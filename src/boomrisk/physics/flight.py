@@ -8,7 +8,7 @@ flight, the peak overpressure and total duration of the nominal ground N wave (f
     dt  = K_t (3.42 / a_v) M (M^2 - 1)^(-3/8) h_e^(1/4) l^(3/4) K_S
 
 with p_v, a_v at the aircraft and p_g at the ground from the US 1976 atmosphere
-(:mod:`boomrisk.atmosphere`). K_S (against K_L, per aircraft class), K_p (against the vehicle
+(:mod:`boomrisk.physics.atmosphere`). K_S (against K_L, per aircraft class), K_p (against the vehicle
 altitude, per effective Mach number M_e), K_t (against the vehicle altitude, per flight Mach
 number) and K_d come from the report's charts as digitised in ``data/carlson_tp1122/``
 (reading error about 0.005 on K_p, K_t, K_d and 0.003 on K_S), interpolated linearly in
@@ -49,7 +49,7 @@ from importlib import resources
 
 import numpy as np
 
-from boomrisk import atmosphere
+from boomrisk.physics import atmosphere
 
 __all__ = ["AIRCRAFT_CLASSES", "CarlsonBoom", "carlson_boom", "carpet_half_widths", "positive_phase_duration",
            "shape_factor", "pressure_factor", "duration_factor", "distance_factor", "chart", "WEIGHT_KG_TO_N",

@@ -369,7 +369,7 @@ def plot_comparison(summaries, path):
 
 def plot_flight(scenario, figures_dir):
     """The carpet figure of a study that starts from a flight: its nominal flight from the track to the cutoff."""
-    from boomrisk.aggregation import flight_carpet
+    from boomrisk.study.aggregation import flight_carpet
 
     table, valid, cutoff = flight_carpet(scenario)
     table["valid"] = table["flags"] == 0
@@ -385,7 +385,7 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None
     """The figures of a study from its tables and summary (no shard is read): the common five, or
     with ``breakage`` the fragility, risk-share and failure-shift figures. ``precision``: also write
     the summary's probabilities with their intervals and precision as CSV
-    (:func:`boomrisk.precision.precision_rows`)."""
+    (:func:`boomrisk.study.precision.precision_rows`)."""
     import json
 
     import pandas as pd
@@ -406,7 +406,7 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None
             f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")
     if precision:
         from boomrisk.io import write_table
-        from boomrisk.precision import precision_rows
+        from boomrisk.study.precision import precision_rows
 
         write_table(precision_rows(summary), precision)
     if breakage:

@@ -25,7 +25,7 @@ import pyarrow.parquet as pq
 from boomrisk import __version__
 from boomrisk._validation import PARAMETER_DEFAULTS
 from boomrisk.io import InputError, read_parquet_metadata, write_parquet
-from boomrisk.scenario import Scenario
+from boomrisk.study.scenario import Scenario
 
 __all__ = ["SCHEMA_VERSION", "ShardError", "design_schema", "result_schema", "provenance", "write_design",
            "solve_design", "simulate_shard", "check_shards", "read_columns", "FAULT_VARIABLE"]
@@ -95,7 +95,7 @@ def _flight_fields(scenario) -> list:
                                                                 "boom [Pa]"),
                _field("boom_duration_s", pa.float64(), "the flight's nominal total N-wave duration dt [s]"),
                _field("boom_heard", pa.bool_(), "the boom reaches this point (inside the cutoff, not dropped)"),
-               _field("boom_flags", pa.int16(), "validity flags of boomrisk.flight.FLAGS (0: charted)")]
+               _field("boom_flags", pa.int16(), "validity flags of boomrisk.physics.flight.FLAGS (0: charted)")]
     return fields
 
 
@@ -180,7 +180,7 @@ def _arrow_table(columns, schema, scenario) -> pa.Table:
 
 
 def _design_table(scenario, shard) -> pa.Table:
-    from boomrisk.sampling import sample_shard
+    from boomrisk.study.sampling import sample_shard
 
     return _arrow_table(sample_shard(scenario, shard), design_schema(scenario.mode, scenario), scenario)
 
@@ -196,7 +196,7 @@ def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
     """The result columns of a design (spectrum mode: every sample at every grid nu)."""
     import time
 
-    from boomrisk.response import dmf
+    from boomrisk.physics.response import dmf
 
     columns = dict(design)
     if scenario.mode == "spectrum":
@@ -222,12 +222,12 @@ def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
 def load_durations(setting, columns: dict, exponent) -> np.ndarray:
     """t of the strength's duration scaling per sample, s: tau' (``positive_phase``), a constant, or the
     static-fatigue-equivalent duration of the exact response (``equivalent``:
-    :func:`boomrisk.response.equivalent_duration` with the static-fatigue exponent n, per sample or one)."""
+    :func:`boomrisk.physics.response.equivalent_duration` with the static-fatigue exponent n, per sample or one)."""
     if setting == "positive_phase":
         return np.asarray(columns["positive_duration_s"], dtype=float)
     if setting != "equivalent":
         return np.full(np.shape(columns["dmf"]), float(setting))
-    from boomrisk.response import equivalent_duration
+    from boomrisk.physics.response import equivalent_duration
 
     t_eq = equivalent_duration(columns["nu"], **{k: columns[k] for k in SOLVER_INPUTS}, exponent=exponent,
                                dmf_total=columns["dmf"])
@@ -236,7 +236,7 @@ def load_durations(setting, columns: dict, exponent) -> np.ndarray:
 
 def breakage_columns(scenario: Scenario, columns: dict) -> dict:
     """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3)."""
-    from boomrisk.breakage import sample_break_probability
+    from boomrisk.physics.breakage import sample_break_probability
 
     load = columns["overpressure_pa"] * columns["dmf"]
     exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
@@ -264,7 +264,7 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     if meta.get("table") != "design" or meta.get("scenario_sha256") != scenario.sha256():
         raise ShardError(f"{design_path}: not a design shard of scenario {scenario.name!r} "
                          f"(its table {meta.get('table')!r}, scenario hash {str(meta.get('scenario_sha256'))[:12]})")
-    from boomrisk.sampling import sample_breakage
+    from boomrisk.study.sampling import sample_breakage
 
     # The design file holds the inputs; the uniform behind `broken` is drawn again from the breakage
     # design alone (same ids, same stream).
@@ -285,7 +285,7 @@ def simulate_shard(scenario: Scenario, shard: int, path, stages: dict | None = N
     """
     import time
 
-    from boomrisk.sampling import sample_shard
+    from boomrisk.study.sampling import sample_shard
 
     stages = {} if stages is None else stages
     t0 = time.perf_counter()

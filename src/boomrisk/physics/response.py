@@ -37,7 +37,7 @@ import numpy as np
 from numba import njit, prange
 
 from boomrisk._validation import PARAMETER_RANGES, ParameterError, check_parameter, check_range
-from boomrisk.signatures import MAX_SEGMENTS, Signature, nwave_segments
+from boomrisk.physics.signatures import MAX_SEGMENTS, Signature, nwave_segments
 
 __all__ = ["DMF", "dmf", "dmf_signature", "response_history", "equivalent_duration", "PARAMETER_RANGES", "CHUNK"]
 

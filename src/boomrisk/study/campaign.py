@@ -37,9 +37,9 @@ import numpy as np
 import pandas as pd
 from scipy import special
 
-from boomrisk.breakage import log_strength_cdf
-from boomrisk.sampling import COLUMNS, unit_design
-from boomrisk.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario, _parameter, validate_config
+from boomrisk.physics.breakage import log_strength_cdf
+from boomrisk.study.sampling import COLUMNS, unit_design
+from boomrisk.study.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario, _parameter, validate_config
 
 __all__ = ["NestedDesign", "nested_design", "pane_campaign_probability", "campaign_table", "campaign_curve",
            "one_at_a_time", "POOLED", "INDEPENDENT"]
@@ -68,7 +68,7 @@ def _level(scenario, fields, presence, n, stream, extra):
 
 def nested_design(scenario: Scenario) -> NestedDesign:
     """Sample the campaign design (sizes from ``analysis.campaign_design``) and solve every pane-boom pair."""
-    from boomrisk.response import dmf
+    from boomrisk.physics.response import dmf
 
     sizes = scenario.analysis["campaign_design"]
     m, b = sizes["panes"], sizes["booms"]
@@ -111,7 +111,7 @@ def _phase_pressure(scenario, design, phase) -> np.ndarray:
     base, to_pa = scenario.overpressure
     for key, factor in (("overpressure_pa", 1.0), ("overpressure_psf", None)):
         if key in phase:
-            from boomrisk.glass import PSF
+            from boomrisk.physics.glass import PSF
 
             parameter = _parameter(f"boom.{key}", phase[key])
             u = design["pressure_uniform"]
@@ -175,7 +175,7 @@ def _campaign_loads(scenario, design, campaign, region, pane_index, pressures):
 
 def _durations(scenario, design, pane):
     """Load durations (s) of the design's pane-boom pairs for a class's duration exponent (cached in ``design``)."""
-    from boomrisk.shards import load_durations
+    from boomrisk.study.shards import load_durations
 
     setting = scenario.config["glass"]["load_duration"]
     key = ("duration", setting, pane.duration_exponent if setting == "equivalent" else None)
@@ -383,12 +383,13 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     return pd.DataFrame(rows)
 
 
-def write_campaigns(scenario: Scenario, tables_dir, summary_path, figure_path=None) -> dict:
-    """The campaign tables (campaign, campaign_curve, one_at_a_time), their summary, and the figure."""
+def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict, dict]:
+    """Write the campaign tables (campaign, campaign_curve, one_at_a_time) and their summary; return the
+    summary entries and the tables (the figure is drawn from them by :func:`boomrisk.report.plots.plot_campaign`)."""
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet
-    from boomrisk.shards import provenance
+    from boomrisk.study.shards import provenance
 
     design = nested_design(scenario)
     table, summary = campaign_table(scenario, design)
@@ -406,8 +407,4 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path, figure_path=No
                                    "bootstrap": sizes["bootstrap"], "strength": "integrated exactly over R per pane"},
                "provenance": meta}
     write_json(entries, summary_path)
-    if figure_path is not None:
-        from boomrisk.plots import plot_campaign
-
-        plot_campaign(tables["campaign_curve"], summary, scenario.name, figure_path)
-    return entries
+    return entries, tables

@@ -2,9 +2,9 @@
 
 The per-boom breakage probability is a mean over the samples (conditional Monte Carlo,
 breakage.md 3): of ``p_break`` = F_R(p L), or, the headline number, of G(L1) with the
-overpressure integrated out by quadrature (:mod:`boomrisk.quadrature`), exact in the far tail
+overpressure integrated out by quadrature (:mod:`boomrisk.physics.quadrature`), exact in the far tail
 of p. Each carries its interval: the Student-t one over the design's R independent replicate
-means (valid for every design, :mod:`boomrisk.precision`), or with R = 1 the normal one on the
+means (valid for every design, :mod:`boomrisk.study.precision`), or with R = 1 the normal one on the
 mean (exact in the limit for the random design, usually conservative for a single Latin
 hypercube or Sobol design). Beside it: the relative half-width and the effective sample size
 (sum p)^2 / sum p^2, which says how many samples carry the mean; below
@@ -30,8 +30,8 @@ import numpy as np
 import pandas as pd
 from scipy import special
 
-from boomrisk.breakage import PaneClass
-from boomrisk.glass import PSF
+from boomrisk.physics.breakage import PaneClass
+from boomrisk.physics.glass import PSF
 
 __all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates", "fragility_grid", "fragility_table",
            "breakage_table", "coverage_note", "MEAN_METHOD"]
@@ -71,14 +71,14 @@ def mean_estimate(values, confidence=0.95, min_effective=100.0, replicates=1, ma
     """Mean of probabilities with its interval, relative half-width and effective sample size.
 
     With ``replicates`` R > 1 (``values`` in sample order, n / R per replicate) the interval is
-    the Student-t one over the replicate means (:func:`boomrisk.precision.replicate_interval`),
+    the Student-t one over the replicate means (:func:`boomrisk.study.precision.replicate_interval`),
     otherwise the normal one on the mean. ``mask`` keeps a subset of the rows.
 
     Returns ``{p, ci_low, ci_high, n, relative_half_width, effective_n, flagged, method}``
     (and ``replicates``); the lower limit is truncated at 0. ``flagged``: effective_n below
     ``min_effective`` (with replicates: per replicate).
     """
-    from boomrisk.precision import replicate_interval, replicate_means
+    from boomrisk.study.precision import replicate_interval, replicate_means
 
     values = np.asarray(values, dtype=float)
     part = values if mask is None else values[mask]
@@ -105,7 +105,7 @@ def estimate_from_replicates(moments, confidence=0.95, min_effective=100.0, repl
 
     ``moments``: (R, 3) array of (count, mean, sum of squared deviations) per replicate.
     """
-    from boomrisk.precision import replicate_interval
+    from boomrisk.study.precision import replicate_interval
 
     moments = np.asarray(moments, dtype=float).reshape(-1, 3)
     estimate = estimate_from_moments(*_merged(moments), confidence, min_effective)
@@ -127,23 +127,23 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
     """Both fragility curves per pane class and for the mix, with intervals, over :func:`fragility_grid`.
 
     ``data`` holds per-sample ``dmf``, ``load_duration_s`` and ``pane_class`` (index), in sample
-    order; ``overpressure`` is the scenario's (:class:`boomrisk.scenario.Parameter`, factor to Pa).
+    order; ``overpressure`` is the scenario's (:class:`boomrisk.study.scenario.Parameter`, factor to Pa).
     A flight's study also gives ``pressure_scale``, each sample's nominal overpressure over their
     median (0 where no boom is heard), with ``overpressure`` = (its scatter, that median in Pa):
     the scatter is integrated out, the flight's own variation sampled; both curves are then
     per flight-pane pair (no boom, no break).
     Curves: ``fixed``, P(break | p = x) = E[F_R(x L1)]; ``nominal``, P(break) when the median of p
     is x and its scatter is the scenario's, the overpressure integrated out by quadrature
-    (:mod:`boomrisk.quadrature`), so that the far tail of p is exact. Columns: curve,
+    (:mod:`boomrisk.physics.quadrature`), so that the far tail of p is exact. Columns: curve,
     pane_class (a name or "all"), overpressure_psf, overpressure_pa, the fields of
     :func:`estimate_from_replicates` and ``quadrature_error`` (nominal). One compiled pass per grid
-    point (:func:`boomrisk._binning.fragility_moments`): the memory of one column, and the same
+    point (:func:`boomrisk.study._binning.fragility_moments`): the memory of one column, and the same
     numbers whatever the number of threads. With ``per_sample``, also each sample's probability
     of breaking with the overpressure integrated out at the scenario's median (float32; the
     weights of :func:`failure_shift`).
     """
-    from boomrisk._binning import fragility_moments, fragility_terms
-    from boomrisk.quadrature import strength_integral
+    from boomrisk.study._binning import fragility_moments, fragility_terms
+    from boomrisk.physics.quadrature import strength_integral
 
     share, factor = prestressed["share"], prestressed["strength_factor"]
     confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
@@ -187,8 +187,8 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
 
 
 def _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor):
-    """(1 - f) G(L1) + f G_weak(L1) per sample at the median overpressure (boomrisk.quadrature)."""
-    from boomrisk.quadrature import integrated_break_probability
+    """(1 - f) G(L1) + f G_weak(L1) per sample at the median overpressure (boomrisk.physics.quadrature)."""
+    from boomrisk.physics.quadrature import integrated_break_probability
 
     out = np.empty(terms.size, dtype=np.float32)
     log_x = math.log(median_pa)
@@ -204,7 +204,7 @@ def _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor
 
 
 def _merged(moments):
-    from boomrisk._binning import _merge
+    from boomrisk.study._binning import _merge
 
     total = (0.0, 0.0, 0.0)
     for m in moments:

@@ -36,8 +36,8 @@ import math
 import numpy as np
 import pandas as pd
 
-from boomrisk.sampling import COLUMNS, unit_design
-from boomrisk.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
+from boomrisk.study.sampling import COLUMNS, unit_design
+from boomrisk.study.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
 
 __all__ = ["STREAM", "MIN_EVENTS", "sensitivity_inputs", "saltelli_rows", "sample_rows", "inputs_from_uniforms",
            "sobol_table",
@@ -107,7 +107,7 @@ def inputs_from_uniforms(scenario: Scenario, u, first_row=0) -> dict:
     table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
     table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
     if scenario.flight:
-        from boomrisk.sampling import apply_flight
+        from boomrisk.study.sampling import apply_flight
 
         apply_flight(scenario, table)
     if scenario.breakage:
@@ -260,21 +260,21 @@ OUTPUTS = ("dmf", "dmf / envelope", "exceeds", "log p_break", "p_break")
 
 def sensitivity_shards(scenario: Scenario) -> int:
     """Shards of the Saltelli design, at most the study's row cap each."""
-    from boomrisk.scenario import ROWS_PER_SHARD_BREAKAGE
+    from boomrisk.study.scenario import ROWS_PER_SHARD_BREAKAGE
 
     return max(1, -(-saltelli_rows(scenario) // ROWS_PER_SHARD_BREAKAGE))
 
 
 def shard_rows(scenario: Scenario, shard: int) -> tuple[int, int]:
     """Rows [lo, hi) of a shard of the Saltelli design (contiguous, sizes differing by at most one)."""
-    from boomrisk.scenario import split_range
+    from boomrisk.study.scenario import split_range
 
     return split_range(saltelli_rows(scenario), sensitivity_shards(scenario), shard)
 
 
 def solve_rows(scenario: Scenario, lo: int, hi: int) -> dict:
-    """The outputs of rows [lo, hi): solved by the study's own code (:func:`boomrisk.shards._solved_columns`)."""
-    from boomrisk.shards import _solved_columns
+    """The outputs of rows [lo, hi): solved by the study's own code (:func:`boomrisk.study.shards._solved_columns`)."""
+    from boomrisk.study.shards import _solved_columns
 
     columns = _solved_columns(scenario, sample_rows(scenario, lo, hi))
     out = {"row": columns["sample"], "dmf": columns["dmf"], "dmf / envelope": columns["dmf"] / columns["envelope"],
@@ -290,7 +290,7 @@ def write_shard(scenario: Scenario, shard: int, path) -> int:
     import pyarrow as pa
 
     from boomrisk.io import write_parquet
-    from boomrisk.shards import provenance
+    from boomrisk.study.shards import provenance
 
     if "sensitivity" not in scenario.analysis:
         raise ValueError(f"{scenario.source}: the scenario has no analysis.sensitivity")
@@ -307,7 +307,7 @@ def read_shards(scenario: Scenario, paths) -> dict:
     import pyarrow.parquet as pq
 
     from boomrisk.io import read_parquet_metadata
-    from boomrisk.shards import ShardError
+    from boomrisk.study.shards import ShardError
 
     parts = []
     for path in paths:
@@ -332,7 +332,7 @@ def write_sensitivity(scenario: Scenario, paths, table_path, summary_path) -> tu
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet
-    from boomrisk.shards import provenance
+    from boomrisk.study.shards import provenance
 
     outputs = read_shards(scenario, paths)
     outputs.pop("row")

@@ -1,7 +1,7 @@
 """The precision of every reported probability: replicate intervals, relative error, samples needed.
 
 A mean-type estimate (P_b from ``p_break``, a fragility point, a group's mean) of a study with
-R > 1 independent replicates (randomised QMC, :func:`boomrisk.sampling.unit_design`) carries a
+R > 1 independent replicates (randomised QMC, :func:`boomrisk.study.sampling.unit_design`) carries a
 Student-t interval over the R replicate means: the replicate means are independent and
 identically distributed, so the interval is valid for every design, QMC included (L'Ecuyer
 [1], Owen [2]). With R = 1 the interval is the normal one on the sample mean, valid for

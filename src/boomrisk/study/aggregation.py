@@ -27,9 +27,9 @@ import pandas as pd
 from scipy import stats
 
 from boomrisk.layout import BREAKAGE_TABLES, TABLES
-from boomrisk.sampling import COLUMNS, design_dimensions
-from boomrisk.scenario import Scenario
-from boomrisk.shards import check_shards, read_columns
+from boomrisk.study.sampling import COLUMNS, design_dimensions
+from boomrisk.study.scenario import Scenario
+from boomrisk.study.shards import check_shards, read_columns
 
 __all__ = [
     "binomial_interval",
@@ -114,7 +114,7 @@ def _band_labels(edges, name):
 
 def _by_bins(values, exceeds, edges):
     """Exceedances k and trials n in each bin [edges[i], edges[i+1]) (integer counts)."""
-    from boomrisk._binning import bin_counts
+    from boomrisk.study._binning import bin_counts
 
     return bin_counts(values, exceeds, edges)
 
@@ -146,9 +146,9 @@ def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
     With R > 1 replicates (rows in sample order) each row also carries ``ci_low_rqmc``,
     ``ci_high_rqmc`` and ``method_rqmc``: the Student-t interval over the replicates'
     proportions (truncated at 0), or the binomial interval when the group has fewer events
-    than replicates (:func:`boomrisk.precision.rqmc_proportion`).
+    than replicates (:func:`boomrisk.study.precision.rqmc_proportion`).
     """
-    from boomrisk.precision import replicate_interval
+    from boomrisk.study.precision import replicate_interval
 
     whole = _group_counts(data, analysis)
     tables = [proportion_table(labels, k, n, analysis).assign(grouping=grouping) for grouping, labels, k, n in whole]
@@ -302,7 +302,7 @@ def aggregate(scenario: Scenario, shard_paths) -> dict:
 
 
 def _aggregate(scenario: Scenario, shard_paths) -> dict:
-    """:func:`aggregate` of shards already checked (:func:`boomrisk.shards.check_shards`), in sample order."""
+    """:func:`aggregate` of shards already checked (:func:`boomrisk.study.shards.check_shards`), in sample order."""
     analysis = scenario.analysis
     sampled = [COLUMNS[f] for f in design_dimensions(scenario) if not f.startswith("present:")]
     # Whole columns are read a few at a time and dropped when done, so that a study of
@@ -359,7 +359,7 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
         )
     last = out["convergence"].iloc[-1]
 
-    from boomrisk.precision import rqmc_proportion, with_target
+    from boomrisk.study.precision import rqmc_proportion, with_target
 
     target = analysis.get("target_relative_error")
 
@@ -408,7 +408,7 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
 
 def nominal_flight(scenario: Scenario) -> dict:
     """The flight's inputs at their medians (the flight the carpet figure and the summary describe)."""
-    from boomrisk.flight import WEIGHT_KG_TO_N
+    from boomrisk.physics.flight import WEIGHT_KG_TO_N
 
     median = {}
     for field, parameter in scenario.parameters.items():
@@ -422,7 +422,7 @@ def nominal_flight(scenario: Scenario) -> dict:
 
 def flight_carpet(scenario: Scenario, points=101):
     """The nominal flight's boom across the carpet: a table from the track to the cutoff, and the two half-widths."""
-    from boomrisk.flight import carlson_boom, carpet_half_widths
+    from boomrisk.physics.flight import carlson_boom, carpet_half_widths
 
     f = nominal_flight(scenario)
     valid, cutoff = (float(v) for v in carpet_half_widths(f["mach"], f["altitude_m"], f["ground_elevation_m"]))
@@ -441,7 +441,7 @@ def flight_carpet(scenario: Scenario, points=101):
 
 def _flight_entries(scenario: Scenario, paths) -> dict:
     """The flight's summary: its nominal boom on the track, the carpet, and how the samples fell on it."""
-    from boomrisk.flight import FLAGS
+    from boomrisk.physics.flight import FLAGS
 
     table, valid, cutoff = flight_carpet(scenario, points=2)
     data = read_columns(paths, ["boom_heard", "boom_flags", "overpressure_nominal_pa", "positive_duration_s"])
@@ -482,8 +482,8 @@ def breakage_aggregates(scenario: Scenario, shard_paths):
 
 def _breakage_aggregates(scenario: Scenario, paths):
     """:func:`breakage_aggregates` of shards already checked, in sample order."""
-    from boomrisk.fragility import breakage_table, coverage_note, failure_shift, fragility_table, mean_estimate
-    from boomrisk.precision import with_target
+    from boomrisk.study.fragility import breakage_table, coverage_note, failure_shift, fragility_table, mean_estimate
+    from boomrisk.study.precision import with_target
 
     analysis = scenario.analysis
     replicates, target = scenario.replicates, analysis.get("target_relative_error")
@@ -609,7 +609,7 @@ def write_breakage(scenario: Scenario, shard_paths, tables_dir, summary_path) ->
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet
-    from boomrisk.shards import provenance
+    from boomrisk.study.shards import provenance
 
     tables, entries = breakage_aggregates(scenario, shard_paths)
     meta = provenance(scenario)
@@ -630,7 +630,7 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet
-    from boomrisk.shards import provenance
+    from boomrisk.study.shards import provenance
 
     paths = check_shards(scenario, shard_paths)  # once for both passes (it reads every shard's ids)
     result = _aggregate(scenario, paths)

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from boomrisk import glass
+from boomrisk.physics import glass
 
 __all__ = ["PaneClass", "pane_class", "normalised_load", "log_strength_cdf", "break_probability",
            "sample_break_probability"]

@@ -18,7 +18,7 @@ permutations, so that mean-type estimates get a Student-t interval over R indepe
 replicate means. R = 1 is the single design above (design version 1).
 
 Each sampled parameter takes one dimension, in the order of
-:data:`boomrisk.scenario.PARAMETER_DOMAINS`, then each optional effect takes one
+:data:`boomrisk.study.scenario.PARAMETER_DOMAINS`, then each optional effect takes one
 more for its presence (U < probability means present).
 
 References
@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from boomrisk.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
+from boomrisk.study.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
 
 __all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
            "apply_flight", "BREAKAGE_STREAM", "FLIGHT_COLUMNS"]
@@ -189,7 +189,7 @@ def _sobol_rows(d, key, seed, lo, hi):
 
 
 def apply_flight(scenario: Scenario, table: dict) -> dict:
-    """A flight's boom per sample (boomrisk.flight): nominal overpressure, durations, heard, flags.
+    """A flight's boom per sample (boomrisk.physics.flight): nominal overpressure, durations, heard, flags.
 
     ``table`` holds the flight's inputs (and s, r) as columns; the carpet position (in [-1, 1])
     becomes a lateral offset over the sample's chart-valid half-width. Fills
@@ -197,7 +197,7 @@ def apply_flight(scenario: Scenario, table: dict) -> dict:
     and eta the duration scatter (flight.md 1), and the :data:`FLIGHT_COLUMNS`. With
     ``beyond_chart: drop`` an uncharted boom counts as not heard.
     """
-    from boomrisk.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths, positive_phase_duration
+    from boomrisk.physics.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths, positive_phase_duration
 
     if "flight.weight_kg" in scenario.parameters:
         table["weight_n"] = table["weight_n"] * WEIGHT_KG_TO_N

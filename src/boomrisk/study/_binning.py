@@ -120,7 +120,7 @@ def _mixture(term, weibull, shape, x_power, log_x, share, shift):
 
 @njit(cache=True, inline="always")
 def _read_table(s, log_g, start, step, weibull):
-    """G at s from a table of ln G (boomrisk.quadrature): linear in ln G, the asymptotes outside."""
+    """G at s from a table of ln G (boomrisk.physics.quadrature): linear in ln G, the asymptotes outside."""
     pos = (s - start) / step
     last = log_g.size - 1
     if not pos >= 0.0:  # also -inf
@@ -134,7 +134,7 @@ def _read_table(s, log_g, start, step, weibull):
 
 @njit(cache=True, inline="always")
 def _integrated_mixture(term, weibull, shape, log_x, share, shift, log_g, start, step):
-    """(1 - f) G + f G_weak at median x: the overpressure integrated out (boomrisk.quadrature)."""
+    """(1 - f) G + f G_weak at median x: the overpressure integrated out (boomrisk.physics.quadrature)."""
     if weibull:
         s = (math.log(term) if term > 0.0 else -np.inf) + shape * log_x
         normal = _read_table(s, log_g, start, step, True)
@@ -152,7 +152,7 @@ def fragility_moments(terms, group, classes, x_pa, share, factor, tables=None, r
     ``terms``: per-sample factors (w = (L1 / q0)^beta for Weibull classes, (ln L1 - ln median) /
     sigma for log-normal ones), ``group``: each sample's class, ``classes``: (is_weibull, shape)
     per class. ``tables``: None for F_R at a fixed x, or a
-    :class:`boomrisk.quadrature.StrengthIntegral` per class for the overpressure integrated out
+    :class:`boomrisk.physics.quadrature.StrengthIntegral` per class for the overpressure integrated out
     with median x. Rows are in sample order, n / ``replicates`` per replicate. Computed per
     fixed chunk of samples in parallel and merged in chunk order, so the result does not depend
     on the number of threads. Returns an array (replicates, classes, 3).

@@ -90,7 +90,7 @@ def score_rule(parameter, to_pa=1.0, step=0.1):
     z_k = k h over [-Z, Z] (Z = 38: beyond it the normal weight is below 1e-313) and weights
     phi(z_k) h, normalised to sum 1; x_k = F_p^-1(Phi(z_k)) on the truncated range, through the
     survival function above the median. ``parameter``: the overpressure
-    :class:`boomrisk.scenario.Parameter` (a constant gives one node, y = 1). Returns
+    :class:`boomrisk.study.scenario.Parameter` (a constant gives one node, y = 1). Returns
     (y, weights, median in Pa).
     """
     median = float(parameter.ppf(np.array([0.5]))[0]) * to_pa
@@ -174,7 +174,7 @@ def _read(table: StrengthIntegral, s):
 def integrated_break_probability(term, table: StrengthIntegral, log_scale=0.0):
     """G per sample: ``term`` is w (Weibull) or t (log-normal) at the median; ``log_scale`` = ln(x / x_m).
 
-    The scalar version of what the compiled fragility pass does (:mod:`boomrisk._binning`),
+    The scalar version of what the compiled fragility pass does (:mod:`boomrisk.study._binning`),
     for checks and small studies.
     """
     term = np.asarray(term, dtype=float)

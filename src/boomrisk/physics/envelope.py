@@ -152,7 +152,7 @@ def write_envelope(nu, values, path, header_lines) -> None:
 
 def fig20_single_effect_curves(nu, damping=FIG20["damping"]):
     """DMF of the single-effect cases Figure 20 was drawn from (s = 2.2, r = 0.5, u = 0.2)."""
-    from boomrisk.response import dmf
+    from boomrisk.physics.response import dmf
 
     out = {"nu": np.asarray(nu, float)}
     for label, kwargs in FIG20["single_effects"].items():
@@ -231,7 +231,7 @@ def reconstruct_fig20(knot_step=0.01, fine_step=0.0005):
 FIG20_HEADER = [
     "Crocker & Hudson (1969), J. Sound Vib. 9(3) 454-468, Figure 20: envelope of DMF against nu = f_d tau'.",
     "RECONSTRUCTION, not a digitisation: the printed curve is not available in machine-readable form.",
-    "Rebuilt by boomrisk.envelope.reconstruct_fig20 (regenerate: boomrisk envelope fig20 -o <this file>)",
+    "Rebuilt by boomrisk.physics.envelope.reconstruct_fig20 (regenerate: boomrisk envelope fig20 -o <this file>)",
     "from what the paper states (section 8): maximum 2.5 at nu = 0.5; 2.0 at high nu; drawn to cover",
     "s = 2.2, r = 0.5, u = 0.2 at window damping 0.02. It encloses those single-effect DMF curves on (0, 3],",
     "rises monotonically to the peak (the larger of their running maximum and the line from (0,0) to (0.5,2.5)),",
@@ -256,7 +256,7 @@ def computed_envelope(nu, box=None, damping=FIG20["damping"], levels=(5, 9, 17, 
     """
     from scipy.optimize import minimize
 
-    from boomrisk.response import dmf
+    from boomrisk.physics.response import dmf
 
     box = box or FIG20["box"]
     nu = np.asarray(nu, float)

@@ -23,7 +23,7 @@ import numpy as np
 import yaml
 
 from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
-from boomrisk.envelope import EnvelopeError, load_envelope
+from boomrisk.physics.envelope import EnvelopeError, load_envelope
 
 __all__ = [
     "ScenarioError",
@@ -51,7 +51,7 @@ PARAMETER_DOMAINS = {
     "boom.overpressure_pa": (0.0, np.inf, False, False),
     "boom.overpressure_psf": (0.0, np.inf, False, False),
     "window.frequency_factor": (0.0, np.inf, True, False),
-    # A flight (boomrisk.flight): its inputs, in this order, after every field above.
+    # A flight (boomrisk.physics.flight): its inputs, in this order, after every field above.
     "flight.mach": (1.0, 50.0, True, False),
     "flight.altitude_m": (-5000.0, 86_000.0, False, False),
     "flight.ground_elevation_m": (-5000.0, 86_000.0, False, False),
@@ -105,7 +105,7 @@ ROWS_PER_SHARD_BREAKAGE = 2_000_000
 #: And for a scenario that starts from a flight (fourteen more again).
 ROWS_PER_SHARD_FLIGHT = 1_500_000
 
-# Uniforms of the designs lie in [2^-53, 1 - 2^-53] (boomrisk.sampling); the values a
+# Uniforms of the designs lie in [2^-53, 1 - 2^-53] (boomrisk.study.sampling); the values a
 # parameter can take are its inverse CDF there.
 _UNIFORM_EDGE = 2.0**-53
 
@@ -258,7 +258,7 @@ class Scenario:
         The file it was read from.
     envelope_sha256 : str
         SHA-256 of the envelope file's bytes (part of the scenario hash).
-    panes : tuple of :class:`boomrisk.breakage.PaneClass`
+    panes : tuple of :class:`boomrisk.physics.breakage.PaneClass`
         The pane classes of ``glass:`` (empty without breakage).
     """
 
@@ -271,7 +271,7 @@ class Scenario:
     def overpressure(self):
         """The overpressure :class:`Parameter` and its factor to Pa (1, or 47.880 for psf); with a flight,
         the overpressure scatter (a factor on each sample's nominal overpressure) and None."""
-        from boomrisk.glass import PSF
+        from boomrisk.physics.glass import PSF
 
         if self.flight:
             return self.parameters["flight.overpressure_scatter"], None
@@ -286,7 +286,7 @@ class Scenario:
 
     @property
     def flight(self) -> bool:
-        """Whether the scenario starts from a flight (``flight:``; boomrisk.flight fills p and tau')."""
+        """Whether the scenario starts from a flight (``flight:``; boomrisk.physics.flight fills p and tau')."""
         return "flight" in self.config
 
     @property
@@ -347,7 +347,7 @@ class Scenario:
 
     @property
     def design_version(self) -> int:
-        """2: R > 1 independent replicates (:func:`boomrisk.sampling.unit_design`); 1: one design, as before."""
+        """2: R > 1 independent replicates (:func:`boomrisk.study.sampling.unit_design`); 1: one design, as before."""
         return DESIGN_VERSION if self.replicates > 1 and self.design != "random" else 1
 
     def science(self) -> dict:
@@ -675,7 +675,7 @@ def _check_flight_ranges(parameters, source):
 
 def _check_breakage(config, present, spectrum, source) -> tuple:
     """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ()."""
-    from boomrisk.breakage import pane_class
+    from boomrisk.physics.breakage import pane_class
 
     pressures = [f for f in ("boom.overpressure_pa", "boom.overpressure_psf") if f in present]
     glass_section = config.get("glass")

@@ -19,10 +19,10 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
-from boomrisk.envelope import FIG20, computed_envelope, fig20_path, fig20_single_effect_curves, load_envelope
+from boomrisk.physics.envelope import FIG20, computed_envelope, fig20_path, fig20_single_effect_curves, load_envelope
 from boomrisk.io import write_table
-from boomrisk.response import dmf, dmf_signature, response_history
-from boomrisk.signatures import n_wave, sine_pulse
+from boomrisk.physics.response import dmf, dmf_signature, response_history
+from boomrisk.physics.signatures import n_wave, sine_pulse
 
 __all__ = ["FIGURES", "spectrum", "checks_table", "reproduce"]
 
@@ -73,7 +73,7 @@ def checks_table(envelope_path=None, computed=None) -> pd.DataFrame:
 
     ``kind`` is ``check`` (ours must agree within ``tolerance``) or ``finding``
     (a number of ours the paper did not compute, shown beside the one it states).
-    ``envelope_path`` defaults to the packaged reconstruction (:func:`boomrisk.envelope.fig20_path`).
+    ``envelope_path`` defaults to the packaged reconstruction (:func:`boomrisk.physics.envelope.fig20_path`).
     """
     envelope_path = fig20_path() if envelope_path is None else envelope_path
     rows = []
@@ -143,7 +143,7 @@ def checks_table(envelope_path=None, computed=None) -> pd.DataFrame:
 def _plot_study(key, nu, figures_dir):
     import matplotlib.pyplot as plt
 
-    from boomrisk.plots import NU_SHORT, plot_spectrum, save_figure
+    from boomrisk.report.plots import NU_SHORT, plot_spectrum, save_figure
 
     title, panels = FIGURES[key]
     fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4.2 * (len(panels) + 1), 3.8), squeeze=False)
@@ -165,7 +165,7 @@ def _plot_study(key, nu, figures_dir):
 def _plot_time_history(figures_dir):
     import matplotlib.pyplot as plt
 
-    from boomrisk.plots import save_figure
+    from boomrisk.report.plots import save_figure
 
     sig = n_wave(2.0)
     t = np.linspace(-0.2, 6.0, 3000)
@@ -187,7 +187,7 @@ def _plot_time_history(figures_dir):
 def _plot_two_wave_factor(figures_dir):
     import matplotlib.pyplot as plt
 
-    from boomrisk.plots import save_figure
+    from boomrisk.report.plots import save_figure
 
     nu = 0.8
     phase = np.linspace(0, 4 * np.pi, 400)
@@ -209,7 +209,7 @@ def _plot_two_wave_factor(figures_dir):
 def _plot_sine_pulse(nu, figures_dir):
     import matplotlib.pyplot as plt
 
-    from boomrisk.plots import save_figure
+    from boomrisk.report.plots import save_figure
 
     fig, ax = plt.subplots(figsize=(7, 3.8))
     ax.plot(nu, dmf_signature(sine_pulse(), nu).total, label="full-cycle sine pulse (f T, T its positive half)")
@@ -228,7 +228,7 @@ def _plot_sine_pulse(nu, figures_dir):
 def _plot_fig20(nu, computed, envelope, figures_dir):
     import matplotlib.pyplot as plt
 
-    from boomrisk.plots import save_figure
+    from boomrisk.report.plots import save_figure
 
     fig, (ax, conv) = plt.subplots(1, 2, figsize=(12, 4.4), gridspec_kw={"width_ratios": [2, 1]})
     curves = fig20_single_effect_curves(nu)

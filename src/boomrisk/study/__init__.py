@@ -1,0 +1,1 @@
+"""Study machinery: scenarios, designs, shards, aggregates, breakage statistics, campaigns, precision and sensitivity."""
