@@ -245,6 +245,23 @@ def test_dot_test_config_runs_the_whole_workflow(tmp_path):
         os.chdir(cwd)
     assert (out / "report.html").stat().st_size > 100_000, result.stderr[-2000:]
 
+    # The Python study API takes the same steps: the same tables (Arrow data, schema and provenance) and
+    # the same summary.json as the workflow, for a breakage study with sensitivity and campaigns and for a flight.
+    from boomrisk import Study
+
+    os.chdir(work / ".test")
+    try:
+        for name in ("tiny-breakage", "tiny-flight"):
+            result = Study.from_yaml(f"config/scenarios/{name}.yaml").run(folder=tmp_path / "py", progress=False)
+            assert result.summary == json.loads((out / name / "summary.json").read_text())
+            for table in sorted((out / name / "tables").glob("*.parquet")):
+                ours = pq.read_table(result.folder / "tables" / table.name)
+                theirs = pq.read_table(table)
+                assert ours.equals(theirs) and ours.schema.metadata == theirs.schema.metadata, (name, table.name)
+            assert set(result.figures) == {p.stem for p in (out / name / "figures").glob("*.png")}
+    finally:
+        os.chdir(cwd)
+
 
 def test_lint_and_format_are_clean(tmp_path):
     # snakemake --lint: the one finding left is the documented exception (rules run in the project's

@@ -15,6 +15,8 @@ _LAZY = {
     "from_breakpoints": "boomrisk.physics.signatures",
     "n_wave": "boomrisk.physics.signatures",
     "sine_pulse": "boomrisk.physics.signatures",
+    "Study": "boomrisk.study.run",
+    "StudyResult": "boomrisk.study.run",
 }
 
 
@@ -30,6 +32,8 @@ __all__ = [
     "DMF",
     "ParameterError",
     "Signature",
+    "Study",
+    "StudyResult",
     "dmf",
     "dmf_signature",
     "from_breakpoints",
