@@ -9,7 +9,7 @@ SCENARIO ?=
 # report; the filter applies to its own process only, not to the jobs.
 SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:RuntimeWarning" -m snakemake
 
-.PHONY: install run test bench paper unlock clean
+.PHONY: install run test bench docs paper unlock clean
 
 install: $(STAMP)
 
@@ -54,3 +54,10 @@ unlock: install
 
 clean:
 	rm -rf results/*/ .snakemake
+
+# The documentation site: Sphinx (pydata theme, numpydoc, sphinx-gallery, executed examples), warnings as
+# errors, no network. Into docs/_build/html.
+docs: install
+	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test,docs]"
+	$(BIN)/python -m sphinx -W --keep-going -b html -j 1 docs docs/_build/html
+	@echo "docs: docs/_build/html/index.html"

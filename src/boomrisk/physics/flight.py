@@ -23,8 +23,8 @@ M_e of flight.md and h_e = h cos(gamma) + d sin(gamma), d = K_d h / sqrt(M_e^2 -
 transcription's on-track geometry, which needs K_d's chart); off-track cases with gamma != 0
 are refused. Accelerations and turns (focused booms) are outside the method.
 
-The carpet. Chart-valid half-width: the largest |y| with M_e >= 1.2 (the charts stop there).
-Cutoff half-width: the largest |y| whose ray reaches the ground, M_e a_v > a_g (derived from
+The carpet. Chart-valid half-width: the largest abs(y) with M_e >= 1.2 (the charts stop there).
+Cutoff half-width: the largest abs(y) whose ray reaches the ground, M_e a_v > a_g (derived from
 Snell's law for a windless, stratified atmosphere with straight-ray geometry; an approximation,
 wind ignored). Between the two the boom is computed with the M_e = 1.2 curve of K_p and flagged
 ``uncharted``; beyond the cutoff there is no boom (``heard`` false, overpressure 0).

@@ -45,7 +45,7 @@ from scipy import special
 
 __all__ = ["StrengthIntegral", "score_rule", "strength_integral", "integrated_break_probability"]
 
-#: The rule covers normal scores |z| <= this.
+#: The rule covers normal scores abs(z) <= this.
 SCORE_LIMIT = 38.0
 #: Grid step of the tables in ln w (Weibull) or t (log-normal).
 STEP = 0.005
@@ -141,7 +141,7 @@ def strength_integral(weibull: bool, shape: float, parameter, to_pa=1.0) -> Stre
 
     The score step starts at 0.1 and is halved until two rules agree to 1e-9 relative (or the step
     reaches 0.1 / 32); ``error`` is the last difference plus the interpolation error of the grid,
-    max |second difference of ln G| / 8, both where G > 1e-30.
+    max abs(second difference of ln G) / 8, both where G > 1e-30.
     """
     step, previous = 0.1, None
     while True:

@@ -12,12 +12,12 @@ sampling:
 * X' is monotone between consecutive zeros of X'' (the "lattice", spaced pi / omega_d),
   so each lattice interval holds at most one stationary point of X: a sign test
   at its ends, then a bracketed Newton iteration;
-* |X - (q + b t)| <= R e^(-alpha t) and the bounds q + b t +- R e^(-alpha t) are
+* abs(X - (q + b t)) <= R e^(-alpha t) and the bounds q + b t +- R e^(-alpha t) are
   convex/concave, so only the lattice intervals at the two ends of a segment whose
   bound still beats the running extremes need looking at.
 
 After the load, successive extrema of free motion shrink, so the free supremum
-is the larger of |X(t_end)| and |X| at the first stationary point after t_end,
+is the larger of abs(X(t_end)) and abs(X) at the first stationary point after t_end,
 in closed form.
 
 References
@@ -79,7 +79,7 @@ def _coefficients(x0, v0, a, b, om, omd, alpha):
 def _phi12(z):
     """phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2 for complex z, to full precision.
 
-    Taylor series for |z| < 1/2 (18 terms: remainder below 1e-22), closed form otherwise.
+    Taylor series for abs(z) < 1/2 (18 terms: remainder below 1e-22), closed form otherwise.
     """
     if abs(z) < 0.5:
         p1 = 0j
@@ -176,7 +176,7 @@ def _search_steep(x0, v0, a, b, L, xL, vL, om, alpha, omd, fmax, fmin, signed):
 
 @njit(cache=True, inline="always")
 def _update(fmax, fmin, x, signed):
-    """Running extremes: (max X, min X) if signed, else (max |X|, unused)."""
+    """Running extremes: (max X, min X) if signed, else (max abs(X), unused)."""
     if signed:
         return max(fmax, x), min(fmin, x)
     return max(fmax, abs(x)), fmin
@@ -187,7 +187,7 @@ def _propagate(x0, v0, a, b, L, c, sn, om, omd, alpha):
     """Across a segment p = a + b t of length L from the state (x0, v0) (spec 7).
 
     ``c, sn`` are cos(omd L) and sin(omd L). Returns (X(L), X'(L), e^(-alpha L),
-    bound), where bound >= max |X| on the segment: |X| <= |q + b t| + R e^(-alpha t),
+    bound), where bound >= max abs(X) on the segment: abs(X) <= abs(q + b t) + R e^(-alpha t),
     a convex function of t, so its maximum is at an end.
     """
     q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
@@ -257,7 +257,7 @@ def _stationary_value(tA, tB, vA, q, b, R, psi, om, omd, alpha, beta, cos_b, sin
 def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rho, fmax, fmin, signed):
     """Update the running extremes with the stationary points of X inside a segment.
 
-    ``signed``: track max X and min X; otherwise ``fmax`` is the running max |X|.
+    ``signed``: track max X and min X; otherwise ``fmax`` is the running max abs(X).
     Seeds must already hold the segment's end values. Spec section 7.
     """
     q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
@@ -265,7 +265,7 @@ def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rh
     if R > _STEEP and L * omd < math.pi:
         return _search_steep(x0, v0, a, b, L, xL, vL, om, alpha, omd, fmax, fmin, signed)
     lin_L = q + b * L
-    # Unsigned, the caller has already skipped segments whose bound on |X| cannot win.
+    # Unsigned, the caller has already skipped segments whose bound on abs(X) cannot win.
     if signed and max(q + R, lin_L + R * e_L) <= fmax and min(q - R, lin_L - R * e_L) >= fmin:
         return fmax, fmin
 
@@ -382,11 +382,11 @@ def _apex_beats(tA, xA, vA, tB, xB, vB, fmax, fmin):
 
 @njit(cache=True, inline="always")
 def _free_supremum(x, w, damping, sin_b, beta):
-    """sup |X(t)| of free motion from X = x, X' = omega w (w = X' / omega), spec 7.
+    """sup abs(X(t)) of free motion from X = x, X' = omega w (w = X' / omega), spec 7.
 
     Written in w rather than X' so that it depends on the frequency only through
     the state: the free motion's extrema are at fixed phases, and successive ones
-    shrink by exp(-pi delta / sqrt(1 - delta^2)), so the supremum is |x| or the
+    shrink by exp(-pi delta / sqrt(1 - delta^2)), so the supremum is abs(x) or the
     first stationary point after t_end. ``sin_b`` = sqrt(1 - delta^2), ``beta`` =
     pi/2 + asin(delta). Tiny states (the impulsive limit) take hypot, whose squares
     do not underflow.
@@ -510,13 +510,13 @@ def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, c
     The load is the segments (seg_t, seg_p, seg_b)[:n1] (start, value, slope)
     plus, unless ``delay`` is NaN or ``amp`` is 0, the same load delayed by
     ``delay`` and scaled by ``amp`` (spec 2.4). Returns (max X, min X) during
-    forcing if ``signed``, else (max |X|, -max |X|), and sup |X| after the
+    forcing if ``signed``, else (max abs(X), -max abs(X)), and sup abs(X) after the
     load. ``rows`` (one per merged segment, 9 columns) and ``cis`` (n1 rows,
     2 columns) are scratch space.
 
     Two passes: the first propagates the state across every segment (spec 7)
     and seeds the running extremes with all segment ends; the second searches
-    inside the segments whose bound on |X| can still beat the running max.
+    inside the segments whose bound on abs(X) can still beat the running max.
     The rotation of each segment, (cos, sin)(omd L), is the ratio of the unit
     phasors at its ends; those of the delayed copy are the first ones times
     the delay's phasor, so a repeated wave costs no extra sine or cosine.
@@ -627,11 +627,11 @@ class DMF:
     Attributes
     ----------
     forced : ndarray
-        max |X| during forcing, 0 <= t <= t_end. [-]
+        max abs(X) during forcing, 0 <= t <= t_end. [-]
     free : ndarray
-        sup |X| after the load, t >= t_end. [-]
+        sup abs(X) after the load, t >= t_end. [-]
     total : ndarray
-        max(forced, free) = sup |X| over all time: the DMF. [-]
+        max(forced, free) = sup abs(X) over all time: the DMF. [-]
     forced_max : ndarray or None
         Greatest (signed) maximum of X during forcing (the paper's first curve);
         None unless asked for with ``extremes=True``. [-]
@@ -824,14 +824,14 @@ _GL_X = 0.5 * (_GL_X + 1.0)
 _GL_W = 0.5 * _GL_W
 #: Sub-intervals per damped period of the static-fatigue integral.
 _EQ_PIECES = 8
-#: Sub-intervals whose bound on |X| / X_max is below this are skipped: they add under
+#: Sub-intervals whose bound on abs(X) / X_max is below this are skipped: they add under
 #: 0.3^n (4e-9 at n = 16) of their length, against t_eq of order 0.05 periods.
 _EQ_SKIP = 0.3
 
 
 @njit(cache=True, inline="always")
 def _power_integral(x0, v0, a, b, t0, length, om, omd, alpha, xmax, exponent):
-    """Integral of (|X| / xmax)^n over [t0, t0 + length] of a segment, by 8-point Gauss-Legendre."""
+    """Integral of (abs(X) / xmax)^n over [t0, t0 + length] of a segment, by 8-point Gauss-Legendre."""
     total = 0.0
     for g in range(8):
         x = _state_at(x0, v0, a, b, t0 + _GL_X[g] * length, om, omd, alpha)[0]
@@ -855,7 +855,7 @@ def _equivalent_one(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, xmax, exp
         h = L / count
         for p in range(count):
             t0 = p * h
-            # |X| <= |q + b t| + R e^(-alpha t), convex in t: its larger end value bounds the piece.
+            # abs(X) <= abs(q + b t) + R e^(-alpha t), convex in t: its larger end value bounds the piece.
             bound = max(abs(q + b * t0) + R * math.exp(-alpha * t0), abs(q + b * (t0 + h)) + R * math.exp(-alpha * (t0 + h)))
             if R <= _STEEP and bound < _EQ_SKIP * xmax:
                 continue
@@ -882,14 +882,14 @@ def _equivalent_kernel(nu, s, r, u, h, delay, amp, damping, xmax, exponent, out)
 
 def equivalent_duration(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.02, exponent=16.0,
                         dmf_total=None):
-    """Static-fatigue-equivalent duration t_eq = integral of (|X(t)| / X_max)^n dt over the response, in tau.
+    """Static-fatigue-equivalent duration t_eq = integral of (abs(X(t)) / X_max)^n dt over the response, in tau.
 
     The duration of a constant load at the response's peak that does the same static-fatigue
     damage (breakage.md 2.2): with strength scaling as t^(-1/n), a load history X(t) acts like
     its peak held for t_eq. X is the exact response of :func:`dmf` (spec 7), X_max its DMF.
 
     Accuracy: 8-point Gauss-Legendre on eight pieces per damped period (pieces whose bound on
-    |X| is below 0.3 X_max skipped); the free decay exactly, as a geometric series over periods
+    abs(X) is below 0.3 X_max skipped); the free decay exactly, as a geometric series over periods
     (so damping must be > 0: undamped, t_eq is infinite). Against a dense trapezoid rule on the
     exact history the relative error is below 1e-6 (tests/test_breakage.py). Multiply by
     tau = tau' / (1 + r) for seconds.

@@ -173,7 +173,7 @@ class Signature:
         first zero crossing of the load. [same unit as times]
     peak : float, optional
         The static reference pressure p0 of the DMF (spec section 1). Default:
-        the largest |pressure|. [same unit as pressures]
+        the largest abs(pressure). [same unit as pressures]
     label : str
         A name for legends and tables.
     """

@@ -147,6 +147,7 @@ class Parameter:
 
     @property
     def sampled(self) -> bool:
+        """Whether the parameter is drawn from a distribution (not a constant)."""
         return self.dist is not None
 
     def ppf(self, uniform):
@@ -164,6 +165,7 @@ class Parameter:
         return float(lo), float(hi)
 
     def support(self):
+        """The parameter's range: its truncation bounds, or the distribution's support."""
         if self.dist is None:
             return self.value, self.value
         lo, hi = self.cdf_range
@@ -309,10 +311,12 @@ class Scenario:
 
     @property
     def name(self) -> str:
+        """The scenario's name (its folder under results/)."""
         return self.config["name"]
 
     @property
     def samples(self) -> int:
+        """Samples of the study (booms, or boom-pane pairs with breakage)."""
         return self.config["samples"]
 
     @property
@@ -330,14 +334,17 @@ class Scenario:
 
     @property
     def seed(self) -> int:
+        """The root seed of every random stream."""
         return self.config["seed"]
 
     @property
     def design(self) -> str:
+        """``random``, ``lhs`` or ``sobol``."""
         return self.config["design"]
 
     @property
     def analysis(self) -> dict:
+        """The analysis settings, defaults filled in."""
         return self.config["analysis"]
 
     @property
@@ -375,6 +382,7 @@ class Scenario:
         return split_range(self.samples, self.shards, shard)
 
     def envelope(self):
+        """The scenario's envelope (an :class:`boomrisk.physics.envelope.Envelope`)."""
         return load_envelope(self.config["envelope"])
 
 

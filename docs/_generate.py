@@ -1,0 +1,126 @@
+"""Pages generated at build time from the repository itself, so that they cannot drift from it.
+
+* ``user-guide/scenario-keys.md``: every key of a scenario file, from the JSON schema the
+  validator uses (``src/boomrisk/schemas/scenario.schema.json``).
+* ``validation-records.md``: the paper checks (``results/paper/checks.csv`` when a run has made it,
+  otherwise the quick reproduction computed here) and the committed benchmark records
+  (``benchmarks/records/*.json``, each with the machine it ran on), never re-run at build time.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+
+def _type(spec) -> str:
+    if "$ref" in spec:
+        return "parameter (a constant or a distribution)"
+    if "enum" in spec:
+        return " \\| ".join(f"`{v}`" for v in spec["enum"])
+    if "oneOf" in spec:
+        return " or ".join(_type(s) for s in spec["oneOf"])
+    if "const" in spec:
+        return f"`{spec['const']}`"
+    kind = spec.get("type", "")
+    if isinstance(kind, list):
+        kind = " or ".join(kind)
+    bounds = []
+    for key, sign in (("minimum", ">="), ("exclusiveMinimum", ">"), ("maximum", "<="), ("exclusiveMaximum", "<")):
+        if key in spec:
+            bounds.append(f"{sign} {spec[key]:g}")
+    return kind + (f" ({', '.join(bounds)})" if bounds else "")
+
+
+def _rows(properties, prefix, required):
+    for key, spec in properties.items():
+        name = f"{prefix}{key}"
+        default = spec.get("default", "required" if key in required else "")
+        if isinstance(default, (list, dict)):
+            default = json.dumps(default)
+        description = " ".join(spec.get("description", "").split()).replace("|", "\\|")
+        yield f"| `{name}` | {_type(spec)} | {default} | {description} |"
+        if spec.get("type") == "object" and "properties" in spec:
+            yield from _rows(spec["properties"], f"{name}.", set(spec.get("required", [])))
+        if spec.get("type") == "array" and "properties" in spec.get("items", {}):
+            yield from _rows(spec["items"]["properties"], f"{name}[].", set(spec["items"].get("required", [])))
+
+
+def scenario_keys(root: Path) -> str:
+    schema = json.loads((root / "src/boomrisk/schemas/scenario.schema.json").read_text())
+    lines = ["# Scenario keys (generated from the schema)", "",
+             "Generated at build time from `src/boomrisk/schemas/scenario.schema.json`, the schema "
+             "`boomrisk validate` and the workflow check every scenario against; a key that is not here is "
+             "refused, with the nearest key suggested. A *parameter* is a number, `{value: x}`, or "
+             "`{dist: <scipy.stats name>, <its shape parameters>, loc, scale, bounds: [low, high]}`, "
+             "and an optional effect also takes `probability`.", "",
+             "| key | type | default | meaning |", "|---|---|---|---|"]
+    lines += list(_rows(schema["properties"], "", set(schema.get("required", []))))
+    parameter = schema["$defs"]["parameter"]["properties"]
+    lines += ["", "## A parameter", "", "| key | type | meaning |", "|---|---|---|"]
+    lines += [f"| `{k}` | {_type(v)} | {' '.join(v.get('description', '').split())} |" for k, v in parameter.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _markdown_table(frame) -> str:
+    head = "| " + " | ".join(str(c) for c in frame.columns) + " |"
+    rule = "|" + "---|" * len(frame.columns)
+    body = ["| " + " | ".join(_cell(v) for v in row) + " |" for row in frame.itertuples(index=False)]
+    return "\n".join([head, rule, *body])
+
+
+def _cell(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value).replace("|", "\\|").replace("\n", " ")
+
+
+def validation_records(root: Path) -> str:
+    import pandas as pd
+
+    checks_file = root / "results/paper/checks.csv"
+    if checks_file.is_file():
+        checks = pd.read_csv(checks_file)
+        origin = "`results/paper/checks.csv` (the last `make run`)"
+    else:
+        from boomrisk.report.paper import reproduce
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as folder:
+            checks = reproduce(folder, quick=True)
+        origin = "the quick reproduction (`boomrisk paper --quick`), computed by this build: no `make run` results"
+    keep = [c for c in ("check", "paper", "ours", "tolerance", "agrees", "source") if c in checks.columns]
+    lines = ["# Validation records (generated)", "",
+             f"## The paper's checks", "", f"From {origin}: every number the paper states, against ours.", "",
+             _markdown_table(checks[keep] if keep else checks), ""]
+    for record in sorted((root / "benchmarks/records").glob("*.json")):
+        data = json.loads(record.read_text())
+        machine = data.get("machine", {})
+        lines += [f"## `{record.name}`", "", f"Machine: {json.dumps(machine)}", ""]
+        rows = data.get("rows")
+        if "runs" in data:
+            rows = [{"samples": r.get("samples"), "before wall s": r.get("before", {}).get("wall"),
+                     "after wall s": r.get("after", {}).get("wall")} for r in data["runs"]]
+        if rows:
+            lines += [_markdown_table(pd.DataFrame(rows)), ""]
+        elif "levels" in data:
+            flat = []
+            for level in data["levels"]:
+                ours = level["boomrisk"][-1]
+                flat.append({"P_b": level["level"], "median psf": level["median_psf"], "boomrisk calls": ours["calls"],
+                             "boomrisk spread CoV": ours["spread_cov"],
+                             "subset calls to CoV 0.1": level["subset"]["calls_to_cov"],
+                             "subset spread CoV": level["subset"]["spread_cov"],
+                             "crude calls": level["crude"]["calls"]})
+            lines += [_markdown_table(pd.DataFrame(flat)), ""]
+        else:
+            lines += ["```json", json.dumps(data, indent=1)[:4000], "```", ""]
+    return "\n".join(lines) + "\n"
+
+
+def generate_pages(root: Path, docs: Path) -> None:
+    """Write the generated pages (only when their text changes, so that Sphinx rebuilds what changed)."""
+    for path, text in ((docs / "user-guide/scenario-keys.md", scenario_keys(root)),
+                       (docs / "validation-records.md", validation_records(root))):
+        if not path.is_file() or path.read_text() != text:
+            path.write_text(text)
