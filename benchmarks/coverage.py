@@ -4,7 +4,8 @@ Over 1000 seeds each, the share of 95% intervals that contain the exact value:
 
 1. the all-log-normal closed form (breakage.md 3) at P_b = 1e-4, 1e-7 and 1e-10, estimated as a study
    does (p integrated out by quadrature, strength by the conditional estimator, ln DMF normal over
-   four inputs): 16 scrambled-Sobol replicates of 4,096 points, 32 of 2,048, and 16 random batches;
+   four inputs): 16 scrambled-Sobol replicates of 4,096 points, 32 of 2,048, 64 of 1,024, and 16 random
+   batches;
 2. a discontinuous 10-dimensional integrand with a known mean near 1e-3: the indicator that the sum
    of ten uniforms exceeds 7.8 (Irwin-Hall tail, exact), 16 Sobol replicates of 16,384 points.
 
@@ -71,7 +72,7 @@ def main():
     args = parser.parse_args()
     rows = []
     print(f"coverage of the 95% replicate t-interval over {args.seeds} seeds (good: 0.93-0.97)")
-    for design, replicates in (("sobol", 16), ("sobol", 32), ("random", 16)):
+    for design, replicates in (("sobol", 16), ("sobol", 32), ("sobol", 64), ("random", 16)):
         for level in (1e-4, 1e-7, 1e-10):
             start = time.perf_counter()
             coverage, half = lognormal_coverage(level, args.seeds, design, replicates)
