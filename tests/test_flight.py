@@ -297,3 +297,19 @@ def test_boom_command_refuses_bad_flight_files(tmp_path, capsys, text, message):
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
     assert not (tmp_path / "out.csv").exists()
+
+
+def test_sensitivity_of_a_flight_study(example_config, tmp_path):
+    # The Saltelli design applies the flight to every row: the carpet position and the overpressure
+    # scatter are inputs, and the scatter drives log p_break (it does not touch the DMF).
+    from boomrisk import Study
+
+    config = _flight_config(example_config)
+    config.update(samples=256)
+    config["analysis"] = {"sensitivity": {"n": 128, "bootstrap": 30}}
+    result = Study.from_dict(config).run(folder=tmp_path, progress=False, figures=False)
+    table = result.tables["sensitivity"]
+    assert {"flight.carpet_position", "flight.overpressure_scatter"} <= set(table["input"])
+    row = lambda o, i: table[(table["output"] == o) & (table["input"] == i)].iloc[0]  # noqa: E731
+    assert row("dmf", "flight.overpressure_scatter")["total_order"] == 0.0
+    assert row("log p_break", "flight.overpressure_scatter")["total_order"] > 0.2
