@@ -235,7 +235,9 @@ def _read_sensitivity(scenario, path) -> dict:
         raise CommandError(f"{path}: cannot read the sensitivity summary ({exc})") from None
     if entries.get("provenance", {}).get("scenario_sha256") != scenario.sha256():
         raise CommandError(f"{path}: the sensitivity summary of another study (scenario hash differs)")
-    return {k: entries[k] for k in ("sensitivity_top", "sensitivity")}
+    from boomrisk.study.sensitivity import SUMMARY_KEYS
+
+    return {k: entries[k] for k in SUMMARY_KEYS}
 
 
 def _cmd_breakage(args):
@@ -444,28 +446,14 @@ def _flights_from_csv(path) -> list[dict]:
 
 
 def _carpet_rows(flight, points):
-    """One flight's boom from the track (first row) to the carpet's cutoff edge, as a DataFrame."""
-    import numpy as np
-    import pandas as pd
-
-    from boomrisk.physics.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths
+    """One flight (a row of a flights file, or the flags) across its carpet: :func:`boomrisk.physics.flight.carpet`."""
+    from boomrisk.physics.flight import WEIGHT_KG_TO_N, carpet
 
     weight = flight["weight_n"] if "weight_n" in flight else flight["weight_kg"] * WEIGHT_KG_TO_N
-    ground = flight.get("ground_m", 0.0)
-    gamma = flight.get("flight_path_deg", 0.0)
-    common = dict(aircraft_class=flight.get("class"), shape=flight.get("shape_factor"), ground_m=ground,
-                  flight_path_deg=gamma, reflection_factor=flight.get("reflection_factor", 1.9))
-    carlson_boom(flight["mach"], flight["altitude_m"], flight["length_m"], weight, **common)  # checks the inputs
-    valid, cutoff = (float(v) for v in carpet_half_widths(flight["mach"], flight["altitude_m"], ground))
-    y = np.linspace(0.0, cutoff, points) if gamma == 0.0 and cutoff > 0 else np.zeros(1)
-    boom = carlson_boom(flight["mach"], flight["altitude_m"], flight["length_m"], weight, lateral_offset_m=y, **common)
-    return pd.DataFrame({
-        "lateral_offset_m": y, "azimuth_deg": boom.azimuth_deg, "effective_mach": boom.effective_mach,
-        "effective_altitude_m": boom.effective_altitude_m, "K_L": boom.lift, "K_S": boom.shape, "K_p": boom.pressure,
-        "K_t": boom.duration, "K_d": boom.distance, "overpressure_pa": boom.overpressure_pa,
-        "overpressure_psf": boom.overpressure_pa / 47.880, "duration_s": boom.duration_s,
-        "positive_duration_s": boom.positive_duration_s, "valid": boom.valid, "flag": boom.reasons(),
-    }), valid, cutoff
+    return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], weight, aircraft_class=flight.get("class"),
+                  shape=flight.get("shape_factor"), ground_m=flight.get("ground_m", 0.0),
+                  flight_path_deg=flight.get("flight_path_deg", 0.0),
+                  reflection_factor=flight.get("reflection_factor", 1.9), points=points)
 
 
 def _cmd_boom(args):

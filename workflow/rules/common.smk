@@ -3,14 +3,12 @@
 # nothing is written. Then each scenario's canonical results/<name>/scenario.json is
 # (re)written only when the parsed scenario changes, so that a comment-only edit of a
 # YAML file, or a touched envelope file, re-runs nothing; the jobs read that file.
-import json
 import re
 import sys
 from pathlib import Path
 
 import boomrisk
 from boomrisk.physics.envelope import fig20_path
-from boomrisk.io import atomic_path
 from boomrisk.layout import (
     BREAKAGE_FIGURES,
     BREAKAGE_TABLES,
@@ -41,22 +39,8 @@ for _path in config["scenarios"]:
     SCENARIOS[_scenario.name] = (_path, _scenario)
 
 
-def _write_if_changed(path, text):
-    # The source file's name is recorded but does not count as a change: a renamed or moved
-    # scenario file is the same study.
-    path = Path(path)
-    science = lambda t: {k: v for k, v in json.loads(t).items() if k != "source"}
-    try:
-        unchanged = science(path.read_text()) == science(text)
-    except (OSError, ValueError):
-        unchanged = False
-    if not unchanged:
-        with atomic_path(path) as tmp:
-            tmp.write_text(text)
-
-
 for _name, (_path, _scenario) in SCENARIOS.items():
-    _write_if_changed(f"results/{_name}/scenario.json", _scenario.canonical_json())
+    _scenario.write_json(f"results/{_name}/scenario.json")
 
 VERSION = boomrisk.__version__
 FIG20 = str(fig20_path())

@@ -44,15 +44,17 @@ def _layer_bases():
     for k in range(len(_BASE_H) - 1):
         dh = _BASE_H[k + 1] - _BASE_H[k]
         t_top = t[k] + _LAPSE[k] * dh
-        p.append(_pressure_in_layer(p[k], t[k], _LAPSE[k], dh))
+        p.append(float(_pressure_in_layer(p[k], t[k], _LAPSE[k], dh)))
         t.append(t_top)
     return np.array(t), np.array(p)
 
 
 def _pressure_in_layer(p_base, t_base, lapse, dh):
-    if lapse == 0.0:
-        return p_base * np.exp(-G0 * dh / (R_AIR * t_base))
-    return p_base * ((t_base + lapse * dh) / t_base) ** (-G0 / (lapse * R_AIR))
+    """Hydrostatic pressure dh above a layer's base: exponential where isothermal, a power law otherwise."""
+    isothermal = p_base * np.exp(-G0 * dh / (R_AIR * t_base))
+    safe = np.where(lapse == 0.0, 1.0, lapse)
+    graded = p_base * ((t_base + lapse * dh) / t_base) ** (-G0 / (safe * R_AIR))
+    return np.where(lapse == 0.0, isothermal, graded)
 
 
 _BASE_T, _BASE_P = _layer_bases()
@@ -84,12 +86,7 @@ def temperature(z_m):
 def pressure(z_m):
     """p (Pa) at geometric altitude z (m) above mean sea level."""
     h, k = _layers(z_m)
-    dh = h - _BASE_H[k]
-    lapse, t_base, p_base = _LAPSE[k], _BASE_T[k], _BASE_P[k]
-    isothermal = p_base * np.exp(-G0 * dh / (R_AIR * t_base))
-    safe = np.where(lapse == 0.0, 1.0, lapse)
-    graded = p_base * ((t_base + lapse * dh) / t_base) ** (-G0 / (safe * R_AIR))
-    return np.where(lapse == 0.0, isothermal, graded)
+    return _pressure_in_layer(_BASE_P[k], _BASE_T[k], _LAPSE[k], h - _BASE_H[k])
 
 
 def speed_of_sound(z_m):

@@ -51,7 +51,7 @@ import numpy as np
 
 from boomrisk.physics import atmosphere
 
-__all__ = ["AIRCRAFT_CLASSES", "CarlsonBoom", "carlson_boom", "carpet_half_widths", "positive_phase_duration",
+__all__ = ["AIRCRAFT_CLASSES", "CarlsonBoom", "carlson_boom", "carpet", "carpet_half_widths", "positive_phase_duration",
            "shape_factor", "pressure_factor", "duration_factor", "distance_factor", "chart", "WEIGHT_KG_TO_N",
            "MIN_EFFECTIVE_MACH", "REFLECTION_FACTOR"]
 
@@ -371,6 +371,34 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
     return CarlsonBoom(overpressure_pa=np.where(heard, dp, 0.0), duration_s=dt, positive_duration_s=dt / 2.0,
                        lift=lift, shape=k_s, pressure=k_p, duration=k_t, distance=k_d, effective_mach=m_e,
                        effective_altitude_m=h_e, azimuth_deg=np.degrees(theta), heard=heard, flags=flags)
+
+
+def carpet(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None, ground_m=0.0,
+           flight_path_deg=0.0, reflection_factor=REFLECTION_FACTOR, points=101):
+    """One flight's boom from the track (first row) to the carpet's cutoff edge, and the carpet's half-widths.
+
+    Scalar inputs as :func:`carlson_boom`'s. Returns (table, chart-valid half-width, cutoff
+    half-width), the table a row per lateral offset (``points`` of them, evenly from 0 to the
+    cutoff; one row, the track, for a climbing or descending flight or one with no carpet) with the
+    offset, azimuth, M_e, h_e, K_L, K_S, K_p, K_t, K_d, overpressure (Pa, psf), total and
+    positive-phase duration, ``valid`` and the ``flag`` reasons.
+    """
+    import pandas as pd
+
+    common = dict(aircraft_class=aircraft_class, shape=shape, ground_m=ground_m, flight_path_deg=flight_path_deg,
+                  reflection_factor=reflection_factor)
+    carlson_boom(mach, altitude_m, length_m, weight_n, **common)  # the inputs checked before the carpet's edges
+    valid, cutoff = (float(v) for v in carpet_half_widths(mach, altitude_m, ground_m))
+    y = np.linspace(0.0, cutoff, points) if flight_path_deg == 0.0 and cutoff > 0 else np.zeros(1)
+    boom = carlson_boom(mach, altitude_m, length_m, weight_n, lateral_offset_m=y, **common)
+    table = pd.DataFrame({
+        "lateral_offset_m": y, "azimuth_deg": boom.azimuth_deg, "effective_mach": boom.effective_mach,
+        "effective_altitude_m": boom.effective_altitude_m, "K_L": boom.lift, "K_S": boom.shape, "K_p": boom.pressure,
+        "K_t": boom.duration, "K_d": boom.distance, "overpressure_pa": boom.overpressure_pa,
+        "overpressure_psf": boom.overpressure_pa / 47.880, "duration_s": boom.duration_s,
+        "positive_duration_s": boom.positive_duration_s, "valid": boom.valid, "flag": boom.reasons(),
+    })
+    return table, valid, cutoff
 
 
 def positive_phase_duration(total_duration_s, s, r):

@@ -372,7 +372,6 @@ def plot_flight(scenario, figures_dir):
     from boomrisk.study.aggregation import flight_carpet
 
     table, valid, cutoff = flight_carpet(scenario)
-    table["valid"] = table["flags"] == 0
     cls = scenario.aircraft_class or "user shape factor"
     f = table.iloc[0]
     title = (f"{scenario.name}: nominal flight ({cls}); on the track {f['overpressure_psf']:.3g} psf, "

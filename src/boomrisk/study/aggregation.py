@@ -150,11 +150,15 @@ def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
     """
     from boomrisk.study.precision import replicate_interval
 
-    whole = _group_counts(data, analysis)
-    tables = [proportion_table(labels, k, n, analysis).assign(grouping=grouping) for grouping, labels, k, n in whole]
-    if replicates > 1:
+    if replicates > 1:  # one pass per replicate; the whole study's counts are their sums
         size = data["exceeds"].size // replicates
         parts = [_group_counts(data, analysis, r * size, (r + 1) * size) for r in range(replicates)]
+        whole = [(grouping, labels, sum(part[g][2] for part in parts), sum(part[g][3] for part in parts))
+                 for g, (grouping, labels, _, _) in enumerate(parts[0])]
+    else:
+        whole = _group_counts(data, analysis)
+    tables = [proportion_table(labels, k, n, analysis).assign(grouping=grouping) for grouping, labels, k, n in whole]
+    if replicates > 1:
         for g, (table, (_, _, k, n)) in enumerate(zip(tables, whole)):
             kept = np.flatnonzero(n > 0)
             k_r = np.array([parts[r][g][2] for r in range(replicates)])[:, kept]
@@ -421,21 +425,17 @@ def nominal_flight(scenario: Scenario) -> dict:
 
 
 def flight_carpet(scenario: Scenario, points=101):
-    """The nominal flight's boom across the carpet: a table from the track to the cutoff, and the two half-widths."""
-    from boomrisk.physics.flight import carlson_boom, carpet_half_widths
+    """The nominal flight's boom across the carpet (:func:`boomrisk.physics.flight.carpet`); a climbing or
+    descending flight is predicted on the track only, so its carpet half-widths are reported as 0."""
+    from boomrisk.physics.flight import carpet
 
     f = nominal_flight(scenario)
-    valid, cutoff = (float(v) for v in carpet_half_widths(f["mach"], f["altitude_m"], f["ground_elevation_m"]))
+    table, valid, cutoff = carpet(f["mach"], f["altitude_m"], f["length_m"], f["weight_n"],
+                                  aircraft_class=scenario.aircraft_class, shape=f.get("shape_factor"),
+                                  ground_m=f["ground_elevation_m"], flight_path_deg=f["flight_path_angle_deg"],
+                                  reflection_factor=f["reflection_factor"], points=points)
     if f["flight_path_angle_deg"] != 0.0:
-        valid = cutoff = 0.0  # on the track only
-    y = np.linspace(0.0, cutoff, points)
-    boom = carlson_boom(f["mach"], f["altitude_m"], f["length_m"], f["weight_n"], aircraft_class=scenario.aircraft_class,
-                        shape=f.get("shape_factor"), ground_m=f["ground_elevation_m"], lateral_offset_m=y,
-                        flight_path_deg=f["flight_path_angle_deg"], reflection_factor=f["reflection_factor"])
-    table = pd.DataFrame({"lateral_offset_m": y, "overpressure_pa": boom.overpressure_pa,
-                          "overpressure_psf": boom.overpressure_pa / 47.880, "duration_s": boom.duration_s,
-                          "positive_duration_s": boom.positive_duration_s, "effective_mach": boom.effective_mach,
-                          "flags": boom.flags})
+        valid = cutoff = 0.0
     return table, valid, cutoff
 
 

@@ -110,8 +110,10 @@ class Study:
             numba.set_num_threads(max(1, min(int(cores), numba.config.NUMBA_NUM_THREADS)))
         out = Path(folder) / sc.name
         (out / "tables").mkdir(parents=True, exist_ok=True)
-        self._write_scenario_json(out / "scenario.json")
-        bar = _bar(len(self.steps()), sc.name, progress)
+        sc.write_json(out / "scenario.json")
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(self.steps()), desc=sc.name, unit="step", disable=not progress)
         shards = [out / "samples" / shard_file(k) for k in range(sc.shards)]
         from boomrisk.study.shards import simulate_shard
 
@@ -120,7 +122,7 @@ class Study:
             bar.update()
         extra, sensitivity = {}, None
         if "sensitivity" in sc.analysis:
-            from boomrisk.study.sensitivity import sensitivity_shards, write_sensitivity, write_shard
+            from boomrisk.study.sensitivity import SUMMARY_KEYS, sensitivity_shards, write_sensitivity, write_shard
 
             rows = [out / "sensitivity" / shard_file(k) for k in range(sensitivity_shards(sc))]
             for k, path in enumerate(rows):
@@ -128,7 +130,7 @@ class Study:
                 bar.update()
             entries, sensitivity = write_sensitivity(sc, rows, out / "tables" / f"{SENSITIVITY_TABLE}.parquet",
                                                      out / "sensitivity.json")
-            extra = {k: entries[k] for k in ("sensitivity_top", "sensitivity")}
+            extra = {k: entries[k] for k in SUMMARY_KEYS}
             bar.update()
         from boomrisk.study.aggregation import write_aggregates
 
@@ -149,15 +151,6 @@ class Study:
                   if p.stem in TABLES + BREAKAGE_TABLES + CAMPAIGN_TABLES + (SENSITIVITY_TABLE,)}
         pictures = {p.stem: p for p in sorted((out / "figures").glob("*.png"))}
         return StudyResult(sc, out, summary, tables, pictures)
-
-    def _write_scenario_json(self, path):
-        """The canonical scenario.json the workflow writes (only when its content changes)."""
-        from boomrisk.io import atomic_path
-
-        text = self.scenario.canonical_json()
-        if not (path.is_file() and path.read_text() == text):
-            with atomic_path(path) as tmp:
-                tmp.write_text(text)
 
     def _figures(self, out, campaign, sensitivity):
         from boomrisk.report import plots
@@ -182,20 +175,3 @@ def _read_json(path):
     import json
 
     return json.loads(Path(path).read_text())
-
-
-def _bar(total, name, show):
-    """A progress bar over the steps: tqdm's notebook widget in a notebook, text on a terminal, none if off."""
-    if not show:
-        return _Silent()
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, desc=name, unit="step")
-
-
-class _Silent:
-    def update(self, n=1):
-        pass
-
-    def close(self):
-        pass

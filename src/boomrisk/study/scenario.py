@@ -372,6 +372,25 @@ class Scenario:
         return json.dumps({"boomrisk_scenario": self.config, "envelope_sha256": self.envelope_sha256,
                            "source": self.source}, sort_keys=True, indent=1) + "\n"
 
+    def write_json(self, path) -> None:
+        """Write :meth:`canonical_json` to ``path`` atomically, unless the file already holds this study.
+
+        The source file's name is recorded but does not count as a change: a renamed or moved
+        scenario file is the same study, and leaving the file untouched re-runs nothing.
+        """
+        from boomrisk.io import atomic_path
+
+        path = Path(path)
+        text = self.canonical_json()
+        science = lambda t: {k: v for k, v in json.loads(t).items() if k != "source"}  # noqa: E731
+        try:
+            if science(path.read_text()) == science(text):
+                return
+        except (OSError, ValueError):
+            pass
+        with atomic_path(path) as tmp:
+            tmp.write_text(text)
+
     def sha256(self) -> str:
         """Hash of :meth:`science` as canonical JSON; results carry it as provenance."""
         text = json.dumps(self.science(), sort_keys=True, separators=(",", ":"))
@@ -567,6 +586,11 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
     elif not spectrum:
         _check_nu_range(parameters, panes, source)
     if "sensitivity" in config["analysis"]:
+        sensitivity = config["analysis"]["sensitivity"]
+        sensitivity.setdefault("bootstrap", 200)
+        if sensitivity["n"] & (sensitivity["n"] - 1):
+            raise ScenarioError(f"{source}: analysis.sensitivity.n = {sensitivity['n']} is not a power of two "
+                                f"(nearest: {2 ** int(np.round(np.log2(sensitivity['n'])))})")
         if spectrum:
             raise ScenarioError(f"{source}: analysis.sensitivity: population mode only (spectrum mode has no "
                                 f"sampled nu to attribute)")
@@ -608,12 +632,6 @@ def _check_replicates(config, source):
         raise ScenarioError(f"{source}: {where} leaves {n // r} samples per replicate; at least {MIN_PER_REPLICATE} "
                             f"are needed (fewer replicates, or more samples)")
     # (design: sobol has samples a power of two, so a divisor leaves a power of two per replicate)
-    sensitivity = analysis.get("sensitivity")
-    if sensitivity is not None:
-        sensitivity.setdefault("bootstrap", 200)
-        if sensitivity["n"] & (sensitivity["n"] - 1):
-            raise ScenarioError(f"{source}: analysis.sensitivity.n = {sensitivity['n']} is not a power of two "
-                                f"(nearest: {2 ** int(np.round(np.log2(sensitivity['n'])))})")
 
 
 #: Defaults of the breakage analysis keys (added only to scenarios with glass, so that the hash
