@@ -2,7 +2,9 @@
 
 1. The solve step per sample with and without breakage: the same 262,144 samples of the default
    study (``sst-residential``) and of ``residential-breakage`` (the same inputs plus an overpressure
-   and panes), solved in-process, medians of 5 alternated runs, and the equivalent-duration option.
+   and panes; strength the GFPM), solved in-process, medians of 5 alternated runs; beside it the same
+   study with the former default strength (a shape-7 Weibull through a load resistance) and the
+   equivalent-duration option. Then the GFPM plate table's build time per pane class (cold cache).
 2. Memory of the breakage and campaign jobs at 10 million samples (the breakage study's inputs with
    ``samples: 10000000``): peak RSS of ``boomrisk breakage`` and ``boomrisk campaign``.
 3. End to end through Snakemake: the default breakage scenario against the same scenario without
@@ -49,10 +51,14 @@ def solve_step():
     equivalent_config = _scenario("residential-breakage")
     equivalent_config["glass"]["load_duration"] = "equivalent"
     equivalent = validate_config(equivalent_config)
-    designs = {name: sample_shard(sc, 0) for name, sc in
-               (("without breakage", plain), ("with breakage", breakage), ("with breakage, equivalent duration",
-                                                                           equivalent))}
-    scenarios = {"without breakage": plain, "with breakage": breakage, "with breakage, equivalent duration": equivalent}
+    weibull_config = _scenario("residential-breakage")
+    for pane, lr in zip(weibull_config["glass"]["panes"], (2300.0, 2000.0, 1300.0)):
+        pane["strength"] = {"model": "weibull", "load_resistance_pa": lr, "shape": 7.0}
+    weibull = validate_config(weibull_config)
+    scenarios = {"without breakage": plain, "with breakage (gfpm)": breakage,
+                 "with breakage (weibull, the former default)": weibull,
+                 "with breakage (gfpm), equivalent duration": equivalent}
+    designs = {name: sample_shard(sc, 0) for name, sc in scenarios.items()}
     for name in designs:  # warm the compiled kernels
         _solved_columns(scenarios[name], {k: v[:1000] for k, v in designs[name].items()})
     times = {name: [] for name in designs}
@@ -69,6 +75,28 @@ def solve_step():
     for name, values in times.items():
         med = statistics.median(values)
         print(f"| {name} | {med:.3f} | {1e6 * med / n:.2f} | {med / base:.2f}x (+{100 * (med / base - 1):.0f}%) |")
+    gfpm, former = (statistics.median(times[k]) for k in ("with breakage (gfpm)",
+                                                          "with breakage (weibull, the former default)"))
+    print(f"\ngfpm against weibull, solve step: {gfpm / former:.2f}x")
+
+
+def table_build():
+    """The GFPM plate table per pane class, from a cold cache (medians of 3)."""
+    from boomrisk.physics import glass
+
+    print("\n### GFPM plate table per pane class (cold cache, medians of 3)\n")
+    print("| pane | build | grid | load resistance |")
+    print("|---|---:|---:|---:|")
+    for a, b, t in ((0.9, 0.6, 3), (1.2, 0.9, 4), (2.4, 1.5, 6)):
+        times = []
+        for _ in range(3):
+            glass._plate_table.cache_clear()
+            glass._modal_factor.cache_clear()
+            start = time.perf_counter()
+            law = glass.gfpm_law(width_m=a, height_m=b, thickness_mm=t, dynamic_stress=True)
+            times.append(time.perf_counter() - start)
+        print(f"| {a} x {b} m, {t} mm | {statistics.median(times):.2f} s | {law.grid} | "
+              f"{law.load_resistance():.0f} Pa |")
 
 
 def _peak_rss(cmd, cwd):
@@ -141,6 +169,7 @@ def main(argv=None):
     parser.add_argument("--skip-10m", action="store_true", help="leave out the 10-million-sample memory check")
     args = parser.parse_args(argv)
     solve_step()
+    table_build()
     end_to_end()
     if not args.skip_10m:
         ten_million()

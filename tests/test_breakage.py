@@ -34,7 +34,7 @@ def breakage_config(example_config):
     config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
     config["glass"] = {"panes": [PANE, {**PANE, "name": "q", "share": 0.0 + 0.4, "thickness_mm": 5,
                                          "strength": {"model": "plate"}}],
-                       "prestressed": {"share": 0.02, "strength_factor": 0.3}}
+                       "weakened": {"share": 0.02, "strength_factor": 0.3}}
     config["glass"]["panes"][0] = {**PANE, "share": 0.6}
     config["campaigns"] = [{"name": "c", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 10}]}]}]
     config["analysis"] = {"campaign_design": {"panes": 64, "booms": 32, "bootstrap": 50}}
@@ -179,13 +179,12 @@ def test_campaign_integral_has_its_closed_forms():
     assert np.all(values[2] <= 1 - (1 - per_boom) ** 25 + 1e-15)
 
 
-def test_campaign_table_bounds_and_curve(breakage_config):
+def test_campaign_table_and_curve(breakage_config):
     scenario = validate_config(breakage_config)
     design = nested_design(scenario)
     table, summary = campaign_table(scenario, design)
     mix = table[table["pane_class"] == "all"].iloc[0]
-    assert 0 < mix["p_break_campaign"] <= mix["p_independent"] + 1e-15
-    assert mix["p_break_campaign"] <= mix["p_pooled"] + 1e-15
+    assert 0 < mix["p_break_campaign"] < 1
     c = summary["c"]
     assert c["ci_low"] <= c["expected_broken"] <= c["ci_high"] and c["prediction_low"] <= c["prediction_high"]
     curve = campaign_curve(scenario, design)
@@ -195,16 +194,17 @@ def test_campaign_table_bounds_and_curve(breakage_config):
     one_table, _ = campaign_table(validate_config(one), design)
     from boomrisk.physics.breakage import break_probability, normalised_load
 
-    # N = 1: the nested design's own mean per-boom probability
+    # N = 1: the design's mean per-boom probability with the overpressure integrated out (Gauss-Hermite in ln p)
+    z, w = np.polynomial.hermite_e.hermegauss(120)
+    w = w / w.sum()
+    p = 1.5 * 47.880 * np.exp(0.3 * z)
     expected = 0.0
     for k, pane in enumerate(scenario.panes):
         rows = design["pane_class"] == k
-        load = normalised_load(design["dmf"][rows] * design["pressure_uniform"][rows] * 0 + design["dmf"][rows] *
-                               scenario.overpressure[0].ppf(design["pressure_uniform"][rows]) * 47.880,
-                               design["positive_duration_s"][rows], pane)
-        expected += pane.share * np.exp(break_probability(load, pane, 0.02, 0.3)[0]).mean()
+        load = normalised_load(design["dmf"][rows][..., None] * p, design["positive_duration_s"][rows][..., None], pane)
+        expected += pane.share * (np.exp(break_probability(load, pane, 0.02, 0.3)[0]) @ w).mean()
     assert one_table[one_table["pane_class"] == "all"]["p_break_campaign"].iloc[0] == pytest.approx(expected,
-                                                                                                    rel=1e-9)
+                                                                                                    rel=1e-5)
 
 
 # -------------------------------------------------------------------------------- bad input
@@ -228,14 +228,14 @@ BAD = [
     (("glass", "panes", 0, "thickness_mm"), 0.0, "thickness_mm = 0.0: must be greater than 0"),
     (("glass", "panes", 0, "thickness_mm"), 7, "thickness_mm = 7 is not a nominal thickness"),
     (("glass", "panes", 0, "type"), "bulletproof", "type = 'bulletproof': must be one of annealed"),
-    (("glass", "panes", 0, "strength", "model"), "magic", "model = 'magic': must be one of weibull"),
+    (("glass", "panes", 0, "strength", "model"), "magic", "model = 'magic': must be one of gfpm, weibull"),
     (("glass", "panes", 0, "strength", "load_resistance_pa"), 0, "load_resistance_pa = 0: must be greater than 0"),
     (("glass", "panes", 0, "strength", "shape"), -1, "shape = -1: must be greater than 0"),
     (("glass", "panes", 0, "strength"), {"model": "lognormal", "median_pa": 1e3, "sigma_ln": 0, "duration_s": 1},
      "sigma_ln = 0: must be greater than 0"),
     (("glass", "panes", 0, "strength"), {"model": "weibull"}, "the weibull model needs load_resistance_pa"),
     (("glass", "panes", 0, "strength"), {"model": "plate", "median_pa": 1.0}, "not a parameter of the plate model"),
-    (("glass", "prestressed", "share"), 1.5, "prestressed.share = 1.5: must be at most 1"),
+    (("glass", "weakened", "share"), 1.5, "weakened.share = 1.5: must be at most 1"),
     (("glass", "load_duration"), "sometimes", "load_duration = 'sometimes'"),
     (("boom", "overpressure_pa"), 100.0, "give boom.overpressure_pa or boom.overpressure_psf, not both"),
     (("boom", "overpressure_psf"), {"dist": "norm", "loc": 1.0, "scale": 1.0}, "boom.overpressure_psf: norm takes"),

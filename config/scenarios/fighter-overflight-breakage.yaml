@@ -35,14 +35,11 @@ window:
   frequency_hz: {dist: lognorm, s: 0.4, scale: 15.0, bounds: [4.0, 60.0]}
 glass:
   panes:
-    - {name: small-3mm, share: 0.5, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 2300, shape: 7}}
-    - {name: medium-4mm, share: 0.35, width_m: 1.2, height_m: 0.9, thickness_mm: 4, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 2000, shape: 7}}
-    - {name: picture-6mm, share: 0.15, width_m: 2.4, height_m: 1.5, thickness_mm: 6, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 1300, shape: 7}}
+    - {name: small-3mm, share: 0.5, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed}
+    - {name: medium-4mm, share: 0.35, width_m: 1.2, height_m: 0.9, thickness_mm: 4, type: annealed}
+    - {name: picture-6mm, share: 0.15, width_m: 2.4, height_m: 1.5, thickness_mm: 6, type: annealed}
   load_duration: positive_phase
-  prestressed: {share: 0.01, strength_factor: 0.3}
+  weakened: {share: 0.01, strength_factor: 0.3}
 analysis:
   target_relative_error: 0.1
 envelope: config/envelopes/crocker_hudson_1969_fig20.csv

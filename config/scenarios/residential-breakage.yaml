@@ -4,13 +4,14 @@
 #   overpressure: SST-type boom in normal operation 1-3 psf (C&H's examples 2-3 psf [stated]);
 #     log-normal, median 1.5 psf, sigma_ln 0.3 [uncertain: skewed per Willshire 1992, no sourced sigma]
 #   panes: a residential mix of three annealed classes [uncertain: shares, sizes]; thicknesses are
-#     E1300 nominal ones [stated table]; load resistances are about twice the small-deflection plate
-#     bound (1165, 993, 634 Pa; membrane action raises it [derived], the factor 2 [uncertain]); Weibull
-#     shape 7, the GFPM's m [stated]
+#     E1300 nominal ones [stated table]
 #   frequency: window.frequency_hz as in the default (so every DMF column equals sst-residential's);
 #     glass: then sets the strength only
 #   load duration: the positive phase tau' [uncertain; conservative]
-#   pre-stressed share 1% at strength factor 0.3 [uncertain: breakage.md 2.5]
+#   strength: the glass failure prediction model on a large-deflection plate (the default: ASTM E1300 /
+#     Beason & Morgan 1984; m = 7, k = 2.86e-53 [stated]), with the first mode's stress factor
+#   weakened share 1% at strength factor 0.3: panes damaged beyond the weathering E1300 already describes
+#     [uncertain: an assumption; it carries most of P_b]
 #   campaign: a year of two booms a day over a town of 100,000 panes [uncertain; illustrative]
 #   design: 16 independent scrambled Sobol replicates of 16,384 points (the default), so that every
 #     mean-type estimate carries a Student-t interval over the replicates
@@ -33,14 +34,11 @@ window:
   frequency_hz: {dist: lognorm, s: 0.4, scale: 15.0, bounds: [4.0, 60.0]}
 glass:
   panes:
-    - {name: small-3mm, share: 0.5, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 2300, shape: 7}}
-    - {name: medium-4mm, share: 0.35, width_m: 1.2, height_m: 0.9, thickness_mm: 4, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 2000, shape: 7}}
-    - {name: picture-6mm, share: 0.15, width_m: 2.4, height_m: 1.5, thickness_mm: 6, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 1300, shape: 7}}
+    - {name: small-3mm, share: 0.5, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed}
+    - {name: medium-4mm, share: 0.35, width_m: 1.2, height_m: 0.9, thickness_mm: 4, type: annealed}
+    - {name: picture-6mm, share: 0.15, width_m: 2.4, height_m: 1.5, thickness_mm: 6, type: annealed}
   load_duration: positive_phase
-  prestressed: {share: 0.01, strength_factor: 0.3}
+  weakened: {share: 0.01, strength_factor: 0.3}
 campaigns:
   - name: town-year
     description: two booms a day for a year over a town of 100,000 panes (illustrative)

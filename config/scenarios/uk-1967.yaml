@@ -6,9 +6,13 @@
 #   panes: the residential mix of residential-breakage.yaml [uncertain]; 8 panes per person [uncertain]
 #   durations: fighter/bomber booms, tau' log-normal median 0.06 s, sigma_ln 0.3 [uncertain; C&H fighter
 #     total durations ~0.1 s stated]; window frequency and damping as the default [see sst-residential.yaml]
-#   pre-stressed share 1% at strength factor 0.3 [uncertain: breakage.md 2.5]
+#   strength: the glass failure prediction model on a large-deflection plate (the default: ASTM E1300 /
+#     Beason & Morgan 1984; m = 7, k = 2.86e-53 [stated]), with the first mode's stress factor
+#   weakened share 1% at strength factor 0.3: panes damaged beyond the weathering E1300 already describes
+#     [uncertain: an assumption; it carries most of P_b]
 #   one-at-a-time table (tables/one_at_a_time.parquet): panes per person, overpressure spread, pre-stressed
-#     share and factor, Weibull shape, load duration, each over a stated range. Not tuned to the counts.
+#     share and factor, the GFPM's m, facade factor, dynamic-stress factor, load duration, each over a
+#     stated range. Not tuned to the counts.
 name: uk-1967
 description: UK 1967 Lightning tests field comparison (stated exposure; assumed panes, spread, strength)
 samples: 65536
@@ -28,14 +32,11 @@ window:
   frequency_hz: {dist: lognorm, s: 0.4, scale: 15.0, bounds: [4.0, 60.0]}
 glass:
   panes:
-    - {name: small-3mm, share: 0.5, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 2300, shape: 7}}
-    - {name: medium-4mm, share: 0.35, width_m: 1.2, height_m: 0.9, thickness_mm: 4, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 2000, shape: 7}}
-    - {name: picture-6mm, share: 0.15, width_m: 2.4, height_m: 1.5, thickness_mm: 6, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 1300, shape: 7}}
+    - {name: small-3mm, share: 0.5, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed}
+    - {name: medium-4mm, share: 0.35, width_m: 1.2, height_m: 0.9, thickness_mm: 4, type: annealed}
+    - {name: picture-6mm, share: 0.15, width_m: 2.4, height_m: 1.5, thickness_mm: 6, type: annealed}
   load_duration: positive_phase
-  prestressed: {share: 0.01, strength_factor: 0.3}
+  weakened: {share: 0.01, strength_factor: 0.3}
 campaigns:
   - name: uk-1967
     one_at_a_time: true

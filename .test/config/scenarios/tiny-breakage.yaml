@@ -1,4 +1,5 @@
-# Breakage at 4,096 samples with a small campaign (workflow test): the default breakage study's inputs.
+# Breakage at 4,096 samples with a small campaign (workflow test): the default breakage study's inputs, one
+# class on the default strength (the GFPM) and one on the plate preset (a user model).
 name: tiny-breakage
 description: Breakage per boom, fragility and a campaign, 4,096 samples (workflow test)
 samples: 4096
@@ -13,11 +14,10 @@ window:
   damping: {dist: lognorm, s: 0.5, scale: 0.02, bounds: [0.005, 0.10]}
 glass:
   panes:
-    - {name: small-3mm, share: 0.6, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed,
-       strength: {model: weibull, load_resistance_pa: 2300}}
+    - {name: small-3mm, share: 0.6, width_m: 0.9, height_m: 0.6, thickness_mm: 3, type: annealed}
     - {name: picture-6mm, share: 0.4, width_m: 2.4, height_m: 1.5, thickness_mm: 6, type: annealed,
        strength: {model: plate}}
-  prestressed: {share: 0.01, strength_factor: 0.3}
+  weakened: {share: 0.01, strength_factor: 0.3}
 campaigns:
   - name: week
     one_at_a_time: true

@@ -3,18 +3,29 @@
 A pane class (:class:`PaneClass`) is a glass type, size, thickness and strength model. For a
 sample (one boom on one pane) the load is L = p DMF and, strength R being independent of the
 load, the probability that this boom breaks this pane is F_R(L) (conditional Monte Carlo,
-breakage.md 3); with a pre-stressed share f of panes at strength factor c it is the mixture
-(1 - f) F_R(L) + f F_R(L / c). Everything is kept in logs as well, so that probabilities far
-below the smallest double stay exact.
+breakage.md 3); with a weakened share f of panes whose surface strength is c times a sound
+pane's it is the mixture (1 - f) F_R(L) + f F_R,weak(L). Everything is kept in logs as well, so
+that probabilities far below the smallest double stay exact.
 
-Every strength is written in terms of the duration-normalised load L* = L (t / t_ref)^(1/n):
+Every model is a risk B: F_R = 1 - exp(-B). The default, ``gfpm``, is the glass failure
+prediction model evaluated as itself (:class:`boomrisk.physics.glass.GfpmLaw`): B(q, t) =
+B_60(q) (t / 60 s)^(m/16) from a large-deflection plate, and a weakened pane has
+B_weak = c^(-m) B (surface strength scaled by c). ``weibull``, ``lognormal`` and ``plate`` are
+user models in the load, where a weakened pane's strength is c R: F_R(L / c).
+
+A ``weakened`` pane is damaged beyond the weathering that E1300's k already describes (the
+GFPM is fitted to in-service glass): cracked, edge-damaged, bound in its frame.
+
+The user models are written in terms of the duration-normalised load L* = L (t / t_ref)^(1/n):
 a load L of duration t does what L* does at the reference duration t_ref (3 s for the
 E1300 load resistance), since strength scales as t^(-1/n) (breakage.md 2.2, 2.3). A pane's
 strength is then one number R at t_ref, which a campaign keeps fixed across its booms.
 
 References
 ----------
-.. [1] ``shared/docs/breakage.md``, sections 2 and 3.
+.. [1] W. L. Beason and J. R. Morgan, "Glass failure prediction model", J. Struct. Eng. 110(2),
+   197-212, 1984; ASTM E1300 (load resistance, glass type factors, minimum thicknesses).
+.. [2] The project's data sheet on glass strength (docs/user-guide/breakage.md), sections 2 and 3.
 """
 
 from __future__ import annotations
@@ -27,8 +38,11 @@ from numba import njit, prange
 
 from boomrisk.physics import glass
 
-__all__ = ["PaneClass", "pane_class", "normalised_load", "log_strength_cdf", "break_probability",
-           "sample_break_probability"]
+__all__ = ["PaneClass", "pane_class", "normalised_load", "log_strength_cdf", "log_risk", "break_probability",
+           "sample_break_probability", "RiskTables", "risk_tables", "STRENGTH_MODELS"]
+
+#: Strength models of a pane class; ``gfpm`` is the default.
+STRENGTH_MODELS = ("gfpm", "weibull", "lognormal", "plate")
 
 
 @dataclass(frozen=True)
@@ -38,25 +52,28 @@ class PaneClass:
     Attributes
     ----------
     name, glass_type, model : str
-        ``model`` is ``weibull`` or ``lognormal`` (the plate preset is a Weibull whose load
-        resistance comes from plate stress: ``from_plate`` says so).
+        ``model`` is ``gfpm``, ``weibull`` or ``lognormal`` (the plate preset is a Weibull whose
+        load resistance comes from small-deflection plate stress: ``from_plate`` says so).
     share : float
         Share of the pane population.
     width_m, height_m, thickness_mm, min_thickness_m : float
     frequency_hz : float
         Plate frequency f11 of the pane at its minimum thickness (literature.md 3.1). [Hz]
     reference_s : float
-        Duration the strength parameters refer to (3 s for a load resistance). [s]
+        Duration the strength parameters refer to (3 s for a load resistance, 60 s for the GFPM). [s]
     duration_exponent : float
-        n of the duration scaling. [-]
+        n of the duration scaling (16 for the GFPM). [-]
     scale_pa : float
-        Weibull q0 at the reference duration, or the log-normal median there. [Pa]
+        Weibull q0 at the reference duration, or the log-normal median there (the GFPM: its 3-s
+        load resistance). [Pa]
     shape : float
-        Weibull beta, or the log-normal sigma of ln R. [-]
+        Weibull beta, the log-normal sigma of ln R, or the GFPM's m. [-]
     load_resistance_pa : float or None
-        The 3-s load resistance (Weibull classes). [Pa]
+        The 3-s load resistance (Weibull and GFPM classes). [Pa]
     from_plate : bool
-        The plate preset: a lower bound on strength (conservative).
+        The plate preset (small-deflection stress at the load resistance).
+    law : GfpmLaw or None
+        The GFPM's risk table (``gfpm`` classes).
     """
 
     name: str
@@ -74,35 +91,52 @@ class PaneClass:
     shape: float
     load_resistance_pa: float | None
     from_plate: bool
+    law: glass.GfpmLaw | None = None
 
 
-def pane_class(spec: dict) -> PaneClass:
+def pane_class(spec: dict, dynamic_stress=True) -> PaneClass:
     """A :class:`PaneClass` from one entry of a scenario's ``glass.panes`` (already schema-checked).
+
+    ``strength`` omitted is ``{model: gfpm}``; ``dynamic_stress`` applies the GFPM's first-mode
+    stress factor (:func:`boomrisk.physics.glass.gfpm_law`).
 
     Raises
     ------
     ValueError
-        A thickness not in the E1300 table, or strength parameters that do not fit the model.
+        A thickness not in the E1300 table, strength parameters that do not fit the model, or a
+        plate solve that does not converge.
     """
     h = glass.minimum_thickness(spec["thickness_mm"])
     kind = spec["type"]
-    strength = dict(spec["strength"])
+    strength = dict(spec.get("strength", {"model": "gfpm"}))
     model = strength.pop("model")
     n = strength.pop("duration_exponent", glass.GLASS_TYPES[kind]["duration_exponent"])
     allowed = {"weibull": {"load_resistance_pa", "shape"}, "plate": {"shape"},
-               "lognormal": {"median_pa", "sigma_ln", "duration_s"}}[model]
+               "lognormal": {"median_pa", "sigma_ln", "duration_s"}, "gfpm": {"exponent"}}[model]
     extra = sorted(set(strength) - allowed)
     if extra:
+        own = allowed if model == "gfpm" else allowed | {"duration_exponent"}
         raise ValueError(f"strength.{extra[0]}: not a parameter of the {model} model "
-                         f"(its parameters: {', '.join(sorted(allowed | {'duration_exponent'}))})")
-    required = {"weibull": ["load_resistance_pa"], "plate": [], "lognormal": ["median_pa", "sigma_ln", "duration_s"]}
+                         f"(its parameters: {', '.join(sorted(own)) or 'none'})")
+    if model == "gfpm" and "duration_exponent" in spec.get("strength", {}):
+        raise ValueError("strength.duration_exponent: the gfpm model's duration factor is (t / 60 s)^(m/16), fixed")
+    required = {"weibull": ["load_resistance_pa"], "plate": [], "lognormal": ["median_pa", "sigma_ln", "duration_s"],
+                "gfpm": []}
     missing = [k for k in required[model] if k not in strength]
     if missing:
         raise ValueError(f"strength: the {model} model needs {', '.join(missing)}")
     common = dict(name=spec["name"], share=float(spec["share"]), glass_type=kind, width_m=float(spec["width_m"]),
                   height_m=float(spec["height_m"]), thickness_mm=float(spec["thickness_mm"]), min_thickness_m=h,
-                  frequency_hz=float(glass.plate_frequency(spec["width_m"], spec["height_m"], h)),
-                  duration_exponent=float(n))
+                  frequency_hz=float(glass.plate_frequency(spec["width_m"], spec["height_m"], h)))
+    if model == "gfpm":
+        law = glass.gfpm_law(width_m=spec["width_m"], height_m=spec["height_m"], thickness_mm=spec["thickness_mm"],
+                             glass_type=kind, exponent=float(strength.get("exponent", glass.GFPM_EXPONENT)),
+                             dynamic_stress=dynamic_stress)
+        resistance = law.load_resistance()
+        return PaneClass(**common, duration_exponent=glass.GFPM_DURATION_EXPONENT, model="gfpm",
+                         reference_s=glass.GFPM_REFERENCE_S, scale_pa=resistance, shape=law.exponent,
+                         load_resistance_pa=resistance, from_plate=False, law=law)
+    common["duration_exponent"] = float(n)
     if model == "lognormal":
         return PaneClass(**common, model="lognormal", reference_s=float(strength["duration_s"]),
                          scale_pa=float(strength["median_pa"]), shape=float(strength["sigma_ln"]),
@@ -118,16 +152,120 @@ def pane_class(spec: dict) -> PaneClass:
 
 
 def normalised_load(load_pa, duration_s, pane: PaneClass):
-    """L* = L (t / t_ref)^(1/n): the load at the reference duration that does what L does over t. [Pa]"""
+    """L* = L (t / t_ref)^(1/n): the load at the reference duration that does what L does over t (user models). [Pa]"""
     return np.asarray(load_pa, dtype=float) * (np.asarray(duration_s, dtype=float) / pane.reference_s) ** (
         1.0 / pane.duration_exponent)
 
 
 def log_strength_cdf(normalised_pa, pane: PaneClass):
-    """ln F_R(L*) for the class's strength at its reference duration (breakage.md 2.2; log-normal 3)."""
+    """ln F_R(L*) for a user model's strength at its reference duration (breakage.md 2.2; log-normal 3).
+
+    The GFPM is not a law in the duration-normalised load: use :func:`log_risk`.
+    """
     if pane.model == "weibull":
         return glass.weibull_log_cdf(normalised_pa, pane.scale_pa, pane.shape)
-    return glass.lognormal_log_cdf(normalised_pa, pane.scale_pa, pane.shape)
+    if pane.model == "lognormal":
+        return glass.lognormal_log_cdf(normalised_pa, pane.scale_pa, pane.shape)
+    raise ValueError(f"pane class {pane.name}: the gfpm model has no duration-normalised strength; use log_risk")
+
+
+def log_risk(load_pa, duration_s, pane: PaneClass, weakened_factor=1.0):
+    """ln B of a load L (Pa) lasting t (s) on a pane of the class, F_R = 1 - exp(-B); -inf at L = 0.
+
+    GFPM: ln B(L, t) + (-m ln c) for a weakened pane (surface strength c times a sound pane's,
+    B_weak = c^(-m) B). User models: B = -ln(1 - F_R(L* / c)) (c = 1 for a sound pane), formed from
+    ln F_R without cancellation: ln(-log1p(-F)) for F > 1e-8, ln F + ln1p(F / 2) below.
+    """
+    c = float(weakened_factor)
+    if pane.model == "gfpm":
+        return pane.law.log_risk(load_pa, duration_s) - pane.law.exponent * math.log(c)
+    log_f = log_strength_cdf(normalised_load(load_pa, duration_s, pane) / c, pane)
+    f = np.exp(log_f)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        big = np.log(-np.log1p(-np.minimum(f, 1.0)))
+        small = log_f + np.log1p(f / 2.0)
+    return np.where(f > 1e-8, big, small)
+
+
+class RiskTables(tuple):
+    """Every GFPM class's risk table packed for the compiled kernels (a tuple of arrays, NaN where not GFPM).
+
+    Fields: ``start`` (ln q of the first point), ``step``, ``size``, ``slope_low``, ``slope_high``,
+    ``kappa`` (m / 16), ``weak_shift`` (-m ln c for the weakened share), ``values`` (classes, points).
+    """
+
+
+def risk_tables(panes, weakened_factor=1.0) -> RiskTables:
+    """:class:`RiskTables` of the classes (a NaN row for a class that is not GFPM)."""
+    size = max([p.law.table.size for p in panes if p.model == "gfpm"] + [1])
+    values = np.full((len(panes), size), np.nan)
+    fields = np.full((7, len(panes)), np.nan)
+    for k, p in enumerate(panes):
+        if p.model != "gfpm":
+            continue
+        law = p.law
+        values[k, :law.table.size] = law.table
+        values[k, law.table.size:] = law.table[-1]
+        fields[:, k] = (law.log_q0, law.step, law.table.size, law.exponent, law.slope_high, law.duration_coefficient,
+                        -law.exponent * math.log(weakened_factor))
+    return RiskTables((*fields, values))
+
+
+@njit(cache=True, inline="always")
+def table_log_risk(x, k, start, step, size, slope_low, slope_high, values):
+    """ln B_60 at ln q = x of class k from :class:`RiskTables` (linear, linear theory below, last slope above)."""
+    pos = (x - start[k]) / step[k]
+    last = int(size[k]) - 1
+    if pos <= 0.0:
+        return values[k, 0] + slope_low[k] * (x - start[k])
+    if pos >= last:
+        return values[k, last] + slope_high[k] * (x - start[k] - last * step[k])
+    i = int(pos)
+    f = pos - i
+    return values[k, i] * (1.0 - f) + values[k, i + 1] * f
+
+
+@njit(cache=True, inline="always")
+def _log_mixture(log_a, log_b, share):
+    """ln((1 - f) e^a + f e^b) without underflow."""
+    a = math.log1p(-share) + log_a if share < 1.0 else -np.inf
+    b = math.log(share) + log_b
+    top = max(a, b)
+    if top == -np.inf:
+        return -np.inf
+    return top + math.log(math.exp(a - top) + math.exp(b - top))
+
+
+@njit(parallel=True, cache=True)
+def _gfpm_break(load, duration, index, start, step, size, slope_low, slope_high, kappa, weak_shift, values, share,
+                log_p, normal, weak):
+    """The GFPM path of :func:`sample_break_probability`, compiled: ln B = ln B_60(L) + kappa ln(t / 60 s);
+    F = -expm1(-B) (exact for tiny B), ln F = ln B + ln(-expm1(-B) / B) where F underflows. The
+    weakened part has ln B - m ln c. Rows whose class is not GFPM (start NaN) are left."""
+    for i in prange(load.size):
+        k = index[i]
+        if math.isnan(start[k]):
+            continue
+        if load[i] <= 0.0:
+            log_p[i], normal[i], weak[i] = -np.inf, 0.0, 0.0
+            continue
+        log_b = table_log_risk(math.log(load[i]), k, start, step, size, slope_low, slope_high, values) + kappa[
+            k] * math.log(duration[i] / 60.0)
+        f = -math.expm1(-math.exp(min(log_b, 700.0)))
+        log_f = math.log(f) if f > 1e-300 else log_b
+        normal[i] = f
+        if share <= 0.0:
+            weak[i] = 0.0
+            log_p[i] = log_f
+            continue
+        log_bw = log_b + weak_shift[k]
+        fw = -math.expm1(-math.exp(min(log_bw, 700.0)))
+        weak[i] = fw
+        p = (1.0 - share) * f + share * fw
+        if p > 1e-300:
+            log_p[i] = math.log(p)
+        else:
+            log_p[i] = _log_mixture(log_f, math.log(fw) if fw > 1e-300 else log_bw, share)
 
 
 @njit(parallel=True, cache=True)
@@ -136,7 +274,7 @@ def _weibull_break(load, duration, index, reference, exponent, scale, shape, sha
 
     ln z = beta (ln L + ln(t / t_ref) / n - ln q0) with the sample's class parameters;
     F = -expm1(-z), exact for tiny z; its log is ln F, or ln z where F underflows. The
-    pre-stressed part has ln z - beta ln c. Rows whose class is not Weibull (scale NaN) are left.
+    weakened part has ln z - beta ln c. Rows whose class is not Weibull (scale NaN) are left.
     """
     for i in prange(load.size):
         k = index[i]
@@ -168,12 +306,11 @@ def _weibull_break(load, duration, index, reference, exponent, scale, shape, sha
             log_p[i] = top + math.log(math.exp(a - top) + math.exp(b - top))
 
 
-def sample_break_probability(load_pa, duration_s, index, panes, prestressed_share=0.0, strength_factor=1.0):
-    """(ln p_break, F_R(L*), F_R(L* / c)) for loads L (Pa) of durations t (s) on panes of classes ``index``.
+def sample_break_probability(load_pa, duration_s, index, panes, weakened_share=0.0, weakened_factor=1.0):
+    """(ln p_break, F_R(L), F_R,weak(L)) for loads L (Pa) of durations t (s) on panes of classes ``index``.
 
-    The same numbers as :func:`break_probability` of :func:`normalised_load` per class, in one
-    pass for the Weibull classes (compiled); the parts are probabilities (they may underflow to
-    0; the log does not).
+    The same numbers as :func:`break_probability` per class, in one compiled pass for the GFPM
+    and Weibull classes; the parts are probabilities (they may underflow to 0; the log does not).
     """
     load = np.ascontiguousarray(load_pa, dtype=float).ravel()
     duration = np.ascontiguousarray(np.broadcast_to(np.asarray(duration_s, dtype=float), np.shape(load_pa))).ravel()
@@ -182,29 +319,32 @@ def sample_break_probability(load_pa, duration_s, index, panes, prestressed_shar
     weibull = [p.model == "weibull" for p in panes]
     field = lambda name: np.array([getattr(p, name) if w else np.nan for p, w in zip(panes, weibull)])  # noqa: E731
     _weibull_break(load, duration, index, field("reference_s"), field("duration_exponent"), field("scale_pa"),
-                   field("shape"), float(prestressed_share), float(strength_factor), log_p, normal, weak)
+                   field("shape"), float(weakened_share), float(weakened_factor), log_p, normal, weak)
+    if any(p.model == "gfpm" for p in panes):
+        _gfpm_break(load, duration, index, *risk_tables(panes, weakened_factor), float(weakened_share), log_p, normal,
+                    weak)
     for k, pane in enumerate(panes):
-        if weibull[k]:
+        if pane.model in ("weibull", "gfpm"):
             continue
         rows = index == k
         total, part_normal, part_weak = break_probability(normalised_load(load[rows], duration[rows], pane), pane,
-                                                          prestressed_share, strength_factor)
+                                                          weakened_share, weakened_factor)
         log_p[rows], normal[rows], weak[rows] = total, np.exp(part_normal), np.exp(part_weak)
     shape = np.shape(load_pa)
     return log_p.reshape(shape), normal.reshape(shape), weak.reshape(shape)
 
 
-def break_probability(normalised_pa, pane: PaneClass, prestressed_share=0.0, strength_factor=1.0):
-    """(ln p_break, ln F_R(L*), ln F_R(L* / c)) for loads on panes of one class.
+def break_probability(normalised_pa, pane: PaneClass, weakened_share=0.0, weakened_factor=1.0):
+    """(ln p_break, ln F_R(L*), ln F_R(L* / c)) for loads on panes of one class (user models).
 
     p_break = (1 - f) F_R(L*) + f F_R(L* / c), added in logs (``logaddexp``), so it is exact
     where either part is far below the smallest double. With f = 0 the second part is -inf.
     """
     normal = log_strength_cdf(normalised_pa, pane)
-    if prestressed_share <= 0.0:
+    if weakened_share <= 0.0:
         return normal, normal, np.full(np.shape(normal), -np.inf)
-    weak = log_strength_cdf(np.asarray(normalised_pa) / strength_factor, pane)
-    if prestressed_share >= 1.0:
+    weak = log_strength_cdf(np.asarray(normalised_pa) / weakened_factor, pane)
+    if weakened_share >= 1.0:
         return weak, normal, weak
-    total = np.logaddexp(math.log1p(-prestressed_share) + normal, math.log(prestressed_share) + weak)
+    total = np.logaddexp(math.log1p(-weakened_share) + normal, math.log(weakened_share) + weak)
     return total, normal, weak

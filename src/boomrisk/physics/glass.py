@@ -18,7 +18,9 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import special
@@ -38,6 +40,12 @@ __all__ = [
     "weibull_scale",
     "weibull_log_cdf",
     "lognormal_log_cdf",
+    "GFPM_EXPONENT",
+    "GFPM_K",
+    "GfpmLaw",
+    "gfpm_law",
+    "gfpm_probability",
+    "gfpm_load_resistance",
 ]
 
 #: One pound per square foot in Pa, as the data sheet and the issue state it (breakage.md 1).
@@ -168,3 +176,250 @@ def lognormal_log_cdf(load, median, sigma_ln):
     with np.errstate(divide="ignore"):
         return special.log_ndtr((np.log(q) - np.log(median)) / sigma_ln)
 
+
+
+# --- The glass failure prediction model (GFPM), evaluated as itself ---------------------------------------
+
+#: GFPM surface-flaw parameters (Beason & Morgan 1984; ASTM E1300): m [-] and k [N^-7 m^12] for m = 7.
+GFPM_EXPONENT = 7.0
+GFPM_K = 2.86e-53
+#: The GFPM's load-duration factor is (t / 60 s)^(m / 16): static fatigue with n = 16 (ASTM E1300).
+GFPM_REFERENCE_S = 60.0
+GFPM_DURATION_EXPONENT = 16.0
+#: Exponents m the plate tables carry: 7 (the GFPM) and the one-at-a-time range 5 and 9.
+GFPM_EXPONENTS = (5.0, 7.0, 9.0)
+#: -ln(1 - 0.008): the risk B at E1300's load resistance.
+RISK_AT_LOAD_RESISTANCE = -math.log1p(-BREAKS_AT_LOAD_RESISTANCE)
+
+
+@dataclass(frozen=True)
+class GfpmLaw:
+    """The GFPM risk of one pane class against the uniform load, on a table: ln B(q, t).
+
+    ln B(q, t) = ln B_60(q) + (m / 16) ln(t / 60 s), with B_60(q) = f_dyn k I_m(q / GTF) and
+    I_m = integral over both faces of (sigma_1+^m + sigma_2+^m) dA, the risk integral of the
+    large-deflection plate (:mod:`boomrisk.physics.plate`): Navier's small-deflection value
+    c_m q^m times the plate table's ratio I_m / I_m,lin, linear in ln q between its points. Below
+    the table B is exactly the linear-theory law (slope m in ln q); above it ln B goes on with the
+    table's last local slope. P_b = 1 - exp(-B) (Beason & Morgan 1984; ASTM E1300).
+
+    Attributes
+    ----------
+    width_m, height_m, thickness_m : float
+        Sides (a >= b) and E1300 minimum thickness of the pane. [m]
+    glass_type : str
+    exponent, k : float
+        The GFPM's m [-] and k [N^-m m^(2m-2)]; for m != 7, k is refitted so that the 3-s load
+        resistance of the m = 7 law is kept.
+    type_factor : float
+        ASTM E1300's glass type factor GTF on the load (1, 2, 4). [-]
+    dynamic_factor : float
+        f_dyn, the factor on B for the first mode's stress at equal centre deflection (1: the
+        static deflection shape). [-]
+    log_q0, step : float
+        ln q (q in Pa) of the first table point, and the table's step in ln q.
+    table : ndarray
+        ln B_60 at the table points.
+    slope_high : float
+        d ln B / d ln q beyond the table.
+    digest : str
+        SHA-256 of the plate table (provenance), with its ``grid`` and ``tolerance``.
+    """
+
+    width_m: float
+    height_m: float
+    thickness_m: float
+    glass_type: str
+    exponent: float
+    k: float
+    type_factor: float
+    dynamic_factor: float
+    log_q0: float
+    step: float
+    table: np.ndarray = field(repr=False, compare=False)
+    slope_high: float
+    digest: str
+    grid: int
+    tolerance: float
+
+    @property
+    def duration_coefficient(self) -> float:
+        """kappa of ln B = ln B_60 + kappa ln(t / 60 s): m / 16. [-]"""
+        return self.exponent / GFPM_DURATION_EXPONENT
+
+    @property
+    def log_q_top(self) -> float:
+        """ln q of the last table point."""
+        return self.log_q0 + (self.table.size - 1) * self.step
+
+    def log_risk_60(self, log_q):
+        """ln B_60 at ln q (q in Pa): the table linearly, linear theory below it, the last slope above it."""
+        x = np.asarray(log_q, dtype=float)
+        inside = np.interp(x, self.log_q0 + self.step * np.arange(self.table.size), self.table)
+        below = self.table[0] + self.exponent * (x - self.log_q0)
+        above = self.table[-1] + self.slope_high * (x - self.log_q_top)
+        return np.where(x < self.log_q0, below, np.where(x > self.log_q_top, above, inside))
+
+    def log_risk(self, pressure_pa, duration_s):
+        """ln B(q, t) for uniform loads q (Pa) of durations t (s); -inf at q = 0."""
+        q = np.asarray(pressure_pa, dtype=float)
+        with np.errstate(divide="ignore"):
+            x = np.log(q)
+        duration = self.duration_coefficient * np.log(np.asarray(duration_s, dtype=float) / GFPM_REFERENCE_S)
+        return np.where(q > 0, self.log_risk_60(np.where(q > 0, x, 0.0)), -np.inf) + duration
+
+    def log_pressure_at(self, log_risk_60):
+        """The inverse of :meth:`log_risk_60`: ln q at which ln B_60 reaches the given values."""
+        y = np.asarray(log_risk_60, dtype=float)
+        inside = np.interp(y, self.table, self.log_q0 + self.step * np.arange(self.table.size))
+        below = self.log_q0 + (y - self.table[0]) / self.exponent
+        above = self.log_q_top + (y - self.table[-1]) / self.slope_high
+        return np.where(y < self.table[0], below, np.where(y > self.table[-1], above, inside))
+
+    def load_resistance(self) -> float:
+        """The 3-s load at which B = -ln(1 - 0.008) (ASTM E1300's load resistance), static shape. [Pa]"""
+        target = math.log(RISK_AT_LOAD_RESISTANCE) + math.log(self.dynamic_factor) - self.duration_coefficient * math.log(
+            LOAD_RESISTANCE_DURATION_S / GFPM_REFERENCE_S)
+        return float(np.exp(self.log_pressure_at(target)))
+
+    def provenance(self) -> dict:
+        """What the table is: plate grid, solver tolerance, table hash, the GFPM constants."""
+        return {"model": "gfpm", "exponent": self.exponent, "k": self.k, "type_factor": self.type_factor,
+                "dynamic_factor": self.dynamic_factor, "grid": self.grid, "tolerance": self.tolerance,
+                "table_sha256": self.digest, "log_q_range": [self.log_q0, self.log_q_top], "step": self.step}
+
+
+@functools.lru_cache(maxsize=64)
+def _plate_table(a, b, h):
+    from boomrisk.physics import plate
+
+    return plate.risk_table(a, b, h, exponents=GFPM_EXPONENTS)
+
+
+@functools.lru_cache(maxsize=64)
+def _modal_factor(a, b, exponent):
+    from boomrisk.physics import plate
+
+    return float(plate.modal_stress_factor(a, b, exponent)[0])
+
+
+def _sides(width_m, height_m):
+    a, b = float(width_m), float(height_m)
+    if not (a > 0 and b > 0 and math.isfinite(a) and math.isfinite(b)):
+        raise ValueError(f"width_m = {width_m!r}, height_m = {height_m!r}: pane sides must be finite and > 0")
+    return max(a, b), min(a, b)
+
+
+def gfpm_law(*, width_m, height_m, thickness_mm, glass_type="annealed", exponent=GFPM_EXPONENT,
+             dynamic_stress=False) -> GfpmLaw:
+    """The :class:`GfpmLaw` of a pane: a >= b in either order, the E1300 minimum of a nominal thickness.
+
+    Parameters
+    ----------
+    width_m, height_m : float
+        Pane sides. [m]
+    thickness_mm : float
+        Nominal thickness, one of the E1300 table (:data:`MINIMUM_THICKNESS_MM`). [mm]
+    glass_type : {'annealed', 'heat-strengthened', 'fully-tempered'}
+        Heat-treated glass takes E1300's glass type factor on the load, B(q) = B_annealed(q / GTF)
+        (GTF 2 and 4, for loads of 3 s and shorter).
+    exponent : {5, 7, 9}
+        The GFPM's m (7); 5 and 9 with k refitted so that the pane's 3-s load resistance is the
+        m = 7 one (the one-at-a-time range of the strength shape).
+    dynamic_stress : bool
+        Multiply B by the first mode's risk over the static shape's at equal centre deflection
+        (:func:`boomrisk.physics.plate.modal_stress_factor`; about 1.07-1.08 for m = 7).
+
+    Raises
+    ------
+    ValueError
+        A thickness outside the E1300 table, an unknown glass type or exponent, or a plate solve
+        that does not converge over the table's range (:class:`boomrisk.physics.plate.PlateSolveError`).
+
+    References
+    ----------
+    .. [1] W. L. Beason and J. R. Morgan, "Glass failure prediction model", J. Struct. Eng. 110(2),
+       197-212, 1984.
+    .. [2] ASTM E1300, Standard practice for determining load resistance of glass in buildings.
+    """
+    if glass_type not in GLASS_TYPES:
+        raise ValueError(f"glass_type = {glass_type!r}: allowed {', '.join(GLASS_TYPES)}")
+    if float(exponent) not in GFPM_EXPONENTS:
+        raise ValueError(f"exponent = {exponent!r}: the plate tables carry m = 5, 7, 9")
+    a, b = _sides(width_m, height_m)
+    h = minimum_thickness(thickness_mm)
+    table = _plate_table(a, b, h)
+    m = float(exponent)
+    row = table.exponents.index(m)
+    gtf = GLASS_TYPES[glass_type]["type_factor"]
+    log_q = table.log_pressure
+    step = float(log_q[1] - log_q[0])
+
+    def log_b60(m_row, k):  # ln k I_m(q) on the annealed plate's grid
+        mm = table.exponents[m_row]
+        return math.log(k) + math.log(table.linear_coefficient[m_row]) + mm * log_q + table.log_ratio[m_row]
+
+    k = GFPM_K
+    if m != GFPM_EXPONENT:  # refit k so that the m = 7 law's 3-s load resistance is kept
+        seven = table.exponents.index(GFPM_EXPONENT)
+        lr_log = float(np.interp(math.log(RISK_AT_LOAD_RESISTANCE) - (GFPM_EXPONENT / 16.0) * math.log(3.0 / 60.0),
+                                 log_b60(seven, GFPM_K), log_q))
+        at_lr = float(np.interp(lr_log, log_q, log_b60(row, 1.0)))
+        k = math.exp(math.log(RISK_AT_LOAD_RESISTANCE) - (m / 16.0) * math.log(3.0 / 60.0) - at_lr)
+    dynamic = _modal_factor(a, b, m) if dynamic_stress else 1.0
+    values = log_b60(row, k) + math.log(dynamic)
+    slope = float((values[-1] - values[-2]) / step)
+    return GfpmLaw(width_m=a, height_m=b, thickness_m=h, glass_type=glass_type, exponent=m, k=k, type_factor=gtf,
+                   dynamic_factor=dynamic, log_q0=float(log_q[0] + math.log(gtf)), step=step, table=values,
+                   slope_high=slope, digest=table.digest(), grid=int(table.grid), tolerance=float(table.tolerance))
+
+
+def gfpm_probability(pressure_pa, *, width_m, height_m, thickness_mm, duration_s, glass_type="annealed"):
+    """P_b = 1 - exp(-B(q, t)) of the GFPM for uniform loads q (Pa) lasting t (s), vectorised in q and t.
+
+    B is the GFPM risk of the large-deflection plate (:class:`GfpmLaw`): simply supported, corners
+    held down, edges free in-plane, E = 71.7 GPa, nu = 0.22, the E1300 minimum thickness,
+    m = 7, k = 2.86e-53 N^-7 m^12, load-duration factor (t / 60 s)^(7/16). Computed as
+    ``-expm1(-B)``: exact to rounding for P_b far below 1e-16. The static deflection shape
+    (no dynamic-stress factor): the load is a static-equivalent uniform pressure.
+
+    Parameters
+    ----------
+    pressure_pa : array_like
+        Uniform load q >= 0. [Pa]
+    width_m, height_m : float
+        Pane sides, either order. [m]
+    thickness_mm : float
+        Nominal thickness (E1300 table). [mm]
+    duration_s : array_like
+        Load duration t > 0, broadcast with q. [s]
+    glass_type : str
+        ``annealed``, ``heat-strengthened`` or ``fully-tempered`` (glass type factor on the load).
+
+    Returns
+    -------
+    ndarray
+        P_b per load. [-]
+
+    References
+    ----------
+    .. [1] W. L. Beason and J. R. Morgan, J. Struct. Eng. 110(2), 197-212, 1984.
+    .. [2] ASTM E1300 (load resistance at P_b = 8/1000 for 3 s; glass type factors).
+    """
+    law = gfpm_law(width_m=width_m, height_m=height_m, thickness_mm=thickness_mm, glass_type=glass_type)
+    q = np.asarray(pressure_pa, dtype=float)
+    t = np.asarray(duration_s, dtype=float)
+    if np.any(~(q >= 0)) or np.any(~np.isfinite(q)):
+        raise ValueError("pressure_pa: loads must be finite and >= 0 Pa")
+    if np.any(~(t > 0)) or np.any(~np.isfinite(t)):
+        raise ValueError("duration_s: durations must be finite and > 0 s")
+    return -np.expm1(-np.exp(law.log_risk(q, t)))
+
+
+def gfpm_load_resistance(*, width_m, height_m, thickness_mm, glass_type="annealed") -> float:
+    """E1300's load resistance of the GFPM: the uniform 3-s load at which P_b = 8/1000. [Pa]
+
+    The same model as :func:`gfpm_probability` (large-deflection plate, glass type factor on the load).
+    """
+    return gfpm_law(width_m=width_m, height_m=height_m, thickness_mm=thickness_mm,
+                    glass_type=glass_type).load_resistance()

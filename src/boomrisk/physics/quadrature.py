@@ -43,7 +43,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import special
 
-__all__ = ["StrengthIntegral", "score_rule", "strength_integral", "integrated_break_probability"]
+__all__ = ["StrengthIntegral", "RiskIntegral", "score_rule", "strength_integral", "risk_integral",
+           "integrated_break_probability"]
 
 #: The rule covers normal scores abs(z) <= this.
 SCORE_LIMIT = 38.0
@@ -184,3 +185,102 @@ def integrated_break_probability(term, table: StrengthIntegral, log_scale=0.0):
     else:
         s = term + log_scale / table.shape
     return np.exp(_read(table, s))
+
+
+@dataclass(frozen=True)
+class RiskIntegral:
+    """G of one GFPM class with the overpressure integrated out, tabulated over two variables.
+
+    For a sample whose load is x L1 (x the overpressure, L1 = DMF per Pa) lasting t, the GFPM risk
+    is ln B = Lambda(ln x + ln L1) + v with Lambda = ln B_60 (:class:`boomrisk.physics.glass.GfpmLaw`)
+    and v = (m / 16) ln(t / 60 s) (plus -m ln c for a weakened pane). With x = x_m y,
+
+        G(s, v) = E_y[1 - exp(-exp(Lambda(s + ln y) + v))],   s = ln(x_m L1),
+
+    by the same trapezoid rule in the normal score of p as :func:`strength_integral`. Unlike a
+    Weibull law in the load, the plate's membrane action makes G depend on s and v separately, so the
+    table is two-dimensional: ln G on a uniform (s, v) grid, read bilinearly. ln G is exactly linear
+    in v wherever B is small, so the v step can be coarse there.
+
+    Attributes
+    ----------
+    s0, s_step, v0, v_step : float
+        The grid: ``s0 + i s_step`` (ln Pa) and ``v0 + j v_step``.
+    log_g : ndarray
+        ln G, shape (s points, v points).
+    error : float
+        The measured relative error of G (rule and interpolation, where G > 1e-30).
+    """
+
+    s0: float
+    s_step: float
+    v0: float
+    v_step: float
+    log_g: np.ndarray
+    error: float
+
+    def read(self, s, v):
+        """G at (s, v): bilinear in ln G; ``s`` = -inf (no load) gives 0. Points outside the grid take its edge
+        (the builder's ranges cover the samples it was made for)."""
+        s, v = np.broadcast_arrays(np.asarray(s, dtype=float), np.asarray(v, dtype=float))
+        ns, nv = self.log_g.shape
+        pi = np.clip((np.nan_to_num(s, neginf=self.s0) - self.s0) / self.s_step, 0.0, ns - 1.0)
+        pj = np.clip((v - self.v0) / self.v_step, 0.0, nv - 1.0)
+        i = np.minimum(pi.astype(np.int64), ns - 2)
+        j = np.minimum(pj.astype(np.int64), nv - 2)
+        fi, fj = pi - i, pj - j
+        g = self.log_g
+        value = ((1 - fi) * (1 - fj) * g[i, j] + fi * (1 - fj) * g[i + 1, j] + (1 - fi) * fj * g[i, j + 1]
+                 + fi * fj * g[i + 1, j + 1])
+        return np.where(np.isneginf(s), 0.0, np.exp(value))
+
+
+#: Grid steps of the GFPM table: in s = ln(x_m L1) and in v.
+RISK_S_STEP = 0.05
+RISK_V_STEP = 0.1
+#: The score step of the GFPM table is halved until two rules agree to this (the plate table is linear in ln q
+#: between its points, so the rule converges as h^2, not geometrically), or to 0.1 / 8.
+RISK_RULE_TOLERANCE = 1e-6
+
+
+def _risk_g(lam, v, weight):
+    out = np.empty((lam.shape[0], v.size))
+    for j, vj in enumerate(v):
+        out[:, j] = -np.expm1(-np.exp(np.minimum(lam + vj, 700.0))) @ weight
+    return out
+
+
+def risk_integral(law, parameter, to_pa, s_range, v_range) -> RiskIntegral:
+    """The :class:`RiskIntegral` of a GFPM law over the overpressure ``parameter`` for s in ``s_range``, v in ``v_range``.
+
+    The score step starts at 0.1 and is halved until two rules agree to ``RISK_RULE_TOLERANCE``
+    relative (or reaches 0.1 / 8); ``error`` is that difference plus the bilinear interpolation error,
+    max over both axes of abs(second difference of ln G) / 8, where G > 1e-30.
+    """
+    s_lo, s_hi = float(s_range[0]) - 2 * RISK_S_STEP, float(s_range[1]) + 2 * RISK_S_STEP
+    v_lo, v_hi = float(v_range[0]) - 2 * RISK_V_STEP, float(v_range[1]) + 2 * RISK_V_STEP
+    s = s_lo + RISK_S_STEP * np.arange(max(3, int(math.ceil((s_hi - s_lo) / RISK_S_STEP)) + 1))
+    v = v_lo + RISK_V_STEP * np.arange(max(3, int(math.ceil((v_hi - v_lo) / RISK_V_STEP)) + 1))
+    step, previous = 0.1, None
+    while True:
+        y, weight, _ = score_rule(parameter, to_pa, step)
+        lam = law.log_risk_60(s[:, None] + np.log(y)[None, :])
+        with np.errstate(divide="ignore"):
+            log_g = np.maximum(np.log(_risk_g(lam, v, weight)), LOG_ZERO)
+        if previous is not None:
+            ok = log_g > math.log(ERROR_FLOOR)
+            quadrature = float(np.max(np.abs(np.expm1(previous[ok] - log_g[ok])))) if ok.any() else 0.0
+            if quadrature < RISK_RULE_TOLERANCE or step <= 0.1 / 8:
+                break
+        elif not parameter.sampled:
+            quadrature = 0.0
+            break
+        previous, step = log_g, step / 2
+    ok = log_g > math.log(ERROR_FLOOR)
+    interpolation = 0.0
+    for axis in (0, 1):
+        curvature = np.abs(np.diff(log_g, 2, axis=axis)) / 8.0
+        mask = ok[1:-1, :] if axis == 0 else ok[:, 1:-1]
+        if mask.any():
+            interpolation = max(interpolation, float(np.max(curvature[mask])))
+    return RiskIntegral(float(s[0]), RISK_S_STEP, float(v[0]), RISK_V_STEP, log_g, quadrature + interpolation)

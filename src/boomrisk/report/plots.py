@@ -211,16 +211,18 @@ def plot_fragility(table, summary, title, path):
 def _strength_line(summary):
     """What the strength model was, for the figure (so that the report says it)."""
     glass = summary["glass"]
-    classes = "; ".join(
-        f"{p['name']}: {p['strength_model']}"
-        + (f" shape {p['weibull_shape']:g}" if "weibull_shape" in p else f" sigma_ln {p['sigma_ln']:g}")
-        + f", n {p['duration_exponent']:g}" + (" (lower bound)" if p["strength_model"] == "plate" else "")
-        for p in glass["panes"])
+    def model(p):
+        if p["strength_model"] == "gfpm":
+            return f"GFPM m {p['gfpm_exponent']:g}, LR {p['load_resistance_pa']:.0f} Pa"
+        shape = f"shape {p['weibull_shape']:g}" if "weibull_shape" in p else f"sigma_ln {p['sigma_ln']:g}"
+        return f"{p['strength_model']} {shape}, n {p['duration_exponent']:g}"
+
+    classes = "; ".join(f"{p['name']}: {model(p)}" for p in glass["panes"])
     duration = glass["load_duration"]
     duration = "tau' [uncertain; conservative]" if duration == "positive_phase" else (
         "static-fatigue-equivalent" if duration == "equivalent" else f"{duration:g} s")
-    pre = glass["prestressed"]
-    return (f"{classes}; load duration {duration}; pre-stressed {100 * pre['share']:g}% at x{pre['strength_factor']:g}"
+    pre = glass["weakened"]
+    return (f"{classes}; load duration {duration}; weakened {100 * pre['share']:g}% at x{pre['strength_factor']:g}"
             if pre["share"] else f"{classes}; load duration {duration}")
 
 
@@ -336,9 +338,8 @@ def plot_campaign(curve, summary, title, path):
     ax.set_ylabel("expected broken panes")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
-    fatigue = ", ".join(f"{name}: static fatigue {'on (N^(-1/n), an assumption)' if c['fatigue'] else 'ignored'}"
-                        for name, c in summary.items())
-    ax.set_title(f"{title}: interval = percentile bootstrap over panes\n{fatigue}", fontsize=8)
+    ax.set_title(f"{title}: interval = percentile bootstrap over panes\ncumulative static fatigue across booms not "
+                 f"modelled", fontsize=8)
     save_figure(fig, path)
 
 

@@ -490,7 +490,7 @@ def _breakage_aggregates(scenario: Scenario, paths):
     categories = {"pane_class": [p.name for p in scenario.panes]}
     # Two passes over the columns, so that at most five whole columns are held at once (1 GB at 10M rows).
     data = read_columns(paths, ["dmf", "load_duration_s", "pane_class"], categories=categories)
-    prestressed = scenario.prestressed
+    weakened = scenario.weakened
     pressure, to_pa = scenario.overpressure
     heard = None
     if scenario.flight:  # the scatter about each sample's nominal overpressure is integrated out
@@ -500,7 +500,7 @@ def _breakage_aggregates(scenario: Scenario, paths):
         data["pressure_scale"] = nominal / to_pa
         del nominal
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
-    fragility, integrated_weights = fragility_table(data, scenario.panes, prestressed, (pressure, to_pa), analysis,
+    fragility, integrated_weights = fragility_table(data, scenario.panes, weakened, (pressure, to_pa), analysis,
                                                     replicates, per_sample=True)
     del data
     n = scenario.samples
@@ -537,6 +537,7 @@ def _breakage_aggregates(scenario: Scenario, paths):
     tables = {"breakage": breakage_table(data, scenario.panes, analysis, replicates, integrated_weights),
               "fragility": fragility}
     weights = data["p_break"]
+    weak_share = _weakened_share(scenario, paths, weights)
     del data
     names = [COLUMNS[f] for f in design_dimensions(scenario) if not f.startswith("present:")]
     names += ["nu", "overpressure_pa"] + (["frequency_hz"] if scenario.frequency_from_pane else [])
@@ -572,12 +573,19 @@ def _breakage_aggregates(scenario: Scenario, paths):
     panes = [{"name": p.name, "share": p.share, "type": p.glass_type, "width_m": p.width_m, "height_m": p.height_m,
               "thickness_mm": p.thickness_mm, "min_thickness_mm": p.min_thickness_m * 1e3,
               "plate_frequency_hz": p.frequency_hz, "strength_model": "plate" if p.from_plate else p.model,
-              "load_resistance_pa": p.load_resistance_pa, "weibull_shape" if p.model == "weibull" else "sigma_ln": p.shape,
+              "load_resistance_pa": p.load_resistance_pa,
+              {"weibull": "weibull_shape", "lognormal": "sigma_ln", "gfpm": "gfpm_exponent"}[p.model]: p.shape,
               "duration_exponent": p.duration_exponent,
+              **({"gfpm": p.law.provenance()} if p.model == "gfpm" else {}),
               **({"note": "plate preset: a lower bound on strength (small-deflection stress; conservative)"}
                  if p.from_plate else {})} for p in scenario.panes]
     if per_boom_heard is not None:
         integrated["per"] = "flight-pane pair (no boom heard: no break)"
+    if weak_share is not None:
+        integrated["weakened_share_of_p_break"] = weak_share
+        integrated["note"] = (f"{100 * weak_share:.0f}% of P_b comes from the weakened share "
+                              f"({100 * weakened['share']:g}% of panes at strength factor "
+                              f"{weakened['strength_factor']:g}, an assumption)")
     entries = {
         "p_break": integrated,
         **({"p_break_per_boom_heard": per_boom_heard} if per_boom_heard is not None else {}),
@@ -590,13 +598,23 @@ def _breakage_aggregates(scenario: Scenario, paths):
                   "load_duration_note": ("positive phase tau' [uncertain; conservative: the static-fatigue-equivalent "
                                          "duration of the response is shorter]")
                   if scenario.config["glass"]["load_duration"] == "positive_phase" else "a constant duration (s)",
-                  "prestressed": prestressed,
+                  "weakened": weakened,
                   "frequency": ("the panes' plate frequency f11 times window.frequency_factor"
                                 if scenario.frequency_from_pane else "window.frequency_hz as given (glass: sets "
                                                                      "the strength only)")},
         "warnings": warnings,
     }
     return tables, entries
+
+
+def _weakened_share(scenario: Scenario, paths, p_break):
+    """The share of P_b (sampled overpressure) that the weakened panes carry: f mean(F_weak) / mean(p_break)."""
+    share = scenario.weakened["share"]
+    total = float(np.sum(p_break))
+    if share <= 0 or not total > 0:
+        return None
+    weak = read_columns(paths, ["p_break_weakened"])["p_break_weakened"]
+    return float(share * np.sum(weak) / total)
 
 
 def _plain(value):

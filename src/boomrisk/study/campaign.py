@@ -1,31 +1,38 @@
 """Campaigns of booms on fixed panes: P(a pane breaks at least once) and expected broken panes.
 
 A pane's strength is not redrawn between booms (breakage.md 3), and neither are its frequency,
-damping, frequency factor or pre-stressed state, so a campaign is estimated on a **nested
-design**: M panes (pane-level inputs from one design), each under B booms (boom-level inputs
-from another), both of the scenario's design type with their own seed tags. For pane j and
-phase k (N_k booms, loads L_jk1..L_jkB of the pane's duration-normalised loads), with G_jk the
-empirical CDF of those loads,
+damping, frequency factor, weakened state or facade factor, so a campaign is estimated on a
+**nested design**: M panes (pane-level inputs from one design), each under B booms (boom-level
+inputs from another), both of the scenario's design type with their own seed tags.
 
-    P_j = E_R[1 - prod_k G_jk(R)^N_k]
+Each pane's strength is a flaw state E ~ Exp(1): it breaks at the first boom whose risk B exceeds
+E (F_R = 1 - e^-B, the GFPM or a user model: :func:`boomrisk.physics.breakage.log_risk`). The
+overpressure is integrated **inside** each boom's load distribution, so that the per-boom CDF of
+the risk is smooth and not cut off at the pane's largest sampled load: with p_b(r) the overpressure
+at which boom b's risk reaches r, G_k(r) = mean_b F_p,k(p_b(r)) for phase k, and
 
-is integrated over R **exactly**: between consecutive sorted loads v_i < v_i+1 of the pane the
-integrand g_i is constant, so P_j = F_R(v_1) + sum_i [F_R(v_i+1) - F_R(v_i)] g_i, with F_R the
-class's strength CDF (and the mixture with the pre-stressed share: the same sum at v / c). The
-campaign's P is the mean of P_j over panes (per class, and over the mix). Beside it: the
-*pooled* value (all panes' loads as one distribution; an upper bound by Jensen's inequality)
-and the *independent-boom* value 1 - prod_k (1 - P_b,k)^N_k (also an upper bound).
+    P_j = E_E[1 - prod_k G_k(E)^N_k]
 
-Expected broken panes sum M_region x P over regions. Its confidence interval is a percentile
-bootstrap over the design's panes (each pane with its B booms resampled whole); the prediction
-interval for the realised count is that of a Poisson count whose mean is drawn from the
-bootstrap (broken panes are rare, independent events given the booms). Static fatigue across
-booms is ignored unless ``fatigue: true``, which lowers strength by N^(-1/n) (breakage.md 3)
-[uncertain].
+by quadrature in ln E (:mod:`boomrisk.study._campaign_kernel`). What stays sampled (DMF,
+duration, signature over the B booms) is still raised to the power N, which biases P_j low for
+small B (x^N is convex); ``benchmarks/records/campaign_convergence.md`` measures the bias in B at
+every shipped campaign's N. With a fixed overpressure nothing smooths G: the same formula over the
+booms' empirical risks is then a **lower bound** and says so. The weakened share f enters as the
+mixture (1 - f) P_j(sound) + f P_j(weak) of the pane's two states.
+
+Expected broken panes sum panes x P over regions (per class, weighted by the class shares). Its
+confidence interval is a percentile bootstrap over the design's panes (each pane with its B
+booms resampled whole); the prediction interval for the realised count draws, for each bootstrap
+mean, binomial counts of the region's panes (given the booms each pane breaks or not
+independently; a count never exceeds the pane count). Static fatigue across booms is not
+modelled: a pane breaks at the largest risk it sees (cumulative fatigue would add about x1.0-1.6
+to the count).
 
 References
 ----------
-.. [1] ``shared/docs/breakage.md``, sections 2.2 and 3.
+.. [1] W. L. Beason and J. R. Morgan, "Glass failure prediction model", J. Struct. Eng. 110(2),
+   197-212, 1984 (the risk B and its flaw-state reading).
+.. [2] The project's breakage data sheet (docs/user-guide/breakage.md), sections 2.2 and 3.
 """
 
 from __future__ import annotations
@@ -37,19 +44,23 @@ import numpy as np
 import pandas as pd
 from scipy import special
 
-from boomrisk.physics.breakage import log_strength_cdf
+from boomrisk.physics.breakage import log_risk
 from boomrisk.study.sampling import COLUMNS, unit_design
 from boomrisk.study.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario, _parameter, validate_config
 
-__all__ = ["NestedDesign", "nested_design", "pane_campaign_probability", "campaign_table", "campaign_curve",
-           "one_at_a_time", "POOLED", "INDEPENDENT"]
+__all__ = ["NestedDesign", "nested_design", "pane_campaign_probability", "campaign_probabilities", "campaign_table",
+           "grown_design", "campaign_curve", "one_at_a_time", "MAX_PANES"]
 
 #: Seed streams of the nested design's two levels (the study uses 0, its breakage design 1).
 PANE_STREAM, BOOM_STREAM = 2, 3
-POOLED = "pooled loads (upper bound, Jensen)"
-INDEPENDENT = "independent booms (upper bound)"
 BOOTSTRAP_METHOD = "percentile bootstrap over the nested design's panes"
-PREDICTION_METHOD = "Poisson count with its mean drawn from the bootstrap"
+PREDICTION_METHOD = ("binomial counts of the region's panes given the booms (each pane breaks or not "
+                     "independently), their probability drawn from the bootstrap")
+SMOOTH = "overpressure integrated inside each boom's load distribution"
+LOWER_BOUND = ("lower bound: a fixed overpressure leaves the booms' empirical risks raised to the power N "
+               "(sample analysis.campaign_design.booms >= N to shrink the gap)")
+#: The campaign design's panes double until the expected count reaches analysis.target_relative_error, up to this.
+MAX_PANES = 16384
 
 _PANE_FIELDS = ("window.damping", "window.frequency_hz", "window.frequency_factor")
 
@@ -66,16 +77,27 @@ def _level(scenario, fields, presence, n, stream, extra):
     return {name: u[:, k] for k, name in enumerate(dims)}
 
 
-def nested_design(scenario: Scenario) -> NestedDesign:
-    """Sample the campaign design (sizes from ``analysis.campaign_design``) and solve every pane-boom pair."""
+def _facade_parameters(scenario):
+    """The facade factor of every campaign region: {(campaign, region): Parameter} (default exactly 1)."""
+    out = {}
+    for campaign in scenario.config.get("campaigns", []):
+        for region in campaign["regions"]:
+            out[campaign["name"], region["name"]] = _parameter("region.facade_factor",
+                                                               region.get("facade_factor", {"value": 1.0}))
+    return out
+
+
+def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
+    """Sample the campaign design (sizes from ``analysis.campaign_design``, or ``panes``) and solve every pair."""
     from boomrisk.physics.response import dmf
 
     sizes = scenario.analysis["campaign_design"]
-    m, b = sizes["panes"], sizes["booms"]
+    m, b = panes or sizes["panes"], sizes["booms"]
     params = scenario.parameters
     pane_fields = [f for f in _PANE_FIELDS if f in params]
+    facades = [f"facade:{c}:{r}" for (c, r), p in _facade_parameters(scenario).items() if p.sampled]
     pane_u = _level(scenario, pane_fields, [], m, PANE_STREAM,
-                    ["pane_class", "prestressed"] if len(scenario.panes) > 1 else ["prestressed"])
+                    (["pane_class", "weakened"] if len(scenario.panes) > 1 else ["weakened"]) + facades)
     boom_fields = [f for f in params if f not in _PANE_FIELDS and f not in BREAKAGE_FIELDS]
     presence = [f for f in boom_fields if f in OPTIONAL_EFFECTS and params[f].probability < 1]
     pressure, _ = scenario.overpressure
@@ -87,7 +109,9 @@ def nested_design(scenario: Scenario) -> NestedDesign:
     shares = np.cumsum([p.share for p in scenario.panes])
     out["pane_class"] = (np.minimum(np.searchsorted(shares / shares[-1], pane_u["pane_class"], side="right"),
                                     len(scenario.panes) - 1) if "pane_class" in pane_u else np.zeros(m, dtype=int))
-    out["prestressed_uniform"] = pane_u["prestressed"]
+    out["weakened_uniform"] = pane_u["weakened"]
+    for name in facades:
+        out[name] = pane_u[name]  # a uniform: the factor is drawn from the scenario's law when used
     if "frequency_hz" not in out:
         out["frequency_hz"] = np.array([p.frequency_hz for p in scenario.panes])[out["pane_class"]] * out[
             "frequency_factor"]
@@ -106,37 +130,156 @@ def nested_design(scenario: Scenario) -> NestedDesign:
     return out
 
 
-def _phase_pressure(scenario, design, phase) -> np.ndarray:
-    """Overpressures (Pa) of one phase's booms: the scenario's, scaled, or the phase's own distribution."""
-    base, to_pa = scenario.overpressure
-    for key, factor in (("overpressure_pa", 1.0), ("overpressure_psf", None)):
+def _phase_parameter(scenario, phase):
+    """(Parameter, factor to Pa, ln of the scale) of a phase's overpressure."""
+    from boomrisk.physics.glass import PSF
+
+    for key, factor in (("overpressure_pa", 1.0), ("overpressure_psf", PSF)):
         if key in phase:
-            from boomrisk.physics.glass import PSF
-
-            parameter = _parameter(f"boom.{key}", phase[key])
-            u = design["pressure_uniform"]
-            values = parameter.ppf(u) if (parameter.sampled and u is not None) else parameter.ppf(
-                np.full(design["dmf"].shape, 0.5))
-            return values * (factor or PSF)
-    u = design["pressure_uniform"]
-    values = base.ppf(u) if u is not None else base.ppf(np.empty(design["dmf"].shape))
-    return values * to_pa * phase.get("overpressure_scale", 1.0)
+            return _parameter(f"boom.{key}", phase[key]), factor, 0.0
+    base, to_pa = scenario.overpressure
+    return base, to_pa, math.log(phase.get("overpressure_scale", 1.0))
 
 
-def _log_cdf_mixture(values, pane, share, factor):
-    """ln of (1 - f) F(v) + f F(v / c)."""
-    normal = log_strength_cdf(values, pane)
-    if share <= 0:
-        return normal
-    weak = log_strength_cdf(values / factor, pane)
-    return np.logaddexp(math.log1p(-share) + normal if share < 1 else -np.inf, math.log(share) + weak)
+def _pressure_table(parameter, to_pa, log_scale, points=32769):
+    """ln F_p and ln S_p (the survival function) on a uniform grid of ln p (Pa), for the campaign kernel.
+
+    The grid spans the normal scores |z| <= 37 of the (truncated) distribution, where F and S are
+    below 1e-298; ln F and ln S come from ``logcdf``/``logsf`` (the truncation renormalised), so
+    that both tails are exact. Read linearly in ln p: with 32,769 points the interpolation error of
+    a log-normal's ln F is below 1e-6 relative for sigma_ln >= 0.1 (h^2 / (8 sigma^2)).
+    """
+    lo, hi = parameter.cdf_range
+    dist = parameter.dist
+    z = 37.0
+    with np.errstate(all="ignore"):
+        x_lo = float(dist.ppf(lo + special.ndtr(-z) * (hi - lo)))
+        x_hi = float(dist.isf((1.0 - hi) + special.ndtr(-z) * (hi - lo)))
+    x_lo = max(x_lo, float(dist.ppf(lo)) if lo > 0 else x_lo, 1e-300)
+    grid = np.linspace(math.log(x_lo), math.log(x_hi), points)
+    x = np.exp(grid)
+    with np.errstate(all="ignore"):
+        if lo == 0.0 and hi == 1.0:
+            log_cdf, log_sf = dist.logcdf(x), dist.logsf(x)
+        else:
+            width = hi - lo
+            log_cdf = np.log(np.clip(dist.cdf(x) - lo, 0.0, None) / width)
+            log_sf = np.log(np.clip(dist.sf(x) - (1.0 - hi), 0.0, None) / width)
+    shift = math.log(to_pa) + log_scale
+    log_median = math.log(float(parameter.ppf(np.array([0.5]))[0])) + shift
+    return (grid[0] + shift, grid[1] - grid[0], np.maximum(log_cdf, -1e300), np.maximum(log_sf, -1e300),
+            log_median)
+
+
+def _risk_law(pane):
+    """Class ``pane``'s risk law Lambda as a monotone table: (start, step, values, slope_low, slope_high).
+
+    ln B = Lambda(ln p + l) + v (l, v per pane-boom pair, :func:`_pair_terms`). GFPM: Lambda = ln B_60.
+    Weibull: beta (x - ln q0), exactly linear. Log-normal: ln(-ln Phi(-(x - ln median) / sigma)).
+    """
+    if pane.model == "gfpm":
+        law = pane.law
+        return law.log_q0, law.step, law.table, law.exponent, law.slope_high
+    if pane.model == "weibull":
+        return math.log(pane.scale_pa), 1.0, np.array([0.0, pane.shape]), pane.shape, pane.shape
+    sigma = pane.shape
+    x = math.log(pane.scale_pa) + sigma * np.linspace(-38.0, 8.0, 4601)
+    values = np.log(-special.log_ndtr(-(x - math.log(pane.scale_pa)) / sigma))
+    slope = lambda i, j: float((values[j] - values[i]) / (x[j] - x[i]))  # noqa: E731
+    return float(x[0]), float(x[1] - x[0]), values, slope(0, 1), slope(-2, -1)
+
+
+def _pair_terms(scenario, design, pane_index, facade):
+    """(l, v, shift_l, shift_v) of class ``pane_index``'s pane-boom pairs: ln B = Lambda(ln p + l) + v.
+
+    GFPM: l = ln(DMF facade), v = (m / 16) ln(t / 60 s), a weakened pane v - m ln c. User models:
+    l = ln(DMF facade (t / t_ref)^(1/n)), v = 0, a weakened pane l - ln c.
+    """
+    pane = scenario.panes[pane_index]
+    factor = scenario.weakened["strength_factor"]
+    rows = design["pane_class"] == pane_index
+    duration = _durations(scenario, design, pane)[rows]
+    with np.errstate(divide="ignore"):
+        offset = np.log(design["dmf"][rows]) + np.log(facade[rows])[:, None]
+    if pane.model == "gfpm":
+        v = pane.law.duration_coefficient * np.log(duration / 60.0)
+        return offset, v, 0.0, -pane.law.exponent * math.log(factor)
+    offset = offset + np.log(duration / pane.reference_s) / pane.duration_exponent
+    return offset, np.zeros_like(offset), -math.log(factor), 0.0
+
+
+def campaign_probabilities(scenario, design, campaign, region, counts) -> tuple[np.ndarray, bool]:
+    """P(break at least once) of every design pane for each row of ``counts`` (vectors of booms per phase).
+
+    Returns (P of shape (panes, vectors), smooth): ``smooth`` is False where a phase's overpressure
+    is fixed and the result is a lower bound (module docstring).
+    """
+    from boomrisk.study._campaign_kernel import campaign_probabilities as kernel
+
+    counts = np.atleast_2d(np.asarray(counts, dtype=float))
+    share = scenario.weakened["share"]
+    law = _facade_parameters(scenario)[campaign["name"], region["name"]]
+    m = design["pane_class"].size
+    facade = law.ppf(design[f"facade:{campaign['name']}:{region['name']}"]) if law.sampled else law.ppf(np.empty(m))
+    phases = [_phase_parameter(scenario, phase) for phase in region["phases"]]
+    sampled = [p.sampled for p, _, _ in phases]
+    if any(sampled) != all(sampled):
+        raise ValueError(f"campaign {campaign['name']}, region {region['name']}: give every phase a distributed "
+                         f"overpressure or none (a mix of fixed and distributed phases is not integrated)")
+    out = np.zeros((design["pane_class"].size, counts.shape[0]))
+    for k, pane in enumerate(scenario.panes):
+        rows = design["pane_class"] == k
+        if not rows.any():
+            continue
+        offset, v, shift_l, shift_v = _pair_terms(scenario, design, k, facade)
+        states = [(0.0, 0.0, 1.0 - share)] + ([(shift_l, shift_v, share)] if share > 0 else [])
+        total = np.zeros((int(rows.sum()), counts.shape[0]))
+        for dl, dv, weight in states:
+            if weight == 0:
+                continue
+            if all(sampled):
+                start, step, values, low, high = _risk_law(pane)
+                y = np.linspace(values[0], values[-1], 4 * values.size + 1)
+                x_of_y = np.interp(y, values, start + step * np.arange(values.size))
+                tables = [_pressure_table(p, to_pa, scale) for p, to_pa, scale in phases]
+                size = max(t[2].size for t in tables)
+                log_cdf = np.full((len(tables), size), -1e300)
+                log_sf = np.full((len(tables), size), -1e300)
+                for i, t in enumerate(tables):
+                    log_cdf[i, :t[2].size], log_sf[i, :t[3].size] = t[2], t[3]
+                part = np.empty((offset.shape[0], counts.shape[0]))
+                kernel(np.ascontiguousarray(offset), np.ascontiguousarray(np.broadcast_to(v, offset.shape)),
+                       np.array([start]), np.array([step]), np.array([float(values.size)]),
+                       np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,
+                       float(low), float(high), np.array([t[0] for t in tables]), np.array([t[1] for t in tables]),
+                       np.array([float(t[2].size) for t in tables]), log_cdf, log_sf,
+                       np.array([t[4] for t in tables]), float(dl), float(dv), counts, part)
+            else:
+                log_p = [math.log(float(p.ppf(np.array([0.5]))[0]) * to_pa) + scale for p, to_pa, scale in phases]
+                risks = np.stack([np.exp(_log_risk_pairs(pane, lp + offset + dl, v + dv)) for lp in log_p], axis=1)
+                part = np.stack([pane_campaign_probability(risks, c, lambda r: np.log(-np.expm1(-r)))
+                                 for c in counts], axis=1)
+            total += weight * part
+        out[rows] = total
+    return out, all(sampled)
+
+
+def _log_risk_pairs(pane, log_load, v):
+    """ln B at ln(load) ``log_load`` (already with l) plus ``v``, by the class's risk law."""
+    start, step, values, low, high = _risk_law(pane)
+    grid = start + step * np.arange(values.size)
+    inside = np.interp(log_load, grid, values)
+    return np.where(log_load < grid[0], values[0] + low * (log_load - grid[0]),
+                    np.where(log_load > grid[-1], values[-1] + high * (log_load - grid[-1]), inside)) + v
 
 
 def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
     """E_R[1 - prod_k G_k(R)^N_k] per row (pane), exactly, for loads of shape (panes, phases, B).
 
-    ``booms`` are the N_k; ``log_cdf(v)`` is ln F_R at loads v (any shape). The integrand is a
-    step function of R between the sorted loads, so the expectation is a finite sum.
+    ``booms`` are the N_k; ``log_cdf(v)`` is ln F_R at loads v (any shape); G_k is the empirical
+    CDF of the pane's B loads of phase k. The integrand is a step function of R between the sorted
+    loads, so the expectation is a finite sum. Raising an empirical CDF to the power N biases it
+    low (Jensen): the campaign uses this only for a fixed overpressure, as a lower bound.
     """
     loads = np.asarray(loads, dtype=float)
     panes, phases, b = loads.shape
@@ -157,22 +300,6 @@ def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
     return cdf[:, 0] + np.sum(steps * g[:, :-1], axis=1)
 
 
-def _campaign_loads(scenario, design, campaign, region, pane_index, pressures):
-    """Duration-normalised loads (panes of one class, phases, B), and the phases' boom counts.
-
-    ``pressures``: each phase's overpressures (Pa) over the whole design (:func:`_phase_pressure`).
-    """
-    pane = scenario.panes[pane_index]
-    rows = design["pane_class"] == pane_index
-    dmf = design["dmf"][rows]
-    duration = _durations(scenario, design, pane)[rows]
-    gain = (duration / pane.reference_s) ** (1.0 / pane.duration_exponent)
-    booms = [phase["booms"] for phase in region["phases"]]
-    fatigue = float(sum(booms)) ** (1.0 / pane.duration_exponent) if campaign.get("fatigue", False) else 1.0
-    loads = np.stack([pressure[rows] * dmf * gain * fatigue for pressure in pressures], axis=1)
-    return loads, booms, rows
-
-
 def _durations(scenario, design, pane):
     """Load durations (s) of the design's pane-boom pairs for a class's duration exponent (cached in ``design``)."""
     from boomrisk.study.shards import load_durations
@@ -187,102 +314,130 @@ def _durations(scenario, design, pane):
     return design[key]
 
 
-def _region_probabilities(scenario, design, campaign, region, booms_override=None, bounds=True):
-    """Per pane of the design: P_j (nested), and per class (if ``bounds``) the pooled and independent values."""
-    share, factor = scenario.prestressed["share"], scenario.prestressed["strength_factor"]
-    pressures = [_phase_pressure(scenario, design, phase) for phase in region["phases"]]
-    per_pane = np.zeros(design["pane_class"].size)
-    pooled, independent = {}, {}
-    for k, pane in enumerate(scenario.panes):
-        loads, booms, rows = _campaign_loads(scenario, design, campaign, region, k, pressures)
-        if not rows.any():
-            continue
-        booms = booms_override if booms_override is not None else booms
-        cdf = lambda v, pane=pane: _log_cdf_mixture(v, pane, share, factor)  # noqa: E731
-        per_pane[rows] = pane_campaign_probability(loads, booms, cdf)
-        if not bounds:
-            continue
-        every = loads.transpose(1, 0, 2).reshape(1, loads.shape[1], -1)
-        pooled[pane.name] = float(pane_campaign_probability(every, booms, cdf)[0])
-        per_boom = np.exp(cdf(loads)).mean(axis=(0, 2))
-        independent[pane.name] = float(-np.expm1(np.sum(np.asarray(booms) * np.log1p(-per_boom))))
-    return per_pane, pooled, independent
+def _by_class(scenario, design, values):
+    """Class means of per-pane values, and their mix by the class shares."""
+    classes = design["pane_class"]
+    means = {p.name: float(values[classes == k].mean()) if (classes == k).any() else 0.0
+             for k, p in enumerate(scenario.panes)}
+    return means, sum(p.share * means[p.name] for p in scenario.panes)
 
 
-def _mix(scenario, values_by_class):
-    return sum(p.share * values_by_class.get(p.name, 0.0) for p in scenario.panes)
+def _counts_of(region, scale=None):
+    """Booms per phase of a region, scaled to ``scale`` booms in all (at least one boom)."""
+    counts = np.array([phase["booms"] for phase in region["phases"]], dtype=float)
+    if scale is None:
+        return counts
+    scaled = np.round(counts * scale / counts.sum())
+    if scaled.sum() == 0:
+        scaled[int(np.argmax(counts))] = 1
+    return scaled
 
 
-def _poisson_interval(means, confidence):
-    """Quantiles of a Poisson count whose mean is one of ``means`` at random (mixture CDF)."""
+def _region_table(scenario, design, campaign, region, extra_totals=()):
+    """Per design pane P_j, and P_j at each total number of booms in ``extra_totals`` (phases in proportion).
+
+    The region's own counts are integrated in a call of their own, since the integral's range in
+    ln E is set by the smallest N of a call (one boom needs the widest).
+    """
+    main, smooth = campaign_probabilities(scenario, design, campaign, region, _counts_of(region)[None, :])
+    at = np.empty((main.shape[0], 0))
+    if len(extra_totals):
+        at, _ = campaign_probabilities(scenario, design, campaign, region,
+                                       np.array([_counts_of(region, n) for n in extra_totals]))
+    return main[:, 0], at, smooth
+
+
+def _prediction_interval(panes_by_region, boot_by_region, confidence, seed, draws=50):
+    """Quantiles of the realised count: per bootstrap mean, binomial counts of each region's panes, summed."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(PANE_STREAM, 98)))
+    total = np.zeros((boot_by_region[0].size, draws))
+    for panes, boot in zip(panes_by_region, boot_by_region):
+        n = int(round(panes))
+        total += rng.binomial(n, np.clip(boot, 0.0, 1.0)[:, None], size=(boot.size, draws))
     alpha = (1.0 - confidence) / 2.0
-    means = np.asarray(means, dtype=float)
-    top = int(max(10.0, means.max() + 10.0 * math.sqrt(means.max() + 1.0)))
-
-    def quantile(q):
-        lo, hi = 0, top
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if np.mean(special.pdtr(mid, means)) >= q:
-                hi = mid
-            else:
-                lo = mid + 1
-        return lo
-
-    return quantile(alpha), quantile(1.0 - alpha)
+    low, high = np.quantile(total.ravel(), [alpha, 1.0 - alpha], method="inverted_cdf")
+    return int(low), int(high)
 
 
-def campaign_table(scenario: Scenario, design: NestedDesign | None = None, bounds=True) -> tuple[pd.DataFrame, dict]:
-    """Every campaign's regions: P(break at least once) per class and mix, its bounds, expected broken panes.
+def _campaign_summary(scenario, design, campaign, confidence, resample):
+    """Rows of one campaign's table and its summary entry, on a given design."""
+    rows, panes_by_region, boot_by_region = [], [], []
+    classes = design["pane_class"]
+    expected_total, smooth_all = 0.0, True
+    n_boot = resample.shape[0]
+    boot_total = np.zeros(n_boot)
+    for region in campaign["regions"]:
+        per_pane, _, smooth = _region_table(scenario, design, campaign, region)
+        smooth_all &= smooth
+        by_class, mix = _by_class(scenario, design, per_pane)
+        boot = np.empty(n_boot)
+        for i in range(n_boot):
+            pick = resample[i]
+            sub = {p.name: float(per_pane[pick][classes[pick] == k].mean()) if (classes[pick] == k).any() else 0.0
+                   for k, p in enumerate(scenario.panes)}
+            boot[i] = sum(p.share * sub[p.name] for p in scenario.panes)
+        low, high = np.quantile(boot, [(1 - confidence) / 2, (1 + confidence) / 2])
+        booms = sum(phase["booms"] for phase in region["phases"])
+        for name, p in [("all", mix)] + [(c.name, by_class[c.name]) for c in scenario.panes]:
+            share = 1.0 if name == "all" else next(c.share for c in scenario.panes if c.name == name)
+            rows.append({"campaign": campaign["name"], "region": region["name"], "pane_class": name,
+                         "booms": booms, "panes": region["panes"] * share, "p_break_campaign": p,
+                         "expected_broken": region["panes"] * share * p,
+                         "ci_low": region["panes"] * low if name == "all" else math.nan,
+                         "ci_high": region["panes"] * high if name == "all" else math.nan,
+                         "interval": BOOTSTRAP_METHOD if name == "all" else "",
+                         "estimate": SMOOTH if smooth else LOWER_BOUND})
+        expected_total += region["panes"] * mix
+        boot_total += region["panes"] * boot
+        panes_by_region.append(region["panes"])
+        boot_by_region.append(boot)
+    low, high = np.quantile(boot_total, [(1 - confidence) / 2, (1 + confidence) / 2])
+    pred = _prediction_interval(panes_by_region, boot_by_region, confidence, scenario.seed)
+    summary = {"expected_broken": expected_total, "ci_low": float(low), "ci_high": float(high),
+               "interval": BOOTSTRAP_METHOD, "relative_half_width": float((high - low) / 2 / expected_total)
+               if expected_total > 0 else math.inf,
+               "prediction_low": pred[0], "prediction_high": pred[1], "prediction": PREDICTION_METHOD,
+               "estimate": SMOOTH if smooth_all else LOWER_BOUND, "panes_in_design": int(classes.size),
+               "observed": campaign.get("observed", {})}
+    return rows, summary
 
-    Returns the table (one row per campaign, region and pane class or "all") and a summary
-    dict per campaign: expected broken panes with its bootstrap interval and prediction interval.
+
+def _resample(scenario, m):
+    n_boot = scenario.analysis["campaign_design"]["bootstrap"]
+    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 99)))
+    return rng.integers(0, m, size=(n_boot, m))
+
+
+def campaign_table(scenario: Scenario, design: NestedDesign | None = None) -> tuple[pd.DataFrame, dict]:
+    """Every campaign's regions: P(break at least once) per class and mix, and expected broken panes.
+
+    Returns the table (one row per campaign, region and pane class or "all") and a summary dict
+    per campaign: expected broken panes with its bootstrap confidence interval and the prediction
+    interval of the realised count.
     """
     design = nested_design(scenario) if design is None else design
     confidence = scenario.analysis["confidence"]
-    n_boot = scenario.analysis["campaign_design"]["bootstrap"]
-    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 99)))
-    m = design["pane_class"].size
-    resample = rng.integers(0, m, size=(n_boot, m))
-    classes = design["pane_class"]
+    resample = _resample(scenario, design["pane_class"].size)
     rows, summary = [], {}
     for campaign in scenario.config.get("campaigns", []):
-        expected_total = 0.0
-        boot_total = np.zeros(n_boot)
-        for region in campaign["regions"]:
-            per_pane, pooled, independent = _region_probabilities(scenario, design, campaign, region, bounds=bounds)
-            by_class = {p.name: float(per_pane[classes == k].mean()) if (classes == k).any() else 0.0
-                        for k, p in enumerate(scenario.panes)}
-            mix = _mix(scenario, by_class)
-            boot = np.empty(n_boot)
-            for i in range(n_boot):
-                pick = resample[i]
-                sub = {p.name: float(per_pane[pick][classes[pick] == k].mean()) if (classes[pick] == k).any() else 0.0
-                       for k, p in enumerate(scenario.panes)}
-                boot[i] = _mix(scenario, sub)
-            low, high = np.quantile(boot, [(1 - confidence) / 2, (1 + confidence) / 2])
-            booms = sum(phase["booms"] for phase in region["phases"])
-            for name, p, pool, ind in ([("all", mix, _mix(scenario, pooled), _mix(scenario, independent))] +
-                                       [(c.name, by_class[c.name], pooled.get(c.name, 0.0),
-                                         independent.get(c.name, 0.0)) for c in scenario.panes]):
-                share = 1.0 if name == "all" else next(c.share for c in scenario.panes if c.name == name)
-                rows.append({"campaign": campaign["name"], "region": region["name"], "pane_class": name,
-                             "booms": booms, "panes": region["panes"] * share, "p_break_campaign": p,
-                             "p_pooled": pool, "p_independent": ind,
-                             "expected_broken": region["panes"] * share * p,
-                             "ci_low": region["panes"] * low if name == "all" else math.nan,
-                             "ci_high": region["panes"] * high if name == "all" else math.nan,
-                             "interval": BOOTSTRAP_METHOD if name == "all" else ""})
-            expected_total += region["panes"] * mix
-            boot_total += region["panes"] * boot
-        low, high = np.quantile(boot_total, [(1 - confidence) / 2, (1 + confidence) / 2])
-        pred = _poisson_interval(boot_total, confidence)
-        summary[campaign["name"]] = {"expected_broken": expected_total, "ci_low": float(low), "ci_high": float(high),
-                                     "interval": BOOTSTRAP_METHOD, "prediction_low": pred[0],
-                                     "prediction_high": pred[1], "prediction": PREDICTION_METHOD,
-                                     "fatigue": bool(campaign.get("fatigue", False)),
-                                     "observed": campaign.get("observed", {})}
+        part, summary[campaign["name"]] = _campaign_summary(scenario, design, campaign, confidence, resample)
+        rows += part
     return pd.DataFrame(rows), summary
+
+
+def grown_design(scenario: Scenario) -> NestedDesign:
+    """The nested design, its panes doubled until every campaign's expected count reaches
+    ``analysis.target_relative_error`` (relative half-width of its confidence interval), up to MAX_PANES."""
+    design = nested_design(scenario)
+    target = scenario.analysis.get("target_relative_error")
+    if target is None:
+        return design
+    while design["pane_class"].size < MAX_PANES:
+        _, summary = campaign_table(scenario, design)
+        if all(s["relative_half_width"] <= target for s in summary.values()):
+            break
+        design = nested_design(scenario, panes=2 * design["pane_class"].size)
+    return design
 
 
 def campaign_curve(scenario: Scenario, design: NestedDesign, points=16) -> pd.DataFrame:
@@ -290,21 +445,16 @@ def campaign_curve(scenario: Scenario, design: NestedDesign, points=16) -> pd.Da
     rows = []
     for campaign in scenario.config.get("campaigns", []):
         total = sum(phase["booms"] for region in campaign["regions"] for phase in region["phases"])
-        for n in np.unique(np.round(np.geomspace(1, max(total, 1), points)).astype(int)):
-            expected = 0.0
-            for region in campaign["regions"]:
-                counts = [phase["booms"] for phase in region["phases"]]
-                scale = n / max(total, 1)
-                booms = [int(round(c * scale)) for c in counts]
-                if sum(booms) == 0:
-                    booms[int(np.argmax(counts))] = 1
-                per_pane, _, _ = _region_probabilities(scenario, design, campaign, region, booms_override=booms,
-                                                       bounds=False)
-                classes = design["pane_class"]
-                by_class = {p.name: float(per_pane[classes == k].mean()) if (classes == k).any() else 0.0
-                            for k, p in enumerate(scenario.panes)}
-                expected += region["panes"] * _mix(scenario, by_class)
-            rows.append({"campaign": campaign["name"], "booms": int(n), "expected_broken": expected})
+        totals = np.unique(np.round(np.geomspace(1, max(total, 1), points)).astype(int))
+        expected = np.zeros(totals.size)
+        for region in campaign["regions"]:
+            region_total = sum(phase["booms"] for phase in region["phases"])
+            _, at, _ = _region_table(scenario, design, campaign, region,
+                                     [n * region_total / max(total, 1) for n in totals])
+            for i in range(totals.size):
+                expected[i] += region["panes"] * _by_class(scenario, design, at[:, i])[1]
+        rows += [{"campaign": campaign["name"], "booms": int(n), "expected_broken": float(e)}
+                 for n, e in zip(totals, expected)]
     return pd.DataFrame(rows)
 
 
@@ -318,15 +468,17 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     """Expected broken panes of each campaign as each uncertain assumption moves over a stated range.
 
     The assumptions and ranges: panes per region x0.5 and x2; the overpressure spread (sigma of a
-    log-normal ``s``) -0.1 and +0.1; the pre-stressed share x0.5 and x2 and its strength factor
-    x0.75 and x1.25 (capped at 1); the Weibull shape 5 and 9 (7 is the GFPM's m; NCSEA's COV
-    0.22 is about 5.2); the load duration: the static-fatigue-equivalent duration of the response
-    instead of the positive phase (or the reverse). One nested design serves every variant, since
-    none changes a pane's or a boom's inputs (the spread re-draws p from the same uniforms).
+    log-normal ``s``) -0.1 and +0.1; the weakened share x0.5 and x2 and its strength factor x0.75
+    and x1.25 (capped at 1); the strength shape: the GFPM's m 5 and 9 with k refitted so that each
+    class's load resistance is kept (a Weibull class's shape 5 and 9); the facade factor fixed at
+    0.5 (walls facing away) and 2 (facing the boom); the dynamic-stress factor off (or on); the load
+    duration: the static-fatigue-equivalent duration of the response instead of the positive phase
+    (or the reverse). One nested design serves every variant, since none changes a pane's or a
+    boom's inputs.
     """
     base_config = {k: v for k, v in scenario.config.items()}
     design = nested_design(scenario) if design is None else design  # one design serves every variant
-    baseline, _ = campaign_table(scenario, design, bounds=False)
+    baseline, _ = campaign_table(scenario, design)
     base = baseline[baseline["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
     variants = []
 
@@ -351,22 +503,35 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
                 for spec in specs:
                     spec["s"] = max(0.01, spec["s"] + delta)
             variants.append(("overpressure spread (sigma_ln)", f"{delta:+.1f}", change))
-    if "prestressed" in scenario.config["glass"]:
+    if "weakened" in scenario.config["glass"]:
         for factor in (0.5, 2.0):
             def change(c, factor=factor):
-                c["glass"]["prestressed"]["share"] = min(1.0, c["glass"]["prestressed"]["share"] * factor)
-            variants.append(("pre-stressed share", f"x{factor:g}", change))
+                c["glass"]["weakened"]["share"] = min(1.0, c["glass"]["weakened"]["share"] * factor)
+            variants.append(("weakened share", f"x{factor:g}", change))
         for factor in (0.75, 1.25):
             def change(c, factor=factor):
-                p = c["glass"]["prestressed"]
+                p = c["glass"]["weakened"]
                 p["strength_factor"] = min(1.0, p["strength_factor"] * factor)
-            variants.append(("pre-stressed strength factor", f"x{factor:g}", change))
-    for shape in (5.0, 9.0):
+            variants.append(("weakened strength factor", f"x{factor:g}", change))
+    for shape in (5, 9):
         def change(c, shape=shape):
             for pane in c["glass"]["panes"]:
-                if pane["strength"]["model"] in ("weibull", "plate"):
-                    pane["strength"]["shape"] = shape
-        variants.append(("Weibull shape", f"{shape:g}", change))
+                strength = pane.setdefault("strength", {"model": "gfpm"})
+                if strength["model"] == "gfpm":
+                    strength["exponent"] = shape
+                else:
+                    strength["shape"] = float(shape)
+        variants.append(("strength shape (GFPM m, k refitted at LR)", f"{shape:g}", change))
+    for value in (0.5, 2.0):
+        def change(c, value=value):
+            for campaign in c.get("campaigns", []):
+                for region in campaign["regions"]:
+                    region["facade_factor"] = {"value": value}
+        variants.append(("facade factor", f"{value:g}", change))
+    if any(p.model == "gfpm" for p in scenario.panes):
+        on = scenario.config["glass"]["dynamic_stress"]
+        variants.append(("dynamic-stress factor", "off" if on else "on",
+                         lambda c: c["glass"].__setitem__("dynamic_stress", not on)))
     alternative = "equivalent" if scenario.config["glass"]["load_duration"] != "equivalent" else "positive_phase"
     if alternative != "equivalent" or scenario.parameters["window.damping"].attainable()[0] >= 1e-3:
         variants.append(("load duration", alternative,
@@ -374,7 +539,7 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     rows = []
     for assumption, value, change in variants:
         variant = validate_config(_variant(base_config, change), scenario.source)
-        table, _ = campaign_table(variant, design, bounds=False)
+        table, _ = campaign_table(variant, design)
         moved = table[table["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
         for name in base.index:
             rows.append({"campaign": name, "assumption": assumption, "value": value,
@@ -391,7 +556,7 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
     from boomrisk.io import write_json, write_parquet
     from boomrisk.study.shards import provenance
 
-    design = nested_design(scenario)
+    design = grown_design(scenario)
     table, summary = campaign_table(scenario, design)
     oat = [c for c in scenario.config["campaigns"] if c.get("one_at_a_time", False)]
     tables = {"campaign": table, "campaign_curve": campaign_curve(scenario, design),
@@ -403,8 +568,10 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
                       f"{tables_dir}/{name}.parquet", meta)
     sizes = scenario.analysis["campaign_design"]
     entries = {"campaigns": summary,
-               "campaign_design": {"panes": sizes["panes"], "booms_per_pane": sizes["booms"],
-                                   "bootstrap": sizes["bootstrap"], "strength": "integrated exactly over R per pane"},
+               "campaign_design": {"panes": int(design["pane_class"].size), "panes_requested": sizes["panes"],
+                                   "panes_cap": MAX_PANES, "booms_per_pane": sizes["booms"],
+                                   "bootstrap": sizes["bootstrap"],
+                                   "strength": "flaw state per pane integrated by quadrature in ln E; " + SMOOTH},
                "provenance": meta}
     write_json(entries, summary_path)
     return entries, tables

@@ -123,7 +123,7 @@ def _replicate_update(estimate, interval, replicates, min_effective):
     estimate["flagged"] = bool(estimate["effective_n"] / replicates < min_effective)
 
 
-def fragility_table(data, panes, prestressed, overpressure, analysis, replicates=1, per_sample=False):
+def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1, per_sample=False):
     """Both fragility curves per pane class and for the mix, with intervals, over :func:`fragility_grid`.
 
     ``data`` holds per-sample ``dmf``, ``load_duration_s`` and ``pane_class`` (index), in sample
@@ -142,31 +142,42 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
     of breaking with the overpressure integrated out at the scenario's median (float32; the
     weights of :func:`failure_shift`).
     """
-    from boomrisk.study._binning import fragility_moments, fragility_terms
     from boomrisk.physics.quadrature import strength_integral
+    from boomrisk.study._binning import fragility_moments, fragility_terms
 
-    share, factor = prestressed["share"], prestressed["strength_factor"]
+    share, factor = weakened["share"], weakened["strength_factor"]
     confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
     pressure, to_pa = overpressure
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
     grid_psf = fragility_grid(analysis, median_pa / PSF)
     group = data["pane_class"]
     classes = [(p.model == "weibull", p.shape) for p in panes]
+    gfpm = [k for k, p in enumerate(panes) if p.model == "gfpm"]
     integrals = {}
-    for c in classes:  # one table per strength model and shape
-        if c not in integrals:
+    for k, c in enumerate(classes):  # one table per strength model and shape (user models)
+        if c not in integrals and k not in gfpm:
             integrals[c] = strength_integral(c[0], c[1], pressure, to_pa)
-    tables = [integrals[c] for c in classes]
-    quadrature_error = max(table.error for table in tables)
+    tables = [integrals.get(c) for c in classes]
     scale = data.get("pressure_scale")  # a flight: each sample's nominal overpressure over their median
-    terms = fragility_terms(data["dmf"], data["load_duration_s"], 1.0 if scale is None else scale, group, panes)
-    fixed_terms = terms if scale is None else fragility_terms(data["dmf"], data["load_duration_s"],
-                                                              (scale > 0).astype(float), group, panes)
+    risk = _GfpmSamples(data, panes, gfpm, scale, share, factor, pressure, to_pa, grid_psf * PSF, median_pa)
+    quadrature_error = max([t.error for t in tables if t is not None] + risk.errors)
+    user = len(gfpm) < len(panes)
+    if user:
+        terms = fragility_terms(data["dmf"], data["load_duration_s"], 1.0 if scale is None else scale, group, panes)
+        fixed_terms = terms if scale is None else fragility_terms(data["dmf"], data["load_duration_s"],
+                                                                  (scale > 0).astype(float), group, panes)
     rows = []
     for curve in ("fixed", "nominal"):
         for x in grid_psf:
-            moments = fragility_moments(terms if curve == "nominal" else fixed_terms, group, classes, x * PSF, share,
-                                        factor, tables if curve == "nominal" else None, replicates)
+            if user:  # the compiled pass over the user models' classes (a GFPM class's cells are replaced below)
+                filler = next(t for t in tables if t is not None)
+                user_tables = [filler if t is None else t for t in tables] if curve == "nominal" else None
+                moments = fragility_moments(terms if curve == "nominal" else fixed_terms, group, classes, x * PSF,
+                                            share, factor, user_tables, replicates)
+            else:
+                moments = np.zeros((replicates, len(panes), 3))
+            for k in gfpm:
+                moments[:, k] = risk.moments(k, x * PSF, curve == "nominal", replicates)
             cells = [("all", moments.reshape(replicates, -1, 3))] + [(p.name, moments[:, k]) for k, p in
                                                                     enumerate(panes)]
             for name, m in cells:
@@ -183,16 +194,87 @@ def fragility_table(data, panes, prestressed, overpressure, analysis, replicates
                              "quadrature_error": quadrature_error if curve == "nominal" else 0.0})
     if not per_sample:
         return pd.DataFrame(rows)
-    return pd.DataFrame(rows), _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor)
+    out = np.empty(group.size, dtype=np.float32)
+    if user:
+        out[:] = _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor)
+    for k in gfpm:
+        rows_k = group == k
+        out[rows_k] = risk.values(k, median_pa, True)
+    return pd.DataFrame(rows), out
+
+
+class _GfpmSamples:
+    """The GFPM classes' per-sample variables of the fragility integrand: s offset ln L1 and v (breakage.md 2.2).
+
+    ln B = Lambda(ln x + ln L1) + v, L1 = DMF (times a flight's nominal-overpressure scale),
+    v = (m / 16) ln(t / 60 s); the weakened share adds -m ln c to v. With the overpressure integrated
+    out, G(ln x_m + ln L1, v) is read from a :class:`boomrisk.physics.quadrature.RiskIntegral` per class.
+    """
+
+    def __init__(self, data, panes, classes, scale, share, factor, pressure, to_pa, grid_pa, median_pa):
+        from boomrisk.physics.quadrature import risk_integral
+
+        self.panes, self.share, self.group = panes, share, data["pane_class"]
+        self.offset, self.fixed_offset, self.v, self.tables, self.errors = {}, {}, {}, {}, []
+        for k in classes:
+            rows = self.group == k
+            law = panes[k].law
+            dmf = np.asarray(data["dmf"], dtype=float)[rows]
+            nominal = 1.0 if scale is None else np.asarray(scale, dtype=float)[rows]
+            with np.errstate(divide="ignore"):
+                self.offset[k] = np.log(dmf * nominal)
+                self.fixed_offset[k] = np.log(dmf * (1.0 if scale is None else (nominal > 0)))
+            self.v[k] = law.duration_coefficient * np.log(np.asarray(data["load_duration_s"], dtype=float)[rows] / 60.0)
+            shift = -law.exponent * math.log(factor) if share > 0 else 0.0
+            finite = self.offset[k][np.isfinite(self.offset[k])]
+            if finite.size == 0:
+                finite = np.zeros(1)
+            s_range = (math.log(min(grid_pa.min(), median_pa)) + finite.min(),
+                       math.log(max(grid_pa.max(), median_pa)) + finite.max())
+            v_range = (self.v[k].min() if self.v[k].size else 0.0, (self.v[k].max() if self.v[k].size else 0.0) + shift)
+            self.shift = {**getattr(self, "shift", {}), k: shift}
+            self.tables[k] = risk_integral(law, pressure, to_pa, s_range, v_range)
+            self.errors.append(self.tables[k].error)
+
+    def values(self, k, x_pa, integrated):
+        """P(break | sample) of class k's samples at overpressure (or median) x: the mixture over the weakened share."""
+        share, law = self.share, self.panes[k].law
+        if integrated:
+            s = math.log(x_pa) + self.offset[k]
+            normal = self.tables[k].read(s, self.v[k])
+            weak = self.tables[k].read(s, self.v[k] + self.shift[k]) if share > 0 else 0.0
+        else:
+            x = math.log(x_pa) + self.fixed_offset[k]
+            with np.errstate(invalid="ignore"):
+                log_b = np.where(np.isfinite(x), law.log_risk_60(np.nan_to_num(x, neginf=0.0)) + self.v[k], -np.inf)
+            normal = -np.expm1(-np.exp(np.minimum(log_b, 700.0)))
+            weak = -np.expm1(-np.exp(np.minimum(log_b + self.shift[k], 700.0))) if share > 0 else 0.0
+        return (1.0 - share) * normal + share * weak
+
+    def moments(self, k, x_pa, integrated, replicates):
+        """(count, mean, sum of squared deviations) of :meth:`values` per replicate, shape (replicates, 3)."""
+        values = self.values(k, x_pa, integrated)
+        rows = np.flatnonzero(self.group == k)
+        size = max(1, self.group.size // replicates)
+        out = np.zeros((replicates, 3))
+        which = np.minimum(rows // size, replicates - 1)
+        for r in range(replicates):
+            part = values[which == r]
+            if part.size:
+                mean = float(np.mean(part))
+                out[r] = part.size, mean, float(np.sum((part - mean) ** 2))
+        return out
 
 
 def _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor):
-    """(1 - f) G(L1) + f G_weak(L1) per sample at the median overpressure (boomrisk.physics.quadrature)."""
+    """(1 - f) G(L1) + f G_weak(L1) per sample at the median overpressure (user models; boomrisk.physics.quadrature)."""
     from boomrisk.physics.quadrature import integrated_break_probability
 
-    out = np.empty(terms.size, dtype=np.float32)
+    out = np.zeros(terms.size, dtype=np.float32)
     log_x = math.log(median_pa)
     for k, (pane, table) in enumerate(zip(panes, tables)):
+        if table is None:  # a GFPM class (fragility_table fills it)
+            continue
         rows = group == k
         normal = integrated_break_probability(terms[rows], table, log_x)
         if share > 0:

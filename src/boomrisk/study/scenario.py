@@ -65,6 +65,8 @@ PARAMETER_DOMAINS = {
     "flight.carpet_position": (-1.0, 1.0, False, False),
     "flight.duration_scatter": (0.0, np.inf, True, False),
     "flight.overpressure_scatter": (0.0, np.inf, True, False),
+    # A campaign region's facade factor (boomrisk.study.campaign): per pane, not a column of the study.
+    "region.facade_factor": (0.0, 3.0, True, False),
 }
 
 #: Parameters of the breakage design (a second design with its own seed tag and the same sample
@@ -282,9 +284,9 @@ class Scenario:
         return self.parameters["boom.overpressure_psf"], PSF
 
     @property
-    def prestressed(self) -> dict:
-        """``glass.prestressed`` ({share, strength_factor}), or no pre-stressed panes."""
-        return self.config["glass"].get("prestressed", {"share": 0.0, "strength_factor": 1.0})
+    def weakened(self) -> dict:
+        """``glass.weakened`` ({share, strength_factor}: panes damaged beyond weathering), or none."""
+        return self.config["glass"].get("weakened", {"share": 0.0, "strength_factor": 1.0})
 
     @property
     def flight(self) -> bool:
@@ -459,6 +461,15 @@ def _describe_value(value) -> str:
     return repr(value) if not isinstance(value, (dict, list)) else type(value).__name__
 
 
+#: Keys that scenarios no longer take, and what to write instead.
+RETIRED_KEYS = {
+    "prestressed": "renamed to 'weakened' (to a glazier 'pre-stressed' means toughened, i.e. stronger): write "
+                   "weakened: {share: ..., strength_factor: ...}",
+    "fatigue": "removed: static fatigue across a campaign's booms is not modelled (a campaign breaks a pane at the "
+               "largest load it sees; cumulative fatigue would add about x1.0-1.6 to the count); delete the key",
+}
+
+
 def _schema_message(error, schema) -> str:
     if error.validator == "oneOf" and error.context:  # e.g. shards: an integer or auto; explain the first
         return _schema_message(sorted(error.context, key=lambda e: e.schema_path)[0], schema)
@@ -484,6 +495,9 @@ def _schema_message(error, schema) -> str:
     if error.validator == "additionalProperties":
         known = _known_keys(schema, path)
         extra = sorted(set(value) - set(known)) if isinstance(value, dict) else []
+        retired = [k for k in extra if k in RETIRED_KEYS]
+        if retired:
+            return f"{where + '.' if path else ''}{retired[0]}: {RETIRED_KEYS[retired[0]]}"
         if extra:
             hint = difflib.get_close_matches(str(extra[0]), known, n=1)
             prefix = f"{where}." if path else ""
@@ -734,10 +748,10 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
     panes = []
     for k, spec in enumerate(glass_section["panes"]):
         try:
-            panes.append(pane_class(spec))
+            panes.append(pane_class(spec, dynamic_stress=glass_section.get("dynamic_stress", True)))
         except ValueError as exc:
             raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {exc}") from None
-    config["glass"] = {"load_duration": "positive_phase", **glass_section}
+    config["glass"] = {"load_duration": "positive_phase", "dynamic_stress": True, **glass_section}
     config["analysis"] = {**{k: copy.deepcopy(v) for k, v in BREAKAGE_ANALYSIS.items()}, **config["analysis"]}
     analysis = config["analysis"]
     analysis["fragility"] = {**BREAKAGE_ANALYSIS["fragility"], **analysis["fragility"]}
@@ -758,7 +772,23 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
     if len(set(names)) != len(names):
         raise ScenarioError(f"{source}: campaigns: two campaigns have the same name")
     for c, campaign in enumerate(config.get("campaigns", [])):
+        regions = [region["name"] for region in campaign["regions"]]
+        if len(set(regions)) != len(regions):
+            raise ScenarioError(f"{source}: campaigns.{c}.regions: two regions have the same name")
         for r, region in enumerate(campaign["regions"]):
+            if "facade_factor" in region:
+                try:
+                    _parameter("region.facade_factor", region["facade_factor"])
+                except ScenarioError as exc:
+                    raise ScenarioError(f"{source}: campaigns.{c}.regions.{r}.{str(exc).removeprefix('region.')}") \
+                        from None
+            base = config.get("boom", {}).get(pressures[0].split(".")[1]) if pressures else None
+            spread = [isinstance(spec, dict) and "dist" in spec for spec in
+                      (next((phase[key] for key in ("overpressure_pa", "overpressure_psf") if key in phase), base)
+                       for phase in region["phases"])]
+            if any(spread) != all(spread):
+                raise ScenarioError(f"{source}: campaigns.{c}.regions.{r}.phases: give every phase a distributed "
+                                    f"overpressure or none (a mix of fixed and distributed phases is not integrated)")
             for k, phase in enumerate(region["phases"]):
                 where = f"campaigns.{c}.regions.{r}.phases.{k}"
                 given = [key for key in ("overpressure_scale", "overpressure_pa", "overpressure_psf") if key in phase]

@@ -135,7 +135,7 @@ def result_schema(mode: str, scenario: Scenario | None = None) -> pa.Schema:
             _field("load_pa", pa.float64(), "load on the pane L = p * dmf [Pa]"),
             _field("load_duration_s", pa.float64(), "load duration t of the strength's duration scaling [s]"),
             _field("p_break_normal", pa.float64(), "F_R(L): break probability of a normal pane [-]"),
-            _field("p_break_prestressed", pa.float64(), "F_R(L / c): break probability of a pre-stressed pane [-]"),
+            _field("p_break_weakened", pa.float64(), "F_R,weak(L): break probability of a weakened pane [-]"),
             _field("p_break", pa.float64(), "(1 - f) F_R(L) + f F_R(L / c): this boom breaks this pane [-]"),
             _field("log_p_break", pa.float64(), "ln p_break (exact below the smallest double) [-]"),
             _field("broken", pa.bool_(), "U < p_break, U from the breakage design"),
@@ -158,6 +158,8 @@ def provenance(scenario: Scenario) -> dict:
         "design_version": scenario.design_version,
         "replicates": scenario.replicates,
         "mode": scenario.mode,
+        **({"gfpm_tables": {p.name: p.law.provenance() for p in scenario.panes if p.model == "gfpm"}}
+           if any(p.model == "gfpm" for p in scenario.panes) else {}),
     }
 
 
@@ -241,12 +243,12 @@ def breakage_columns(scenario: Scenario, columns: dict) -> dict:
     load = columns["overpressure_pa"] * columns["dmf"]
     exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
     duration = load_durations(scenario.config["glass"]["load_duration"], columns, exponent)
-    prestressed = scenario.prestressed
+    weakened = scenario.weakened
     log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], scenario.panes,
-                                                   prestressed["share"], prestressed["strength_factor"])
-    p_break = (1.0 - prestressed["share"]) * normal + prestressed["share"] * weak
+                                                   weakened["share"], weakened["strength_factor"])
+    p_break = (1.0 - weakened["share"]) * normal + weakened["share"] * weak
     return {"load_pa": load, "load_duration_s": duration, "p_break_normal": normal,
-            "p_break_prestressed": weak, "p_break": p_break, "log_p_break": log_p,
+            "p_break_weakened": weak, "p_break": p_break, "log_p_break": log_p,
             "broken": columns["broken_uniform"] < p_break}
 
 

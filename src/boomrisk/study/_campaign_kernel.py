@@ -1,0 +1,155 @@
+"""Compiled kernel of the campaign integral (:mod:`boomrisk.study.campaign`): per pane, P(break at least once).
+
+For a pane whose strength is fixed (its flaw state E ~ Exp(1): it breaks at the first boom whose
+risk B exceeds E), the booms of phase k each have, at risk level r = e^s, the probability
+G_k(s) = (1 / B) sum_b F_p,k(exp(x_b(s))) of staying below it, x_b(s) = Lambda^-1(s - v_b) - l_b the
+log overpressure at which boom b's risk reaches r (ln B_b(p) = Lambda(ln p + l_b) + v_b). Then
+
+    P = E_E[1 - prod_k G_k(E)^N_k] = integral of (1 - exp(sum_k N_k ln G_k(s))) exp(s - e^s) ds,
+
+by the trapezoid rule in s on a grid of step ``STEP`` walked down from the pane's typical boom
+until prod_k G_k^N_k < e^-28 (below it the integrand is 1 to 1e-12, and the rest of the
+integral, 1 - exp(-e^s), is added exactly) and up until the remaining integral, at most
+sum_k N_k (1 - G_k(s)) e^(-e^s), is below 1e-9 of the part below. The overpressure CDF F_p is read from tables of ln F and ln S (its
+survival function) in ln p, so that 1 - G is exact where G is near 1 (the N-th power needs it).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from boomrisk.physics.breakage import table_log_risk
+
+#: Step of the trapezoid rule in s = ln r (steps 0.05 to 0.3 agree to 2e-7 on OKC's panes: the integrand is smooth).
+STEP = 0.25
+#: Most grid points a pane's integral may take (either side of its start).
+MAX_POINTS = 1500
+_LOG_TINY = -28.0
+
+
+@njit(cache=True, inline="always")
+def _inverse(y, y0, dy, ny, x_of_y, slope_low, slope_high):
+    """Lambda^-1(y) from its table on a uniform grid of y (linear tails with the end slopes)."""
+    pos = (y - y0) / dy
+    last = int(ny) - 1
+    if pos <= 0.0:
+        return x_of_y[0] + (y - y0) / slope_low
+    if pos >= last:
+        return x_of_y[last] + (y - y0 - last * dy) / slope_high
+    i = int(pos)
+    f = pos - i
+    return x_of_y[i] * (1.0 - f) + x_of_y[i + 1] * f
+
+
+@njit(cache=True, inline="always")
+def _read(x, x0, dx, n, table):
+    """Linear interpolation of a uniform table, -inf outside it."""
+    pos = (x - x0) / dx
+    if pos < 0.0 or pos > n - 1:
+        return -np.inf
+    i = min(int(pos), int(n) - 2)
+    f = pos - i
+    return table[i] * (1.0 - f) + table[i + 1] * f
+
+
+@njit(cache=True, inline="always")
+def _log_g(s, j, k, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf, log_median,
+           shift_l, shift_v):
+    """(ln G_k(s), 1 - G_k(s)) of pane j, phase k: the mean over its booms of F_p at each boom's threshold.
+
+    Each boom adds F (below the median, where F is the small one) or 1 - S (above it), so that both
+    G and 1 - G keep their relative precision."""
+    booms = offset.shape[1]
+    total_f, total_s = 0.0, 0.0
+    hi_edge = p0[k] + (np_[k] - 1) * dp[k]
+    for b in range(booms):
+        x = _inverse(s - v[j, b] - shift_v, y0, dy, ny, x_of_y, slope_low, slope_high) - offset[j, b] - shift_l
+        if x <= p0[k]:
+            total_s += 1.0
+        elif x >= hi_edge:
+            total_f += 1.0
+        elif x <= log_median[k]:
+            f = math.exp(_read(x, p0[k], dp[k], np_[k], log_cdf[k]))
+            total_f += f
+            total_s += 1.0 - f
+        else:
+            h = math.exp(_read(x, p0[k], dp[k], np_[k], log_sf[k]))
+            total_s += h
+            total_f += 1.0 - h
+    g, h = total_f / booms, total_s / booms
+    if g > 0.5:
+        log_g = math.log1p(-h)
+    else:
+        log_g = math.log(g) if g > 0.0 else -1e300
+    return log_g, h
+
+
+@njit(cache=True, parallel=True)
+def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
+                           np_, log_cdf, log_sf, log_median, shift_l, shift_v, counts, out):
+    """P per pane (rows of ``offset``/``v``: panes x booms) for every row of ``counts`` (vectors x phases).
+
+    ``start, step, size, values``: Lambda on a uniform grid of ln q (class 0 of a RiskTables-like
+    layout); ``y0, dy, ny, x_of_y``: its inverse on a uniform grid of y; ``p0, dp, np_, log_cdf,
+    log_sf``: each phase's overpressure tables in ln p (Pa), ``log_median`` its median.
+    """
+    panes = offset.shape[0]
+    phases = counts.shape[1]
+    vectors = counts.shape[0]
+    low_slopes, high_slopes = np.full(1, slope_low), np.full(1, slope_high)
+    for j in prange(panes):
+        # the start: the pane's median boom at the first phase's median overpressure
+        centre = np.empty(offset.shape[1])
+        for b in range(offset.shape[1]):
+            centre[b] = table_log_risk(log_median[0] + offset[j, b] + shift_l, 0, start, step, size, low_slopes,
+                                       high_slopes, values) + v[j, b] + shift_v
+        s_start = STEP * math.floor(np.median(centre) / STEP)
+        log_gs = np.empty((2 * MAX_POINTS + 1, phases))
+        # downwards until prod_k G_k^N_k < e^-28 for every vector (the integrand is 1 below, to 1e-12)
+        i = MAX_POINTS
+        while True:
+            s = s_start + (i - MAX_POINTS) * STEP
+            for k in range(phases):
+                log_gs[i, k], _ = _log_g(s, j, k, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
+                                         np_, log_cdf, log_sf, log_median, shift_l, shift_v)
+            top = -np.inf
+            for q in range(vectors):
+                total = 0.0
+                for k in range(phases):
+                    if counts[q, k] > 0:
+                        total += counts[q, k] * log_gs[i, k]
+                top = max(top, total)
+            if top < _LOG_TINY or i == 0 or s < -700.0:
+                break
+            i -= 1
+        lo_index = i
+        s_lo = s_start + (lo_index - MAX_POINTS) * STEP
+        below = -math.expm1(-math.exp(s_lo))
+        # upwards until the rest, at most sum_k N_k (1 - G_k) e^(-e^s), is below 1e-9 of the part below
+        i = MAX_POINTS + 1
+        while i < 2 * MAX_POINTS + 1:
+            s = s_start + (i - MAX_POINTS) * STEP
+            worst = 0.0
+            for k in range(phases):
+                log_gs[i, k], h = _log_g(s, j, k, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
+                                         np_, log_cdf, log_sf, log_median, shift_l, shift_v)
+                for q in range(vectors):
+                    worst = max(worst, counts[q, k] * h)
+            if phases * worst * math.exp(-math.exp(min(s, 700.0))) < 1e-9 * below or s > 6.0:
+                break
+            i += 1
+        hi_index = min(i, 2 * MAX_POINTS)
+        for q in range(vectors):
+            acc = 0.0
+            for i in range(lo_index, hi_index + 1):
+                s = s_start + (i - MAX_POINTS) * STEP
+                total = 0.0
+                for k in range(phases):
+                    if counts[q, k] > 0:
+                        total += counts[q, k] * log_gs[i, k]
+                weight = 0.5 if (i == lo_index or i == hi_index) else 1.0
+                acc += weight * (-math.expm1(max(total, -745.0))) * math.exp(s - math.exp(min(s, 700.0)))
+            out[j, q] = below + STEP * acc

@@ -1,0 +1,151 @@
+"""Campaigns without the cut-off bias: the campaign integral against closed forms and brute force.
+
+The estimator (boomrisk.study.campaign) integrates the overpressure inside each boom's load
+distribution and the pane's flaw state E ~ Exp(1) by quadrature. Checked against: a closed form
+where every boom is alike but for its overpressure (a one-dimensional integral done here with
+scipy.integrate.quad), and a brute force on the same panes, each under N fully sampled booms
+(N larger than the B booms the estimator resamples), in which a pane breaks iff its largest
+risk exceeds its flaw state: P_j = 1 - exp(-max_b B_jb). Tolerances: 1e-5 on the closed form
+(the kernel's p tables and rule; measured 2e-6), two combined standard errors on the paired brute force.
+"""
+
+import copy
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate, special, stats
+
+from boomrisk import dmf
+from boomrisk.physics.glass import PSF
+from boomrisk.study import campaign as cp
+from boomrisk.study.scenario import ScenarioError, validate_config
+
+from conftest import write_yaml
+
+
+BOOM = {"s": {"dist": "uniform", "loc": 1.6, "scale": 0.6}, "r": {"dist": "uniform", "loc": 0.0, "scale": 0.1},
+        "u": {"dist": "uniform", "loc": 0.05, "scale": 0.15, "probability": 0.3}, "h": {"value": 0.5},
+        "positive_duration_s": {"dist": "lognorm", "s": 0.1, "scale": 0.15},
+        "overpressure_psf": {"dist": "lognorm", "s": 0.3, "scale": 1.5}}
+
+
+def _scenario(example_config, panes, booms, n_booms, weakened=None):
+    config = copy.deepcopy(example_config)
+    config.update(name="campaign-test", samples=1024, design="sobol")
+    config["boom"] = copy.deepcopy(BOOM)
+    config["glass"] = {"panes": [{"name": "p", "share": 1.0, "width_m": 1.2, "height_m": 0.9, "thickness_mm": 4,
+                                  "type": "annealed"}]}
+    if weakened:
+        config["glass"]["weakened"] = weakened
+    config["campaigns"] = [{"name": "c", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": n_booms}]}]}]
+    config["analysis"] = {"campaign_design": {"panes": panes, "booms": booms, "bootstrap": 100}}
+    return validate_config(config)
+
+
+def test_closed_form_when_only_the_overpressure_varies(example_config):
+    # Every boom alike (constant signature, duration, window) on a Weibull class: B(p) = (p L1 g / q0)^beta, and
+    # P = int_0^inf [1 - Phi((ln p(E) - mu) / sigma)^N] e^-E dE with p(E) = q0 E^(1/beta) / (L1 g).
+    constants = {k: {"value": v} for k, v in dict(s=2.0, r=0.05, u=0.1, h=0.5, amp=1.0,
+                                                      positive_duration_s=0.1).items()}
+    config = copy.deepcopy(example_config)
+    config["boom"] = {**constants, "overpressure_psf": {"dist": "lognorm", "s": 0.3, "scale": 1.5}}
+    config["window"] = {"damping": {"value": 0.02}, "frequency_hz": {"value": 12.0}}
+    config.update(name="cf", samples=1024, design="sobol")
+    config["glass"] = {"panes": [{"name": "w", "share": 1.0, "width_m": 1.2, "height_m": 0.9, "thickness_mm": 4,
+                                  "type": "annealed",
+                                  "strength": {"model": "weibull", "load_resistance_pa": 2000.0, "shape": 7.0}}]}
+    config["campaigns"] = [{"name": "c", "regions": [{"name": "r", "panes": 1, "phases": [{"booms": 1}]}]}]
+    config["analysis"] = {"campaign_design": {"panes": 4, "booms": 4, "bootstrap": 10}}
+    scenario = validate_config(config)
+    design = cp.nested_design(scenario)
+    pane = scenario.panes[0]
+    load_per_pa = design["dmf"][0, 0] * (0.1 / pane.reference_s) ** (1 / pane.duration_exponent)
+    mu, sigma = math.log(1.5 * PSF), 0.3
+    campaign, region = scenario.config["campaigns"][0], scenario.config["campaigns"][0]["regions"][0]
+    for n in (1, 7, 730, 5000):
+        def integrand(t):  # E = e^t
+            log_p = math.log(pane.scale_pa) + t / pane.shape - math.log(load_per_pa)
+            return -math.expm1(n * special.log_ndtr((log_p - mu) / sigma)) * math.exp(t - math.exp(t))
+        exact = integrate.quad(integrand, -200, 5, points=[math.log(1e-9), -10, 0], limit=400, epsabs=0,
+                               epsrel=1e-10)[0]
+        got, smooth = cp.campaign_probabilities(scenario, design, campaign, region, np.array([[n]]))
+        assert smooth and np.allclose(got[:, 0], exact, rtol=1e-5, atol=0), (n, got[:, 0], exact)
+
+
+def _brute_force(scenario, design, n_booms, seed):
+    """Per pane of the design: N fresh booms drawn here, P_j = 1 - exp(-max_b B_jb), mixed over the weakened state."""
+    rng = np.random.default_rng(seed)
+    m = design["pane_class"].size
+    params = scenario.parameters
+    def draw(field, size):
+        return params[field].ppf(rng.random(size))
+    s = draw("boom.s", (m, n_booms))
+    r = draw("boom.r", (m, n_booms))
+    u = np.where(rng.random((m, n_booms)) < params["boom.u"].probability, draw("boom.u", (m, n_booms)), 0.0)
+    tau = draw("boom.positive_duration_s", (m, n_booms))
+    p = stats.lognorm(0.3, scale=1.5 * PSF).ppf(rng.random((m, n_booms)))
+    nu = (design["frequency_hz"] * np.sqrt(1 - design["damping"] ** 2))[:, None] * tau
+    total = dmf(nu, s=s, r=r, u=u, h=0.5, damping=np.broadcast_to(design["damping"][:, None], nu.shape)).total
+    law = scenario.panes[0].law
+    log_b = law.log_risk(p * total, tau)
+    top = log_b.max(axis=1)
+    share, c = scenario.weakened["share"], scenario.weakened["strength_factor"]
+    sound = -np.expm1(-np.exp(top))
+    weak = -np.expm1(-np.exp(top - law.exponent * math.log(c)))
+    return (1 - share) * sound + share * weak
+
+
+@pytest.mark.parametrize("weakened", [None, {"share": 0.05, "strength_factor": 0.4}])
+def test_paired_brute_force_with_more_booms_than_sampled(example_config, weakened):
+    n_booms, booms = 730, 64
+    scenario = _scenario(example_config, panes=1024, booms=booms, n_booms=n_booms, weakened=weakened)
+    design = cp.nested_design(scenario)
+    campaign, region = scenario.config["campaigns"][0], scenario.config["campaigns"][0]["regions"][0]
+    estimate, smooth = cp.campaign_probabilities(scenario, design, campaign, region, np.array([[n_booms]]))
+    brute = _brute_force(scenario, design, n_booms, seed=11)
+    difference = estimate[:, 0] - brute
+    se = difference.std(ddof=1) / math.sqrt(difference.size)
+    assert smooth and abs(difference.mean()) < 2 * se + 1e-3 * brute.mean(), (estimate.mean(), brute.mean(), se)
+    _, summary = cp.campaign_table(scenario, design)
+    c = summary["c"]
+    brute_count = 1000 * brute.mean()
+    half = 1.96 * 1000 * brute.std(ddof=1) / math.sqrt(brute.size)
+    assert c["ci_low"] - half <= brute_count <= c["ci_high"] + half
+
+
+def test_prediction_interval_respects_the_pane_count(example_config):
+    scenario = _scenario(example_config, panes=64, booms=16, n_booms=10)
+    config = copy.deepcopy(scenario.config)
+    config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.1, "scale": 400.0}  # every pane breaks
+    sure = validate_config(config)
+    _, summary = cp.campaign_table(sure)
+    c = summary["c"]
+    assert c["expected_broken"] == pytest.approx(1000, rel=1e-9)
+    assert 938 <= c["prediction_low"] <= c["prediction_high"] <= 1000
+
+
+@pytest.mark.parametrize("change,message", [
+    (lambda c: c["glass"].__setitem__("prestressed", {"share": 0.01, "strength_factor": 0.3}),
+     "glass.prestressed: renamed to 'weakened'"),
+    (lambda c: c["campaigns"][0].__setitem__("fatigue", True), "campaigns.0.fatigue: removed"),
+    (lambda c: c["campaigns"][0]["regions"][0].__setitem__("facade_factor", {"value": 0.0}),
+     "campaigns.0.regions.0.facade_factor.value = 0 is outside the allowed range (0, 3]"),
+    (lambda c: c["campaigns"][0]["regions"][0].__setitem__("facade_factor", {"value": 3.5}),
+     "facade_factor.value = 3.5 is outside the allowed range (0, 3]"),
+    (lambda c: c["campaigns"][0]["regions"][0]["phases"].append({"booms": 3, "overpressure_psf": 2.0}),
+     "give every phase a distributed overpressure or none"),
+])
+def test_retired_and_bad_campaign_keys(tmp_path, capsys, example_config, change, message):
+    from boomrisk.cli import main
+
+    config = copy.deepcopy(_scenario(example_config, panes=64, booms=16, n_booms=10).config)
+    for key in ("shards",):
+        config.pop(key, None)
+    config["glass"].pop("dynamic_stress", None)
+    config["glass"].pop("load_duration", None)
+    change(config)
+    path = write_yaml(tmp_path / "s.yaml", config)
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
