@@ -3,7 +3,7 @@
 The limit state is the project's own: a pane breaks when its duration-normalised load
 p DMF (t / t_ref)^(1/n) exceeds its strength R (breakage.md 3), with the inputs of the default
 breakage study (``config/scenarios/residential-breakage.yaml``: signature, window, three pane
-classes, 1% pre-stressed panes) and its overpressure scatter about a nominal median chosen so
+classes, 1% weakened panes; strength a shape-7 Weibull per class, a closed form for the alternatives) and its overpressure scatter about a nominal median chosen so
 that P_b is about 1e-4, 1e-6 and 1e-8. One solver call is one exact DMF of one case.
 
 Methods, measured side by side in one run:
@@ -19,11 +19,11 @@ Methods, measured side by side in one run:
   does (:func:`boomrisk.study.sensitivity.inputs_from_uniforms`): an optional effect with probability
   q is absent for U < 1 - q and takes F^-1((U - 1 + q) / q) otherwise; the pane class is the
   inverse CDF of U over the shares; two more uniforms give the strength (Weibull inverse CDF)
-  and whether the pane is pre-stressed (U < share). The discrete parts make the limit state
+  and whether the pane is weakened (U < share). The discrete parts make the limit state
   discontinuous in those inputs, which subset sampling's Markov chains tolerate but do not
   exploit. Its calls to CoV 0.1 are its calls per run times (observed CoV / 0.1)^2.
 * **FORM** (OpenTURNS, Cobyla) on a smooth sub-case: continuous inputs only (no spikes or
-  second waves, one pane class, no pre-stressed panes), at the 1e-6 level, against boomrisk on
+  second waves, one pane class, no weakened panes), at the 1e-6 level, against boomrisk on
   the same sub-case: FORM is an approximation whose error is not known from its own output.
 
 OpenTURNS is a benchmark dependency only (``pip install -e .[bench]``).
@@ -64,6 +64,10 @@ def base_config():
     config["envelope"] = str(REPO / config["envelope"])
     config.pop("campaigns", None)
     config["analysis"] = {}
+    # A closed-form limit state for subset sampling and FORM: each class a shape-7 Weibull through a load
+    # resistance (the former default strength; the estimators, not the strength model, are compared here).
+    for pane, resistance in zip(config["glass"]["panes"], (2300.0, 2000.0, 1300.0)):
+        pane["strength"] = {"model": "weibull", "load_resistance_pa": resistance, "shape": 7.0}
     return config
 
 
@@ -83,7 +87,7 @@ def boomrisk_estimate(scenario):
     """P_b and its claimed CoV from the study's estimator (the nominal fragility point at the median)."""
     columns = _solved_columns(scenario, sample_shard(scenario, 0))
     data = {"dmf": columns["dmf"], "load_duration_s": columns["load_duration_s"], "pane_class": columns["pane_class"]}
-    table = fragility_table(data, scenario.panes, scenario.prestressed, scenario.overpressure, scenario.analysis,
+    table = fragility_table(data, scenario.panes, scenario.weakened, scenario.overpressure, scenario.analysis,
                             scenario.replicates)
     median = scenario.overpressure[0].ppf(np.array([0.5]))[0]
     row = table[(table["curve"] == "nominal") & (table["pane_class"] == "all")]
@@ -132,7 +136,7 @@ def bench_crude(config, median, level, repeats):
 
 
 class LimitState:
-    """g(U) = ln R - ln L* over uniforms: the scenario's inputs, then the strength and pre-stress uniforms."""
+    """g(U) = ln R - ln L* over uniforms: the scenario's inputs, then the strength and weakened-state uniforms."""
 
     def __init__(self, scenario):
         self.scenario = scenario
@@ -157,7 +161,7 @@ class LimitState:
         log_load = np.log(columns["load_pa"]) + np.log(columns["load_duration_s"] / reference) / exponent
         strength_u = u[:, -2]
         log_strength = np.log(scale) + np.log(-np.log1p(-strength_u)) / shape
-        pre = scenario.prestressed
+        pre = scenario.weakened
         log_strength = np.where(u[:, -1] < pre["share"], log_strength + math.log(pre["strength_factor"]),
                                 log_strength)
         return (log_strength - log_load)[:, None]
@@ -196,7 +200,7 @@ def bench_form(config, level):
     smooth["boom"]["u"] = {"value": 0.0}
     smooth["boom"].pop("delay", None)
     smooth["glass"]["panes"] = [{**smooth["glass"]["panes"][1], "share": 1.0}]
-    smooth["glass"].pop("prestressed", None)
+    smooth["glass"].pop("weakened", None)
     median = find_median(smooth, level)
     reference, _ = boomrisk_estimate(scenario_at(smooth, median, 2**16, 3))
     limit = LimitState(scenario_at(smooth, median, 256, 1))

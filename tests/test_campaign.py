@@ -149,3 +149,40 @@ def test_retired_and_bad_campaign_keys(tmp_path, capsys, example_config, change,
     assert main(["validate", str(path)]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
+
+
+def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_config):
+    # The booms' common part (a share phi of the variance of ln p, one draw per boom for every pane) against
+    # a brute force: per draw of the N common factors, every pane under N fully sampled booms with its own local
+    # factors; P-bar = mean_j [1 - exp(-max_b B_jb)]. The 5% and 95% points of P-bar agree within 10%.
+    n_booms, share = 50, 0.6
+    scenario = _scenario(example_config, panes=256, booms=32, n_booms=n_booms,
+                         weakened={"share": 0.05, "strength_factor": 0.4})
+    design = cp.nested_design(scenario)
+    campaign, region = scenario.config["campaigns"][0], scenario.config["campaigns"][0]["regions"][0]
+    split = cp._common_split(scenario, region, share)
+    estimate, subset = cp._common_probabilities(scenario, design, campaign, region, split,
+                                                np.random.default_rng(5))
+    assert subset.all()
+    rng = np.random.default_rng(17)
+    params, law = scenario.parameters, scenario.panes[0].law
+    sigma_c, sigma_l = 0.3 * math.sqrt(share), 0.3 * math.sqrt(1 - share)
+    weak_share, c = scenario.weakened["share"], scenario.weakened["strength_factor"]
+    m = design["pane_class"].size
+    brute = np.empty(cp.COMMON_DRAWS)
+    for d in range(cp.COMMON_DRAWS):
+        common = sigma_c * rng.standard_normal(n_booms)
+        def draw(field):
+            return params[field].ppf(rng.random((m, n_booms)))
+        u = np.where(rng.random((m, n_booms)) < params["boom.u"].probability, draw("boom.u"), 0.0)
+        tau = draw("boom.positive_duration_s")
+        nu = (design["frequency_hz"] * np.sqrt(1 - design["damping"] ** 2))[:, None] * tau
+        total = dmf(nu, s=draw("boom.s"), r=draw("boom.r"), u=u, h=0.5,
+                    damping=np.broadcast_to(design["damping"][:, None], nu.shape)).total
+        p = 1.5 * PSF * np.exp(common[None, :] + sigma_l * rng.standard_normal((m, n_booms)))
+        top = law.log_risk(p * total, tau).max(axis=1)
+        brute[d] = np.mean((1 - weak_share) * -np.expm1(-np.exp(top))
+                           + weak_share * -np.expm1(-np.exp(top - law.exponent * math.log(c))))
+    for q in (0.05, 0.5, 0.95):
+        assert np.quantile(estimate, q) == pytest.approx(np.quantile(brute, q), rel=0.10), q
+    assert estimate.std() > 0.2 * estimate.mean()  # the common part moves P-bar: the test can fail

@@ -236,12 +236,32 @@ def _log_mixture(log_a, log_b, share):
     return top + math.log(math.exp(a - top) + math.exp(b - top))
 
 
+@njit(cache=True, inline="always")
+def _store(i, log_b, weak_shift, share, log_p, normal, weak):
+    """Row i from its ln B: F = -expm1(-B) (exact for tiny B), ln F (ln B where F underflows), and the mixture
+    with the weakened part, whose ln B is shifted by ``weak_shift``, added in logs where it underflows."""
+    f = -math.expm1(-math.exp(min(log_b, 700.0)))
+    log_f = math.log(f) if f > 1e-300 else log_b
+    normal[i] = f
+    if share <= 0.0:
+        weak[i] = 0.0
+        log_p[i] = log_f
+        return
+    log_bw = log_b + weak_shift
+    fw = -math.expm1(-math.exp(min(log_bw, 700.0)))
+    weak[i] = fw
+    p = (1.0 - share) * f + share * fw
+    if p > 1e-300:
+        log_p[i] = math.log(p)
+    else:
+        log_p[i] = _log_mixture(log_f, math.log(fw) if fw > 1e-300 else log_bw, share)
+
+
 @njit(parallel=True, cache=True)
 def _gfpm_break(load, duration, index, start, step, size, slope_low, slope_high, kappa, weak_shift, values, share,
                 log_p, normal, weak):
-    """The GFPM path of :func:`sample_break_probability`, compiled: ln B = ln B_60(L) + kappa ln(t / 60 s);
-    F = -expm1(-B) (exact for tiny B), ln F = ln B + ln(-expm1(-B) / B) where F underflows. The
-    weakened part has ln B - m ln c. Rows whose class is not GFPM (start NaN) are left."""
+    """The GFPM path of :func:`sample_break_probability`, compiled: ln B = ln B_60(L) + kappa ln(t / 60 s), the
+    weakened part ln B - m ln c (:func:`_store`). Rows whose class is not GFPM (start NaN) are left."""
     for i in prange(load.size):
         k = index[i]
         if math.isnan(start[k]):
@@ -251,30 +271,15 @@ def _gfpm_break(load, duration, index, start, step, size, slope_low, slope_high,
             continue
         log_b = table_log_risk(math.log(load[i]), k, start, step, size, slope_low, slope_high, values) + kappa[
             k] * math.log(duration[i] / 60.0)
-        f = -math.expm1(-math.exp(min(log_b, 700.0)))
-        log_f = math.log(f) if f > 1e-300 else log_b
-        normal[i] = f
-        if share <= 0.0:
-            weak[i] = 0.0
-            log_p[i] = log_f
-            continue
-        log_bw = log_b + weak_shift[k]
-        fw = -math.expm1(-math.exp(min(log_bw, 700.0)))
-        weak[i] = fw
-        p = (1.0 - share) * f + share * fw
-        if p > 1e-300:
-            log_p[i] = math.log(p)
-        else:
-            log_p[i] = _log_mixture(log_f, math.log(fw) if fw > 1e-300 else log_bw, share)
+        _store(i, log_b, weak_shift[k], share, log_p, normal, weak)
 
 
 @njit(parallel=True, cache=True)
 def _weibull_break(load, duration, index, reference, exponent, scale, shape, share, factor, log_p, normal, weak):
     """The Weibull path of :func:`sample_break_probability`, compiled: one pass over all classes.
 
-    ln z = beta (ln L + ln(t / t_ref) / n - ln q0) with the sample's class parameters;
-    F = -expm1(-z), exact for tiny z; its log is ln F, or ln z where F underflows. The
-    weakened part has ln z - beta ln c. Rows whose class is not Weibull (scale NaN) are left.
+    ln z = beta (ln L + ln(t / t_ref) / n - ln q0) with the sample's class parameters, the weakened
+    part ln z - beta ln c (:func:`_store`). Rows whose class is not Weibull (scale NaN) are left.
     """
     for i in prange(load.size):
         k = index[i]
@@ -285,25 +290,7 @@ def _weibull_break(load, duration, index, reference, exponent, scale, shape, sha
             continue
         log_z = shape[k] * (math.log(load[i]) + math.log(duration[i] / reference[k]) / exponent[k]
                             - math.log(scale[k]))
-        f = -math.expm1(-math.exp(min(log_z, 700.0)))
-        log_f = math.log(f) if f > 1e-300 else log_z
-        normal[i] = f
-        if share <= 0.0:
-            weak[i] = 0.0
-            log_p[i] = log_f
-            continue
-        log_zw = log_z - shape[k] * math.log(factor)
-        fw = -math.expm1(-math.exp(min(log_zw, 700.0)))
-        weak[i] = fw
-        p = (1.0 - share) * f + share * fw
-        if p > 1e-300:
-            log_p[i] = math.log(p)
-        else:
-            log_fw = math.log(fw) if fw > 1e-300 else log_zw
-            a = math.log1p(-share) + log_f if share < 1.0 else -np.inf
-            b = math.log(share) + log_fw
-            top = max(a, b)
-            log_p[i] = top + math.log(math.exp(a - top) + math.exp(b - top))
+        _store(i, log_z, -shape[k] * math.log(factor), share, log_p, normal, weak)
 
 
 def sample_break_probability(load_pa, duration_s, index, panes, weakened_share=0.0, weakened_factor=1.0):

@@ -8,9 +8,9 @@ log overpressure at which boom b's risk reaches r (ln B_b(p) = Lambda(ln p + l_b
     P = E_E[1 - prod_k G_k(E)^N_k] = integral of (1 - exp(sum_k N_k ln G_k(s))) exp(s - e^s) ds,
 
 by the trapezoid rule in s on a grid of step ``STEP`` walked down from the pane's typical boom
-until prod_k G_k^N_k < e^-28 (below it the integrand is 1 to 1e-12, and the rest of the
+until prod_k G_k^N_k < e^-18 (below it the integrand is 1 to 1.5e-8, and the rest of the
 integral, 1 - exp(-e^s), is added exactly) and up until the remaining integral, at most
-sum_k N_k (1 - G_k(s)) e^(-e^s), is below 1e-9 of the part below. The overpressure CDF F_p is read from tables of ln F and ln S (its
+sum_k N_k (1 - G_k(s)) e^(-e^s), is below 1e-8 of the part below. The overpressure CDF F_p is read from tables of ln F and ln S (its
 survival function) in ln p, so that 1 - G is exact where G is near 1 (the N-th power needs it).
 """
 
@@ -27,7 +27,10 @@ from boomrisk.physics.breakage import table_log_risk
 STEP = 0.25
 #: Most grid points a pane's integral may take (either side of its start).
 MAX_POINTS = 1500
-_LOG_TINY = -28.0
+#: The walk down stops where prod_k G_k^N_k < e^-18 (the integrand is 1 below, to 1.5e-8 of the part added
+#: exactly), the walk up where the rest is bounded below UPPER_TOLERANCE of the part below.
+_LOG_TINY = -18.0
+UPPER_TOLERANCE = 1e-8
 
 
 @njit(cache=True, inline="always")
@@ -55,36 +58,40 @@ def _read(x, x0, dx, n, table):
     return table[i] * (1.0 - f) + table[i + 1] * f
 
 
-@njit(cache=True, inline="always")
-def _log_g(s, j, k, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf, log_median,
-           shift_l, shift_v):
-    """(ln G_k(s), 1 - G_k(s)) of pane j, phase k: the mean over its booms of F_p at each boom's threshold.
+@njit(cache=True)
+def _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf, log_median,
+               shift_l, shift_v, out_log_g, out_h):
+    """ln G_k(s) and 1 - G_k(s) of pane j for every phase k: the mean over its booms of F_p,k at each boom's
+    threshold x_b(s) (computed once per boom for all phases).
 
-    Each boom adds F (below the median, where F is the small one) or 1 - S (above it), so that both
-    G and 1 - G keep their relative precision."""
+    Each boom adds F (below the phase's median, where F is the small one) or 1 - S (above it), so that both G
+    and 1 - G keep their relative precision."""
     booms = offset.shape[1]
-    total_f, total_s = 0.0, 0.0
-    hi_edge = p0[k] + (np_[k] - 1) * dp[k]
+    phases = p0.size
+    total_f = np.zeros(phases)
+    total_s = np.zeros(phases)
     for b in range(booms):
         x = _inverse(s - v[j, b] - shift_v, y0, dy, ny, x_of_y, slope_low, slope_high) - offset[j, b] - shift_l
-        if x <= p0[k]:
-            total_s += 1.0
-        elif x >= hi_edge:
-            total_f += 1.0
-        elif x <= log_median[k]:
-            f = math.exp(_read(x, p0[k], dp[k], np_[k], log_cdf[k]))
-            total_f += f
-            total_s += 1.0 - f
+        for k in range(phases):
+            if x <= p0[k]:
+                total_s[k] += 1.0
+            elif x >= p0[k] + (np_[k] - 1) * dp[k]:
+                total_f[k] += 1.0
+            elif x <= log_median[k]:
+                f = math.exp(_read(x, p0[k], dp[k], np_[k], log_cdf[k]))
+                total_f[k] += f
+                total_s[k] += 1.0 - f
+            else:
+                h = math.exp(_read(x, p0[k], dp[k], np_[k], log_sf[k]))
+                total_s[k] += h
+                total_f[k] += 1.0 - h
+    for k in range(phases):
+        g, h = total_f[k] / booms, total_s[k] / booms
+        if g > 0.5:
+            out_log_g[k] = math.log1p(-h)
         else:
-            h = math.exp(_read(x, p0[k], dp[k], np_[k], log_sf[k]))
-            total_s += h
-            total_f += 1.0 - h
-    g, h = total_f / booms, total_s / booms
-    if g > 0.5:
-        log_g = math.log1p(-h)
-    else:
-        log_g = math.log(g) if g > 0.0 else -1e300
-    return log_g, h
+            out_log_g[k] = math.log(g) if g > 0.0 else -1e300
+        out_h[k] = h
 
 
 @njit(cache=True, parallel=True)
@@ -108,13 +115,13 @@ def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_o
                                        high_slopes, values) + v[j, b] + shift_v
         s_start = STEP * math.floor(np.median(centre) / STEP)
         log_gs = np.empty((2 * MAX_POINTS + 1, phases))
+        h = np.empty(phases)
         # downwards until prod_k G_k^N_k < e^-28 for every vector (the integrand is 1 below, to 1e-12)
         i = MAX_POINTS
         while True:
             s = s_start + (i - MAX_POINTS) * STEP
-            for k in range(phases):
-                log_gs[i, k], _ = _log_g(s, j, k, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
-                                         np_, log_cdf, log_sf, log_median, shift_l, shift_v)
+            _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
+                       log_median, shift_l, shift_v, log_gs[i], h)
             top = -np.inf
             for q in range(vectors):
                 total = 0.0
@@ -133,12 +140,14 @@ def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_o
         while i < 2 * MAX_POINTS + 1:
             s = s_start + (i - MAX_POINTS) * STEP
             worst = 0.0
-            for k in range(phases):
-                log_gs[i, k], h = _log_g(s, j, k, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
-                                         np_, log_cdf, log_sf, log_median, shift_l, shift_v)
-                for q in range(vectors):
-                    worst = max(worst, counts[q, k] * h)
-            if phases * worst * math.exp(-math.exp(min(s, 700.0))) < 1e-9 * below or s > 6.0:
+            _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
+                       log_median, shift_l, shift_v, log_gs[i], h)
+            for q in range(vectors):
+                total = 0.0
+                for k in range(phases):
+                    total += counts[q, k] * h[k]
+                worst = max(worst, total)
+            if worst * math.exp(-math.exp(min(s, 700.0))) < UPPER_TOLERANCE * below or s > 6.0:
                 break
             i += 1
         hi_index = min(i, 2 * MAX_POINTS)

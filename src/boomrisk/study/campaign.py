@@ -22,9 +22,14 @@ mixture (1 - f) P_j(sound) + f P_j(weak) of the pane's two states.
 
 Expected broken panes sum panes x P over regions (per class, weighted by the class shares). Its
 confidence interval is a percentile bootstrap over the design's panes (each pane with its B
-booms resampled whole); the prediction interval for the realised count draws, for each bootstrap
-mean, binomial counts of the region's panes (given the booms each pane breaks or not
-independently; a count never exceeds the pane count). Static fatigue across booms is not
+booms resampled whole). The prediction interval of the realised count: given the booms, each
+pane breaks or not independently, so the count of a region is binomial (never above its pane
+count). The booms are shared: a share ``common_variance_share`` of the variance of ln p (flight-to-
+flight variation, weather) is one draw per boom for every pane under it [uncertain: default 0.5],
+the rest local (turbulence, site). The expected count is the same for every share (each pane's
+marginal); the common part enters the prediction interval only, through draws of the booms'
+common factors (:func:`_common_probabilities`, tested against a brute force in which all panes
+share each boom's draw). Static fatigue across booms is not
 modelled: a pane breaks at the largest risk it sees (cumulative fatigue would add about x1.0-1.6
 to the count).
 
@@ -56,6 +61,13 @@ PANE_STREAM, BOOM_STREAM = 2, 3
 BOOTSTRAP_METHOD = "percentile bootstrap over the nested design's panes"
 PREDICTION_METHOD = ("binomial counts of the region's panes given the booms (each pane breaks or not "
                      "independently), their probability drawn from the bootstrap")
+#: Share of the variance of ln p common to every pane under a boom (flight-to-flight variation, weather) [uncertain].
+COMMON_VARIANCE_SHARE = 0.5
+#: Draws of the booms' common parts, the panes of the design and sampled booms per pane they are computed on,
+#: the grid of the common factor, and binomial counts per draw, for the prediction interval.
+COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 400, 256, 64, 41, 25
+#: Panes of the design the one-at-a-time table is computed on (the baseline on the same panes: paired ratios).
+ONE_AT_A_TIME_PANES = 256
 SMOOTH = "overpressure integrated inside each boom's load distribution"
 LOWER_BOUND = ("lower bound: a fixed overpressure leaves the booms' empirical risks raised to the power N "
                "(sample analysis.campaign_design.booms >= N to shrink the gap)")
@@ -208,11 +220,15 @@ def _pair_terms(scenario, design, pane_index, facade):
     return offset, np.zeros_like(offset), -math.log(factor), 0.0
 
 
-def campaign_probabilities(scenario, design, campaign, region, counts) -> tuple[np.ndarray, bool]:
-    """P(break at least once) of every design pane for each row of ``counts`` (vectors of booms per phase).
+def campaign_probabilities(scenario, design, campaign, region, counts, tables=None, subset=None,
+                           booms=None) -> tuple[np.ndarray, bool]:
+    """P(break at least once) of the design's panes for each row of ``counts`` (vectors of booms per phase).
 
-    Returns (P of shape (panes, vectors), smooth): ``smooth`` is False where a phase's overpressure
-    is fixed and the result is a lower bound (module docstring).
+    ``tables``: the phases' overpressure tables (:func:`_pressure_table`), by default the region's own;
+    ``subset``: a mask of the design's panes to compute (default all); ``booms``: use only each pane's
+    first so many sampled booms (default all). Returns (P of shape (panes,
+    vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
+    lower bound (module docstring).
     """
     from boomrisk.study._campaign_kernel import campaign_probabilities as kernel
 
@@ -220,35 +236,36 @@ def campaign_probabilities(scenario, design, campaign, region, counts) -> tuple[
     share = scenario.weakened["share"]
     law = _facade_parameters(scenario)[campaign["name"], region["name"]]
     m = design["pane_class"].size
+    subset = np.ones(m, dtype=bool) if subset is None else subset
     facade = law.ppf(design[f"facade:{campaign['name']}:{region['name']}"]) if law.sampled else law.ppf(np.empty(m))
     phases = [_phase_parameter(scenario, phase) for phase in region["phases"]]
-    sampled = [p.sampled for p, _, _ in phases]
-    if any(sampled) != all(sampled):
-        raise ValueError(f"campaign {campaign['name']}, region {region['name']}: give every phase a distributed "
-                         f"overpressure or none (a mix of fixed and distributed phases is not integrated)")
-    out = np.zeros((design["pane_class"].size, counts.shape[0]))
+    sampled = all(p.sampled for p, _, _ in phases)
+    if sampled and tables is None:
+        tables = [_pressure_table(p, to_pa, scale) for p, to_pa, scale in phases]
+    out = np.zeros((int(subset.sum()), counts.shape[0]))
     for k, pane in enumerate(scenario.panes):
         rows = design["pane_class"] == k
-        if not rows.any():
+        if not (rows & subset).any():
             continue
         offset, v, shift_l, shift_v = _pair_terms(scenario, design, k, facade)
+        keep = subset[rows]
+        offset, v = offset[keep, :booms], np.broadcast_to(v, (rows.sum(), offset.shape[1]))[keep, :booms]
         states = [(0.0, 0.0, 1.0 - share)] + ([(shift_l, shift_v, share)] if share > 0 else [])
-        total = np.zeros((int(rows.sum()), counts.shape[0]))
+        total = np.zeros((offset.shape[0], counts.shape[0]))
         for dl, dv, weight in states:
             if weight == 0:
                 continue
-            if all(sampled):
+            if sampled:
                 start, step, values, low, high = _risk_law(pane)
                 y = np.linspace(values[0], values[-1], 4 * values.size + 1)
                 x_of_y = np.interp(y, values, start + step * np.arange(values.size))
-                tables = [_pressure_table(p, to_pa, scale) for p, to_pa, scale in phases]
                 size = max(t[2].size for t in tables)
                 log_cdf = np.full((len(tables), size), -1e300)
                 log_sf = np.full((len(tables), size), -1e300)
                 for i, t in enumerate(tables):
                     log_cdf[i, :t[2].size], log_sf[i, :t[3].size] = t[2], t[3]
                 part = np.empty((offset.shape[0], counts.shape[0]))
-                kernel(np.ascontiguousarray(offset), np.ascontiguousarray(np.broadcast_to(v, offset.shape)),
+                kernel(np.ascontiguousarray(offset), np.ascontiguousarray(v),
                        np.array([start]), np.array([step]), np.array([float(values.size)]),
                        np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,
                        float(low), float(high), np.array([t[0] for t in tables]), np.array([t[1] for t in tables]),
@@ -260,8 +277,8 @@ def campaign_probabilities(scenario, design, campaign, region, counts) -> tuple[
                 part = np.stack([pane_campaign_probability(risks, c, lambda r: np.log(-np.expm1(-r)))
                                  for c in counts], axis=1)
             total += weight * part
-        out[rows] = total
-    return out, all(sampled)
+        out[(rows & subset)[subset]] = total
+    return out, sampled
 
 
 def _log_risk_pairs(pane, log_load, v):
@@ -347,21 +364,88 @@ def _region_table(scenario, design, campaign, region, extra_totals=()):
     return main[:, 0], at, smooth
 
 
-def _prediction_interval(panes_by_region, boot_by_region, confidence, seed, draws=50):
-    """Quantiles of the realised count: per bootstrap mean, binomial counts of each region's panes, summed."""
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(PANE_STREAM, 98)))
-    total = np.zeros((boot_by_region[0].size, draws))
-    for panes, boot in zip(panes_by_region, boot_by_region):
-        n = int(round(panes))
-        total += rng.binomial(n, np.clip(boot, 0.0, 1.0)[:, None], size=(boot.size, draws))
+def _common_split(scenario, region, share):
+    """Each phase's overpressure split into a common and a local part: [(local table, sigma_common)], or None.
+
+    ln p = ln p_median + sigma Z with Z = sqrt(share) Z_common + sqrt(1 - share) Z_local: the common part
+    is one draw per boom shared by every pane under it (flight-to-flight variation, weather), the local
+    part one per pane and boom (turbulence, site). Only a plain log-normal (no loc, no bounds) splits so;
+    any other phase gives None (no common part).
+    """
+    out = []
+    for phase in region["phases"]:
+        parameter, to_pa, scale = _phase_parameter(scenario, phase)
+        spec = parameter.spec
+        if (not parameter.sampled or spec.get("dist") != "lognorm" or spec.get("loc", 0.0) != 0.0
+                or parameter.cdf_range != (0.0, 1.0)):
+            return None
+        sigma = float(spec["s"])
+        local = _parameter(parameter.field, {"dist": "lognorm", "s": sigma * math.sqrt(1.0 - share),
+                                             "scale": spec.get("scale", 1.0)})
+        out.append((_pressure_table(local, to_pa, scale), sigma * math.sqrt(share)))
+    return out
+
+
+def _common_probabilities(scenario, design, campaign, region, split, rng):
+    """P-bar over a subset of the design's panes (COMMON_PANES, each with its first COMMON_BOOMS sampled booms)
+    for each of COMMON_DRAWS draws of the booms' common parts.
+
+    The common factors of a draw enter as pseudo-phases: each phase's local table shifted by ln eps on a
+    grid of COMMON_GRID points in [-5, 5] common standard deviations, with each boom's draw split between
+    its two grid neighbours (linear weights), so that sum_i ln G(s; eps_i) is one kernel call for all draws.
+    """
+    m = design["pane_class"].size
+    subset = np.arange(m) < min(m, COMMON_PANES)
+    grid = np.linspace(-5.0, 5.0, COMMON_GRID)
+    tables, counts = [], np.zeros((COMMON_DRAWS, len(split) * grid.size))
+    for k, ((p0, dp, log_cdf, log_sf, log_median), sigma_c) in enumerate(split):
+        tables += [(p0 + sigma_c * g, dp, log_cdf, log_sf, log_median + sigma_c * g) for g in grid]
+        z = rng.standard_normal((COMMON_DRAWS, int(region["phases"][k]["booms"])))
+        position = np.clip((z + 5.0) / 10.0 * (grid.size - 1), 0.0, grid.size - 1 - 1e-9)
+        index = position.astype(np.int64)
+        frac = position - index
+        rows = np.repeat(np.arange(COMMON_DRAWS), z.shape[1])
+        np.add.at(counts, (rows, k * grid.size + index.ravel()), (1.0 - frac).ravel())
+        np.add.at(counts, (rows, k * grid.size + index.ravel() + 1), frac.ravel())
+    probabilities, _ = campaign_probabilities(scenario, design, campaign, region, counts, tables, subset, COMMON_BOOMS)
+    classes = design["pane_class"][subset]
+    return sum(p.share * probabilities[classes == k].mean(axis=0) for k, p in enumerate(scenario.panes)
+               if (classes == k).any()), subset
+
+
+def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence):
+    """Quantiles of the realised count, and the method: given the booms, binomial counts of each region's
+    panes; their probability drawn from the bootstrap, and with a common part of the overpressure spread,
+    from the booms' common draws (:func:`_common_probabilities`)."""
+    share = campaign.get("common_variance_share", COMMON_VARIANCE_SHARE)
+    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 98)))
+    total = np.zeros((COMMON_DRAWS, PREDICTION_BINOMIALS))
+    common_used = False
+    for region, per_pane, boot in zip(campaign["regions"], per_pane_by_region, boot_by_region):
+        _, mix = _by_class(scenario, design, per_pane)
+        p_bar = np.full(COMMON_DRAWS, mix)
+        split = _common_split(scenario, region, share) if share > 0 else None
+        if split is not None and mix > 0:
+            common, subset = _common_probabilities(scenario, design, campaign, region, split, rng)
+            classes = design["pane_class"]
+            marginal = sum(p.share * per_pane[subset & (classes == k)].mean() for k, p in enumerate(scenario.panes)
+                           if (subset & (classes == k)).any())
+            p_bar = common * (mix / marginal) if marginal > 0 else p_bar
+            common_used = True
+        ratio = boot[rng.integers(0, boot.size, COMMON_DRAWS)] / mix if mix > 0 else np.ones(COMMON_DRAWS)
+        p = np.clip(p_bar * ratio, 0.0, 1.0)[:, None]
+        total += rng.binomial(int(round(region["panes"])), p, size=total.shape)
     alpha = (1.0 - confidence) / 2.0
     low, high = np.quantile(total.ravel(), [alpha, 1.0 - alpha], method="inverted_cdf")
-    return int(low), int(high)
+    method = PREDICTION_METHOD + (f"; a share {share:g} of the variance of ln p common to every pane under a boom "
+                                  f"({COMMON_DRAWS} draws of the booms' common parts)" if common_used else
+                                  "; no common part of the overpressure spread")
+    return int(low), int(high), method
 
 
-def _campaign_summary(scenario, design, campaign, confidence, resample):
+def _campaign_summary(scenario, design, campaign, confidence, resample, prediction=True):
     """Rows of one campaign's table and its summary entry, on a given design."""
-    rows, panes_by_region, boot_by_region = [], [], []
+    rows, per_pane_by_region, boot_by_region = [], [], []
     classes = design["pane_class"]
     expected_total, smooth_all = 0.0, True
     n_boot = resample.shape[0]
@@ -389,14 +473,16 @@ def _campaign_summary(scenario, design, campaign, confidence, resample):
                          "estimate": SMOOTH if smooth else LOWER_BOUND})
         expected_total += region["panes"] * mix
         boot_total += region["panes"] * boot
-        panes_by_region.append(region["panes"])
+        per_pane_by_region.append(per_pane)
         boot_by_region.append(boot)
     low, high = np.quantile(boot_total, [(1 - confidence) / 2, (1 + confidence) / 2])
-    pred = _prediction_interval(panes_by_region, boot_by_region, confidence, scenario.seed)
+    pred = (_prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence)
+            if prediction else (None, None, "not computed"))
     summary = {"expected_broken": expected_total, "ci_low": float(low), "ci_high": float(high),
                "interval": BOOTSTRAP_METHOD, "relative_half_width": float((high - low) / 2 / expected_total)
                if expected_total > 0 else math.inf,
-               "prediction_low": pred[0], "prediction_high": pred[1], "prediction": PREDICTION_METHOD,
+               "prediction_low": pred[0], "prediction_high": pred[1], "prediction": pred[2],
+               "common_variance_share": campaign.get("common_variance_share", COMMON_VARIANCE_SHARE),
                "estimate": SMOOTH if smooth_all else LOWER_BOUND, "panes_in_design": int(classes.size),
                "observed": campaign.get("observed", {})}
     return rows, summary
@@ -408,8 +494,12 @@ def _resample(scenario, m):
     return rng.integers(0, m, size=(n_boot, m))
 
 
-def campaign_table(scenario: Scenario, design: NestedDesign | None = None) -> tuple[pd.DataFrame, dict]:
+def campaign_table(scenario: Scenario, design: NestedDesign | None = None,
+                   prediction=True) -> tuple[pd.DataFrame, dict]:
     """Every campaign's regions: P(break at least once) per class and mix, and expected broken panes.
+
+    ``prediction``: also the prediction interval of the realised count (the costly part with a common
+    share of the overpressure spread); the one-at-a-time table and the pane growth leave it out.
 
     Returns the table (one row per campaign, region and pane class or "all") and a summary dict
     per campaign: expected broken panes with its bootstrap confidence interval and the prediction
@@ -420,7 +510,8 @@ def campaign_table(scenario: Scenario, design: NestedDesign | None = None) -> tu
     resample = _resample(scenario, design["pane_class"].size)
     rows, summary = [], {}
     for campaign in scenario.config.get("campaigns", []):
-        part, summary[campaign["name"]] = _campaign_summary(scenario, design, campaign, confidence, resample)
+        part, summary[campaign["name"]] = _campaign_summary(scenario, design, campaign, confidence, resample,
+                                                            prediction)
         rows += part
     return pd.DataFrame(rows), summary
 
@@ -433,7 +524,7 @@ def grown_design(scenario: Scenario) -> NestedDesign:
     if target is None:
         return design
     while design["pane_class"].size < MAX_PANES:
-        _, summary = campaign_table(scenario, design)
+        _, summary = campaign_table(scenario, design, prediction=False)
         if all(s["relative_half_width"] <= target for s in summary.values()):
             break
         design = nested_design(scenario, panes=2 * design["pane_class"].size)
@@ -458,6 +549,15 @@ def campaign_curve(scenario: Scenario, design: NestedDesign, points=16) -> pd.Da
     return pd.DataFrame(rows)
 
 
+def _first_panes(design: NestedDesign, n: int) -> NestedDesign:
+    """The nested design's first n panes (every array cut along its pane axis; cached durations too)."""
+    m = design["pane_class"].size
+    if n >= m:
+        return design
+    return NestedDesign({k: (v[:n] if isinstance(v, np.ndarray) and v.shape[:1] == (m,) else v)
+                         for k, v in design.items()})
+
+
 def _variant(config, change):
     config = copy.deepcopy(config)
     change(config)
@@ -474,11 +574,13 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     0.5 (walls facing away) and 2 (facing the boom); the dynamic-stress factor off (or on); the load
     duration: the static-fatigue-equivalent duration of the response instead of the positive phase
     (or the reverse). One nested design serves every variant, since none changes a pane's or a
-    boom's inputs.
+    boom's inputs. The table is computed on the design's first ONE_AT_A_TIME_PANES panes, the baseline
+    on the same panes, so that each ratio is paired (its ``baseline`` column is that of those panes).
     """
     base_config = {k: v for k, v in scenario.config.items()}
     design = nested_design(scenario) if design is None else design  # one design serves every variant
-    baseline, _ = campaign_table(scenario, design)
+    design = _first_panes(design, ONE_AT_A_TIME_PANES)
+    baseline, _ = campaign_table(scenario, design, prediction=False)
     base = baseline[baseline["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
     variants = []
 
@@ -539,7 +641,7 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     rows = []
     for assumption, value, change in variants:
         variant = validate_config(_variant(base_config, change), scenario.source)
-        table, _ = campaign_table(variant, design)
+        table, _ = campaign_table(variant, design, prediction=False)
         moved = table[table["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
         for name in base.index:
             rows.append({"campaign": name, "assumption": assumption, "value": value,
