@@ -6,7 +6,7 @@ where every boom is alike but for its overpressure (a one-dimensional integral d
 scipy.integrate.quad), and a brute force on the same panes, each under N fully sampled booms
 (N larger than the B booms the estimator resamples), in which a pane breaks iff its largest
 risk exceeds its flaw state: P_j = 1 - exp(-max_b B_jb). Tolerances: 1e-5 on the closed form
-(the kernel's p tables and rule; measured 2e-6), two combined standard errors on the paired brute force.
+(the kernel's p tables and rule; measured 5e-6), two combined standard errors on the paired brute force.
 """
 
 import copy
@@ -151,10 +151,12 @@ def test_retired_and_bad_campaign_keys(tmp_path, capsys, example_config, change,
     assert message in err and err.count("\n") == 1, err
 
 
-def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_config):
+def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_config, monkeypatch):
     # The booms' common part (a share phi of the variance of ln p, one draw per boom for every pane) against
     # a brute force: per draw of the N common factors, every pane under N fully sampled booms with its own local
-    # factors; P-bar = mean_j [1 - exp(-max_b B_jb)]. The 5% and 95% points of P-bar agree within 10%.
+    # factors; P-bar = mean_j [1 - exp(-max_b B_jb)]. The 5%, 50% and 95% points of P-bar agree within 10%
+    # (1,200 draws each: the sampling error of a 5% point is about 3% on either side).
+    monkeypatch.setattr(cp, "COMMON_DRAWS", 1200)
     n_booms, share = 50, 0.6
     scenario = _scenario(example_config, panes=256, booms=32, n_booms=n_booms,
                          weakened={"share": 0.05, "strength_factor": 0.4})

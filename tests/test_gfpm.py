@@ -95,6 +95,11 @@ def test_glass_type_factor_and_duration():
     b3 = -np.log1p(-glass.gfpm_probability(q, **kw, duration_s=3.0))
     b01 = -np.log1p(-glass.gfpm_probability(q, **kw, duration_s=0.1))
     np.testing.assert_allclose(b01 / b3, (0.1 / 3.0) ** (7 / 16), rtol=1e-9)
+    # heat-treated glass: the type factor at 3 s and the type's own static-fatigue exponent below it
+    for kind, n in (("heat-strengthened", 31.7), ("fully-tempered", 47.5)):
+        b3 = -np.log1p(-glass.gfpm_probability(q, **kw, duration_s=3.0, glass_type=kind))
+        b01 = -np.log1p(-glass.gfpm_probability(q, **kw, duration_s=0.1, glass_type=kind))
+        np.testing.assert_allclose(b01 / b3, (0.1 / 3.0) ** (7 / n), rtol=1e-9)
 
 
 def test_in_service_record():

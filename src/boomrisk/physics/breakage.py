@@ -119,7 +119,8 @@ def pane_class(spec: dict, dynamic_stress=True) -> PaneClass:
         raise ValueError(f"strength.{extra[0]}: not a parameter of the {model} model "
                          f"(its parameters: {', '.join(sorted(own)) or 'none'})")
     if model == "gfpm" and "duration_exponent" in spec.get("strength", {}):
-        raise ValueError("strength.duration_exponent: the gfpm model's duration factor is (t / 60 s)^(m/16), fixed")
+        raise ValueError("strength.duration_exponent: the gfpm model's duration factor is fixed by the glass type "
+                         "((t / 60 s)^(m/16) annealed)")
     required = {"weibull": ["load_resistance_pa"], "plate": [], "lognormal": ["median_pa", "sigma_ln", "duration_s"],
                 "gfpm": []}
     missing = [k for k in required[model] if k not in strength]
@@ -133,8 +134,8 @@ def pane_class(spec: dict, dynamic_stress=True) -> PaneClass:
                              glass_type=kind, exponent=float(strength.get("exponent", glass.GFPM_EXPONENT)),
                              dynamic_stress=dynamic_stress)
         resistance = law.load_resistance()
-        return PaneClass(**common, duration_exponent=glass.GFPM_DURATION_EXPONENT, model="gfpm",
-                         reference_s=glass.GFPM_REFERENCE_S, scale_pa=resistance, shape=law.exponent,
+        return PaneClass(**common, duration_exponent=law.duration_exponent, model="gfpm",
+                         reference_s=law.reference_s, scale_pa=resistance, shape=law.exponent,
                          load_resistance_pa=resistance, from_plate=False, law=law)
     common["duration_exponent"] = float(n)
     if model == "lognormal":
@@ -191,7 +192,8 @@ class RiskTables(tuple):
     """Every GFPM class's risk table packed for the compiled kernels (a tuple of arrays, NaN where not GFPM).
 
     Fields: ``start`` (ln q of the first point), ``step``, ``size``, ``slope_low``, ``slope_high``,
-    ``kappa`` (m / 16), ``weak_shift`` (-m ln c for the weakened share), ``values`` (classes, points).
+    ``kappa`` (m / n), ``weak_shift`` (-m ln c for the weakened share), ``reference`` (t_ref, s),
+    ``values`` (classes, points).
     """
 
 
@@ -199,7 +201,7 @@ def risk_tables(panes, weakened_factor=1.0) -> RiskTables:
     """:class:`RiskTables` of the classes (a NaN row for a class that is not GFPM)."""
     size = max([p.law.table.size for p in panes if p.model == "gfpm"] + [1])
     values = np.full((len(panes), size), np.nan)
-    fields = np.full((7, len(panes)), np.nan)
+    fields = np.full((8, len(panes)), np.nan)
     for k, p in enumerate(panes):
         if p.model != "gfpm":
             continue
@@ -207,7 +209,7 @@ def risk_tables(panes, weakened_factor=1.0) -> RiskTables:
         values[k, :law.table.size] = law.table
         values[k, law.table.size:] = law.table[-1]
         fields[:, k] = (law.log_q0, law.step, law.table.size, law.exponent, law.slope_high, law.duration_coefficient,
-                        -law.exponent * math.log(weakened_factor))
+                        -law.exponent * math.log(weakened_factor), law.reference_s)
     return RiskTables((*fields, values))
 
 
@@ -258,9 +260,9 @@ def _store(i, log_b, weak_shift, share, log_p, normal, weak):
 
 
 @njit(parallel=True, cache=True)
-def _gfpm_break(load, duration, index, start, step, size, slope_low, slope_high, kappa, weak_shift, values, share,
-                log_p, normal, weak):
-    """The GFPM path of :func:`sample_break_probability`, compiled: ln B = ln B_60(L) + kappa ln(t / 60 s), the
+def _gfpm_break(load, duration, index, start, step, size, slope_low, slope_high, kappa, weak_shift, reference, values,
+                share, log_p, normal, weak):
+    """The GFPM path of :func:`sample_break_probability`, compiled: ln B = ln B_ref(L) + kappa ln(t / t_ref), the
     weakened part ln B - m ln c (:func:`_store`). Rows whose class is not GFPM (start NaN) are left."""
     for i in prange(load.size):
         k = index[i]
@@ -270,7 +272,7 @@ def _gfpm_break(load, duration, index, start, step, size, slope_low, slope_high,
             log_p[i], normal[i], weak[i] = -np.inf, 0.0, 0.0
             continue
         log_b = table_log_risk(math.log(load[i]), k, start, step, size, slope_low, slope_high, values) + kappa[
-            k] * math.log(duration[i] / 60.0)
+            k] * math.log(duration[i] / reference[k])
         _store(i, log_b, weak_shift[k], share, log_p, normal, weak)
 
 

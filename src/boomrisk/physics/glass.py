@@ -183,7 +183,8 @@ def lognormal_log_cdf(load, median, sigma_ln):
 #: GFPM surface-flaw parameters (Beason & Morgan 1984; ASTM E1300): m [-] and k [N^-7 m^12] for m = 7.
 GFPM_EXPONENT = 7.0
 GFPM_K = 2.86e-53
-#: The GFPM's load-duration factor is (t / 60 s)^(m / 16): static fatigue with n = 16 (ASTM E1300).
+#: The GFPM's load-duration factor is (t / 60 s)^(m / 16): static fatigue with n = 16 (ASTM E1300). Heat-treated
+#: glass is anchored at 3 s (where E1300's glass type factors 2 and 4 hold) with its own exponent n (31.7, 47.5).
 GFPM_REFERENCE_S = 60.0
 GFPM_DURATION_EXPONENT = 16.0
 #: Exponents m the plate tables carry: 7 (the GFPM) and the one-at-a-time range 5 and 9.
@@ -196,8 +197,12 @@ RISK_AT_LOAD_RESISTANCE = -math.log1p(-BREAKS_AT_LOAD_RESISTANCE)
 class GfpmLaw:
     """The GFPM risk of one pane class against the uniform load, on a table: ln B(q, t).
 
-    ln B(q, t) = ln B_60(q) + (m / 16) ln(t / 60 s), with B_60(q) = f_dyn k I_m(q / GTF) and
-    I_m = integral over both faces of (sigma_1+^m + sigma_2+^m) dA, the risk integral of the
+    ln B(q, t) = ln B_ref(q) + (m / n) ln(t / t_ref). Annealed glass: t_ref = 60 s, n = 16 (the GFPM's
+    load-duration factor) and B_60(q) = f_dyn k I_m(q); heat-strengthened and fully tempered glass:
+    E1300's glass type factor GTF on the load at t_ref = 3 s, B_3(q) = B_annealed,3s(q / GTF), and the
+    type's own static-fatigue exponent n (31.7, 47.5) for other durations (the residual compression makes
+    treated glass less duration-sensitive; E1300's short/long GTFs say the same). I_m is
+    the integral over both faces of (sigma_1+^m + sigma_2+^m) dA, the risk integral of the
     large-deflection plate (:mod:`boomrisk.physics.plate`): Navier's small-deflection value
     c_m q^m times the plate table's ratio I_m / I_m,lin, linear in ln q between its points. Below
     the table B is exactly the linear-theory law (slope m in ln q); above it ln B goes on with the
@@ -213,13 +218,15 @@ class GfpmLaw:
         resistance of the m = 7 law is kept.
     type_factor : float
         ASTM E1300's glass type factor GTF on the load (1, 2, 4). [-]
+    reference_s, duration_exponent : float
+        t_ref of the table (60 s annealed, 3 s heat-treated) and the static-fatigue exponent n. [s], [-]
     dynamic_factor : float
         f_dyn, the factor on B for the first mode's stress at equal centre deflection (1: the
         static deflection shape). [-]
     log_q0, step : float
         ln q (q in Pa) of the first table point, and the table's step in ln q.
     table : ndarray
-        ln B_60 at the table points.
+        ln B at t_ref at the table points.
     slope_high : float
         d ln B / d ln q beyond the table.
     digest : str
@@ -233,6 +240,8 @@ class GfpmLaw:
     exponent: float
     k: float
     type_factor: float
+    reference_s: float
+    duration_exponent: float
     dynamic_factor: float
     log_q0: float
     step: float
@@ -244,8 +253,8 @@ class GfpmLaw:
 
     @property
     def duration_coefficient(self) -> float:
-        """kappa of ln B = ln B_60 + kappa ln(t / 60 s): m / 16. [-]"""
-        return self.exponent / GFPM_DURATION_EXPONENT
+        """kappa of ln B = ln B_ref + kappa ln(t / t_ref): m / n. [-]"""
+        return self.exponent / self.duration_exponent
 
     @property
     def log_q_top(self) -> float:
@@ -253,7 +262,7 @@ class GfpmLaw:
         return self.log_q0 + (self.table.size - 1) * self.step
 
     def log_risk_60(self, log_q):
-        """ln B_60 at ln q (q in Pa): the table linearly, linear theory below it, the last slope above it."""
+        """ln B at t_ref at ln q (q in Pa): the table linearly, linear theory below it, the last slope above it."""
         x = np.asarray(log_q, dtype=float)
         inside = np.interp(x, self.log_q0 + self.step * np.arange(self.table.size), self.table)
         below = self.table[0] + self.exponent * (x - self.log_q0)
@@ -265,7 +274,7 @@ class GfpmLaw:
         q = np.asarray(pressure_pa, dtype=float)
         with np.errstate(divide="ignore"):
             x = np.log(q)
-        duration = self.duration_coefficient * np.log(np.asarray(duration_s, dtype=float) / GFPM_REFERENCE_S)
+        duration = self.duration_coefficient * np.log(np.asarray(duration_s, dtype=float) / self.reference_s)
         return np.where(q > 0, self.log_risk_60(np.where(q > 0, x, 0.0)), -np.inf) + duration
 
     def log_pressure_at(self, log_risk_60):
@@ -279,12 +288,13 @@ class GfpmLaw:
     def load_resistance(self) -> float:
         """The 3-s load at which B = -ln(1 - 0.008) (ASTM E1300's load resistance), static shape. [Pa]"""
         target = math.log(RISK_AT_LOAD_RESISTANCE) + math.log(self.dynamic_factor) - self.duration_coefficient * math.log(
-            LOAD_RESISTANCE_DURATION_S / GFPM_REFERENCE_S)
+            LOAD_RESISTANCE_DURATION_S / self.reference_s)
         return float(np.exp(self.log_pressure_at(target)))
 
     def provenance(self) -> dict:
         """What the table is: plate grid, solver tolerance, table hash, the GFPM constants."""
         return {"model": "gfpm", "exponent": self.exponent, "k": self.k, "type_factor": self.type_factor,
+                "reference_s": self.reference_s, "duration_exponent": self.duration_exponent,
                 "dynamic_factor": self.dynamic_factor, "grid": self.grid, "tolerance": self.tolerance,
                 "table_sha256": self.digest, "log_q_range": [self.log_q0, self.log_q_top], "step": self.step}
 
@@ -368,9 +378,13 @@ def gfpm_law(*, width_m, height_m, thickness_mm, glass_type="annealed", exponent
         k = math.exp(math.log(RISK_AT_LOAD_RESISTANCE) - (m / 16.0) * math.log(3.0 / 60.0) - at_lr)
     dynamic = _modal_factor(a, b, m) if dynamic_stress else 1.0
     values = log_b60(row, k) + math.log(dynamic)
+    reference, n = GFPM_REFERENCE_S, GFPM_DURATION_EXPONENT
+    if glass_type != "annealed":  # anchored at 3 s, where the glass type factor holds, with the type's own n
+        reference, n = LOAD_RESISTANCE_DURATION_S, GLASS_TYPES[glass_type]["duration_exponent"]
+        values = values + (m / GFPM_DURATION_EXPONENT) * math.log(reference / GFPM_REFERENCE_S)
     slope = float((values[-1] - values[-2]) / step)
     return GfpmLaw(width_m=a, height_m=b, thickness_m=h, glass_type=glass_type, exponent=m, k=k, type_factor=gtf,
-                   dynamic_factor=dynamic, log_q0=float(log_q[0] + math.log(gtf)), step=step, table=values,
+                   reference_s=reference, duration_exponent=n, dynamic_factor=dynamic, log_q0=float(log_q[0] + math.log(gtf)), step=step, table=values,
                    slope_high=slope, digest=table.digest(), grid=int(table.grid), tolerance=float(table.tolerance))
 
 
@@ -379,7 +393,8 @@ def gfpm_probability(pressure_pa, *, width_m, height_m, thickness_mm, duration_s
 
     B is the GFPM risk of the large-deflection plate (:class:`GfpmLaw`): simply supported, corners
     held down, edges free in-plane, E = 71.7 GPa, nu = 0.22, the E1300 minimum thickness,
-    m = 7, k = 2.86e-53 N^-7 m^12, load-duration factor (t / 60 s)^(7/16). Computed as
+    m = 7, k = 2.86e-53 N^-7 m^12, load-duration factor (t / 60 s)^(7/16) (heat-treated glass: the glass type
+    factor at 3 s and the type's own static-fatigue exponent, :class:`GfpmLaw`). Computed as
     ``-expm1(-B)``: exact to rounding for P_b far below 1e-16. The static deflection shape
     (no dynamic-stress factor): the load is a static-equivalent uniform pressure.
 

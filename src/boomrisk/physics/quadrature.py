@@ -193,7 +193,7 @@ class RiskIntegral:
 
     For a sample whose load is x L1 (x the overpressure, L1 = DMF per Pa) lasting t, the GFPM risk
     is ln B = Lambda(ln x + ln L1) + v with Lambda = ln B_60 (:class:`boomrisk.physics.glass.GfpmLaw`)
-    and v = (m / 16) ln(t / 60 s) (plus -m ln c for a weakened pane). With x = x_m y,
+    and v = (m / n) ln(t / t_ref) (plus -m ln c for a weakened pane). With x = x_m y,
 
         G(s, v) = E_y[1 - exp(-exp(Lambda(s + ln y) + v))],   s = ln(x_m L1),
 

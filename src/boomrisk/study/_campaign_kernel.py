@@ -7,7 +7,7 @@ log overpressure at which boom b's risk reaches r (ln B_b(p) = Lambda(ln p + l_b
 
     P = E_E[1 - prod_k G_k(E)^N_k] = integral of (1 - exp(sum_k N_k ln G_k(s))) exp(s - e^s) ds,
 
-by the trapezoid rule in s on a grid of step ``STEP`` walked down from the pane's typical boom
+by the trapezoid rule in s on a grid of step ``h_s`` (chosen by the caller) walked down from the pane's typical boom
 until prod_k G_k^N_k < e^-18 (below it the integrand is 1 to 1.5e-8, and the rest of the
 integral, 1 - exp(-e^s), is added exactly) and up until the remaining integral, at most
 sum_k N_k (1 - G_k(s)) e^(-e^s), is below 1e-8 of the part below. The overpressure CDF F_p is read from tables of ln F and ln S (its
@@ -23,10 +23,8 @@ from numba import njit, prange
 
 from boomrisk.physics.breakage import table_log_risk
 
-#: Step of the trapezoid rule in s = ln r (steps 0.05 to 0.3 agree to 2e-7 on OKC's panes: the integrand is smooth).
-STEP = 0.25
 #: Most grid points a pane's integral may take (either side of its start).
-MAX_POINTS = 1500
+MAX_POINTS = 6000
 #: The walk down stops where prod_k G_k^N_k < e^-18 (the integrand is 1 below, to 1.5e-8 of the part added
 #: exactly), the walk up where the rest is bounded below UPPER_TOLERANCE of the part below.
 _LOG_TINY = -18.0
@@ -49,13 +47,17 @@ def _inverse(y, y0, dy, ny, x_of_y, slope_low, slope_high):
 
 @njit(cache=True, inline="always")
 def _read(x, x0, dx, n, table):
-    """Linear interpolation of a uniform table, -inf outside it."""
+    """exp of a uniform table of logs read linearly, 0 outside it; in probability, not in logs, in a cell that
+    reaches a zero (the end of a bounded support), where the log is not linear."""
     pos = (x - x0) / dx
     if pos < 0.0 or pos > n - 1:
-        return -np.inf
+        return 0.0
     i = min(int(pos), int(n) - 2)
     f = pos - i
-    return table[i] * (1.0 - f) + table[i + 1] * f
+    a, b = table[i], table[i + 1]
+    if a < -700.0 or b < -700.0:
+        return math.exp(a) * (1.0 - f) + math.exp(b) * f
+    return math.exp(a * (1.0 - f) + b * f)
 
 
 @njit(cache=True)
@@ -78,11 +80,11 @@ def _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, d
             elif x >= p0[k] + (np_[k] - 1) * dp[k]:
                 total_f[k] += 1.0
             elif x <= log_median[k]:
-                f = math.exp(_read(x, p0[k], dp[k], np_[k], log_cdf[k]))
+                f = _read(x, p0[k], dp[k], np_[k], log_cdf[k])
                 total_f[k] += f
                 total_s[k] += 1.0 - f
             else:
-                h = math.exp(_read(x, p0[k], dp[k], np_[k], log_sf[k]))
+                h = _read(x, p0[k], dp[k], np_[k], log_sf[k])
                 total_s[k] += h
                 total_f[k] += 1.0 - h
     for k in range(phases):
@@ -96,12 +98,13 @@ def _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, d
 
 @njit(cache=True, parallel=True)
 def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
-                           np_, log_cdf, log_sf, log_median, shift_l, shift_v, counts, out):
+                           np_, log_cdf, log_sf, log_median, shift_l, shift_v, h_s, counts, out):
     """P per pane (rows of ``offset``/``v``: panes x booms) for every row of ``counts`` (vectors x phases).
 
     ``start, step, size, values``: Lambda on a uniform grid of ln q (class 0 of a RiskTables-like
     layout); ``y0, dy, ny, x_of_y``: its inverse on a uniform grid of y; ``p0, dp, np_, log_cdf,
-    log_sf``: each phase's overpressure tables in ln p (Pa), ``log_median`` its median.
+    log_sf``: each phase's overpressure tables in ln p (Pa), ``log_median`` its median; ``h_s`` the rule's
+    step in s.
     """
     panes = offset.shape[0]
     phases = counts.shape[1]
@@ -113,13 +116,13 @@ def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_o
         for b in range(offset.shape[1]):
             centre[b] = table_log_risk(log_median[0] + offset[j, b] + shift_l, 0, start, step, size, low_slopes,
                                        high_slopes, values) + v[j, b] + shift_v
-        s_start = STEP * math.floor(np.median(centre) / STEP)
+        s_start = h_s * math.floor(np.median(centre) / h_s)
         log_gs = np.empty((2 * MAX_POINTS + 1, phases))
         h = np.empty(phases)
         # downwards until prod_k G_k^N_k < e^-28 for every vector (the integrand is 1 below, to 1e-12)
         i = MAX_POINTS
         while True:
-            s = s_start + (i - MAX_POINTS) * STEP
+            s = s_start + (i - MAX_POINTS) * h_s
             _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
                        log_median, shift_l, shift_v, log_gs[i], h)
             top = -np.inf
@@ -133,12 +136,12 @@ def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_o
                 break
             i -= 1
         lo_index = i
-        s_lo = s_start + (lo_index - MAX_POINTS) * STEP
+        s_lo = s_start + (lo_index - MAX_POINTS) * h_s
         below = -math.expm1(-math.exp(s_lo))
         # upwards until the rest, at most sum_k N_k (1 - G_k) e^(-e^s), is below 1e-9 of the part below
         i = MAX_POINTS + 1
         while i < 2 * MAX_POINTS + 1:
-            s = s_start + (i - MAX_POINTS) * STEP
+            s = s_start + (i - MAX_POINTS) * h_s
             worst = 0.0
             _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
                        log_median, shift_l, shift_v, log_gs[i], h)
@@ -154,11 +157,11 @@ def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_o
         for q in range(vectors):
             acc = 0.0
             for i in range(lo_index, hi_index + 1):
-                s = s_start + (i - MAX_POINTS) * STEP
+                s = s_start + (i - MAX_POINTS) * h_s
                 total = 0.0
                 for k in range(phases):
                     if counts[q, k] > 0:
                         total += counts[q, k] * log_gs[i, k]
                 weight = 0.5 if (i == lo_index or i == hi_index) else 1.0
                 acc += weight * (-math.expm1(max(total, -745.0))) * math.exp(s - math.exp(min(s, 700.0)))
-            out[j, q] = below + STEP * acc
+            out[j, q] = below + h_s * acc

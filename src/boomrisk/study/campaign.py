@@ -66,6 +66,11 @@ COMMON_VARIANCE_SHARE = 0.5
 #: Draws of the booms' common parts, the panes of the design and sampled booms per pane they are computed on,
 #: the grid of the common factor, and binomial counts per draw, for the prediction interval.
 COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 400, 256, 64, 41, 25
+#: Fine bins of the common normal score the draws are counted in (z in [-5, 5], the tails in the end bins).
+FINE_BINS = 4000
+#: The trapezoid rule in ln E starts at this step, halved (down to RULE_STEP / 16) until the campaign's mean over
+#: the first RULE_PROBE panes moves by less than RULE_TOLERANCE between two steps; the last move is reported.
+RULE_STEP, RULE_PROBE, RULE_TOLERANCE = 0.25, 128, 1e-4
 #: Panes of the design the one-at-a-time table is computed on (the baseline on the same panes: paired ratios).
 ONE_AT_A_TIME_PANES = 256
 SMOOTH = "overpressure integrated inside each boom's load distribution"
@@ -195,8 +200,12 @@ def _risk_law(pane):
     if pane.model == "weibull":
         return math.log(pane.scale_pa), 1.0, np.array([0.0, pane.shape]), pane.shape, pane.shape
     sigma = pane.shape
-    x = math.log(pane.scale_pa) + sigma * np.linspace(-38.0, 8.0, 4601)
-    values = np.log(-special.log_ndtr(-(x - math.log(pane.scale_pa)) / sigma))
+    w = np.linspace(-37.0, 8.0, 4501)
+    x = math.log(pane.scale_pa) + sigma * w
+    # B = -ln(1 - Phi(w)): ln B from log_ndtr(w) in the lower tail, where 1 - Phi(w) rounds to 1
+    with np.errstate(divide="ignore"):
+        values = np.where(w < -5.0, special.log_ndtr(w) + np.log1p(special.ndtr(w) / 2.0),
+                          np.log(-special.log_ndtr(-w)))
     slope = lambda i, j: float((values[j] - values[i]) / (x[j] - x[i]))  # noqa: E731
     return float(x[0]), float(x[1] - x[0]), values, slope(0, 1), slope(-2, -1)
 
@@ -204,7 +213,7 @@ def _risk_law(pane):
 def _pair_terms(scenario, design, pane_index, facade):
     """(l, v, shift_l, shift_v) of class ``pane_index``'s pane-boom pairs: ln B = Lambda(ln p + l) + v.
 
-    GFPM: l = ln(DMF facade), v = (m / 16) ln(t / 60 s), a weakened pane v - m ln c. User models:
+    GFPM: l = ln(DMF facade), v = (m / n) ln(t / t_ref), a weakened pane v - m ln c. User models:
     l = ln(DMF facade (t / t_ref)^(1/n)), v = 0, a weakened pane l - ln c.
     """
     pane = scenario.panes[pane_index]
@@ -214,19 +223,19 @@ def _pair_terms(scenario, design, pane_index, facade):
     with np.errstate(divide="ignore"):
         offset = np.log(design["dmf"][rows]) + np.log(facade[rows])[:, None]
     if pane.model == "gfpm":
-        v = pane.law.duration_coefficient * np.log(duration / 60.0)
+        v = pane.law.duration_coefficient * np.log(duration / pane.law.reference_s)
         return offset, v, 0.0, -pane.law.exponent * math.log(factor)
     offset = offset + np.log(duration / pane.reference_s) / pane.duration_exponent
     return offset, np.zeros_like(offset), -math.log(factor), 0.0
 
 
 def campaign_probabilities(scenario, design, campaign, region, counts, tables=None, subset=None,
-                           booms=None) -> tuple[np.ndarray, bool]:
+                           booms=None, step=RULE_STEP) -> tuple[np.ndarray, bool]:
     """P(break at least once) of the design's panes for each row of ``counts`` (vectors of booms per phase).
 
     ``tables``: the phases' overpressure tables (:func:`_pressure_table`), by default the region's own;
     ``subset``: a mask of the design's panes to compute (default all); ``booms``: use only each pane's
-    first so many sampled booms (default all). Returns (P of shape (panes,
+    first so many sampled booms (default all); ``step``: the trapezoid rule's step in ln E. Returns (P of shape (panes,
     vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
     lower bound (module docstring).
     """
@@ -256,9 +265,11 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
             if weight == 0:
                 continue
             if sampled:
-                start, step, values, low, high = _risk_law(pane)
+                start, law_step, values, low, high = _risk_law(pane)
+                if not np.all(np.isfinite(values)):
+                    raise ValueError(f"pane class {pane.name}: its risk table is not finite")
                 y = np.linspace(values[0], values[-1], 4 * values.size + 1)
-                x_of_y = np.interp(y, values, start + step * np.arange(values.size))
+                x_of_y = np.interp(y, values, start + law_step * np.arange(values.size))
                 size = max(t[2].size for t in tables)
                 log_cdf = np.full((len(tables), size), -1e300)
                 log_sf = np.full((len(tables), size), -1e300)
@@ -266,11 +277,11 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
                     log_cdf[i, :t[2].size], log_sf[i, :t[3].size] = t[2], t[3]
                 part = np.empty((offset.shape[0], counts.shape[0]))
                 kernel(np.ascontiguousarray(offset), np.ascontiguousarray(v),
-                       np.array([start]), np.array([step]), np.array([float(values.size)]),
+                       np.array([start]), np.array([law_step]), np.array([float(values.size)]),
                        np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,
                        float(low), float(high), np.array([t[0] for t in tables]), np.array([t[1] for t in tables]),
                        np.array([float(t[2].size) for t in tables]), log_cdf, log_sf,
-                       np.array([t[4] for t in tables]), float(dl), float(dv), counts, part)
+                       np.array([t[4] for t in tables]), float(dl), float(dv), float(step), counts, part)
             else:
                 log_p = [math.log(float(p.ppf(np.array([0.5]))[0]) * to_pa) + scale for p, to_pa, scale in phases]
                 risks = np.stack([np.exp(_log_risk_pairs(pane, lp + offset + dl, v + dv)) for lp in log_p], axis=1)
@@ -311,6 +322,8 @@ def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
         count = np.cumsum(label == k, axis=1)  # loads of phase k at or below v_i
         with np.errstate(divide="ignore"):
             log_product += n * np.log(count / b)
+    if not any(n > 0 for n in booms):
+        return np.zeros(panes)
     g = -np.expm1(log_product)  # 1 - prod_k G_k(R)^N_k on [v_i, v_i+1)
     cdf = np.exp(log_cdf(v))
     steps = np.diff(cdf, axis=1)
@@ -350,18 +363,39 @@ def _counts_of(region, scale=None):
     return scaled
 
 
+def _rule_step(scenario, design, campaign, region, counts):
+    """The rule's step in ln E for this region and its measured relative error (module constants RULE_*)."""
+    m = design["pane_class"].size
+    probe = np.arange(m) < min(m, RULE_PROBE)
+    step = RULE_STEP
+    coarse, smooth = campaign_probabilities(scenario, design, campaign, region, counts, subset=probe, step=step)
+    if not smooth:
+        return step, 0.0
+    while True:
+        fine, _ = campaign_probabilities(scenario, design, campaign, region, counts, subset=probe, step=step / 2)
+        a, b = float(coarse.mean()), float(fine.mean())
+        error = abs(a - b) / b if b > 0 else 0.0
+        step /= 2
+        if error < RULE_TOLERANCE or step <= RULE_STEP / 16:
+            return step, error
+        coarse = fine
+
+
 def _region_table(scenario, design, campaign, region, extra_totals=()):
-    """Per design pane P_j, and P_j at each total number of booms in ``extra_totals`` (phases in proportion).
+    """Per design pane P_j, P_j at each total number of booms in ``extra_totals`` (phases in proportion), whether
+    the estimate is smooth, and the rule's step and measured relative error.
 
     The region's own counts are integrated in a call of their own, since the integral's range in
     ln E is set by the smallest N of a call (one boom needs the widest).
     """
-    main, smooth = campaign_probabilities(scenario, design, campaign, region, _counts_of(region)[None, :])
+    counts = _counts_of(region)[None, :]
+    step, error = _rule_step(scenario, design, campaign, region, counts)
+    main, smooth = campaign_probabilities(scenario, design, campaign, region, counts, step=step)
     at = np.empty((main.shape[0], 0))
     if len(extra_totals):
         at, _ = campaign_probabilities(scenario, design, campaign, region,
-                                       np.array([_counts_of(region, n) for n in extra_totals]))
-    return main[:, 0], at, smooth
+                                       np.array([_counts_of(region, n) for n in extra_totals]), step=step)
+    return main[:, 0], at, smooth, (step, error)
 
 
 def _common_split(scenario, region, share):
@@ -386,7 +420,7 @@ def _common_split(scenario, region, share):
     return out
 
 
-def _common_probabilities(scenario, design, campaign, region, split, rng):
+def _common_probabilities(scenario, design, campaign, region, split, rng, step=RULE_STEP):
     """P-bar over a subset of the design's panes (COMMON_PANES, each with its first COMMON_BOOMS sampled booms)
     for each of COMMON_DRAWS draws of the booms' common parts.
 
@@ -398,35 +432,44 @@ def _common_probabilities(scenario, design, campaign, region, split, rng):
     subset = np.arange(m) < min(m, COMMON_PANES)
     grid = np.linspace(-5.0, 5.0, COMMON_GRID)
     tables, counts = [], np.zeros((COMMON_DRAWS, len(split) * grid.size))
+    # The N booms' common normal scores, binned: a multinomial count over fine bins of z (memory independent of N;
+    # the tails beyond +-5 fall in the end bins), each fine bin split between its two grid neighbours.
+    fine_edges = np.concatenate([[-np.inf], np.linspace(-5.0, 5.0, FINE_BINS + 1)[1:-1], [np.inf]])
+    fine_mass = np.diff(special.ndtr(fine_edges))
+    centres = np.linspace(-5.0, 5.0, FINE_BINS + 1)
+    centres = 0.5 * (centres[:-1] + centres[1:])
+    position = (centres + 5.0) / 10.0 * (grid.size - 1)
+    index = np.minimum(position.astype(np.int64), grid.size - 2)
+    frac = position - index
+    spread = np.zeros((FINE_BINS, grid.size))
+    spread[np.arange(FINE_BINS), index] = 1.0 - frac
+    spread[np.arange(FINE_BINS), index + 1] = frac
     for k, ((p0, dp, log_cdf, log_sf, log_median), sigma_c) in enumerate(split):
         tables += [(p0 + sigma_c * g, dp, log_cdf, log_sf, log_median + sigma_c * g) for g in grid]
-        z = rng.standard_normal((COMMON_DRAWS, int(region["phases"][k]["booms"])))
-        position = np.clip((z + 5.0) / 10.0 * (grid.size - 1), 0.0, grid.size - 1 - 1e-9)
-        index = position.astype(np.int64)
-        frac = position - index
-        rows = np.repeat(np.arange(COMMON_DRAWS), z.shape[1])
-        np.add.at(counts, (rows, k * grid.size + index.ravel()), (1.0 - frac).ravel())
-        np.add.at(counts, (rows, k * grid.size + index.ravel() + 1), frac.ravel())
-    probabilities, _ = campaign_probabilities(scenario, design, campaign, region, counts, tables, subset, COMMON_BOOMS)
+        fine = rng.multinomial(int(region["phases"][k]["booms"]), fine_mass / fine_mass.sum(), size=COMMON_DRAWS)
+        counts[:, k * grid.size:(k + 1) * grid.size] = fine @ spread
+    probabilities, _ = campaign_probabilities(scenario, design, campaign, region, counts, tables, subset, COMMON_BOOMS,
+                                              step)
     classes = design["pane_class"][subset]
     return sum(p.share * probabilities[classes == k].mean(axis=0) for k, p in enumerate(scenario.panes)
                if (classes == k).any()), subset
 
 
-def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence):
+def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence, steps):
     """Quantiles of the realised count, and the method: given the booms, binomial counts of each region's
     panes; their probability drawn from the bootstrap, and with a common part of the overpressure spread,
-    from the booms' common draws (:func:`_common_probabilities`)."""
+    from the booms' common draws (:func:`_common_probabilities`). Returns (low, high, method, the common
+    share applied: 0 where no phase splits)."""
     share = campaign.get("common_variance_share", COMMON_VARIANCE_SHARE)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 98)))
     total = np.zeros((COMMON_DRAWS, PREDICTION_BINOMIALS))
     common_used = False
-    for region, per_pane, boot in zip(campaign["regions"], per_pane_by_region, boot_by_region):
+    for region, per_pane, boot, step in zip(campaign["regions"], per_pane_by_region, boot_by_region, steps):
         _, mix = _by_class(scenario, design, per_pane)
         p_bar = np.full(COMMON_DRAWS, mix)
         split = _common_split(scenario, region, share) if share > 0 else None
         if split is not None and mix > 0:
-            common, subset = _common_probabilities(scenario, design, campaign, region, split, rng)
+            common, subset = _common_probabilities(scenario, design, campaign, region, split, rng, step)
             classes = design["pane_class"]
             marginal = sum(p.share * per_pane[subset & (classes == k)].mean() for k, p in enumerate(scenario.panes)
                            if (subset & (classes == k)).any())
@@ -440,18 +483,20 @@ def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by
     method = PREDICTION_METHOD + (f"; a share {share:g} of the variance of ln p common to every pane under a boom "
                                   f"({COMMON_DRAWS} draws of the booms' common parts)" if common_used else
                                   "; no common part of the overpressure spread")
-    return int(low), int(high), method
+    return int(low), int(high), method, share if common_used else 0.0
 
 
 def _campaign_summary(scenario, design, campaign, confidence, resample, prediction=True):
     """Rows of one campaign's table and its summary entry, on a given design."""
-    rows, per_pane_by_region, boot_by_region = [], [], []
+    rows, per_pane_by_region, boot_by_region, rule_errors, steps = [], [], [], [], []
     classes = design["pane_class"]
     expected_total, smooth_all = 0.0, True
     n_boot = resample.shape[0]
     boot_total = np.zeros(n_boot)
     for region in campaign["regions"]:
-        per_pane, _, smooth = _region_table(scenario, design, campaign, region)
+        per_pane, _, smooth, (step, rule_error) = _region_table(scenario, design, campaign, region)
+        rule_errors.append(rule_error)
+        steps.append(step)
         smooth_all &= smooth
         by_class, mix = _by_class(scenario, design, per_pane)
         boot = np.empty(n_boot)
@@ -476,13 +521,16 @@ def _campaign_summary(scenario, design, campaign, confidence, resample, predicti
         per_pane_by_region.append(per_pane)
         boot_by_region.append(boot)
     low, high = np.quantile(boot_total, [(1 - confidence) / 2, (1 + confidence) / 2])
-    pred = (_prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence)
-            if prediction else (None, None, "not computed"))
+    rule_error = max(rule_errors)  # the rule's measured error, added to the interval as the quadratures' elsewhere
+    low, high = max(0.0, low - rule_error * expected_total), high + rule_error * expected_total
+    pred = (_prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence, steps)
+            if prediction else (None, None, "not computed", None))
     summary = {"expected_broken": expected_total, "ci_low": float(low), "ci_high": float(high),
-               "interval": BOOTSTRAP_METHOD, "relative_half_width": float((high - low) / 2 / expected_total)
-               if expected_total > 0 else math.inf,
+               "interval": BOOTSTRAP_METHOD + ", widened by the rule's measured error",
+               "relative_half_width": float((high - low) / 2 / expected_total) if expected_total > 0 else math.inf,
+               "quadrature_error": rule_error, "rule_step": min(steps),
                "prediction_low": pred[0], "prediction_high": pred[1], "prediction": pred[2],
-               "common_variance_share": campaign.get("common_variance_share", COMMON_VARIANCE_SHARE),
+               "common_variance_share": pred[3],
                "estimate": SMOOTH if smooth_all else LOWER_BOUND, "panes_in_design": int(classes.size),
                "observed": campaign.get("observed", {})}
     return rows, summary
@@ -525,9 +573,9 @@ def grown_design(scenario: Scenario) -> NestedDesign:
         return design
     while design["pane_class"].size < MAX_PANES:
         _, summary = campaign_table(scenario, design, prediction=False)
-        if all(s["relative_half_width"] <= target for s in summary.values()):
+        if all(s["relative_half_width"] <= target or s["expected_broken"] == 0 for s in summary.values()):
             break
-        design = nested_design(scenario, panes=2 * design["pane_class"].size)
+        design = nested_design(scenario, panes=min(2 * design["pane_class"].size, MAX_PANES))
     return design
 
 
@@ -540,8 +588,8 @@ def campaign_curve(scenario: Scenario, design: NestedDesign, points=16) -> pd.Da
         expected = np.zeros(totals.size)
         for region in campaign["regions"]:
             region_total = sum(phase["booms"] for phase in region["phases"])
-            _, at, _ = _region_table(scenario, design, campaign, region,
-                                     [n * region_total / max(total, 1) for n in totals])
+            _, at, _, _ = _region_table(scenario, design, campaign, region,
+                                        [n * region_total / max(total, 1) for n in totals])
             for i in range(totals.size):
                 expected[i] += region["panes"] * _by_class(scenario, design, at[:, i])[1]
         rows += [{"campaign": campaign["name"], "booms": int(n), "expected_broken": float(e)}
@@ -621,8 +669,8 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
                 strength = pane.setdefault("strength", {"model": "gfpm"})
                 if strength["model"] == "gfpm":
                     strength["exponent"] = shape
-                else:
-                    strength["shape"] = float(shape)
+                elif strength["model"] in ("weibull", "plate"):
+                    strength["shape"] = float(shape)  # a log-normal class keeps its sigma
         variants.append(("strength shape (GFPM m, k refitted at LR)", f"{shape:g}", change))
     for value in (0.5, 2.0):
         def change(c, value=value):

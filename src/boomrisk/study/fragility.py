@@ -207,7 +207,7 @@ class _GfpmSamples:
     """The GFPM classes' per-sample variables of the fragility integrand: s offset ln L1 and v (breakage.md 2.2).
 
     ln B = Lambda(ln x + ln L1) + v, L1 = DMF (times a flight's nominal-overpressure scale),
-    v = (m / 16) ln(t / 60 s); the weakened share adds -m ln c to v. With the overpressure integrated
+    v = (m / n) ln(t / t_ref); the weakened share adds -m ln c to v. With the overpressure integrated
     out, G(ln x_m + ln L1, v) is read from a :class:`boomrisk.physics.quadrature.RiskIntegral` per class.
     """
 
@@ -224,7 +224,7 @@ class _GfpmSamples:
             with np.errstate(divide="ignore"):
                 self.offset[k] = np.log(dmf * nominal)
                 self.fixed_offset[k] = np.log(dmf * (1.0 if scale is None else (nominal > 0)))
-            self.v[k] = law.duration_coefficient * np.log(np.asarray(data["load_duration_s"], dtype=float)[rows] / 60.0)
+            self.v[k] = law.duration_coefficient * np.log(np.asarray(data["load_duration_s"], dtype=float)[rows] / law.reference_s)
             shift = -law.exponent * math.log(factor) if share > 0 else 0.0
             finite = self.offset[k][np.isfinite(self.offset[k])]
             if finite.size == 0:
