@@ -81,8 +81,10 @@ def solve_step():
 
 
 def table_build():
-    """The GFPM plate table per pane class, from a cold cache (medians of 3)."""
+    """The GFPM plate table per pane class, from a cold cache (medians of 3; the disk cache off)."""
     from boomrisk.physics import glass
+
+    os.environ[glass.CACHE_VARIABLE] = "off"
 
     print("\n### GFPM plate table per pane class (cold cache, medians of 3)\n")
     print("| pane | build | grid | load resistance |")
@@ -97,6 +99,7 @@ def table_build():
             times.append(time.perf_counter() - start)
         print(f"| {a} x {b} m, {t} mm | {statistics.median(times):.2f} s | {law.grid} | "
               f"{law.load_resistance():.0f} Pa |")
+    del os.environ[glass.CACHE_VARIABLE]
 
 
 def _peak_rss(cmd, cwd):

@@ -155,3 +155,17 @@ def test_overpressure_integrated_out_against_quad():
         got = float(table.read(s, v))
         assert got == pytest.approx(exact, rel=table.error + 1e-6), (load, v, got, exact)
     assert float(table.read(-math.inf, 0.0)) == 0.0
+
+
+def test_plate_tables_from_the_disk_cache_are_the_solved_ones(tmp_path, monkeypatch):
+    monkeypatch.setenv(glass.CACHE_VARIABLE, str(tmp_path))
+    glass._plate_table.cache_clear()
+    solved = glass.gfpm_law(width_m=0.9, height_m=0.6, thickness_mm=3)
+    assert len(list(tmp_path.glob("plate-*.npz"))) == 1
+    glass._plate_table.cache_clear()
+    cached = glass.gfpm_law(width_m=0.9, height_m=0.6, thickness_mm=3)
+    assert cached.digest == solved.digest and np.array_equal(cached.table, solved.table)
+    next(tmp_path.glob("plate-*.npz")).write_bytes(b"not a table")  # a damaged file is solved again
+    glass._plate_table.cache_clear()
+    assert glass.gfpm_law(width_m=0.9, height_m=0.6, thickness_mm=3).digest == solved.digest
+    glass._plate_table.cache_clear()

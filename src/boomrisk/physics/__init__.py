@@ -1,1 +1,1 @@
-"""The physics: load signatures, the exact SDOF solver, the Figure 20 envelope, glass strength and breakage, the overpressure quadrature, the standard atmosphere and Carlson's boom prediction."""
+"""The physics: load signatures, the exact SDOF solver, the Figure 20 envelope, glass strength (the GFPM on a large-deflection plate) and breakage, the overpressure quadrature, the standard atmosphere and Carlson's boom prediction."""

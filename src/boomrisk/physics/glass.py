@@ -299,11 +299,65 @@ class GfpmLaw:
                 "table_sha256": self.digest, "log_q_range": [self.log_q0, self.log_q_top], "step": self.step}
 
 
+#: Where plate tables are kept between processes (every workflow job would otherwise solve them again):
+#: ``$BOOMRISK_CACHE``, else ``$XDG_CACHE_HOME/boomrisk``, else ``~/.cache/boomrisk``; "off" disables it.
+CACHE_VARIABLE = "BOOMRISK_CACHE"
+
+
+def _cache_folder():
+    import os
+    from pathlib import Path
+
+    value = os.environ.get(CACHE_VARIABLE)
+    if value == "off":
+        return None
+    if value:
+        return Path(value)
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "boomrisk"
+
+
 @functools.lru_cache(maxsize=64)
 def _plate_table(a, b, h):
+    """The plate table of a pane, from the disk cache when the same solver made it (key: the sides, thickness,
+    exponents and the SHA-256 of ``plate.py``), else solved and stored there (atomically; a failed write is
+    ignored). The table is the same either way: the solve is deterministic."""
+    import hashlib
+    import os
+    import tempfile
+    from pathlib import Path
+
     from boomrisk.physics import plate
 
-    return plate.risk_table(a, b, h, exponents=GFPM_EXPONENTS)
+    folder = _cache_folder()
+    key = hashlib.sha256(Path(plate.__file__).read_bytes() + repr((a, b, h, GFPM_EXPONENTS)).encode()).hexdigest()
+    path = folder / f"plate-{key[:32]}.npz" if folder is not None else None
+    if path is not None and path.is_file():
+        try:
+            with np.load(path) as data:
+                table = plate.RiskTable(width_m=a, height_m=b, thickness_m=h, exponents=GFPM_EXPONENTS,
+                                        log_pressure=data["log_pressure"], log_ratio=data["log_ratio"],
+                                        linear_coefficient=data["linear_coefficient"],
+                                        centre_deflection_m=data["centre_deflection_m"], grid=int(data["grid"]),
+                                        tolerance=float(data["tolerance"]),
+                                        grid_linear_coefficient=data["grid_linear_coefficient"])
+                stored = str(data["digest"])
+            if table.digest() == stored:
+                return table
+        except (OSError, KeyError, ValueError):
+            pass
+    table = plate.risk_table(a, b, h, exponents=GFPM_EXPONENTS)
+    if path is not None:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            with tempfile.NamedTemporaryFile(dir=folder, suffix=".npz", delete=False) as handle:
+                np.savez(handle, log_pressure=table.log_pressure, log_ratio=table.log_ratio,
+                         linear_coefficient=table.linear_coefficient, centre_deflection_m=table.centre_deflection_m,
+                         grid=table.grid, tolerance=table.tolerance,
+                         grid_linear_coefficient=table.grid_linear_coefficient, digest=table.digest())
+            os.replace(handle.name, path)
+        except OSError:
+            pass
+    return table
 
 
 @functools.lru_cache(maxsize=64)
