@@ -169,3 +169,20 @@ def test_plate_tables_from_the_disk_cache_are_the_solved_ones(tmp_path, monkeypa
     glass._plate_table.cache_clear()
     assert glass.gfpm_law(width_m=0.9, height_m=0.6, thickness_mm=3).digest == solved.digest
     glass._plate_table.cache_clear()
+
+
+def test_a_pane_the_plate_solve_cannot_cover_is_refused(tmp_path, capsys, example_config):
+    import copy
+
+    from boomrisk.cli import main
+    from conftest import write_yaml
+
+    config = copy.deepcopy(example_config)
+    config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
+    config["glass"] = {"panes": [{"name": "huge", "share": 1.0, "width_m": 60.0, "height_m": 40.0, "thickness_mm": 2.5,
+                                  "type": "annealed"}]}
+    path = write_yaml(tmp_path / "s.yaml", config)
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "glass.panes.0 (huge): plate solution out of range" in err and err.count("\n") == 1, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
