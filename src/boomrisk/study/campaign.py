@@ -381,16 +381,24 @@ def _rule_step(scenario, design, campaign, region, counts):
         coarse = fine
 
 
-def _region_table(scenario, design, campaign, region, extra_totals=()):
+def _region_table(scenario, design, campaign, region, extra_totals=(), step=None):
     """Per design pane P_j, P_j at each total number of booms in ``extra_totals`` (phases in proportion), whether
     the estimate is smooth, and the rule's step and measured relative error.
 
     The region's own counts are integrated in a call of their own, since the integral's range in
-    ln E is set by the smallest N of a call (one boom needs the widest).
+    ln E is set by the smallest N of a call (one boom needs the widest). ``step``: the rule's step, or
+    None to choose it (:func:`_rule_step`). The region's P_j are kept in ``design`` under the scenario's
+    hash, so that a second table of the same study on the same design does not integrate them again.
     """
     counts = _counts_of(region)[None, :]
-    step, error = _rule_step(scenario, design, campaign, region, counts)
-    main, smooth = campaign_probabilities(scenario, design, campaign, region, counts, step=step)
+    key = ("campaign", scenario.sha256(), campaign["name"], region["name"], step)
+    if key not in design:
+        error = 0.0
+        if step is None:
+            step, error = _rule_step(scenario, design, campaign, region, counts)
+        main, smooth = campaign_probabilities(scenario, design, campaign, region, counts, step=step)
+        design[key] = (main, smooth, step, error)
+    main, smooth, step, error = design[key]
     at = np.empty((main.shape[0], 0))
     if len(extra_totals):
         at, _ = campaign_probabilities(scenario, design, campaign, region,
@@ -486,7 +494,7 @@ def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by
     return int(low), int(high), method, share if common_used else 0.0
 
 
-def _campaign_summary(scenario, design, campaign, confidence, resample, prediction=True):
+def _campaign_summary(scenario, design, campaign, confidence, resample, prediction=True, step=None):
     """Rows of one campaign's table and its summary entry, on a given design."""
     rows, per_pane_by_region, boot_by_region, rule_errors, steps = [], [], [], [], []
     classes = design["pane_class"]
@@ -494,9 +502,9 @@ def _campaign_summary(scenario, design, campaign, confidence, resample, predicti
     n_boot = resample.shape[0]
     boot_total = np.zeros(n_boot)
     for region in campaign["regions"]:
-        per_pane, _, smooth, (step, rule_error) = _region_table(scenario, design, campaign, region)
+        per_pane, _, smooth, (region_step, rule_error) = _region_table(scenario, design, campaign, region, step=step)
         rule_errors.append(rule_error)
-        steps.append(step)
+        steps.append(region_step)
         smooth_all &= smooth
         by_class, mix = _by_class(scenario, design, per_pane)
         boot = np.empty(n_boot)
@@ -542,12 +550,13 @@ def _resample(scenario, m):
     return rng.integers(0, m, size=(n_boot, m))
 
 
-def campaign_table(scenario: Scenario, design: NestedDesign | None = None,
-                   prediction=True) -> tuple[pd.DataFrame, dict]:
+def campaign_table(scenario: Scenario, design: NestedDesign | None = None, prediction=True,
+                   step=None) -> tuple[pd.DataFrame, dict]:
     """Every campaign's regions: P(break at least once) per class and mix, and expected broken panes.
 
     ``prediction``: also the prediction interval of the realised count (the costly part with a common
     share of the overpressure spread); the one-at-a-time table and the pane growth leave it out.
+    ``step``: the campaign rule's step in ln E for every region (default: chosen per region).
 
     Returns the table (one row per campaign, region and pane class or "all") and a summary dict
     per campaign: expected broken panes with its bootstrap confidence interval and the prediction
@@ -559,7 +568,7 @@ def campaign_table(scenario: Scenario, design: NestedDesign | None = None,
     rows, summary = [], {}
     for campaign in scenario.config.get("campaigns", []):
         part, summary[campaign["name"]] = _campaign_summary(scenario, design, campaign, confidence, resample,
-                                                            prediction)
+                                                            prediction, step)
         rows += part
     return pd.DataFrame(rows), summary
 
@@ -603,7 +612,7 @@ def _first_panes(design: NestedDesign, n: int) -> NestedDesign:
     if n >= m:
         return design
     return NestedDesign({k: (v[:n] if isinstance(v, np.ndarray) and v.shape[:1] == (m,) else v)
-                         for k, v in design.items()})
+                         for k, v in design.items() if not (isinstance(k, tuple) and k[0] == "campaign")})
 
 
 def _variant(config, change):
@@ -628,7 +637,8 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     base_config = {k: v for k, v in scenario.config.items()}
     design = nested_design(scenario) if design is None else design  # one design serves every variant
     design = _first_panes(design, ONE_AT_A_TIME_PANES)
-    baseline, _ = campaign_table(scenario, design, prediction=False)
+    baseline, summary = campaign_table(scenario, design, prediction=False)
+    step = min(s["rule_step"] for s in summary.values())  # the baseline's step serves every variant
     base = baseline[baseline["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
     variants = []
 
@@ -689,7 +699,7 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     rows = []
     for assumption, value, change in variants:
         variant = validate_config(_variant(base_config, change), scenario.source)
-        table, _ = campaign_table(variant, design, prediction=False)
+        table, _ = campaign_table(variant, design, prediction=False, step=step)
         moved = table[table["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
         for name in base.index:
             rows.append({"campaign": name, "assumption": assumption, "value": value,
