@@ -152,9 +152,9 @@ def test_retired_and_bad_campaign_keys(tmp_path, capsys, example_config, change,
 
 
 def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_config, monkeypatch):
-    # The booms' common part (a share phi of the variance of ln p, one draw per boom for every pane) against
-    # a brute force: per draw of the N common factors, every pane under N fully sampled booms with its own local
-    # factors; P-bar = mean_j [1 - exp(-max_b B_jb)]. The 5%, 50% and 95% points of P-bar agree within 10%
+    # The booms' common parts (a share phi of the variance of ln p and the positive-phase duration, one draw per
+    # boom for every pane) against a brute force: per draw of the N booms' common parts, every pane under N fully
+    # sampled booms with its own local factors; P-bar = mean_j [1 - exp(-max_b B_jb)]. The 5%, 50% and 95% points of P-bar agree within 10%
     # (1,200 draws each: the sampling error of a 5% point is about 3% on either side).
     monkeypatch.setattr(cp, "COMMON_DRAWS", 1200)
     n_booms, share = 50, 0.6
@@ -177,7 +177,7 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
         def draw(field):
             return params[field].ppf(rng.random((m, n_booms)))
         u = np.where(rng.random((m, n_booms)) < params["boom.u"].probability, draw("boom.u"), 0.0)
-        tau = draw("boom.positive_duration_s")
+        tau = np.broadcast_to(params["boom.positive_duration_s"].ppf(rng.random(n_booms)), (m, n_booms))  # common
         nu = (design["frequency_hz"] * np.sqrt(1 - design["damping"] ** 2))[:, None] * tau
         total = dmf(nu, s=draw("boom.s"), r=draw("boom.r"), u=u, h=0.5,
                     damping=np.broadcast_to(design["damping"][:, None], nu.shape)).total

@@ -61,32 +61,37 @@ def _read(x, x0, dx, n, table):
 
 
 @njit(cache=True)
-def _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf, log_median,
-               shift_l, shift_v, out_log_g, out_h):
+def _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
+               log_median, shift_l, shift_v, out_log_g, out_h):
     """ln G_k(s) and 1 - G_k(s) of pane j for every phase k: the mean over its booms of F_p,k at each boom's
-    threshold x_b(s) (computed once per boom for all phases).
+    threshold x_b(s), computed once per boom and set of pane-boom terms (``offset``/``v`` of shape (sets,
+    panes, booms); phase k takes set ``phase_set[k]``) for all the phases of that set.
 
     Each boom adds F (below the phase's median, where F is the small one) or 1 - S (above it), so that both G
     and 1 - G keep their relative precision."""
-    booms = offset.shape[1]
+    booms = offset.shape[2]
     phases = p0.size
     total_f = np.zeros(phases)
     total_s = np.zeros(phases)
-    for b in range(booms):
-        x = _inverse(s - v[j, b] - shift_v, y0, dy, ny, x_of_y, slope_low, slope_high) - offset[j, b] - shift_l
-        for k in range(phases):
-            if x <= p0[k]:
-                total_s[k] += 1.0
-            elif x >= p0[k] + (np_[k] - 1) * dp[k]:
-                total_f[k] += 1.0
-            elif x <= log_median[k]:
-                f = _read(x, p0[k], dp[k], np_[k], log_cdf[k])
-                total_f[k] += f
-                total_s[k] += 1.0 - f
-            else:
-                h = _read(x, p0[k], dp[k], np_[k], log_sf[k])
-                total_s[k] += h
-                total_f[k] += 1.0 - h
+    for term_set in range(offset.shape[0]):
+        for b in range(booms):
+            x = _inverse(s - v[term_set, j, b] - shift_v, y0, dy, ny, x_of_y, slope_low, slope_high) \
+                - offset[term_set, j, b] - shift_l
+            for k in range(phases):
+                if phase_set[k] != term_set:
+                    continue
+                if x <= p0[k]:
+                    total_s[k] += 1.0
+                elif x >= p0[k] + (np_[k] - 1) * dp[k]:
+                    total_f[k] += 1.0
+                elif x <= log_median[k]:
+                    f = _read(x, p0[k], dp[k], np_[k], log_cdf[k])
+                    total_f[k] += f
+                    total_s[k] += 1.0 - f
+                else:
+                    h = _read(x, p0[k], dp[k], np_[k], log_sf[k])
+                    total_s[k] += h
+                    total_f[k] += 1.0 - h
     for k in range(phases):
         g, h = total_f[k] / booms, total_s[k] / booms
         if g > 0.5:
@@ -97,25 +102,26 @@ def _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, d
 
 
 @njit(cache=True, parallel=True)
-def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
-                           np_, log_cdf, log_sf, log_median, shift_l, shift_v, h_s, counts, out):
-    """P per pane (rows of ``offset``/``v``: panes x booms) for every row of ``counts`` (vectors x phases).
+def campaign_probabilities(offset, v, phase_set, start, step, size, values, y0, dy, ny, x_of_y, slope_low, slope_high,
+                           p0, dp, np_, log_cdf, log_sf, log_median, shift_l, shift_v, h_s, counts, out):
+    """P per pane (``offset``/``v``: sets x panes x booms, phase k on set ``phase_set[k]``) for every row of
+    ``counts`` (vectors x phases).
 
     ``start, step, size, values``: Lambda on a uniform grid of ln q (class 0 of a RiskTables-like
     layout); ``y0, dy, ny, x_of_y``: its inverse on a uniform grid of y; ``p0, dp, np_, log_cdf,
     log_sf``: each phase's overpressure tables in ln p (Pa), ``log_median`` its median; ``h_s`` the rule's
     step in s.
     """
-    panes = offset.shape[0]
+    panes = offset.shape[1]
     phases = counts.shape[1]
     vectors = counts.shape[0]
     low_slopes, high_slopes = np.full(1, slope_low), np.full(1, slope_high)
     for j in prange(panes):
         # the start: the pane's median boom at the first phase's median overpressure
-        centre = np.empty(offset.shape[1])
-        for b in range(offset.shape[1]):
-            centre[b] = table_log_risk(log_median[0] + offset[j, b] + shift_l, 0, start, step, size, low_slopes,
-                                       high_slopes, values) + v[j, b] + shift_v
+        centre = np.empty(offset.shape[2])
+        for b in range(offset.shape[2]):
+            centre[b] = table_log_risk(log_median[0] + offset[0, j, b] + shift_l, 0, start, step, size, low_slopes,
+                                       high_slopes, values) + v[0, j, b] + shift_v
         s_start = h_s * math.floor(np.median(centre) / h_s)
         log_gs = np.empty((2 * MAX_POINTS + 1, phases))
         h = np.empty(phases)
@@ -123,8 +129,8 @@ def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_o
         i = MAX_POINTS
         while True:
             s = s_start + (i - MAX_POINTS) * h_s
-            _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
-                       log_median, shift_l, shift_v, log_gs[i], h)
+            _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf,
+                       log_sf, log_median, shift_l, shift_v, log_gs[i], h)
             top = -np.inf
             for q in range(vectors):
                 total = 0.0
@@ -143,8 +149,8 @@ def campaign_probabilities(offset, v, start, step, size, values, y0, dy, ny, x_o
         while i < 2 * MAX_POINTS + 1:
             s = s_start + (i - MAX_POINTS) * h_s
             worst = 0.0
-            _log_g_all(s, j, offset, v, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
-                       log_median, shift_l, shift_v, log_gs[i], h)
+            _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf,
+                       log_sf, log_median, shift_l, shift_v, log_gs[i], h)
             for q in range(vectors):
                 total = 0.0
                 for k in range(phases):

@@ -26,7 +26,7 @@ booms resampled whole). The prediction interval of the realised count: given the
 pane breaks or not independently, so the count of a region is binomial (never above its pane
 count). The booms are shared: a share ``common_variance_share`` of the variance of ln p (flight-to-
 flight variation, weather) is one draw per boom for every pane under it [uncertain: default 0.5],
-the rest local (turbulence, site). The expected count is the same for every share (each pane's
+the rest local (turbulence, site), and so is the positive-phase duration. The expected count is the same for every share (each pane's
 marginal); the common part enters the prediction interval only, through draws of the booms'
 common factors (:func:`_common_probabilities`, tested against a brute force in which all panes
 share each boom's draw). Static fatigue across booms is not
@@ -65,7 +65,9 @@ PREDICTION_METHOD = ("binomial counts of the region's panes given the booms (eac
 COMMON_VARIANCE_SHARE = 0.5
 #: Draws of the booms' common parts, the panes of the design and sampled booms per pane they are computed on,
 #: the grid of the common factor, and binomial counts per draw, for the prediction interval.
-COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 400, 256, 64, 41, 25
+COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 400, 256, 32, 25, 25
+#: Values of the positive-phase duration (equal-probability bins) the panes are re-solved at for its common part.
+DURATION_SETS = 5
 #: Fine bins of the common normal score the draws are counted in (z in [-5, 5], the tails in the end bins).
 FINE_BINS = 4000
 #: The trapezoid rule in ln E starts at this step, halved (down to RULE_STEP / 16) until the campaign's mean over
@@ -230,12 +232,14 @@ def _pair_terms(scenario, design, pane_index, facade):
 
 
 def campaign_probabilities(scenario, design, campaign, region, counts, tables=None, subset=None,
-                           booms=None, step=RULE_STEP) -> tuple[np.ndarray, bool]:
+                           booms=None, step=RULE_STEP, term_sets=None, phase_set=None) -> tuple[np.ndarray, bool]:
     """P(break at least once) of the design's panes for each row of ``counts`` (vectors of booms per phase).
 
     ``tables``: the phases' overpressure tables (:func:`_pressure_table`), by default the region's own;
     ``subset``: a mask of the design's panes to compute (default all); ``booms``: use only each pane's
-    first so many sampled booms (default all); ``step``: the trapezoid rule's step in ln E. Returns (P of shape (panes,
+    first so many sampled booms (default all); ``step``: the trapezoid rule's step in ln E;
+    ``term_sets``: designs whose pane-boom terms the phases take, ``phase_set`` the index of each phase's
+    (default: ``design`` for every phase). Returns (P of shape (panes,
     vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
     lower bound (module docstring).
     """
@@ -256,9 +260,16 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
         rows = design["pane_class"] == k
         if not (rows & subset).any():
             continue
-        offset, v, shift_l, shift_v = _pair_terms(scenario, design, k, facade)
         keep = subset[rows]
-        offset, v = offset[keep, :booms], np.broadcast_to(v, (rows.sum(), offset.shape[1]))[keep, :booms]
+        sets = []
+        for variant in (term_sets or [design]):
+            offset, v, shift_l, shift_v = _pair_terms(scenario, variant, k, facade)
+            sets.append((offset[keep, :booms], np.broadcast_to(v, offset.shape)[keep, :booms]))
+        offsets = np.ascontiguousarray(np.stack([o for o, _ in sets]))
+        vs = np.ascontiguousarray(np.stack([w for _, w in sets]))
+        offset, v = sets[0]
+        phase_index = np.zeros(len(tables) if tables is not None else 1, dtype=np.int64) if phase_set is None \
+            else np.asarray(phase_set, dtype=np.int64)
         states = [(0.0, 0.0, 1.0 - share)] + ([(shift_l, shift_v, share)] if share > 0 else [])
         total = np.zeros((offset.shape[0], counts.shape[0]))
         for dl, dv, weight in states:
@@ -276,9 +287,8 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
                 for i, t in enumerate(tables):
                     log_cdf[i, :t[2].size], log_sf[i, :t[3].size] = t[2], t[3]
                 part = np.empty((offset.shape[0], counts.shape[0]))
-                kernel(np.ascontiguousarray(offset), np.ascontiguousarray(v),
-                       np.array([start]), np.array([law_step]), np.array([float(values.size)]),
-                       np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,
+                kernel(offsets, vs, phase_index, np.array([start]), np.array([law_step]),
+                       np.array([float(values.size)]), np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,
                        float(low), float(high), np.array([t[0] for t in tables]), np.array([t[1] for t in tables]),
                        np.array([float(t[2].size) for t in tables]), log_cdf, log_sf,
                        np.array([t[4] for t in tables]), float(dl), float(dv), float(step), counts, part)
@@ -428,22 +438,47 @@ def _common_split(scenario, region, share):
     return out
 
 
-def _common_probabilities(scenario, design, campaign, region, split, rng, step=RULE_STEP):
-    """P-bar over a subset of the design's panes (COMMON_PANES, each with its first COMMON_BOOMS sampled booms)
-    for each of COMMON_DRAWS draws of the booms' common parts.
+def _duration_sets(scenario, design):
+    """The design's panes re-solved at each of DURATION_SETS equal-probability values of the positive-phase
+    duration (the conditional median of each bin), the duration being common to every pane under a boom; one
+    set, the design itself, when the duration is a constant."""
+    from boomrisk.physics.response import dmf
 
-    The common factors of a draw enter as pseudo-phases: each phase's local table shifted by ln eps on a
-    grid of COMMON_GRID points in [-5, 5] common standard deviations, with each boom's draw split between
-    its two grid neighbours (linear weights), so that sum_i ln G(s; eps_i) is one kernel call for all draws.
+    parameter = scenario.parameters["boom.positive_duration_s"]
+    if not parameter.sampled:
+        return [design]
+    sets = []
+    for i in range(DURATION_SETS):
+        variant = NestedDesign({k: v for k, v in design.items() if not isinstance(k, tuple)})
+        tau = float(parameter.ppf(np.array([(i + 0.5) / DURATION_SETS]))[0])
+        variant["positive_duration_s"] = np.full(design["dmf"].shape, tau)
+        variant["nu"] = (design["frequency_hz"] * np.sqrt(1.0 - design["damping"] ** 2))[:, None] * tau
+        variant["dmf"] = dmf(variant["nu"], **{k: design[k] for k in ("s", "r", "u", "h", "delay", "amp")},
+                             damping=np.broadcast_to(design["damping"][:, None], variant["nu"].shape)).total
+        sets.append(variant)
+    return sets
+
+
+def _common_probabilities(scenario, design, campaign, region, split, rng, step=RULE_STEP):
+    """P-bar over the design's first COMMON_PANES panes (each with its first COMMON_BOOMS sampled booms) for each
+    of COMMON_DRAWS draws of the booms' common parts: the common factor of the overpressure and the
+    positive-phase duration, both one draw per boom for every pane under it.
+
+    The common parts of a draw enter as pseudo-phases: for each of the duration's DURATION_SETS values (the
+    panes re-solved there, :func:`_duration_sets`) each phase's local overpressure table shifted by ln eps on
+    a grid of COMMON_GRID points in [-5, 5] common standard deviations, each boom's eps split between its two
+    grid neighbours (linear weights), so that sum_i ln G(s; eps_i, tau_i) is one kernel call for all draws.
     """
-    m = design["pane_class"].size
-    subset = np.arange(m) < min(m, COMMON_PANES)
+    sub = _first_panes(design, COMMON_PANES)
+    sets = _duration_sets(scenario, sub)
     grid = np.linspace(-5.0, 5.0, COMMON_GRID)
-    tables, counts = [], np.zeros((COMMON_DRAWS, len(split) * grid.size))
-    # The N booms' common normal scores, binned: a multinomial count over fine bins of z (memory independent of N;
+    width = len(split) * grid.size
+    tables, phase_set, counts = [], [], np.zeros((COMMON_DRAWS, len(sets) * width))
+    # The booms' common normal scores, binned: a multinomial count over fine bins of z (memory independent of N;
     # the tails beyond +-5 fall in the end bins), each fine bin split between its two grid neighbours.
     fine_edges = np.concatenate([[-np.inf], np.linspace(-5.0, 5.0, FINE_BINS + 1)[1:-1], [np.inf]])
     fine_mass = np.diff(special.ndtr(fine_edges))
+    fine_mass /= fine_mass.sum()
     centres = np.linspace(-5.0, 5.0, FINE_BINS + 1)
     centres = 0.5 * (centres[:-1] + centres[1:])
     position = (centres + 5.0) / 10.0 * (grid.size - 1)
@@ -452,15 +487,24 @@ def _common_probabilities(scenario, design, campaign, region, split, rng, step=R
     spread = np.zeros((FINE_BINS, grid.size))
     spread[np.arange(FINE_BINS), index] = 1.0 - frac
     spread[np.arange(FINE_BINS), index + 1] = frac
-    for k, ((p0, dp, log_cdf, log_sf, log_median), sigma_c) in enumerate(split):
-        tables += [(p0 + sigma_c * g, dp, log_cdf, log_sf, log_median + sigma_c * g) for g in grid]
-        fine = rng.multinomial(int(region["phases"][k]["booms"]), fine_mass / fine_mass.sum(), size=COMMON_DRAWS)
-        counts[:, k * grid.size:(k + 1) * grid.size] = fine @ spread
-    probabilities, _ = campaign_probabilities(scenario, design, campaign, region, counts, tables, subset, COMMON_BOOMS,
-                                              step)
-    classes = design["pane_class"][subset]
-    return sum(p.share * probabilities[classes == k].mean(axis=0) for k, p in enumerate(scenario.panes)
-               if (classes == k).any()), subset
+    for g in range(len(sets)):
+        for k, ((p0, dp, log_cdf, log_sf, log_median), sigma_c) in enumerate(split):
+            tables += [(p0 + sigma_c * e, dp, log_cdf, log_sf, log_median + sigma_c * e) for e in grid]
+            phase_set += [g] * grid.size
+    for k in range(len(split)):
+        # each draw's booms of phase k over the duration bins (equal probabilities), then their eps over the grid
+        per_set = rng.multinomial(int(region["phases"][k]["booms"]), np.full(len(sets), 1.0 / len(sets)),
+                                  size=COMMON_DRAWS)
+        for g in range(len(sets)):
+            fine = np.array([rng.multinomial(n, fine_mass) for n in per_set[:, g]])
+            column = g * width + k * grid.size
+            counts[:, column:column + grid.size] = fine @ spread
+    probabilities, _ = campaign_probabilities(scenario, sub, campaign, region, counts, tables, None, COMMON_BOOMS,
+                                              step, sets, phase_set)
+    classes = sub["pane_class"]
+    m = design["pane_class"].size
+    return (sum(p.share * probabilities[classes == k].mean(axis=0) for k, p in enumerate(scenario.panes)
+                if (classes == k).any()), np.arange(m) < classes.size)
 
 
 def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence, steps):
