@@ -471,7 +471,7 @@ def _common_probabilities(scenario, design, campaign, region, split, rng, step=R
     """
     sub = _first_panes(design, COMMON_PANES)
     sets = _duration_sets(scenario, sub)
-    grid = np.linspace(-5.0, 5.0, COMMON_GRID)
+    grid = np.linspace(-5.0, 5.0, COMMON_GRID) if any(sigma > 0 for _, sigma in split) else np.zeros(1)
     width = len(split) * grid.size
     tables, phase_set, counts = [], [], np.zeros((COMMON_DRAWS, len(sets) * width))
     # The booms' common normal scores, binned: a multinomial count over fine bins of z (memory independent of N;
@@ -481,12 +481,14 @@ def _common_probabilities(scenario, design, campaign, region, split, rng, step=R
     fine_mass /= fine_mass.sum()
     centres = np.linspace(-5.0, 5.0, FINE_BINS + 1)
     centres = 0.5 * (centres[:-1] + centres[1:])
-    position = (centres + 5.0) / 10.0 * (grid.size - 1)
-    index = np.minimum(position.astype(np.int64), grid.size - 2)
-    frac = position - index
-    spread = np.zeros((FINE_BINS, grid.size))
-    spread[np.arange(FINE_BINS), index] = 1.0 - frac
-    spread[np.arange(FINE_BINS), index + 1] = frac
+    spread = np.ones((FINE_BINS, 1))
+    if grid.size > 1:
+        position = (centres + 5.0) / 10.0 * (grid.size - 1)
+        index = np.minimum(position.astype(np.int64), grid.size - 2)
+        frac = position - index
+        spread = np.zeros((FINE_BINS, grid.size))
+        spread[np.arange(FINE_BINS), index] = 1.0 - frac
+        spread[np.arange(FINE_BINS), index + 1] = frac
     for g in range(len(sets)):
         for k, ((p0, dp, log_cdf, log_sf, log_median), sigma_c) in enumerate(split):
             tables += [(p0 + sigma_c * e, dp, log_cdf, log_sf, log_median + sigma_c * e) for e in grid]
@@ -519,22 +521,22 @@ def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by
     for region, per_pane, boot, step in zip(campaign["regions"], per_pane_by_region, boot_by_region, steps):
         _, mix = _by_class(scenario, design, per_pane)
         p_bar = np.full(COMMON_DRAWS, mix)
-        split = _common_split(scenario, region, share) if share > 0 else None
+        duration = scenario.parameters["boom.positive_duration_s"].sampled
+        split = _common_split(scenario, region, share) if (share > 0 or duration) else None
         if split is not None and mix > 0:
-            common, subset = _common_probabilities(scenario, design, campaign, region, split, rng, step)
-            classes = design["pane_class"]
-            marginal = sum(p.share * per_pane[subset & (classes == k)].mean() for k, p in enumerate(scenario.panes)
-                           if (subset & (classes == k)).any())
-            p_bar = common * (mix / marginal) if marginal > 0 else p_bar
+            common, _ = _common_probabilities(scenario, design, campaign, region, split, rng, step)
+            # the draws give the spread; their mean is set to the marginal, which the expected count is (the
+            # draws' own mean carries the discretisation of the duration and the subset of panes and booms)
+            p_bar = common * (mix / common.mean()) if common.mean() > 0 else p_bar
             common_used = True
         ratio = boot[rng.integers(0, boot.size, COMMON_DRAWS)] / mix if mix > 0 else np.ones(COMMON_DRAWS)
         p = np.clip(p_bar * ratio, 0.0, 1.0)[:, None]
         total += rng.binomial(int(round(region["panes"])), p, size=total.shape)
     alpha = (1.0 - confidence) / 2.0
     low, high = np.quantile(total.ravel(), [alpha, 1.0 - alpha], method="inverted_cdf")
-    method = PREDICTION_METHOD + (f"; a share {share:g} of the variance of ln p common to every pane under a boom "
-                                  f"({COMMON_DRAWS} draws of the booms' common parts)" if common_used else
-                                  "; no common part of the overpressure spread")
+    method = PREDICTION_METHOD + (f"; a share {share:g} of the variance of ln p and the positive-phase duration "
+                                  f"common to every pane under a boom ({COMMON_DRAWS} draws of the booms' common "
+                                  f"parts)" if common_used else "; no common part of the booms")
     return int(low), int(high), method, share if common_used else 0.0
 
 
