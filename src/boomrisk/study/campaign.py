@@ -255,6 +255,12 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
     sampled = all(p.sampled for p, _, _ in phases)
     if sampled and tables is None:
         tables = [_pressure_table(p, to_pa, scale) for p, to_pa, scale in phases]
+    if sampled:  # the phases' tables stacked for the kernel, once for every class and state
+        size = max(t[2].size for t in tables)
+        log_cdf = np.full((len(tables), size), -1e300)
+        log_sf = np.full((len(tables), size), -1e300)
+        for i, t in enumerate(tables):
+            log_cdf[i, :t[2].size], log_sf[i, :t[3].size] = t[2], t[3]
     out = np.zeros((int(subset.sum()), counts.shape[0]))
     for k, pane in enumerate(scenario.panes):
         rows = design["pane_class"] == k
@@ -272,20 +278,16 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
             else np.asarray(phase_set, dtype=np.int64)
         states = [(0.0, 0.0, 1.0 - share)] + ([(shift_l, shift_v, share)] if share > 0 else [])
         total = np.zeros((offset.shape[0], counts.shape[0]))
+        if sampled:  # the class's risk law and its inverse, and the phases' tables, for both states
+            start, law_step, values, low, high = _risk_law(pane)
+            if not np.all(np.isfinite(values)):
+                raise ValueError(f"pane class {pane.name}: its risk table is not finite")
+            y = np.linspace(values[0], values[-1], 4 * values.size + 1)
+            x_of_y = np.interp(y, values, start + law_step * np.arange(values.size))
         for dl, dv, weight in states:
             if weight == 0:
                 continue
             if sampled:
-                start, law_step, values, low, high = _risk_law(pane)
-                if not np.all(np.isfinite(values)):
-                    raise ValueError(f"pane class {pane.name}: its risk table is not finite")
-                y = np.linspace(values[0], values[-1], 4 * values.size + 1)
-                x_of_y = np.interp(y, values, start + law_step * np.arange(values.size))
-                size = max(t[2].size for t in tables)
-                log_cdf = np.full((len(tables), size), -1e300)
-                log_sf = np.full((len(tables), size), -1e300)
-                for i, t in enumerate(tables):
-                    log_cdf[i, :t[2].size], log_sf[i, :t[3].size] = t[2], t[3]
                 part = np.empty((offset.shape[0], counts.shape[0]))
                 kernel(offsets, vs, phase_index, np.array([start]), np.array([law_step]),
                        np.array([float(values.size)]), np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,

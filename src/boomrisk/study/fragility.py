@@ -159,21 +159,22 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
             integrals[c] = strength_integral(c[0], c[1], pressure, to_pa)
     tables = [integrals.get(c) for c in classes]
     scale = data.get("pressure_scale")  # a flight: each sample's nominal overpressure over their median
-    risk = _GfpmSamples(data, panes, gfpm, scale, share, factor, pressure, to_pa, grid_psf * PSF, median_pa)
+    risk = _GfpmSamples(data, panes, gfpm, scale, share, factor, pressure, to_pa, grid_psf * PSF, median_pa,
+                        replicates)
     quadrature_error = max([t.error for t in tables if t is not None] + risk.errors)
     user = len(gfpm) < len(panes)
     if user:
         terms = fragility_terms(data["dmf"], data["load_duration_s"], 1.0 if scale is None else scale, group, panes)
         fixed_terms = terms if scale is None else fragility_terms(data["dmf"], data["load_duration_s"],
                                                                   (scale > 0).astype(float), group, panes)
+        filler = next(t for t in tables if t is not None)  # a GFPM class's cells are replaced below
+        user_tables = [filler if t is None else t for t in tables]
     rows = []
     for curve in ("fixed", "nominal"):
         for x in grid_psf:
-            if user:  # the compiled pass over the user models' classes (a GFPM class's cells are replaced below)
-                filler = next(t for t in tables if t is not None)
-                user_tables = [filler if t is None else t for t in tables] if curve == "nominal" else None
+            if user:  # the compiled pass over the user models' classes
                 moments = fragility_moments(terms if curve == "nominal" else fixed_terms, group, classes, x * PSF,
-                                            share, factor, user_tables, replicates)
+                                            share, factor, user_tables if curve == "nominal" else None, replicates)
             else:
                 moments = np.zeros((replicates, len(panes), 3))
             for k in gfpm:
@@ -211,13 +212,16 @@ class _GfpmSamples:
     out, G(ln x_m + ln L1, v) is read from a :class:`boomrisk.physics.quadrature.RiskIntegral` per class.
     """
 
-    def __init__(self, data, panes, classes, scale, share, factor, pressure, to_pa, grid_pa, median_pa):
+    def __init__(self, data, panes, classes, scale, share, factor, pressure, to_pa, grid_pa, median_pa, replicates):
         from boomrisk.physics.quadrature import risk_integral
 
         self.panes, self.share, self.group = panes, share, data["pane_class"]
-        self.offset, self.fixed_offset, self.v, self.tables, self.errors = {}, {}, {}, {}, []
+        self.offset, self.fixed_offset, self.v, self.shift, self.tables, self.errors = {}, {}, {}, {}, {}, []
+        self.replicate = {}  # each class's samples' replicate index (samples in order, n / R per replicate)
+        size = max(1, self.group.size // replicates)
         for k in classes:
             rows = self.group == k
+            self.replicate[k] = np.minimum(np.flatnonzero(rows) // size, replicates - 1)
             law = panes[k].law
             dmf = np.asarray(data["dmf"], dtype=float)[rows]
             nominal = 1.0 if scale is None else np.asarray(scale, dtype=float)[rows]
@@ -232,7 +236,7 @@ class _GfpmSamples:
             s_range = (math.log(min(grid_pa.min(), median_pa)) + finite.min(),
                        math.log(max(grid_pa.max(), median_pa)) + finite.max())
             v_range = (self.v[k].min() if self.v[k].size else 0.0, (self.v[k].max() if self.v[k].size else 0.0) + shift)
-            self.shift = {**getattr(self, "shift", {}), k: shift}
+            self.shift[k] = shift
             self.tables[k] = risk_integral(law, pressure, to_pa, s_range, v_range)
             self.errors.append(self.tables[k].error)
 
@@ -254,10 +258,8 @@ class _GfpmSamples:
     def moments(self, k, x_pa, integrated, replicates):
         """(count, mean, sum of squared deviations) of :meth:`values` per replicate, shape (replicates, 3)."""
         values = self.values(k, x_pa, integrated)
-        rows = np.flatnonzero(self.group == k)
-        size = max(1, self.group.size // replicates)
         out = np.zeros((replicates, 3))
-        which = np.minimum(rows // size, replicates - 1)
+        which = self.replicate[k]
         for r in range(replicates):
             part = values[which == r]
             if part.size:
