@@ -9,17 +9,23 @@ SCENARIO ?=
 # report; the filter applies to its own process only, not to the jobs.
 SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:RuntimeWarning" -m snakemake
 
-.PHONY: install run test bench docs paper unlock clean
+.PHONY: install run test test-slow bench docs paper paper-data unlock clean
 
 install: $(STAMP)
 
-# After the editable install the solver is compiled once into numba's cache (beside the
-# sources, where every job finds it), so that the first run does not pay the compile.
+# The package and its pinned dependencies (no bytecode compiled ahead: Python compiles the modules a run
+# imports, the first time it imports them), then every compiled kernel compiled once into numba's cache
+# (beside the sources, where every job finds it) by running tiny studies, so that no job compiles.
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test]"
-	$(BIN)/python -c "import boomrisk, boomrisk.study._binning as b; boomrisk.dmf(0.5, delay=1.0, u=0.1, r=0.1); boomrisk.dmf(0.5, extremes=True); b.bin_counts([0.5], [True], [0.0, 1.0])"
+	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e .
+	$(BIN)/python -m boomrisk._warmup
 	touch $(STAMP)
+
+# The test tools (pytest, pytest-xdist, snakefmt, SALib), once.
+$(VENV)/.installed-test: $(STAMP)
+	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test]"
+	touch $@
 
 # SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml, and
 # writes its report to results/<name>/report.html (the main report is left alone).
@@ -35,12 +41,26 @@ run: install
 	  || { echo "make run failed: see the log named above. If an earlier run was killed, 'make unlock' first."; exit 1; }; \
 	echo "results: results/<scenario>/{summary.json,tables,figures}, results/paper, report: $$report"
 
-test: install
-	$(BIN)/python -m pytest
+# The suite on both cores (pytest-xdist); the slow statistical checks (marked slow) are left to `make test-slow`,
+# which CI runs too.
+test: $(VENV)/.installed-test
+	$(BIN)/python -m pytest -n $(CORES) -m "not slow"
+
+test-slow: $(VENV)/.installed-test
+	$(BIN)/python -m pytest -n $(CORES) -m slow
+
+# The paper reproduction with its costly search done afresh and checked equal to the shipped result
+# (src/boomrisk/data/computed_envelope.csv); `make run` reads the shipped one. `make paper-data` rewrites it
+# (after a change to the solver, with the change's commit).
+paper: install
+	$(BIN)/boomrisk paper --recompute --out-dir results/paper
+
+paper-data: install
+	$(BIN)/python -c "from boomrisk.report.paper import compute_bound, write_shipped_bound as w; print(w(compute_bound()))"
 
 # The benchmarks also need the bench extra (OpenTURNS, the rare-event alternatives).
-bench: install
-	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test,bench]"
+bench: $(VENV)/.installed-test
+	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test,bench]"
 	$(BIN)/python benchmarks/bench_solver.py
 	$(BIN)/python benchmarks/bench_pipeline.py
 	$(BIN)/python benchmarks/bench_breakage.py
@@ -57,7 +77,7 @@ clean:
 
 # The documentation site: Sphinx (pydata theme, numpydoc, sphinx-gallery, executed examples), warnings as
 # errors, no network. Into docs/_build/html.
-docs: install
-	$(BIN)/python -m pip install --disable-pip-version-check --quiet -c constraints.txt -e ".[test,docs]"
+docs: $(VENV)/.installed-test
+	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test,docs]"
 	$(BIN)/python -m sphinx -W --keep-going -b html -j 1 docs docs/_build/html
 	@echo "docs: docs/_build/html/index.html"

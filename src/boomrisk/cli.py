@@ -10,6 +10,7 @@ only by the commands that use them.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
 from pathlib import Path
@@ -522,12 +523,22 @@ def _cmd_boom(args):
         print(f"wrote {len(table)} rows to {args.output}")
 
 
-def _cmd_paper(args):
-    from boomrisk.report.paper import STEPS, reproduce
+@contextlib.contextmanager
+def _exit_on(error, status):
+    """A failed check (not bad input): one line on stderr and exit ``status``."""
+    try:
+        yield
+    except error as exc:
+        print(f"boomrisk: error: {exc}", file=sys.stderr)
+        raise SystemExit(status) from None
 
-    with _progress(STEPS, "step", "paper") as bar:
-        checks = reproduce(args.out_dir, quick=args.quick, progress=lambda label: (bar.set_postfix_str(label),
-                                                                                   bar.update()))
+
+def _cmd_paper(args):
+    from boomrisk.report.paper import STEPS, StaleBoundError, reproduce
+
+    with _progress(STEPS, "step", "paper") as bar, _exit_on(StaleBoundError, status=1):
+        checks = reproduce(args.out_dir, quick=args.quick, recompute=args.recompute,
+                           progress=lambda label: (bar.set_postfix_str(label), bar.update()))
     failed = checks[~checks["agrees"]]
     print(f"wrote {args.out_dir}: {len(checks)} checks, {len(failed)} outside their tolerance")
 
@@ -675,6 +686,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("paper", help="reproduce the paper's figures and checks")
     p.add_argument("--out-dir", default="results/paper")
     p.add_argument("--quick", action="store_true", help="coarse grids (for tests)")
+    p.add_argument("--recompute", action="store_true",
+                   help="search the computed envelope afresh and check it against the package's shipped copy")
     p.set_defaults(func=_cmd_paper)
     return parser
 

@@ -24,7 +24,8 @@ from boomrisk.io import write_table
 from boomrisk.physics.response import dmf, dmf_signature, response_history
 from boomrisk.physics.signatures import n_wave, sine_pulse
 
-__all__ = ["FIGURES", "spectrum", "checks_table", "reproduce"]
+__all__ = ["FIGURES", "spectrum", "checks_table", "reproduce", "compute_bound", "shipped_bound", "check_bound",
+           "StaleBoundError"]
 
 
 #: The paper's parameter studies: figure label -> list of (panel label, dmf keyword arguments).
@@ -261,9 +262,111 @@ def _plot_fig20(nu, computed, envelope, figures_dir):
 #: Steps of :func:`reproduce`, for progress reporting.
 STEPS = len(FIGURES) + 6
 
+#: The search that computes the true bound over the paper's box (:func:`boomrisk.physics.envelope.computed_envelope`):
+#: the nu grid (start, stop, points), the grid levels per axis and the Powell starts; the coarse one for ``quick``.
+BOUND_SEARCH = {"nu": (0.02, FIG20["nu_max"], 150), "levels": (5, 9, 17, 33), "polish_starts": 4}
+QUICK_BOUND_SEARCH = {"nu": (0.02, FIG20["nu_max"], 10), "levels": (3, 5), "polish_starts": 1}
+#: The code that computes the bound: :func:`boomrisk.physics.envelope.computed_envelope` and the solver's modules;
+#: their text and the search enter the shipped result's hash.
+BOUND_CODE = ("physics/envelope.py:computed_envelope", "physics/response.py", "physics/signatures.py")
+#: The shipped bound (package data) and its record: the hash of the code and search that made it.
+SHIPPED_BOUND = "data/computed_envelope.csv"
+SHIPPED_BOUND_RECORD = "data/computed_envelope.json"
+#: The largest difference a recomputation may show against the shipped bound, in DMF (the maxima are found by a
+#: bounded Powell search to ftol 1e-12; a different CPU's rounding moves them in the last digits only).
+BOUND_TOLERANCE = 1e-9
 
-def reproduce(out_dir, quick=False, envelope_path=None, progress=None) -> pd.DataFrame:
+
+class StaleBoundError(RuntimeError):
+    """The shipped computed envelope is not the one the current code and search would compute."""
+
+
+def bound_inputs_sha256(search=None) -> str:
+    """SHA-256 of what the computed bound depends on: the text of :data:`BOUND_CODE` (a whole module, or one
+    function of it), the search, the box and the damping (spec section 6; Figure 20's box,
+    :data:`boomrisk.physics.envelope.FIG20`)."""
+    import hashlib
+    import inspect
+    import json
+
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for name in BOUND_CODE:
+        path, _, function = name.partition(":")
+        text = (root / path).read_text()
+        if function:
+            module = __import__("boomrisk." + path[:-3].replace("/", "."), fromlist=[function])
+            text = inspect.getsource(getattr(module, function))
+        digest.update(name.encode() + b"\0" + text.encode() + b"\0")
+    settings = {"search": search or BOUND_SEARCH, "box": FIG20["box"], "damping": FIG20["damping"]}
+    digest.update(json.dumps(settings, sort_keys=True).encode())
+    return digest.hexdigest()
+
+
+def compute_bound(search=None) -> pd.DataFrame:
+    """The true upper bound of DMF over Figure 20's box, searched afresh (about a minute on one core)."""
+    search = search or BOUND_SEARCH
+    grid = np.linspace(*search["nu"][:2], search["nu"][2])
+    return computed_envelope(grid, levels=search["levels"], polish_starts=search["polish_starts"])
+
+
+def shipped_bound() -> tuple[pd.DataFrame | None, str]:
+    """The bound shipped with the package, or None with the reason it cannot serve (missing, or made by other code
+    or another search than the current ones: its recorded hash differs from :func:`bound_inputs_sha256`)."""
+    import json
+
+    root = Path(__file__).resolve().parents[1]
+    table, record = root / SHIPPED_BOUND, root / SHIPPED_BOUND_RECORD
+    if not (table.is_file() and record.is_file()):
+        return None, f"{SHIPPED_BOUND} is not in the package"
+    recorded = json.loads(record.read_text())["inputs_sha256"]
+    current = bound_inputs_sha256()
+    if recorded != current:
+        return None, (f"{SHIPPED_BOUND} was made by other code or another search (inputs hash {recorded[:12]}, "
+                      f"current {current[:12]}); run 'make paper-data'")
+    return pd.read_csv(table), f"shipped with the package (inputs hash {current[:12]})"
+
+
+def check_bound(computed: pd.DataFrame, shipped: pd.DataFrame) -> float:
+    """The largest difference of every DMF column of a recomputed bound from the shipped one; raises
+    :class:`StaleBoundError` above :data:`BOUND_TOLERANCE` or where the grids differ."""
+    columns = [c for c in shipped.columns if c == "dmf" or c.startswith("grid_")]
+    if list(computed.columns) != list(shipped.columns) or len(computed) != len(shipped) \
+            or not np.array_equal(computed["nu"].to_numpy(), shipped["nu"].to_numpy()):
+        raise StaleBoundError(f"the recomputed bound's grid differs from {SHIPPED_BOUND}'s; run 'make paper-data'")
+    worst = float(np.max(np.abs(computed[columns].to_numpy() - shipped[columns].to_numpy())))
+    if worst > BOUND_TOLERANCE:
+        raise StaleBoundError(f"the recomputed bound differs from {SHIPPED_BOUND} by up to {worst:.3g} in DMF "
+                              f"(allowed {BOUND_TOLERANCE:g}); run 'make paper-data' if the change is intended")
+    return worst
+
+
+def write_shipped_bound(computed: pd.DataFrame) -> Path:
+    """Write ``computed`` as the package's shipped bound with its record (hash of code and search, versions)."""
+    import json
+
+    import numpy
+    import scipy
+
+    from boomrisk import __version__
+    from boomrisk.io import write_json
+
+    root = Path(__file__).resolve().parents[1]
+    write_table(computed, root / SHIPPED_BOUND)
+    write_json({"inputs_sha256": bound_inputs_sha256(), "code": list(BOUND_CODE), "search": BOUND_SEARCH,
+                "boomrisk_version": __version__, "numpy_version": numpy.__version__,
+                "scipy_version": scipy.__version__}, root / SHIPPED_BOUND_RECORD)
+    return root / SHIPPED_BOUND
+
+
+def reproduce(out_dir, quick=False, envelope_path=None, progress=None, recompute=False) -> pd.DataFrame:
     """Write the paper reproduction to ``out_dir``; returns the checks table.
+
+    The computed bound over the paper's box (the costly search, :func:`compute_bound`) is read from the
+    package's shipped copy when its recorded hash matches the current code and search
+    (:func:`shipped_bound`), and searched afresh otherwise; ``recompute`` searches it afresh always and
+    checks it against the shipped copy (:func:`check_bound`, raising :class:`StaleBoundError`). Which
+    of the two was used is written to ``computed_envelope.json``.
 
     All outputs appear together at the end, or none (the envelope is read first).
     ``progress``, if given, is called with a label after each of the :data:`STEPS` steps.
@@ -272,10 +375,24 @@ def reproduce(out_dir, quick=False, envelope_path=None, progress=None) -> pd.Dat
 
     envelope = load_envelope(fig20_path() if envelope_path is None else envelope_path)
     with all_or_nothing():
-        return _reproduce(Path(out_dir), quick, envelope, progress or (lambda label: None))
+        return _reproduce(Path(out_dir), quick, envelope, progress or (lambda label: None), recompute)
 
 
-def _reproduce(out_dir, quick, envelope, progress):
+def _bound(quick, recompute):
+    """The computed bound and how it was obtained (a sentence for the record)."""
+    if quick:
+        return compute_bound(QUICK_BOUND_SEARCH), "searched afresh on the quick (coarse) grids"
+    shipped, reason = shipped_bound()
+    if shipped is not None and not recompute:
+        return shipped, reason + "; 'make paper' searches it afresh and checks it equal"
+    computed = compute_bound()
+    if shipped is None:
+        return computed, f"searched afresh ({reason})"
+    worst = check_bound(computed, shipped)
+    return computed, f"searched afresh and checked against the shipped copy (largest difference {worst:.3g} in DMF)"
+
+
+def _reproduce(out_dir, quick, envelope, progress, recompute=False):
     figures_dir = out_dir / "figures"
     nu = np.linspace(0.005, 2.5, 80 if quick else 600)
     for key in FIGURES:
@@ -287,10 +404,12 @@ def _reproduce(out_dir, quick, envelope, progress):
     progress("two waves")
     _plot_sine_pulse(np.linspace(0.02, 2.0, 60 if quick else 500), figures_dir)
     progress("sine pulse")
-    levels = (3, 5) if quick else (5, 9, 17, 33)
-    grid = np.linspace(0.02, FIG20["nu_max"], 10 if quick else 150)
-    computed = computed_envelope(grid, levels=levels, polish_starts=1 if quick else 4)
+    computed, origin = _bound(quick, recompute)
     write_table(computed, out_dir / "computed_envelope.csv")
+    from boomrisk.io import write_json
+
+    write_json({"origin": origin, "inputs_sha256": bound_inputs_sha256(QUICK_BOUND_SEARCH if quick else None)},
+               out_dir / "computed_envelope.json")
     progress("computed envelope")
     _plot_fig20(np.linspace(0.005, FIG20["nu_max"], 80 if quick else 600), computed, envelope, figures_dir)
     progress("Figure 20")

@@ -61,11 +61,12 @@ def _read(x, x0, dx, n, table):
 
 
 @njit(cache=True)
-def _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf, log_sf,
-               log_median, shift_l, shift_v, out_log_g, out_h):
+def _log_g_all(s, j, offset, v, set_start, set_phases, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_,
+               log_cdf, log_sf, log_median, shift_l, shift_v, out_log_g, out_h):
     """ln G_k(s) and 1 - G_k(s) of pane j for every phase k: the mean over its booms of F_p,k at each boom's
     threshold x_b(s), computed once per boom and set of pane-boom terms (``offset``/``v`` of shape (sets,
-    panes, booms); phase k takes set ``phase_set[k]``) for all the phases of that set.
+    panes, booms)) for all the phases of that set: ``set_phases[set_start[t]:set_start[t + 1]]`` for set t, in
+    increasing order (so each phase adds its booms in the same order as a loop over every phase would).
 
     Each boom adds F (below the phase's median, where F is the small one) or 1 - S (above it), so that both G
     and 1 - G keep their relative precision."""
@@ -77,9 +78,8 @@ def _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_
         for b in range(booms):
             x = _inverse(s - v[term_set, j, b] - shift_v, y0, dy, ny, x_of_y, slope_low, slope_high) \
                 - offset[term_set, j, b] - shift_l
-            for k in range(phases):
-                if phase_set[k] != term_set:
-                    continue
+            for e in range(set_start[term_set], set_start[term_set + 1]):
+                k = set_phases[e]
                 if x <= p0[k]:
                     total_s[k] += 1.0
                 elif x >= p0[k] + (np_[k] - 1) * dp[k]:
@@ -101,21 +101,35 @@ def _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_
         out_h[k] = h
 
 
+def sparse_counts(counts):
+    """The rows of ``counts`` (vectors x phases) as compressed sparse rows: (row starts, phase index, count) of
+    the non-zero entries, each row's in increasing phase order (a draw of the common parts has booms in a few
+    of its pseudo-phases only, so the kernel's sums over phases run over these alone; the sums are the same
+    numbers added in the same order, the zeros left out)."""
+    counts = np.asarray(counts, dtype=float)
+    rows, columns = np.nonzero(counts)
+    starts = np.searchsorted(rows, np.arange(counts.shape[0] + 1)).astype(np.int64)
+    return starts, columns.astype(np.int64), counts[rows, columns]
+
+
 @njit(cache=True, parallel=True)
 def campaign_probabilities(offset, v, phase_set, start, step, size, values, y0, dy, ny, x_of_y, slope_low, slope_high,
-                           p0, dp, np_, log_cdf, log_sf, log_median, shift_l, shift_v, h_s, counts, out):
+                           p0, dp, np_, log_cdf, log_sf, log_median, shift_l, shift_v, h_s, nz_start, nz_phase,
+                           nz_count, out):
     """P per pane (``offset``/``v``: sets x panes x booms, phase k on set ``phase_set[k]``) for every row of
     ``counts`` (vectors x phases).
 
     ``start, step, size, values``: Lambda on a uniform grid of ln q (class 0 of a RiskTables-like
     layout); ``y0, dy, ny, x_of_y``: its inverse on a uniform grid of y; ``p0, dp, np_, log_cdf,
     log_sf``: each phase's overpressure tables in ln p (Pa), ``log_median`` its median; ``h_s`` the rule's
-    step in s.
+    step in s; ``nz_start, nz_phase, nz_count``: the counts as compressed sparse rows (:func:`sparse_counts`).
     """
     panes = offset.shape[1]
-    phases = counts.shape[1]
-    vectors = counts.shape[0]
+    phases = p0.size
+    vectors = nz_start.size - 1
     low_slopes, high_slopes = np.full(1, slope_low), np.full(1, slope_high)
+    set_phases = np.argsort(phase_set, kind="mergesort")  # each term set's phases, in increasing order
+    set_start = np.searchsorted(phase_set[set_phases], np.arange(offset.shape[0] + 1))
     for j in prange(panes):
         # the start: the pane's median boom at the first phase's median overpressure
         centre = np.empty(offset.shape[2])
@@ -129,14 +143,13 @@ def campaign_probabilities(offset, v, phase_set, start, step, size, values, y0, 
         i = MAX_POINTS
         while True:
             s = s_start + (i - MAX_POINTS) * h_s
-            _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf,
-                       log_sf, log_median, shift_l, shift_v, log_gs[i], h)
+            _log_g_all(s, j, offset, v, set_start, set_phases, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
+                       np_, log_cdf, log_sf, log_median, shift_l, shift_v, log_gs[i], h)
             top = -np.inf
             for q in range(vectors):
                 total = 0.0
-                for k in range(phases):
-                    if counts[q, k] > 0:
-                        total += counts[q, k] * log_gs[i, k]
+                for e in range(nz_start[q], nz_start[q + 1]):
+                    total += nz_count[e] * log_gs[i, nz_phase[e]]
                 top = max(top, total)
             if top < _LOG_TINY or i == 0 or s < -700.0:
                 break
@@ -149,25 +162,27 @@ def campaign_probabilities(offset, v, phase_set, start, step, size, values, y0, 
         while i < 2 * MAX_POINTS + 1:
             s = s_start + (i - MAX_POINTS) * h_s
             worst = 0.0
-            _log_g_all(s, j, offset, v, phase_set, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp, np_, log_cdf,
-                       log_sf, log_median, shift_l, shift_v, log_gs[i], h)
+            _log_g_all(s, j, offset, v, set_start, set_phases, y0, dy, ny, x_of_y, slope_low, slope_high, p0, dp,
+                       np_, log_cdf, log_sf, log_median, shift_l, shift_v, log_gs[i], h)
             for q in range(vectors):
                 total = 0.0
-                for k in range(phases):
-                    total += counts[q, k] * h[k]
+                for e in range(nz_start[q], nz_start[q + 1]):
+                    total += nz_count[e] * h[nz_phase[e]]
                 worst = max(worst, total)
             if worst * math.exp(-math.exp(min(s, 700.0))) < UPPER_TOLERANCE * below or s > 6.0:
                 break
             i += 1
         hi_index = min(i, 2 * MAX_POINTS)
+        density = np.empty(hi_index + 1 - lo_index)  # the rule's weight times exp(s - e^s) at each point
+        for i in range(lo_index, hi_index + 1):
+            s = s_start + (i - MAX_POINTS) * h_s
+            weight = 0.5 if (i == lo_index or i == hi_index) else 1.0
+            density[i - lo_index] = weight * math.exp(s - math.exp(min(s, 700.0)))
         for q in range(vectors):
             acc = 0.0
             for i in range(lo_index, hi_index + 1):
-                s = s_start + (i - MAX_POINTS) * h_s
                 total = 0.0
-                for k in range(phases):
-                    if counts[q, k] > 0:
-                        total += counts[q, k] * log_gs[i, k]
-                weight = 0.5 if (i == lo_index or i == hi_index) else 1.0
-                acc += weight * (-math.expm1(max(total, -745.0))) * math.exp(s - math.exp(min(s, 700.0)))
+                for e in range(nz_start[q], nz_start[q + 1]):
+                    total += nz_count[e] * log_gs[i, nz_phase[e]]
+                acc += (-math.expm1(max(total, -745.0))) * density[i - lo_index]
             out[j, q] = below + h_s * acc

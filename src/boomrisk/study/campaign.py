@@ -243,9 +243,10 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
     vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
     lower bound (module docstring).
     """
-    from boomrisk.study._campaign_kernel import campaign_probabilities as kernel
+    from boomrisk.study._campaign_kernel import campaign_probabilities as kernel, sparse_counts
 
     counts = np.atleast_2d(np.asarray(counts, dtype=float))
+    nz_start, nz_phase, nz_count = sparse_counts(counts)
     share = scenario.weakened["share"]
     law = _facade_parameters(scenario)[campaign["name"], region["name"]]
     m = design["pane_class"].size
@@ -293,7 +294,8 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
                        np.array([float(values.size)]), np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,
                        float(low), float(high), np.array([t[0] for t in tables]), np.array([t[1] for t in tables]),
                        np.array([float(t[2].size) for t in tables]), log_cdf, log_sf,
-                       np.array([t[4] for t in tables]), float(dl), float(dv), float(step), counts, part)
+                       np.array([t[4] for t in tables]), float(dl), float(dv), float(step), nz_start, nz_phase,
+                       nz_count, part)
             else:
                 log_p = [math.log(float(p.ppf(np.array([0.5]))[0]) * to_pa) + scale for p, to_pa, scale in phases]
                 risks = np.stack([np.exp(_log_risk_pairs(pane, lp + offset + dl, v + dv)) for lp in log_p], axis=1)
