@@ -6,6 +6,7 @@ Every case asserts the exception type (API) or exit status 2 (CLI, run in-proces
 new was written.
 """
 
+import codecs
 import copy
 import json
 import os
@@ -74,14 +75,14 @@ def _csv(text):
 TABLES = [
     ("in.csv", _csv("nu,s\n0.5,2.0,1.0\n"), "line 2: 3 fields, but the header has 2"),
     ("in.csv", _csv("nu,s\n0.5,2.0\n0.7\n"), "line 3: 1 fields, but the header has 2"),
-    ("in.csv", _csv("nu,damping\n0.5,True\n"), "column 'damping' holds bool values"),
+    ("in.csv", _csv("nu,damping\n0.5,True\n"), "row 1 (line 2), column 'damping': 'True' is not a number"),
     ("in.csv", _csv("nu,nu\n0.5,0.6\n"), "column 'nu' appears 2 times"),
     ("in.csv", _csv("nu,s\n0.5,2.0\n0.6,abc\n"), "row 2 (line 3), column 's': 'abc' is not a number"),
     ("in.csv", _csv("nu,s\n0.5,2.0\n\n0.6,\n"), "row 2 (line 4), column 's': empty or NaN value"),
     ("in.csv", _csv("nu\n0.5\nnan\n"), "row 2 (line 3), column 'nu': empty or NaN value"),
     ("in.csv", _csv("nu\n0.5\n2e6\n"), "row 2 (line 3), column 'nu': 2000000.0 is outside the allowed range"),
     ("in.csv", _csv("nu,when\n0.5,2026-01-01\n"), "unknown column 'when'"),
-    ("in.csv", _csv("nu,s\n2026-01-01,2\n"), "column 'nu' holds date32[day] values"),
+    ("in.csv", _csv("nu,s\n2026-01-01,2\n"), "row 1 (line 2), column 'nu': '2026-01-01' is not a number"),
     ("in.csv", _csv(""), "empty file"),
     ("in.csv", _csv("nu,s\n"), "no data rows"),
     ("in.csv", _csv("s\n2.0\n"), "column 'nu' is required"),
@@ -101,6 +102,12 @@ TABLES = [
     ("in.csv", _csv("nu\n-1\n"), "column 'nu': -1.0 is outside the allowed range (0, 1e+06]"),
     ("in.csv", _csv("nu,amp\n1,inf\n"), "column 'amp': inf is outside"),
     ("in.csv", _csv("nu,delay\n1,-inf\n"), "column 'delay': -inf is outside the allowed range [0, 1e+06] or NaN"),
+    ("in.csv", _csv("nu\n0.5\n9007199254740993\n"),
+     "row 2 (line 3), column 'nu': the integer 9007199254740993 has no exact float64 value"),
+    ("in.parquet", lambda p: _parquet(p, pa.table({"nu": pa.array([1, 2**53 + 1], pa.int64())})),
+     "row 2, column 'nu': the integer 9007199254740993 has no exact float64 value"),
+    ("in.parquet", lambda p: _parquet(p, pa.table({"nu": pa.array([2**64 - 1], pa.uint64())})),
+     "row 1, column 'nu': the integer 18446744073709551615 has no exact float64 value"),
 ]
 
 
@@ -284,7 +291,14 @@ SHARD_CASES = [
     (lambda f, s: [s[0], f / "other-0001.parquet"], "belongs to another study"),
     (lambda f, s: [s[0], f / "missing.parquet"], "shard file not found"),
     (lambda f, s: [s[0], f / "tiny.yaml"], "not a readable Parquet file"),
+    (lambda f, s: [s[0], f / "samples"], "shard file is a directory, not a file"),
+    (lambda f, s: [s[0], _empty_file(f / "empty.parquet")], "empty.parquet: not a readable Parquet file"),
 ]
+
+
+def _empty_file(path):
+    path.write_bytes(b"")
+    return path
 
 
 @pytest.mark.parametrize("pick,message", SHARD_CASES, ids=[m[:30] for _, m in SHARD_CASES])
@@ -368,6 +382,109 @@ def test_paper_finds_its_envelope_from_any_folder_and_writes_all_or_nothing(tmp_
     with pytest.raises(RuntimeError):
         reproduce(tmp_path / "paper", quick=True, progress=fail_late)
     assert len(calls) > 3 and list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------- every input file through one reader (boomrisk.io.read_text)
+
+_SUMMARY = {"scenario": "x", "mode": "population", "design": "sobol", "samples": 8,
+            **{key: {"k": 1, "n": 8, "p": 0.125, "ci_low": 0.01, "ci_high": 0.5}
+               for key in ("p_exceed", "p_dmf_gt_2.0", "p_dmf_gt_2.5")}}
+
+#: Each command's input file: (name, a valid text, its text with a header and no data, the argv
+#: that reads it (file, output folder), what the header-only file is refused with).
+READERS = {
+    "dmf table": ("in.csv", "nu,s\n0.5,2\n0.7,2.1\n", "nu,s\n",
+                  lambda f, out: ["dmf", str(f), "-o", str(out / "o.csv")], "no data rows"),
+    "envelope": ("env.csv", "# provenance\nnu,dmf\n0,1\n1,2\n", "# provenance\nnu,dmf\n",
+                 lambda f, out: ["envelope", "check", str(f)], "needs at least two points, has 0"),
+    "flights": ("f.csv", "mach,altitude_m,length_m,weight_kg,class\n1.4,9754,17.1,15000,large-fighter\n",
+                "mach,altitude_m,length_m,weight_kg,class\n",
+                lambda f, out: ["boom", "--flights", str(f), "--points", "3", "-o", str(out / "o.csv")], "no flights"),
+    "summary": ("summary.json", json.dumps(_SUMMARY, indent=1) + "\n", "{}\n",
+                lambda f, out: ["compare", str(f), "--table", str(out / "c.csv"), "--figure", str(out / "c.png")],
+                "no field 'scenario'"),
+}
+
+ACCEPTED = {
+    "utf-8 byte-order mark": lambda text: codecs.BOM_UTF8 + text.encode(),
+    "CRLF line ends": lambda text: text.replace("\n", "\r\n").encode(),
+    "CR line ends": lambda text: text.replace("\n", "\r").encode(),
+    "mark and CRLF": lambda text: codecs.BOM_UTF8 + text.replace("\n", "\r\n").encode(),
+    "blank lines": lambda text: ("\n" + text.replace("\n", "\n\n")).encode(),
+    "spaces around values": lambda text: text.replace(",", " , ").encode(),
+}
+
+REFUSED = {
+    "utf-16": (lambda text, header: text.encode("utf-16"), "UTF-16 text (it starts with a UTF-16 byte-order mark)"),
+    "utf-16 without a mark": (lambda text, header: text.encode("utf-16-le"), "line 1: a NUL byte, so not a text file"),
+    "latin-1": (lambda text, header: text.encode() + "\u00e9\n".encode("latin-1"), "byte 0xe9 is not UTF-8 text"),
+    "empty": (lambda text, header: b"", "empty file"),
+    "header only": (lambda text, header: header.encode(), None),
+}
+
+
+def _output_of(argv, capsys, folder):
+    """What a successful command made of its input: its output files' bytes (or its stdout)."""
+    assert main(argv) == 0, capsys.readouterr().err
+    out = capsys.readouterr().out
+    made = {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.suffix != ".png"}
+    return made or out.replace(str(argv[2]), "FILE")
+
+
+@pytest.mark.parametrize("variant", ACCEPTED)
+@pytest.mark.parametrize("reader", READERS)
+def test_every_reader_takes_a_byte_order_mark_and_any_line_ends(tmp_path, capsys, reader, variant):
+    name, text, _, argv, _ = READERS[reader]
+    plain, other = tmp_path / "plain", tmp_path / "other"
+    for folder, data in ((plain, text.encode()), (other, ACCEPTED[variant](text))):
+        (folder / "out").mkdir(parents=True)
+        (folder / name).write_bytes(data)
+    expected = _output_of(argv(plain / name, plain / "out"), capsys, plain / "out")
+    got = _output_of(argv(other / name, other / "out"), capsys, other / "out")
+    assert got == (expected if isinstance(expected, dict) else expected.replace(str(plain), str(other)))
+
+
+@pytest.mark.parametrize("variant", [*REFUSED, "a directory"])
+@pytest.mark.parametrize("reader", READERS)
+def test_every_reader_refuses_the_same_files_the_same_way(tmp_path, capsys, reader, variant):
+    name, text, header, argv, header_message = READERS[reader]
+    path, out = tmp_path / name, tmp_path / "out"
+    out.mkdir()
+    if variant == "a directory":
+        path.mkdir()
+        message = "is a directory, not a file"
+    else:
+        make, message = REFUSED[variant]
+        path.write_bytes(make(text, header))
+        message = message or header_message
+    assert main(argv(path, out)) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(path) in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert list(out.iterdir()) == []
+
+
+def test_an_unreadable_input_is_one_line_naming_it(tmp_path, capsys, monkeypatch):
+    # As root every file is readable, so the refusal is simulated where it would come from.
+    import pathlib
+
+    src = tmp_path / "in.csv"
+    src.write_text("nu\n0.5\n")
+
+    def refuse(path):
+        raise PermissionError(13, "Permission denied", str(path))
+
+    monkeypatch.setattr(pathlib.Path, "read_bytes", refuse)
+    assert main(["dmf", str(src), "-o", str(tmp_path / "out.csv")]) == 2
+    assert capsys.readouterr().err == f"boomrisk: error: cannot read input file {src}: Permission denied\n"
+
+
+def test_a_long_table_names_the_row_and_line_of_a_bad_value(tmp_path, capsys):
+    # Spaces around the numbers: read value by value (not by Arrow), in chunks of rows.
+    src = tmp_path / "in.csv"
+    src.write_text("nu\n" + " 0.5\n" * 69_999 + " abc\n")
+    assert main(["dmf", str(src), "-o", str(tmp_path / "out.csv")]) == 2
+    assert "in.csv, row 70000 (line 70001), column 'nu': 'abc' is not a number" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("change,message", [

@@ -282,12 +282,12 @@ def test_boom_command_prints_the_carpet(capsys, tmp_path):
 
 
 @pytest.mark.parametrize("text,message", [
-    ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,17.1,15000,jumbo\n", "row 1: class = 'jumbo'"),
-    ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,x,15000,large-fighter\n", "row 1: length_m = 'x' is not"),
-    ("mach,altitude_m,length_m,class\n1.4,9754,17.1,large-fighter\n", "row 1: give weight_kg or weight_n"),
+    ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,17.1,15000,jumbo\n", "row 1 (line 2), column 'class': 'jumbo' is not one of"),
+    ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,x,15000,large-fighter\n", "row 1 (line 2), column 'length_m': 'x' is not a number"),
+    ("mach,altitude_m,length_m,class\n1.4,9754,17.1,large-fighter\n", "row 1 (line 2): give weight_kg or weight_n"),
     ("mach,altitude_m,length_m,weight_kg,class,speed\n1.4,9754,17,1,large-fighter,3\n", "unknown column 'speed'"),
     ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,17.1,15000,large-fighter\n0.9,9754,17.1,15000,"
-     "large-fighter\n", "flight 2: mach = 0.9 is outside the allowed range (1, inf)"),
+     "large-fighter\n", "f.csv, row 2 (line 3): mach = 0.9 is outside the allowed range (1, inf)"),
 ])
 def test_boom_command_refuses_bad_flight_files(tmp_path, capsys, text, message):
     from boomrisk.cli import main

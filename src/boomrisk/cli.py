@@ -227,16 +227,16 @@ def _cmd_aggregate(args):
 
 def _read_sensitivity(scenario, path) -> dict:
     """The sensitivity entries of a study (written by ``boomrisk sensitivity``), checked to be its own."""
-    import json
-
-    try:
-        entries = json.loads(Path(path).read_text())
-    except (OSError, ValueError) as exc:
-        raise CommandError(f"{path}: cannot read the sensitivity summary ({exc})") from None
-    if entries.get("provenance", {}).get("scenario_sha256") != scenario.sha256():
-        raise CommandError(f"{path}: the sensitivity summary of another study (scenario hash differs)")
+    from boomrisk.io import read_json
     from boomrisk.study.sensitivity import SUMMARY_KEYS
 
+    entries = read_json(path, "sensitivity summary")
+    provenance = entries.get("provenance") if isinstance(entries, dict) else None
+    if not isinstance(provenance, dict) or any(k not in entries for k in SUMMARY_KEYS):
+        raise CommandError(f"{path}: not a sensitivity summary of boomrisk sensitivity (it needs the fields "
+                           f"provenance, {', '.join(SUMMARY_KEYS)})")
+    if provenance.get("scenario_sha256") != scenario.sha256():
+        raise CommandError(f"{path}: the sensitivity summary of another study (scenario hash differs)")
     return {k: entries[k] for k in SUMMARY_KEYS}
 
 
@@ -319,14 +319,9 @@ COMPARED = {"scenario": None, "mode": None, "design": None, "samples": None,
 
 
 def _read_summary(path) -> dict:
-    import json
+    from boomrisk.io import read_json
 
-    try:
-        summary = json.loads(open(path).read())
-    except FileNotFoundError:
-        raise CommandError(f"summary not found: {path}") from None
-    except ValueError as exc:
-        raise CommandError(f"{path}: not valid JSON ({exc})") from None
+    summary = read_json(path, "summary")
     if not isinstance(summary, dict):
         raise CommandError(f"{path}: a study summary is a JSON object")
     for key, fields in COMPARED.items():
@@ -341,20 +336,19 @@ def _read_summary(path) -> dict:
 def _cmd_compare(args):
     import pandas as pd
 
-    from boomrisk.io import all_or_nothing, check_output_path, write_table
+    from boomrisk.io import all_or_nothing, check_output_path, read_json, write_table
     from boomrisk.report.plots import plot_comparison
-
-    import json
 
     check_output_path(args.table)
     summaries = [_read_summary(path) for path in args.summaries]
     campaigns = {}
     for path in args.campaigns:
+        entries = read_json(path, "campaign summary")
         try:
-            entries = json.loads(open(path).read())
             campaigns[entries["provenance"]["scenario_name"]] = entries["campaigns"]
-        except (OSError, ValueError, KeyError, TypeError) as exc:
-            raise CommandError(f"{path}: not a campaign summary of boomrisk campaign ({exc})") from None
+        except (KeyError, TypeError):
+            raise CommandError(f"{path}: not a campaign summary of boomrisk campaign (it needs the fields "
+                               f"provenance.scenario_name and campaigns)") from None
     rows = []
     for s in summaries:
         row = {key: s[key] for key, fields in COMPARED.items() if fields is None}
@@ -399,50 +393,62 @@ FLIGHT_COLUMNS = {"mach": True, "altitude_m": True, "length_m": True, "weight_kg
                   "flight_path_deg": False}
 
 
-def _flights_from_csv(path) -> list[dict]:
-    """The flights of a CSV file, each checked field by field (the message names the row and the column)."""
-    import csv
+def _flights_from_csv(path) -> list[tuple[str, dict]]:
+    """The flights of a CSV file, each checked field by field, with where each is ("file, row k (line L)").
 
+    Read by :func:`boomrisk.io.read_csv` (UTF-8, a byte-order mark allowed, any line ends);
+    values are stripped of surrounding spaces and numbers parsed as in every numeric table.
+    """
+    from boomrisk.io import InputError, parse_real, read_csv
     from boomrisk.physics.flight import AIRCRAFT_CLASSES
-    from boomrisk.io import InputError
 
-    try:
-        with open(path, newline="") as handle:
-            rows = list(csv.DictReader(handle))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise InputError(f"{path}: cannot read the flights ({exc})") from None
-    if not rows:
-        raise InputError(f"{path}: no flights (a header line and one row per flight are needed)")
-    unknown = sorted(set(rows[0]) - set(FLIGHT_COLUMNS))
+    table = read_csv(path, "flights file")
+    unknown = [name for name in table.names if name not in FLIGHT_COLUMNS]
     if unknown:
         raise InputError(f"{path}: unknown column {unknown[0]!r} (allowed: {', '.join(FLIGHT_COLUMNS)})")
+    missing = [name for name, required in FLIGHT_COLUMNS.items() if required and name not in table.names]
+    if missing:
+        raise InputError(f"{path}: column {missing[0]!r} is required (columns: {', '.join(table.names)})")
     flights = []
-    for k, row in enumerate(rows, start=1):
-        where = f"{path}: row {k}"
+    for k, (line, fields) in enumerate(table.records(), start=1):
+        where = f"{path}, row {k} (line {line})"
         flight = {}
-        for column, value in row.items():
-            if value is None or value == "":
+        for column, value in zip(table.names, fields):
+            value = value.strip()
+            if not value:
                 continue
             if column == "class":
                 if value not in AIRCRAFT_CLASSES:
-                    raise InputError(f"{where}: class = {value!r} is not one of {', '.join(AIRCRAFT_CLASSES)}")
+                    raise InputError(f"{where}, column 'class': {value!r} is not one of {', '.join(AIRCRAFT_CLASSES)}")
                 flight[column] = value
                 continue
-            try:
-                number = float(value)
-            except ValueError:
-                raise InputError(f"{where}: {column} = {value!r} is not a number") from None
+            number = parse_real(value, column, where)
             if not math.isfinite(number):
-                raise InputError(f"{where}: {column} = {value!r}: a finite number is needed")
+                raise InputError(f"{where}, column {column!r}: {value!r}; a finite number is needed")
             flight[column] = number
         for column, required in FLIGHT_COLUMNS.items():
             if required and column not in flight:
-                raise InputError(f"{where}: {column} is required")
+                raise InputError(f"{where}, column {column!r}: empty; a number is needed")
         for a, b in (("weight_kg", "weight_n"), ("class", "shape_factor")):
             if (a in flight) == (b in flight):
                 raise InputError(f"{where}: give {a} or {b} (exactly one)")
-        flights.append(flight)
+        flights.append((where, flight))
+    if not flights:
+        raise InputError(f"{path}: no flights (a header line and one row per flight are needed)")
     return flights
+
+
+def _weight_n(flight) -> float:
+    """The flight's weight in N: ``weight_n``, or ``weight_kg`` converted, refused in the unit it was given in."""
+    from boomrisk.physics.flight import WEIGHT_KG_TO_N
+
+    if "weight_n" in flight:
+        return flight["weight_n"]  # carlson_boom checks it, as weight_n
+    kg = flight["weight_kg"]
+    largest = sys.float_info.max / WEIGHT_KG_TO_N
+    if not 0.0 < kg <= largest:
+        raise ValueError(f"weight_kg = {kg:g} is outside the allowed range (0, {largest:.3g}]")
+    return kg * WEIGHT_KG_TO_N
 
 
 def _carpet_rows(flight, points):
@@ -484,15 +490,15 @@ def _cmd_boom(args):
         flight.update({k: v for k, v in (("weight_kg", args.weight_kg), ("weight_n", args.weight_n),
                                           ("class", args.aircraft_class), ("shape_factor", args.shape_factor))
                        if v is not None})
-        flights = [flight]
+        flights = [("", flight)]
     if args.points < 2:
         raise CommandError(f"--points = {args.points}: at least 2 (the track and the carpet's edge)")
     tables, edges = [], []
-    for k, flight in enumerate(flights):
+    for k, (where, flight) in enumerate(flights):
         try:
             table, valid, cutoff = _carpet_rows(flight, args.points)
         except ValueError as exc:
-            raise CommandError(f"{'flight ' + str(k + 1) + ': ' if args.flights else ''}{exc}") from None
+            raise CommandError(f"{where + ': ' if where else ''}{exc}") from None
         tables.append(table.assign(flight=k + 1) if args.flights else table)
         edges.append((valid, cutoff))
     table = pd.concat(tables, ignore_index=True)

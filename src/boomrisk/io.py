@@ -1,5 +1,12 @@
 """Reading and writing tables and files: formats by extension, strict numeric tables, atomic writes.
 
+Every input file goes through one reader: :func:`read_text` (a file, not a folder;
+UTF-8, a byte-order mark allowed; any line ends), and for CSV :func:`read_csv` on
+top of it (``#`` comment lines where allowed, blank lines skipped, names and
+values stripped of surrounding spaces, one field per column on every row), so
+every command takes the same files and refuses the others with the same one-line
+message naming the file, line, row or column.
+
 Every output goes through :func:`atomic_path`: it is written to a temporary file
 beside its target (created with the mode a plain ``open()`` would give, so the
 umask applies) and renamed onto the target only when complete. Inside
@@ -10,24 +17,32 @@ untouched.
 
 from __future__ import annotations
 
+import codecs
 import contextlib
 import contextvars
 import csv
+import io
+import itertools
 import json
 import math
 import os
+import re
 import secrets
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-__all__ = ["InputError", "NumericTable", "all_or_nothing", "atomic_path", "check_output_path", "read_numeric_table",
-           "write_table", "write_json", "write_parquet", "read_parquet_metadata"]
+__all__ = ["InputError", "CsvTable", "NumericTable", "all_or_nothing", "atomic_path", "check_input_file",
+           "check_output_path", "numeric_columns", "parse_real", "read_csv", "read_json", "read_numeric_csv",
+           "read_numeric_table", "read_parquet_metadata", "read_text", "write_json", "write_parquet", "write_table"]
 
 TABLE_FORMATS = (".csv", ".parquet")
+
+#: Integers beyond this magnitude do not all have an exact float64 value (2**53 + 1 has none).
+EXACT_INTEGER_LIMIT = 2**53
 
 
 class InputError(ValueError):
@@ -128,36 +143,322 @@ def check_output_path(output, *inputs) -> None:
             raise InputError(f"output {output} is the input {source}; choose another output path")
 
 
-def _csv_line_of_row(path, row: int) -> int:
-    """The file line (counted from 1, header included) of data row ``row`` (counted from 1)."""
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        seen = -1
+# ------------------------------------------------------------------------------------- inputs
+
+_INTEGER = re.compile(r"\s*[+-]?[0-9]+\s*")
+
+
+def check_input_file(path, what="input file") -> Path:
+    """``path`` as a Path when it is an existing regular file; otherwise an :class:`InputError` saying what it is.
+
+    ``what`` names the file in the message: ``"{what} not found: {path}"``, ``"{what} is a
+    directory, not a file: {path}"``.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{what} is a directory, not a file: {path}")
+    if not path.exists():
+        raise InputError(f"{what} not found: {path}")
+    if not path.is_file():
+        raise InputError(f"{what} is not a regular file: {path}")
+    return path
+
+
+def _line_at(data: bytes, offset: int) -> int:
+    """The line (from 1) of byte ``offset`` of ``data``, whatever its line ends (LF, CRLF or CR)."""
+    head = data[:offset]
+    return head.count(b"\n") + head.count(b"\r") - head.count(b"\r\n") + 1
+
+
+def _utf8(data: bytes, path) -> bytes:
+    """``data`` checked to be UTF-8 text, without its byte-order mark; any other encoding refused, naming the line."""
+    for bom, name in ((codecs.BOM_UTF32_LE, "UTF-32"), (codecs.BOM_UTF32_BE, "UTF-32"),
+                      (codecs.BOM_UTF16_LE, "UTF-16"), (codecs.BOM_UTF16_BE, "UTF-16")):
+        if data.startswith(bom):
+            raise InputError(f"{path}: {name} text (it starts with a {name} byte-order mark); only UTF-8 is read: "
+                             f"save the file as UTF-8")
+    if data.startswith(codecs.BOM_UTF8):
+        data = data[len(codecs.BOM_UTF8):]
+    nul = data.find(b"\x00")
+    if nul >= 0:
+        raise InputError(f"{path}, line {_line_at(data, nul)}: a NUL byte, so not a text file (UTF-16 without a "
+                         f"byte-order mark, or binary); only UTF-8 text is read")
+    try:
+        codecs.decode(data, "utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}, line {_line_at(data, exc.start)}: byte 0x{data[exc.start]:02x} is not UTF-8 text; "
+                         f"only UTF-8 is read: save the file as UTF-8") from None
+    return data
+
+
+def _read_utf8(path, what) -> bytes:
+    path = check_input_file(path, what)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
+    return _utf8(data, path)
+
+
+def read_text(path, what="input file") -> str:
+    """The text of an input file: a regular file, UTF-8 (a byte-order mark allowed), any line ends.
+
+    Raises
+    ------
+    InputError
+        Naming the file: not found, a directory, unreadable (permission), or not UTF-8 text
+        (UTF-16 or UTF-32, another 8-bit encoding such as Latin-1, a NUL byte), with the line.
+    """
+    return _read_utf8(path, what).decode("utf-8")
+
+
+def _blank(record) -> bool:
+    return not record or (len(record) == 1 and not record[0].strip())
+
+
+def _lines(data: bytes, comments: bool):
+    """The lines of UTF-8 ``data`` as the csv module reads them (line ends kept); with ``comments``, a line
+    whose first non-blank character is ``#`` is read as a blank line (so line numbers stay those of the file)."""
+    stream = io.TextIOWrapper(io.BytesIO(data), encoding="utf-8", newline="")
+    if not comments:
+        return stream
+    return ("\n" if line.lstrip().startswith("#") else line for line in stream)
+
+
+@dataclass(frozen=True)
+class CsvTable:
+    """A CSV file's checked header and its text, read by :func:`read_csv`; :meth:`records` gives the data rows."""
+
+    path: str
+    names: tuple
+    header_line: int
+    data: bytes = field(repr=False)
+    comments: bool = False
+
+    def _reader(self):
+        """A csv reader past the header line."""
+        reader = csv.reader(_lines(self.data, self.comments))
         for record in reader:
-            if record:
-                seen += 1
-                if seen == row:
-                    return reader.line_num
-    return row + 1
+            if not _blank(record):
+                break
+        return reader
+
+    def _refuse(self, reader, record):
+        """Nothing for a blank line; an :class:`InputError` for a row whose field count is not the header's."""
+        if not _blank(record):
+            raise InputError(f"{self.path}, line {reader.line_num}: {len(record)} fields, but the header has "
+                             f"{len(self.names)} ({', '.join(self.names)}); every row needs one value per column")
+
+    def _unreadable(self, reader, exc) -> InputError:
+        return InputError(f"{self.path}, line {reader.line_num}: not a readable CSV line ({exc})")
+
+    def records(self):
+        """``(line, fields)`` of every data row in file order (blank lines skipped; fields as written).
+
+        Raises
+        ------
+        InputError
+            A row whose field count differs from the header's, or a line the CSV parser
+            cannot read, naming the line.
+        """
+        reader = self._reader()
+        width = len(self.names)
+        try:
+            for record in reader:
+                if len(record) != width or (width == 1 and not record[0].strip()):
+                    self._refuse(reader, record)
+                    continue
+                yield reader.line_num, record
+        except csv.Error as exc:
+            raise self._unreadable(reader, exc) from None
+
+    def count_rows(self) -> int:
+        """The number of data rows, every row checked as :meth:`records` checks it (the same loop, leaner)."""
+        reader = self._reader()
+        width, rows = len(self.names), 0
+        try:
+            for record in reader:
+                if len(record) != width or (width == 1 and not record[0].strip()):
+                    self._refuse(reader, record)
+                    continue
+                rows += 1
+        except csv.Error as exc:
+            raise self._unreadable(reader, exc) from None
+        return rows
+
+    def line_of_row(self, index: int) -> int:
+        """The file line of data row ``index`` (counted from 0)."""
+        for k, (line, _) in enumerate(self.records()):
+            if k == index:
+                return line
+        raise IndexError(index)
+
+    def body(self) -> bytes:
+        """The bytes after the header line (the data rows, blank lines and all)."""
+        ends = 0
+        for match in re.finditer(rb"\r\n|\r|\n", self.data):
+            ends += 1
+            if ends == self.header_line:
+                return self.data[match.end():]
+        return b""
 
 
-def _row_label(path, fmt, index: int) -> str:
-    """'row N (line L)' for CSV, 'row N' for Parquet; ``index`` counts data rows from 0."""
-    if fmt == ".csv":
-        return f"row {index + 1} (line {_csv_line_of_row(path, index + 1)})"
-    return f"row {index + 1}"
+def read_csv(path, what="input file", comments=False) -> CsvTable:
+    """Open a CSV file through :func:`read_text`'s checks and check its header: the one CSV reader of boomrisk.
+
+    Parameters
+    ----------
+    path : path-like
+        A UTF-8 text file (a byte-order mark allowed; LF, CRLF or CR line ends) whose first
+        line that is not blank (nor a comment) names the columns.
+    what : str
+        What the file is, for the messages (``"envelope file"``, ``"flights file"``...).
+    comments : bool
+        Lines whose first non-blank character is ``#`` are skipped anywhere in the file.
+
+    Raises
+    ------
+    InputError
+        Those of :func:`read_text`; an empty file (no header line); a header with an empty
+        or duplicated column name (names are stripped of surrounding spaces).
+    """
+    data = _read_utf8(path, what)
+    reader = csv.reader(_lines(data, comments))
+    try:
+        header = next((record for record in reader if not _blank(record)), None)
+    except csv.Error as exc:
+        raise InputError(f"{path}, line {reader.line_num}: not a readable CSV line ({exc})") from None
+    if header is None:
+        raise InputError(f"{path}: empty file; a table needs a header line of column names")
+    names = tuple(name.strip() for name in header)
+    if "" in names:
+        raise InputError(f"{path}, line {reader.line_num}: column {names.index('') + 1} of the header has no name; "
+                         f"every column needs one")
+    _check_unique_names(path, list(names))
+    return CsvTable(str(path), names, reader.line_num, data, comments)
 
 
-def _check_field_counts(path) -> None:
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader, None)
-        if not header:
-            raise InputError(f"{path}: empty file; a table needs a header line of column names")
-        for record in reader:
-            if record and len(record) != len(header):
-                raise InputError(f"{path}, line {reader.line_num}: {len(record)} fields, but the header has "
-                                 f"{len(header)} ({', '.join(header)}); every row needs one value per column")
+def _inexact_integer(text: str, value: float) -> bool:
+    """Whether ``text`` is an integer literal that ``value`` (its float64) does not hold exactly."""
+    if not _INTEGER.fullmatch(text):
+        return False
+    return not math.isfinite(value) or int(text) != int(value)
+
+
+def _inexact_integer_message(text, name) -> str:
+    return (f"column {name!r}: the integer {text.strip()} has no exact float64 value (integers are exact up to "
+            f"+-2**53 = {EXACT_INTEGER_LIMIT}); give a number within that, or write it with a decimal point or exponent")
+
+
+def _parse_reals(texts, name, where) -> np.ndarray:
+    """The float64 values of text fields as Python's ``float`` reads them (an empty field is NaN).
+
+    Arrow's cast, a strict subset of ``float`` (no spaces, underscores or non-ASCII digits) giving
+    the same values, does the common case; anything it refuses is read value by value.
+    ``where(i)`` names row ``i`` in a message.
+    """
+    import pyarrow.compute as pc
+
+    strings = pa.array(texts, type=pa.string())
+    try:
+        values = pc.cast(strings, pa.float64()).to_numpy(zero_copy_only=False)
+    except pa.ArrowInvalid:
+        values = np.empty(len(texts))
+        for i, text in enumerate(texts):
+            if not text.strip():
+                values[i] = np.nan
+                continue
+            try:
+                values[i] = float(text)
+            except ValueError:
+                raise InputError(f"{where(i)}, column {name!r}: {text.strip()!r} is not a number") from None
+    with np.errstate(invalid="ignore"):
+        for i in np.flatnonzero(np.abs(values) >= EXACT_INTEGER_LIMIT):  # 2**53 + 1 parses to 2**53
+            if _inexact_integer(texts[i], values[i]):
+                raise InputError(f"{where(i)}, {_inexact_integer_message(texts[i], name)}")
+    return values
+
+
+def parse_real(text: str, name: str, where: str) -> float | None:
+    """One CSV field as a float (None when empty), refused as :func:`numeric_columns` refuses it; ``where``
+    names the file and row."""
+    if not text.strip():
+        return None
+    return float(_parse_reals([text], name, lambda i: where)[0])
+
+
+#: Rows converted at a time by :func:`numeric_columns` (the text of a chunk is dropped once converted).
+CHUNK_ROWS = 65_536
+
+
+def _arrow_numbers(table: CsvTable, rows: int) -> dict | None:
+    """The columns of a checked :class:`CsvTable` parsed by Arrow's CSV reader, or None where it would differ.
+
+    Arrow reads the rows (already checked by the csv module) many times faster; it is used only
+    where it gives exactly what :func:`_parse_reals` gives: no comment lines, every field empty or
+    a number Arrow parses (a strict subset of what ``float`` reads, to the same value), as many
+    rows as the csv module found, no integer at or beyond 2**53. Anything else, None.
+    """
+    from pyarrow import csv as pa_csv
+
+    if table.comments or rows == 0:
+        return None
+    try:
+        parsed = pa_csv.read_csv(
+            io.BytesIO(table.body()),
+            read_options=pa_csv.ReadOptions(column_names=list(table.names)),
+            parse_options=pa_csv.ParseOptions(invalid_row_handler=lambda row: "skip" if not row.text.strip() else "error"),
+            convert_options=pa_csv.ConvertOptions(column_types={name: pa.float64() for name in table.names},
+                                                  null_values=[""], quoted_strings_can_be_null=True))
+    except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
+        return None
+    if parsed.num_rows != rows:
+        return None
+    columns = {name: parsed.column(name).to_numpy(zero_copy_only=False) for name in table.names}
+    with np.errstate(invalid="ignore"):
+        if any(np.any(np.abs(values) >= EXACT_INTEGER_LIMIT) for values in columns.values()):
+            return None
+    return columns
+
+
+def _python_numbers(table: CsvTable) -> tuple[dict, np.ndarray]:
+    """The columns of a :class:`CsvTable` read by the csv module and :func:`_parse_reals`, with each row's line."""
+    parts = {name: [] for name in table.names}
+    lines = []
+    records = table.records()
+    rows = 0
+    while True:
+        chunk = list(itertools.islice(records, CHUNK_ROWS))
+        if not chunk and lines:
+            break
+        numbers, fields = zip(*chunk) if chunk else ((), ())
+        numbers = np.array(numbers, dtype=np.int64)
+        where = lambda i, offset=rows, numbers=numbers: f"{table.path}, row {offset + i + 1} (line {numbers[i]})"  # noqa: E731
+        for name, texts in zip(table.names, zip(*fields) if chunk else [()] * len(table.names)):
+            parts[name].append(_parse_reals(texts, name, where))
+        lines.append(numbers)
+        rows += len(chunk)
+        del chunk, fields
+    return {name: np.concatenate(part) for name, part in parts.items()}, np.concatenate(lines)
+
+
+def numeric_columns(table: CsvTable, allowed, nullable=()) -> NumericTable:
+    """The columns of a :class:`CsvTable` as float64 arrays, read strictly (see :func:`read_numeric_table`).
+
+    Every row is checked by the csv module (:meth:`CsvTable.records`); the numbers are those
+    Python's ``float`` reads (Arrow parses them when it gives the same, see :func:`_arrow_numbers`).
+    """
+    unknown = [n for n in table.names if n not in allowed]
+    if unknown:
+        raise InputError(f"{table.path}: unknown column {unknown[0]!r}; allowed columns: {', '.join(allowed)}")
+    columns = _arrow_numbers(table, table.count_rows())
+    if columns is not None:
+        out = NumericTable(table.path, ".csv", columns, source=table)
+    else:
+        columns, lines = _python_numbers(table)
+        out = NumericTable(table.path, ".csv", columns, lines)
+    out.refuse_empty_values(nullable)
+    return out
 
 
 def _check_unique_names(path, names) -> None:
@@ -167,22 +468,24 @@ def _check_unique_names(path, names) -> None:
                          f"each column name once")
 
 
-def _read_arrow(path, fmt) -> pa.Table:
-    if fmt == ".parquet":
-        try:
-            _check_unique_names(path, pq.read_schema(path).names)
-            return pq.read_table(path)
-        except InputError:
-            raise
-        except Exception as exc:  # corrupt or not Parquet at all
-            raise InputError(f"{path}: not a readable Parquet file ({exc})") from None
-    from pyarrow import csv as pa_csv
-
-    _check_field_counts(path)
+def _read_parquet_table(path) -> pa.Table:
     try:
-        return pa_csv.read_csv(path, convert_options=pa_csv.ConvertOptions(strings_can_be_null=True))
-    except pa.ArrowInvalid as exc:
-        raise InputError(f"{path}: not a readable CSV table ({exc})") from None
+        _check_unique_names(path, pq.read_schema(path).names)
+        return pq.read_table(path)
+    except InputError:
+        raise
+    except Exception as exc:  # corrupt or not Parquet at all
+        raise InputError(f"{path}: not a readable Parquet file ({exc})") from None
+
+
+def _exact_float64(column, path, name) -> np.ndarray:
+    """An integer Arrow column as float64, refusing (naming the row) an integer that float64 cannot hold exactly."""
+    ints = column.fill_null(0).to_numpy(zero_copy_only=False)
+    for i in np.flatnonzero((ints > EXACT_INTEGER_LIMIT) | (ints < -EXACT_INTEGER_LIMIT)):
+        value = int(ints[i])
+        if int(float(value)) != value:
+            raise InputError(f"{path}, row {i + 1}, {_inexact_integer_message(str(value), name)}")
+    return column.cast(pa.float64(), safe=False).to_numpy(zero_copy_only=False)
 
 
 @dataclass(frozen=True)
@@ -192,13 +495,39 @@ class NumericTable:
     path: str
     format: str
     columns: dict
+    #: The file line of each data row (CSV), or None (Parquet, or found in ``source`` when needed).
+    lines: np.ndarray | None = field(default=None, repr=False, compare=False)
+    #: The CSV the table was read from (to find a row's line for a message), or None.
+    source: CsvTable | None = field(default=None, repr=False, compare=False)
 
     def __len__(self) -> int:
         return len(next(iter(self.columns.values()))) if self.columns else 0
 
+    def line(self, index: int) -> int | None:
+        """The file line of data row ``index`` (counted from 0) of a CSV, or None (Parquet)."""
+        if self.lines is not None:
+            return int(self.lines[index])
+        if self.source is not None:
+            return self.source.line_of_row(index)
+        return None
+
     def row_label(self, index: int) -> str:
         """'row N (line L)' for CSV, 'row N' for Parquet; ``index`` counts data rows from 0."""
-        return _row_label(self.path, self.format, index)
+        line = self.line(index)
+        return f"row {index + 1}" if line is None else f"row {index + 1} (line {line})"
+
+    def refuse_empty_values(self, nullable=()) -> None:
+        """An :class:`InputError` naming the first empty or NaN value outside the ``nullable`` columns."""
+        for name, values in self.columns.items():
+            if name not in nullable and np.isnan(values).any():
+                i = int(np.flatnonzero(np.isnan(values))[0])
+                raise InputError(f"{self.path}, {self.row_label(i)}, column {name!r}: empty or NaN value; "
+                                 f"a number is needed")
+
+
+def read_numeric_csv(path, allowed, nullable=(), what="input file", comments=False) -> NumericTable:
+    """A CSV table of real numbers through :func:`read_csv` and :func:`numeric_columns` (any extension)."""
+    return numeric_columns(read_csv(path, what, comments), allowed, nullable)
 
 
 def read_numeric_table(path, allowed, nullable=()) -> NumericTable:
@@ -207,7 +536,8 @@ def read_numeric_table(path, allowed, nullable=()) -> NumericTable:
     Parameters
     ----------
     path : path-like
-        ``.csv`` (a header line, then one value per column on every row) or ``.parquet``.
+        ``.csv`` (read by :func:`read_csv`: UTF-8, a header line, then one value per column on
+        every row) or ``.parquet``.
     allowed : sequence of str
         The column names that may appear.
     nullable : sequence of str
@@ -216,17 +546,20 @@ def read_numeric_table(path, allowed, nullable=()) -> NumericTable:
     Raises
     ------
     InputError
-        Naming the file and the column or row: unknown or duplicated column names, a row
-        whose field count differs from the header's, a value that is not a real number
-        (booleans, dates, text, complex), or an empty value where one is needed.
-        Integers are accepted and converted to float64.
+        Naming the file and the column or row: the file missing or a directory, not UTF-8,
+        unknown or duplicated column names, a row whose field count differs from the
+        header's, a value that is not a real number (booleans, dates, text, complex), or an
+        empty value where one is needed. Integers are accepted and converted to float64,
+        exactly: an integer beyond +-2**53 that float64 cannot hold is refused (naming its row
+        and value) rather than rounded, since every column is used as float64 and a rounded
+        value would be reported and used as if it were the one given.
     """
+    check_input_file(path, "input file")
     fmt = _format(path)
-    if not Path(path).is_file():
-        raise InputError(f"input file not found: {path}")
-    table = _read_arrow(path, fmt)
+    if fmt == ".csv":
+        return read_numeric_csv(path, allowed, nullable)
+    table = _read_parquet_table(path)
     names = table.column_names
-    _check_unique_names(path, names)
     unknown = [n for n in names if n not in allowed]
     if unknown:
         raise InputError(f"{path}: unknown column {unknown[0]!r}; allowed columns: {', '.join(allowed)}")
@@ -234,28 +567,21 @@ def read_numeric_table(path, allowed, nullable=()) -> NumericTable:
     for name in names:
         column = table.column(name)
         kind = column.type
-        if pa.types.is_null(kind) or pa.types.is_integer(kind) or pa.types.is_floating(kind):
+        if pa.types.is_integer(kind):
+            values = _exact_float64(column, path, name)
+        elif pa.types.is_null(kind) or pa.types.is_floating(kind):
             values = column.cast(pa.float64()).to_numpy(zero_copy_only=False)
         elif pa.types.is_string(kind) or pa.types.is_large_string(kind):
-            values = np.full(len(column), np.nan)
-            for i, text in enumerate(column.to_pylist()):
-                if text is None:
-                    continue
-                try:
-                    values[i] = float(text)
-                except ValueError:
-                    raise InputError(f"{path}, {_row_label(path, fmt, i)}, column {name!r}: {text!r} is not a "
-                                     f"number") from None
+            texts = ["" if text is None else text for text in column.to_pylist()]
+            values = _parse_reals(texts, name, lambda i: f"{path}, row {i + 1}")
         else:
             example = next((v for v in column.to_pylist() if v is not None), None)
             raise InputError(f"{path}: column {name!r} holds {kind} values (e.g. {example!r}); it needs real "
                              f"numbers (int or float)")
-        if name not in nullable and np.isnan(values).any():
-            i = int(np.flatnonzero(np.isnan(values))[0])
-            raise InputError(f"{path}, {_row_label(path, fmt, i)}, column {name!r}: empty or NaN value; "
-                             f"a number is needed")
         out[name] = values
-    return NumericTable(str(path), fmt, out)
+    table = NumericTable(str(path), fmt, out)
+    table.refuse_empty_values(nullable)
+    return table
 
 
 def write_parquet(table: pa.Table, path, metadata: dict | None = None, row_group_size=None) -> None:
@@ -301,12 +627,17 @@ def write_json(obj, path) -> None:
         tmp.write_text(json.dumps(_strict(obj), indent=2, sort_keys=True, allow_nan=False) + "\n")
 
 
-def read_parquet_metadata(path) -> dict:
-    """The JSON-decoded key/value metadata of a Parquet file written by :func:`write_parquet`."""
+def read_parquet_metadata(path, what="Parquet file") -> dict:
+    """The JSON-decoded key/value metadata of a Parquet file written by :func:`write_parquet`.
+
+    Raises
+    ------
+    InputError
+        Naming the file (``what`` says what it is): not found, a directory, or not Parquet.
+    """
+    check_input_file(path, what)
     try:
         raw = pq.read_schema(path).metadata or {}
-    except FileNotFoundError:
-        raise InputError(f"file not found: {path}") from None
     except Exception as exc:
         raise InputError(f"{path}: not a readable Parquet file ({exc})") from None
     out = {}
@@ -319,3 +650,20 @@ def read_parquet_metadata(path) -> dict:
         except ValueError:
             out[key] = value.decode()
     return out
+
+
+def read_json(path, what="JSON file"):
+    """A JSON document read through :func:`read_text` (UTF-8, a byte-order mark allowed).
+
+    Raises
+    ------
+    InputError
+        Those of :func:`read_text`; an empty file; not valid JSON (naming the line and column).
+    """
+    text = read_text(path, what)
+    if not text.strip():
+        raise InputError(f"{path}: empty file; a {what} holds a JSON document")
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{path}, line {exc.lineno}, column {exc.colno}: not valid JSON ({exc.msg})") from None

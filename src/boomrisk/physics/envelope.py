@@ -77,66 +77,39 @@ class Envelope:
 def load_envelope(path) -> Envelope:
     """Read and validate an envelope CSV (columns nu, dmf; '#' comment lines allowed).
 
+    The file is read by :func:`boomrisk.io.read_csv`, the reader of every CSV input (UTF-8, a
+    byte-order mark allowed, any line ends, blank lines skipped).
+
     Raises
     ------
     EnvelopeError
-        Missing file or columns, fewer than two points, nu not strictly
-        increasing or negative, dmf not finite and positive.
+        Missing file (or a directory), not UTF-8, missing or unknown columns, a value that is
+        not a number, fewer than two points, nu not strictly increasing or negative, dmf not
+        finite and positive.
     """
+    from boomrisk.io import InputError, numeric_columns, read_csv
+
     path = Path(path)
-    if not path.is_file():
-        raise EnvelopeError(f"envelope file not found: {path}")
-    table = _read_csv_with_comments(path)
-    missing = {"nu", "dmf"} - set(table)
-    if missing:
-        raise EnvelopeError(f"envelope {path} lacks column(s) {sorted(missing)}; it needs 'nu' and 'dmf'")
-    nu, values = table["nu"], table["dmf"]
+    try:
+        text = read_csv(path, "envelope file", comments=True)
+        missing = sorted({"nu", "dmf"} - set(text.names))
+        if missing:
+            raise EnvelopeError(f"envelope {path} lacks column(s) {missing}; it needs 'nu' and 'dmf'")
+        table = numeric_columns(text, ("nu", "dmf"), nullable=("nu", "dmf"))
+    except InputError as exc:
+        raise EnvelopeError(f"envelope {exc}" if str(exc).startswith(str(path)) else str(exc)) from None
+    nu, values = table.columns["nu"], table.columns["dmf"]
     if nu.size < 2:
         raise EnvelopeError(f"envelope {path} needs at least two points, has {nu.size}")
     if not np.all(np.isfinite(nu)) or np.any(nu < 0):
         raise EnvelopeError(f"envelope {path}: nu must be finite and >= 0")
     if np.any(np.diff(nu) <= 0):
         k = int(np.argmax(np.diff(nu) <= 0))
-        raise EnvelopeError(f"envelope {path}: nu must be strictly increasing (line {_data_line(path, k + 1)}: "
+        raise EnvelopeError(f"envelope {path}: nu must be strictly increasing (line {int(table.lines[k + 1])}: "
                             f"{nu[k + 1]:g} after {nu[k]:g})")
     if not np.all(np.isfinite(values)) or np.any(values < 0) or not np.any(values > 0):
         raise EnvelopeError(f"envelope {path}: dmf must be finite, non-negative and not all zero")
     return Envelope(nu, values, str(path))
-
-
-def _read_csv_with_comments(path) -> dict:
-    """Columns of a small numeric CSV with '#' comment lines, as float arrays (strict: names the line)."""
-    try:
-        lines = Path(path).read_text().splitlines()
-    except (OSError, UnicodeDecodeError) as exc:
-        raise EnvelopeError(f"cannot read envelope {path}: {exc}") from None
-    rows = [(k, line) for k, line in enumerate(lines, start=1) if line.strip() and not line.lstrip().startswith("#")]
-    if not rows:
-        raise EnvelopeError(f"envelope {path} is empty; it needs a header 'nu,dmf' and at least two points")
-    header = [name.strip() for name in rows[0][1].split(",")]
-    values = []
-    for number, line in rows[1:]:
-        fields = line.split(",")
-        if len(fields) != len(header):
-            raise EnvelopeError(f"envelope {path}, line {number}: {len(fields)} fields, the header has {len(header)}")
-        try:
-            values.append([float(f) for f in fields])
-        except ValueError:
-            raise EnvelopeError(f"envelope {path}, line {number}: {line.strip()!r} holds a value that is not a "
-                                f"number") from None
-    table = np.array(values, dtype=float).reshape(len(values), len(header))
-    return {name: table[:, j] for j, name in enumerate(header)}
-
-
-def _data_line(path, row) -> int:
-    """File line (from 1) of data row ``row`` (from 0) of a CSV with '#' comment lines."""
-    seen = -2  # the header is the first line that is neither blank nor a comment
-    for number, line in enumerate(Path(path).read_text().splitlines(), start=1):
-        if line.strip() and not line.lstrip().startswith("#"):
-            seen += 1
-            if seen == row:
-                return number
-    return row + 2
 
 
 def write_envelope(nu, values, path, header_lines) -> None:

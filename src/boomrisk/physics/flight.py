@@ -92,12 +92,17 @@ class Chart:
 
 @lru_cache(maxsize=None)
 def chart(name: str) -> Chart:
-    """A chart of ``data/carlson_tp1122`` (kp, kt, kd: curves by Mach number, inf as 1/M^2 = 0; ks: by class)."""
-    text = resources.files("boomrisk").joinpath(f"data/carlson_tp1122/{name}.csv").read_text()
-    lines = [line for line in text.splitlines() if line and not line.startswith("#")]
-    header = lines[0].split(",")
-    rows = [[float(v) if v else math.nan for v in line.split(",")] for line in lines[1:]]
-    table = np.array(rows)
+    """A chart of ``data/carlson_tp1122`` (kp, kt, kd: curves by Mach number, inf as 1/M^2 = 0; ks: by class).
+
+    Read by :func:`boomrisk.io.read_csv`, as every CSV is; an empty cell (the curve off the chart) is NaN.
+    """
+    from boomrisk.io import numeric_columns, read_csv
+
+    with resources.as_file(resources.files("boomrisk").joinpath(f"data/carlson_tp1122/{name}.csv")) as path:
+        text = read_csv(path, "chart file", comments=True)
+        columns = numeric_columns(text, text.names, nullable=text.names).columns
+    header = list(text.names)
+    table = np.column_stack([columns[c] for c in header])
     if name == "ks":
         curves = np.array([list(AIRCRAFT_CLASSES.values()).index(c) for c in header[1:]], dtype=float)
     else:

@@ -314,7 +314,7 @@ def read_shards(scenario: Scenario, paths) -> dict:
 
     parts = []
     for path in paths:
-        meta = read_parquet_metadata(path)
+        meta = read_parquet_metadata(path, "sensitivity shard")
         if meta.get("table") != "sensitivity" or meta.get("scenario_sha256") != scenario.sha256():
             raise ShardError(f"{path}: not a sensitivity shard of scenario {scenario.name!r}")
         parts.append((tuple(meta["row_range"]), path))

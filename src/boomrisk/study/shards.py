@@ -262,7 +262,7 @@ def _write_result(scenario, shard, columns, path) -> int:
 
 def solve_design(scenario: Scenario, design_path, path) -> int:
     """Solve a design shard written by :func:`write_design` and write the results."""
-    meta = read_parquet_metadata(design_path)
+    meta = read_parquet_metadata(design_path, "design shard")
     if meta.get("table") != "design" or meta.get("scenario_sha256") != scenario.sha256():
         raise ShardError(f"{design_path}: not a design shard of scenario {scenario.name!r} "
                          f"(its table {meta.get('table')!r}, scenario hash {str(meta.get('scenario_sha256'))[:12]})")
@@ -326,9 +326,7 @@ def check_shards(scenario: Scenario, paths) -> list[str]:
     grid = scenario.nu_grid.size if scenario.mode == "spectrum" else 1
     ranges = []
     for path in paths:
-        if not Path(path).is_file():
-            raise ShardError(f"shard file not found: {path}")
-        meta = read_parquet_metadata(path)
+        meta = read_parquet_metadata(path, "shard file")  # also: not found, a directory, not Parquet
         if meta.get("table") != "samples":
             kind = meta.get("table", "unknown (written before schema version 2, or not by boomrisk)")
             raise ShardError(f"{path}: not a solved shard (its table kind is {kind}); aggregate the samples/ "
