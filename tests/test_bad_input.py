@@ -487,6 +487,126 @@ def test_a_long_table_names_the_row_and_line_of_a_bad_value(tmp_path, capsys):
     assert "in.csv, row 70000 (line 70001), column 'nu': 'abc' is not a number" in capsys.readouterr().err
 
 
+# ---------------------------------------------------- outputs: checked up front, all or nothing, one line
+
+
+@pytest.mark.parametrize("argv,message", [
+    (lambda t: ["dmf", str(t / "in.csv"), "-o", str(t / "in.csv" / "x.csv")], "cannot write {t}/in.csv/x.csv: {t}/in.csv is a file, not a folder"),
+    (lambda t: ["dmf", str(t / "in.csv"), "-o", str(t / "d.csv")], "cannot write {t}/d.csv: it is a directory"),
+    (lambda t: ["spectrum", "-o", str(t / "c.csv"), "--plot", str(t / "d.csv")], "cannot write {t}/d.csv: it is a directory"),
+    (lambda t: ["spectrum", "-o", str(t / "c.csv"), "--plot", str(t / "c.csv")], "--plot {t}/c.csv: also given as --output"),
+    (lambda t: ["envelope", "fig20", "-o", str(t / "d.csv")], "cannot write {t}/d.csv: it is a directory"),
+    (lambda t: ["paper", "--quick", "--out-dir", str(t / "in.csv")], "cannot write into {t}/in.csv: it is a file, not a folder"),
+    (lambda t: ["plot", str(t / "s.yaml"), "--tables", str(t), "--figures", str(t / "in.csv" / "f")], "{t}/in.csv is a file, not a folder"),
+])
+def test_outputs_are_checked_before_anything_runs(tmp_path, capsys, argv, message):
+    (tmp_path / "in.csv").write_text("nu\n0.5\n")
+    (tmp_path / "d.csv").mkdir()
+    before = sorted(tmp_path.rglob("*"))
+    assert main(argv(tmp_path)) == 2
+    err = capsys.readouterr().err
+    assert message.format(t=tmp_path) in err, err
+    assert err.count("\n") == 1 and sorted(tmp_path.rglob("*")) == before
+
+
+def _old_outputs(folder):
+    """An earlier run's outputs in ``folder``: {path: bytes}."""
+    from boomrisk.layout import TABLES
+
+    (folder / "tables").mkdir(parents=True)
+    for name in TABLES[:2]:
+        (folder / "tables" / f"{name}.parquet").write_bytes(b"earlier " + name.encode())
+    return {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_aggregate_onto_a_directory_writes_nothing(tmp_path, capsys, study):
+    folder, scenario_path, shards = study
+    old = _old_outputs(tmp_path)
+    (tmp_path / "summary.json").mkdir()
+    args = ["aggregate", str(scenario_path), *map(str, shards), "--tables", str(tmp_path / "tables"),
+            "--summary", str(tmp_path / "summary.json")]
+    assert main(args) == 2
+    captured = capsys.readouterr()
+    assert f"cannot write {tmp_path / 'summary.json'}: it is a directory" in captured.err and captured.out == ""
+    assert captured.err.count("\n") == 1
+    assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == old  # no table, no .tmp
+
+
+def test_aggregate_puts_everything_back_when_a_final_rename_fails(tmp_path, capsys, study):
+    # A target that is a folder is found only when its temporary is renamed onto it, after the
+    # other tables have been renamed: they are put back as they were (or removed), and nothing is printed.
+    from boomrisk.layout import TABLES
+
+    folder, scenario_path, shards = study
+    old = _old_outputs(tmp_path)
+    (tmp_path / "tables" / f"{TABLES[-1]}.parquet").mkdir()
+    args = ["aggregate", str(scenario_path), *map(str, shards), "--tables", str(tmp_path / "tables"),
+            "--summary", str(tmp_path / "summary.json")]
+    assert main(args) == 2
+    captured = capsys.readouterr()
+    assert f"cannot write {tmp_path / 'tables' / TABLES[-1]}.parquet: it is a directory" in captured.err
+    assert captured.err.count("\n") == 1 and captured.out == ""
+    assert {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()} == old
+
+
+def test_a_failing_rename_puts_back_the_targets_already_renamed(tmp_path, monkeypatch):
+    from boomrisk import io as bio
+
+    (tmp_path / "a.txt").write_text("earlier a")
+    real_replace, calls = os.replace, []
+
+    def replace_once_then_refuse(src, dst):
+        calls.append(dst)
+        if len(calls) == 3:  # a.txt, b.txt renamed; c.txt refused
+            raise PermissionError(13, "Permission denied", str(dst))
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(bio.os, "replace", replace_once_then_refuse)
+    with pytest.raises(bio.OutputError) as info:
+        with bio.all_or_nothing():
+            for name in ("a.txt", "b.txt", "c.txt"):
+                with bio.atomic_path(tmp_path / name) as tmp:
+                    tmp.write_text(f"new {name}")
+    monkeypatch.undo()
+    assert str(info.value) == f"cannot write {tmp_path / 'c.txt'}: permission denied (the folder {tmp_path} is read-only or not yours)"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"] and (tmp_path / "a.txt").read_text() == "earlier a"
+
+
+@pytest.mark.parametrize("where", ["temporary", "write", "rename"])
+def test_a_permission_error_names_the_output_on_one_line(tmp_path, capsys, monkeypatch, where):
+    # As root a read-only folder is still writable, so the refusal is simulated where it would come from.
+    from boomrisk import io as bio
+
+    src = tmp_path / "in.csv"
+    src.write_text("nu\n0.5\n")
+    results = tmp_path / "results"
+    results.mkdir()
+    out = results / "out.parquet"
+
+    def refuse(path, *args, **kwargs):
+        raise PermissionError(13, "Permission denied", str(path))
+
+    if where == "temporary":
+        monkeypatch.setattr(bio, "_new_temporary", refuse)
+    elif where == "write":
+        monkeypatch.setattr(bio.pq, "write_table", lambda table, path, **kw: refuse(path))
+    else:
+        monkeypatch.setattr(bio.os, "replace", refuse)
+    assert main(["dmf", str(src), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"boomrisk: error: cannot write {out}: permission denied (the folder {results} is read-only or not yours)\n"
+    assert list(results.iterdir()) == []  # no temporary left
+
+
+def test_atomic_path_under_a_file_names_the_target(tmp_path):
+    from boomrisk.io import OutputError, atomic_path
+
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(OutputError, match="cannot write .*/file/sub/out.csv: .*/file is a file, not a folder"):
+        with atomic_path(tmp_path / "file" / "sub" / "out.csv"):
+            pass
+
+
 @pytest.mark.parametrize("change,message", [
     ({"design": "lhs", "samples": 1000}, "analysis.replicates = 16 (the default for design: lhs) does not divide "
                                          "samples = 1000"),

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -27,6 +28,15 @@ COLUMN_DEFAULTS = PARAMETER_DEFAULTS
 
 class CommandError(Exception):
     """Bad input to a command: reported on one line, exit status 2."""
+
+
+#: Lines for stderr about a command's result (warnings), shown by :func:`main` once its files are in place.
+_NOTES: list[str] = []
+
+
+def _note(line: str) -> None:
+    """A line for stderr about the result (a warning), shown only if the command succeeds."""
+    _NOTES.append(line)
 
 
 def _progress(total, unit, desc):
@@ -150,7 +160,7 @@ def _cmd_spectrum(args):
     else:
         sys.stdout.write(table.to_csv(index=False, float_format="%.10g"))
     i = int(np.argmax(table["dmf"]))
-    print(f"# max DMF {table['dmf'][i]:.6f} at nu = {nu[i]:.5g}", file=sys.stderr)
+    _note(f"# max DMF {table['dmf'][i]:.6f} at nu = {nu[i]:.5g}")
 
 
 def _cmd_validate(args):
@@ -222,7 +232,7 @@ def _cmd_aggregate(args):
     print(f"{summary['scenario']}: P(DMF > envelope) = {p['p']:.4g} [{p['ci_low']:.4g}, {p['ci_high']:.4g}] "
           f"(k = {p['k']} of n = {p['n']})")
     for warning in summary["warnings"]:
-        print(f"warning: {warning}", file=sys.stderr)
+        _note(f"warning: {warning}")
 
 
 def _read_sensitivity(scenario, path) -> dict:
@@ -685,17 +695,89 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Each command's output arguments: (files, folders). :func:`main` checks them before the command
+#: runs (:func:`boomrisk.io.check_output_file`, :func:`boomrisk.io.check_output_folder`), so an
+#: output that cannot be written is refused before anything is computed or written.
+OUTPUTS = {
+    "dmf": (("output",), ()),
+    "spectrum": (("output", "plot"), ()),
+    "simulate": (("output",), ()),
+    "sample": (("output",), ()),
+    "solve": (("output",), ()),
+    "aggregate": (("summary",), ("tables",)),
+    "breakage": (("summary",), ("tables",)),
+    "campaign": (("summary", "figure"), ("tables",)),
+    "sensitivity-shard": (("output",), ()),
+    "sensitivity": (("table", "summary", "figure"), ()),
+    "plot": (("precision",), ("figures",)),
+    "compare": (("table", "figure", "field"), ()),
+    "envelope": (("output",), ()),
+    "boom": (("output", "plot"), ()),
+    "paper": ((), ("out_dir",)),
+}
+
+
+def _check_outputs(args) -> None:
+    """Refuse an output argument that cannot be written, or one file given for two outputs."""
+    from boomrisk.io import check_output_file, check_output_folder
+
+    files, folders = OUTPUTS.get(args.command, ((), ()))
+    seen = {}
+    for name in files:
+        value = getattr(args, name, None)
+        if not value:
+            continue
+        check_output_file(value)
+        key = os.path.realpath(value)
+        if key in seen:
+            raise CommandError(f"--{name.replace('_', '-')} {value}: also given as --{seen[key].replace('_', '-')}; "
+                               f"each output needs its own file")
+        seen[key] = name
+    for name in folders:
+        value = getattr(args, name, None)
+        if value:
+            check_output_folder(value)
+
+
+def _one_line(exc) -> str:
+    """The message of an error as one line; an operating-system error from elsewhere names its file."""
+    from boomrisk.io import OutputError
+
+    if isinstance(exc, OSError) and not isinstance(exc, OutputError) and exc.filename and exc.strerror:
+        message = f"{exc.filename}: {exc.strerror}"
+    else:
+        message = str(exc)
+    return " ".join(message.splitlines())
+
+
 def main(argv=None) -> int:
-    """Run one command; bad input gives one line on stderr and status 2 (argparse's own usage errors too)."""
+    """Run one command; bad input gives one line on stderr and status 2 (argparse's own usage errors too).
+
+    The outputs are checked first (:data:`OUTPUTS`), the command writes all its files or none
+    (:func:`boomrisk.io.all_or_nothing`), and what it prints on stdout is shown only once its
+    files are in place (its warnings too, on stderr): a command that fails prints no result, only the error.
+    """
+    import contextlib
+    import io
+
     parser = build_parser()
     args = parser.parse_args(argv)
+    printed = io.StringIO()
+    _NOTES.clear()
     try:
-        with _all_or_nothing():
+        _check_outputs(args)
+        with contextlib.redirect_stdout(printed), _all_or_nothing():
             args.func(args)
     except (CommandError, ValueError, OSError) as exc:  # ParameterError, ScenarioError, InputError... are ValueErrors
-        message = str(exc).replace("\n", " ")
-        print(f"boomrisk: error: {message}", file=sys.stderr)
+        print(f"boomrisk: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    finally:
+        notes = list(_NOTES)
+        _NOTES.clear()
+    sys.stdout.write(printed.getvalue())
+    sys.stdout.flush()
+    for line in notes:
+        print(line, file=sys.stderr)
     return 0
 
 

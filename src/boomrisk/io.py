@@ -12,7 +12,10 @@ beside its target (created with the mode a plain ``open()`` would give, so the
 umask applies) and renamed onto the target only when complete. Inside
 :func:`all_or_nothing` the renames wait until the whole block has succeeded, so
 a command that fails part-way writes nothing at all and leaves earlier outputs
-untouched.
+untouched; if one of the final renames fails, the targets already renamed are put
+back as they were. :func:`check_output_file` and :func:`check_output_folder` refuse,
+before anything is computed, an output that is a folder where a file is needed (or
+the reverse), under a file, or in a folder that cannot be written.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import codecs
 import contextlib
 import contextvars
 import csv
+import errno
 import io
 import itertools
 import json
@@ -28,6 +32,7 @@ import math
 import os
 import re
 import secrets
+import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -35,9 +40,10 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-__all__ = ["InputError", "CsvTable", "NumericTable", "all_or_nothing", "atomic_path", "check_input_file",
-           "check_output_path", "numeric_columns", "parse_real", "read_csv", "read_json", "read_numeric_csv",
-           "read_numeric_table", "read_parquet_metadata", "read_text", "write_json", "write_parquet", "write_table"]
+__all__ = ["InputError", "OutputError", "CsvTable", "NumericTable", "all_or_nothing", "atomic_path",
+           "check_input_file", "check_output_file", "check_output_folder", "check_output_path", "numeric_columns",
+           "parse_real", "read_csv", "read_json", "read_numeric_csv", "read_numeric_table", "read_parquet_metadata",
+           "read_text", "write_json", "write_parquet", "write_table"]
 
 TABLE_FORMATS = (".csv", ".parquet")
 
@@ -49,20 +55,107 @@ class InputError(ValueError):
     """An input file that cannot be used as it is; the message names the file, row or column."""
 
 
+class OutputError(OSError):
+    """An output that cannot be written (a folder in the way, no permission, no space); the message names it."""
+
+
 # The transaction of the innermost all_or_nothing block: (temporary, target) pairs to rename
 # on success, and the folders it created (removed again, if empty, on failure).
 _PENDING = contextvars.ContextVar("boomrisk_pending_outputs", default=None)
 
 
-def _make_parents(folder: Path, created: list | None) -> None:
+# ------------------------------------------------------------------------------------ outputs
+
+
+def _nearest_existing(path: Path) -> Path:
+    """``path`` itself or its nearest ancestor that exists (the working folder at the latest)."""
+    for candidate in (path, *path.parents):
+        if os.path.lexists(candidate):
+            return candidate
+    return Path(".")
+
+
+def _why_unwritable(target: Path, exc: OSError) -> str:
+    """Why ``target`` could not be written, in words, from the error an attempt raised."""
+    code = getattr(exc, "errno", None)
+    existing = _nearest_existing(target.parent)
+    if code in (errno.EACCES, errno.EPERM):
+        return f"permission denied (the folder {existing} is read-only or not yours)"
+    if code == errno.EROFS:
+        return f"the folder {existing} is on a read-only file system"
+    if code == errno.EISDIR or target.is_dir():
+        return "it is a directory; give the path of a file"
+    if code in (errno.ENOTDIR, errno.EEXIST) and not existing.is_dir():
+        return f"{existing} is a file, not a folder"
+    if code == errno.ENOSPC:
+        return "no space left on the device"
+    return getattr(exc, "strerror", None) or str(exc)
+
+
+def _output_error(target: Path, exc: OSError, tmp: Path | None = None) -> OutputError:
+    """An :class:`OutputError` naming ``target`` (never its temporary ``tmp``) and why it could not be written."""
+    why = _why_unwritable(target, exc)
+    if tmp is not None:
+        why = why.replace(str(tmp), str(target))
+    return OutputError(f"cannot write {target}: {why}")
+
+
+def _check_folder_writable(folder: Path, target: Path) -> None:
+    existing = _nearest_existing(folder)
+    if not existing.is_dir():
+        raise OutputError(f"cannot write {target}: {existing} is a file, not a folder")
+    # os.access is a first check only (as root it says yes to nearly everything): an attempt
+    # that still fails is reported the same way by atomic_path.
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise OutputError(f"cannot write {target}: permission denied (the folder {existing} is read-only or not yours)")
+
+
+def check_output_file(path) -> None:
+    """Refuse, before anything is computed, an output file that could not be written.
+
+    Raises
+    ------
+    OutputError
+        ``path`` is an existing directory, lies under a file, or its nearest existing
+        folder is not writable.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"cannot write {path}: it is a directory; give the path of a file")
+    _check_folder_writable(path.parent, path)
+
+
+def check_output_folder(path) -> None:
+    """Refuse, before anything is computed, an output folder that could not be created or written.
+
+    Raises
+    ------
+    OutputError
+        ``path`` is an existing file, lies under a file, or its nearest existing folder is
+        not writable.
+    """
+    path = Path(path)
+    if os.path.lexists(path) and not path.is_dir():
+        raise OutputError(f"cannot write into {path}: it is a file, not a folder")
+    _check_folder_writable(path, path)
+
+
+def _make_parents(folder: Path, created: list) -> None:
     missing = []
     for parent in (folder, *folder.parents):
         if parent.exists():
             break
         missing.append(parent)
-    folder.mkdir(parents=True, exist_ok=True)
-    if created is not None:
-        created.extend(reversed(missing))
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    finally:
+        created.extend(p for p in reversed(missing) if p.is_dir())
+
+
+def _remove_folders(folders) -> None:
+    for folder in reversed(folders):
+        with contextlib.suppress(OSError):
+            folder.rmdir()
 
 
 def _new_temporary(path: Path) -> Path:
@@ -76,6 +169,66 @@ def _new_temporary(path: Path) -> Path:
             continue
 
 
+def _keep_aside(target: Path) -> Path | None:
+    """A second name for the file at ``target`` (a hard link, else a copy), so a commit can put it back."""
+    if not os.path.lexists(target) or target.is_dir():
+        return None
+    while True:
+        backup = target.with_name(f".{target.name}.{secrets.token_hex(6)}.bak")
+        try:
+            os.link(target, backup, follow_symlinks=False)
+            return backup
+        except FileExistsError:
+            continue
+        except OSError:  # no hard links on this file system
+            shutil.copy2(target, backup, follow_symlinks=False)
+            return backup
+
+
+def _commit(files, created_folders) -> None:
+    """Rename every temporary onto its target; if one rename fails, every target is put back as it was.
+
+    The targets renamed before the failure get their previous file back (kept aside under a
+    second name until the end) or are removed if they did not exist; every temporary and
+    every folder the transaction created is removed.
+    """
+    done = []  # (target, its previous file kept aside, or None)
+    tmp = target = None
+    try:
+        for tmp, target in files:
+            backup = _keep_aside(target)
+            try:
+                os.replace(tmp, target)
+            except BaseException:
+                if backup is not None:
+                    os.unlink(backup)
+                raise
+            done.append((target, backup))
+    except BaseException as exc:
+        for renamed, backup in reversed(done):
+            with contextlib.suppress(OSError):
+                if backup is None:
+                    os.unlink(renamed)
+                else:
+                    os.replace(backup, renamed)
+        for tmp, _ in files:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
+        _remove_folders(created_folders)
+        if isinstance(exc, OSError) and not isinstance(exc, OutputError) and target is not None:
+            raise _output_error(target, exc, tmp) from None
+        raise
+    for _, backup in done:
+        if backup is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(backup)
+
+
+def _concerns(exc: OSError, tmp: Path) -> bool:
+    """Whether an error raised while writing ``tmp`` is about that file (not about some input read meanwhile)."""
+    return getattr(exc, "filename", None) in (tmp, str(tmp)) or str(tmp) in str(exc)
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """Yield a temporary path beside ``path``; rename it onto ``path`` on success.
@@ -83,19 +236,35 @@ def atomic_path(path):
     On any exception the temporary file is removed and ``path`` is untouched,
     so a failed or interrupted write leaves nothing partial behind. Inside
     :func:`all_or_nothing` the rename waits for the end of that block.
+
+    Raises
+    ------
+    OutputError
+        Naming ``path`` (not the temporary), when its folder cannot be created, the
+        temporary cannot be created or written, or the rename fails.
     """
     path = Path(path)
     pending = _PENDING.get()
-    _make_parents(path.parent, None if pending is None else pending["folders"])
-    tmp = _new_temporary(path)
+    created = [] if pending is None else pending["folders"]
+    try:
+        _make_parents(path.parent, created)
+        tmp = _new_temporary(path)
+    except OSError as exc:
+        if pending is None:
+            _remove_folders(created)
+        raise _output_error(path, exc) from None
     try:
         yield tmp
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if pending is None:
+            _remove_folders(created)
+        if isinstance(exc, OSError) and not isinstance(exc, OutputError) and _concerns(exc, tmp):
+            raise _output_error(path, exc, tmp) from None
         raise
     if pending is None:
-        os.replace(tmp, path)
+        _commit([(tmp, path)], created)
     else:
         pending["files"].append((tmp, path))
 
@@ -105,7 +274,9 @@ def all_or_nothing():
     """Every file written inside the block appears when it ends without error, or none does.
 
     Nested blocks join the outermost one. Folders the block created are removed
-    again on failure when they are empty.
+    again on failure when they are empty. If a final rename fails (a target that has
+    become a folder, a disk gone read-only), the targets already renamed are put back as
+    they were and the temporaries removed (:func:`_commit`).
     """
     if _PENDING.get() is not None:
         yield
@@ -118,14 +289,11 @@ def all_or_nothing():
         for tmp, _ in pending["files"]:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(tmp)
-        for folder in reversed(pending["folders"]):
-            with contextlib.suppress(OSError):
-                folder.rmdir()
+        _remove_folders(pending["folders"])
         raise
     finally:
         _PENDING.reset(token)
-    for tmp, path in pending["files"]:
-        os.replace(tmp, path)
+    _commit(pending["files"], pending["folders"])
 
 
 def _format(path) -> str:
@@ -136,8 +304,10 @@ def _format(path) -> str:
 
 
 def check_output_path(output, *inputs) -> None:
-    """Refuse an output table path with an unknown extension, or one that is one of the inputs."""
+    """Refuse an output table path with an unknown extension, one that cannot be written
+    (:func:`check_output_file`), or one that is one of the inputs."""
     _format(output)
+    check_output_file(output)
     for source in inputs:
         if os.path.exists(output) and os.path.exists(source) and os.path.samefile(output, source):
             raise InputError(f"output {output} is the input {source}; choose another output path")
