@@ -124,6 +124,34 @@ def test_climbing_on_the_track_uses_the_general_effective_mach():
     assert float(almost.overpressure_pa) == pytest.approx(float(level.overpressure_pa), rel=1e-6)
 
 
+def test_climb_and_descent_keep_their_sign_and_differ_as_carlson_says():
+    # On the track the Mach cone tilts with the flight path: its lower generator leaves the aircraft
+    # mu + gamma below the horizontal (mu = asin(1/M)), so Carlson's general M_e is 1 / sin(mu + gamma),
+    # and h_e = h cos(gamma) + d sin(gamma) with d = K_d h / sqrt(M_e^2 - 1) (flight.md 1). A climb
+    # (+) lowers M_e and lengthens h_e (a weaker, longer boom); a descent (-) the reverse.
+    level = carlson_boom(**FIGHTER)
+    up, down = (carlson_boom(**{**FIGHTER, "flight_path_deg": g}) for g in (3.0, -3.0))
+    mu, h = math.asin(1 / 1.4), 9754.0
+    for boom, g in ((up, 3.0), (down, -3.0)):
+        gamma = math.radians(g)
+        m_e = float(boom.effective_mach)
+        assert m_e == pytest.approx(1 / math.sin(mu + gamma), rel=1e-12)
+        d = float(boom.distance) * h / math.sqrt(m_e**2 - 1)
+        assert float(boom.effective_altitude_m) == pytest.approx(h * math.cos(gamma) + d * math.sin(gamma), rel=1e-12)
+    assert float(level.effective_mach) == pytest.approx(1.4, rel=1e-15)
+    assert float(down.effective_mach) > 1.4 > float(up.effective_mach)
+    assert float(down.effective_altitude_m) < h < float(up.effective_altitude_m)
+    assert float(down.overpressure_pa) > float(level.overpressure_pa) > float(up.overpressure_pa)
+    assert float(down.duration_s) < float(level.duration_s) < float(up.duration_s)
+
+
+@pytest.mark.parametrize("angle", [-50.0, 50.0])
+def test_a_steep_flight_path_is_refused_with_its_sign(angle):
+    with pytest.raises(ValueError) as info:
+        carlson_boom(**{**FIGHTER, "flight_path_deg": angle})
+    assert f"flight_path_deg = {angle:g} is outside the allowed range [-45, 45]" in str(info.value)
+
+
 def test_charts_interpolate_through_their_points_and_are_monotone():
     kp = chart("kp")
     for j, m in enumerate(kp.curves):
@@ -279,6 +307,54 @@ def test_boom_command_prints_the_carpet(capsys, tmp_path):
     table = pd.read_csv(tmp_path / "c.csv")
     assert len(table) == 5 and table["lateral_offset_m"].iloc[-1] == pytest.approx(10815.42, abs=0.1)
     assert (tmp_path / "c.png").stat().st_size > 5000
+
+
+BOOM_FLAGS = ["boom", "--mach", "1.4", "--altitude-m", "9754", "--length-m", "17.1", "--class", "large-fighter"]
+
+
+def test_boom_command_climb_and_descent_differ_on_the_track_only(capsys, tmp_path):
+    from boomrisk.cli import main
+
+    rows = {}
+    for angle in ("3", "-3"):
+        out = tmp_path / f"b{angle}.csv"
+        assert main(BOOM_FLAGS + ["--weight-kg", "15000", f"--flight-path-deg={angle}", "-o", str(out)]) == 0
+        assert "on the track only" in capsys.readouterr().out
+        import pandas as pd
+
+        rows[angle] = pd.read_csv(out)
+    assert len(rows["3"]) == len(rows["-3"]) == 1
+    assert rows["-3"]["overpressure_pa"][0] > rows["3"]["overpressure_pa"][0]  # a descent booms louder
+    assert rows["-3"]["effective_mach"][0] > 1.4 > rows["3"]["effective_mach"][0]
+
+
+@pytest.mark.parametrize("extra,message", [
+    (["--weight-kg", "-5"], "weight_kg = -5 is outside the allowed range (0, "),
+    (["--weight-kg", "0"], "weight_kg = 0 is outside the allowed range (0, "),
+    (["--weight-kg", "1e308"], "weight_kg = 1e+308 is outside the allowed range (0, 1.83e+307]"),
+    (["--weight-n", "-5"], "weight_n = -5 is outside the allowed range (0, inf)"),
+    (["--weight-kg", "15000", "--points", "1e9"], "--points = 1000000000: outside the allowed range [2, 100,000]"),
+    (["--weight-kg", "15000", "--points", "100001"], "--points = 100001: outside the allowed range [2, 100,000]"),
+    (["--weight-kg", "15000", "--points", "1"], "--points = 1: outside the allowed range [2, 100,000]"),
+    (["--weight-kg", "15000", "--flight-path-deg=-50"], "flight_path_deg = -50 is outside the allowed range [-45, 45]"),
+])
+def test_boom_command_refuses_weights_in_their_unit_and_bounds_the_points(capsys, tmp_path, extra, message):
+    from boomrisk.cli import main
+
+    assert main(BOOM_FLAGS + extra + ["-o", str(tmp_path / "c.csv")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_boom_command_bounds_the_rows_of_a_flights_file(capsys, tmp_path):
+    from boomrisk.cli import main
+
+    (tmp_path / "f.csv").write_text("mach,altitude_m,length_m,weight_kg,class\n" +
+                                    "1.4,9754,17.1,15000,large-fighter\n" * 11)
+    assert main(["boom", "--flights", str(tmp_path / "f.csv"), "--points", "100000"]) == 2
+    err = capsys.readouterr().err
+    assert "11 flights of --points 100,000 make 1,100,000 rows, more than the 1,000,000 allowed" in err, err
 
 
 @pytest.mark.parametrize("text,message", [

@@ -463,13 +463,31 @@ def _weight_n(flight) -> float:
 
 def _carpet_rows(flight, points):
     """One flight (a row of a flights file, or the flags) across its carpet: :func:`boomrisk.physics.flight.carpet`."""
-    from boomrisk.physics.flight import WEIGHT_KG_TO_N, carpet
+    from boomrisk.physics.flight import carpet
 
-    weight = flight["weight_n"] if "weight_n" in flight else flight["weight_kg"] * WEIGHT_KG_TO_N
-    return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], weight, aircraft_class=flight.get("class"),
-                  shape=flight.get("shape_factor"), ground_m=flight.get("ground_m", 0.0),
-                  flight_path_deg=flight.get("flight_path_deg", 0.0),
+    return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], _weight_n(flight),
+                  aircraft_class=flight.get("class"), shape=flight.get("shape_factor"),
+                  ground_m=flight.get("ground_m", 0.0), flight_path_deg=flight.get("flight_path_deg", 0.0),
                   reflection_factor=flight.get("reflection_factor", 1.9), points=points)
+
+
+#: Most lateral offsets of one flight's carpet: below a metre apart across any carpet (a half-width
+#: of at most some 60 km), far finer than the method resolves; about 160 MB at the peak.
+MAX_POINTS = 100_000
+#: Most rows of a ``boomrisk boom`` table (flights times points): about 300 bytes a row at the peak,
+#: so some 450 MB, within a workflow job's 1 GB.
+MAX_ROWS = 1_000_000
+
+
+def _whole_number(text) -> int:
+    """argparse type of ``--points``: a whole number, also written as 1e5 (then bounded by the command)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value) or value != int(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number")
+    return int(value)
 
 
 def _cmd_boom(args):
@@ -479,6 +497,9 @@ def _cmd_boom(args):
 
     if args.output:
         check_output_path(args.output, *([args.flights] if args.flights else []))
+    if not 2 <= args.points <= MAX_POINTS:
+        raise CommandError(f"--points = {args.points}: outside the allowed range [2, {MAX_POINTS:,}] (2: the track "
+                           f"and the carpet's edge; {MAX_POINTS:,}: under a metre apart across any carpet)")
     if args.flights:
         given = [f for f in ("mach", "altitude_m", "length_m", "weight_kg", "weight_n", "aircraft_class",
                              "shape_factor") if getattr(args, f) is not None]
@@ -486,6 +507,10 @@ def _cmd_boom(args):
             raise CommandError(f"--flights: give the flights in the file or by flags, not both (also got "
                                f"--{given[0].replace('_', '-')})")
         flights = _flights_from_csv(args.flights)
+        if len(flights) * args.points > MAX_ROWS:
+            raise CommandError(f"{args.flights}: {len(flights):,} flights of --points {args.points:,} make "
+                               f"{len(flights) * args.points:,} rows, more than the {MAX_ROWS:,} allowed; use fewer "
+                               f"--points or split the file")
     else:
         missing = [f for f in ("mach", "altitude_m", "length_m") if getattr(args, f) is None]
         if missing:
@@ -501,9 +526,7 @@ def _cmd_boom(args):
                                           ("class", args.aircraft_class), ("shape_factor", args.shape_factor))
                        if v is not None})
         flights = [("", flight)]
-    if args.points < 2:
-        raise CommandError(f"--points = {args.points}: at least 2 (the track and the carpet's edge)")
-    tables, edges = [], []
+    tables, edges, level = [], [], []
     for k, (where, flight) in enumerate(flights):
         try:
             table, valid, cutoff = _carpet_rows(flight, args.points)
@@ -511,6 +534,7 @@ def _cmd_boom(args):
             raise CommandError(f"{where + ': ' if where else ''}{exc}") from None
         tables.append(table.assign(flight=k + 1) if args.flights else table)
         edges.append((valid, cutoff))
+        level.append(flight.get("flight_path_deg", 0.0) == 0.0)
     table = pd.concat(tables, ignore_index=True)
     if args.flights:
         table = table[["flight"] + [c for c in table.columns if c != "flight"]]
@@ -524,6 +548,10 @@ def _cmd_boom(args):
         plot_carpet(tables, edges, args.plot)
     for k, (valid, cutoff) in enumerate(edges):
         label = f"flight {k + 1}: " if args.flights else ""
+        if not level[k]:
+            print(f"{label}on the track only: a climbing or descending flight's carpet is not predicted "
+                  f"(Carlson's on-track geometry)")
+            continue
         print(f"{label}carpet half-width {valid:,.0f} m chart-valid (M_e >= 1.2), {cutoff:,.0f} m to the cutoff "
               f"(M_e a_v = a_g; derived, straight rays, wind ignored)")
     if not args.output:
@@ -683,7 +711,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--flight-path-deg", type=float, default=0.0,
                    help="climb (+) or descent (-) angle, deg (not 0: on the track only)")
     p.add_argument("--flights", help="a CSV of flights instead of the flags")
-    p.add_argument("--points", type=int, default=21, help="lateral offsets from the track to the cutoff (default 21)")
+    p.add_argument("--points", type=_whole_number, default=21,
+                   help=f"lateral offsets from the track to the cutoff, 2 to {MAX_POINTS:,} (default 21)")
     p.add_argument("-o", "--output", help="write the table (CSV or Parquet, by extension)")
     p.add_argument("--plot", help="draw overpressure and duration against lateral offset (PNG)")
     p.set_defaults(func=_cmd_boom)

@@ -337,7 +337,7 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
     if np.any(~(h > 0)):
         bad = np.flatnonzero(~(h > 0).ravel())[0]
         raise ValueError(f"altitude_m = {h_v.ravel()[bad]:g} is not above ground_m = {h_g.ravel()[bad]:g}")
-    _check("flight_path_deg", np.abs(g_deg), 0.0, low_open=False, high=45.0)
+    _check("flight_path_deg", g_deg, -45.0, low_open=False, high=45.0)  # signed: climb (+), descent (-)
     if np.any((g_deg != 0) & (y != 0)):
         raise ValueError("lateral_offset_m: off-track cases need level flight (flight_path_deg = 0); a climbing or "
                          "descending flight is predicted on the track only")
@@ -383,10 +383,11 @@ def carpet(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None
     """One flight's boom from the track (first row) to the carpet's cutoff edge, and the carpet's half-widths.
 
     Scalar inputs as :func:`carlson_boom`'s. Returns (table, chart-valid half-width, cutoff
-    half-width), the table a row per lateral offset (``points`` of them, evenly from 0 to the
-    cutoff; one row, the track, for a climbing or descending flight or one with no carpet) with the
-    offset, azimuth, M_e, h_e, K_L, K_S, K_p, K_t, K_d, overpressure (Pa, psf), total and
-    positive-phase duration, ``valid`` and the ``flag`` reasons.
+    half-width; both 0 for a climbing or descending flight, predicted on the track only), the
+    table a row per lateral offset (``points`` of them, evenly from 0 to the cutoff; one row, the
+    track, for a climbing or descending flight or one with no carpet) with the offset, azimuth,
+    M_e, h_e, K_L, K_S, K_p, K_t, K_d, overpressure (Pa, psf), total and positive-phase duration,
+    ``valid`` and the ``flag`` reasons.
     """
     import pandas as pd
 
@@ -394,7 +395,9 @@ def carpet(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None
                   reflection_factor=reflection_factor)
     carlson_boom(mach, altitude_m, length_m, weight_n, **common)  # the inputs checked before the carpet's edges
     valid, cutoff = (float(v) for v in carpet_half_widths(mach, altitude_m, ground_m))
-    y = np.linspace(0.0, cutoff, points) if flight_path_deg == 0.0 and cutoff > 0 else np.zeros(1)
+    if flight_path_deg != 0.0:  # the half-widths are level flight's: not this flight's carpet
+        valid = cutoff = 0.0
+    y = np.linspace(0.0, cutoff, points) if cutoff > 0 else np.zeros(1)
     boom = carlson_boom(mach, altitude_m, length_m, weight_n, lateral_offset_m=y, **common)
     table = pd.DataFrame({
         "lateral_offset_m": y, "azimuth_deg": boom.azimuth_deg, "effective_mach": boom.effective_mach,
