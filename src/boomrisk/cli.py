@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -28,6 +29,15 @@ COLUMN_DEFAULTS = PARAMETER_DEFAULTS
 
 class CommandError(Exception):
     """Bad input to a command: reported on one line, exit status 2."""
+
+
+#: Lines for stderr about a command's result (warnings), shown by :func:`main` once its files are in place.
+_NOTES: list[str] = []
+
+
+def _note(line: str) -> None:
+    """A line for stderr about the result (a warning), shown only if the command succeeds."""
+    _NOTES.append(line)
 
 
 def _progress(total, unit, desc):
@@ -151,7 +161,7 @@ def _cmd_spectrum(args):
     else:
         sys.stdout.write(table.to_csv(index=False, float_format="%.10g"))
     i = int(np.argmax(table["dmf"]))
-    print(f"# max DMF {table['dmf'][i]:.6f} at nu = {nu[i]:.5g}", file=sys.stderr)
+    _note(f"# max DMF {table['dmf'][i]:.6f} at nu = {nu[i]:.5g}")
 
 
 def _cmd_validate(args):
@@ -223,21 +233,21 @@ def _cmd_aggregate(args):
     print(f"{summary['scenario']}: P(DMF > envelope) = {p['p']:.4g} [{p['ci_low']:.4g}, {p['ci_high']:.4g}] "
           f"(k = {p['k']} of n = {p['n']})")
     for warning in summary["warnings"]:
-        print(f"warning: {warning}", file=sys.stderr)
+        _note(f"warning: {warning}")
 
 
 def _read_sensitivity(scenario, path) -> dict:
     """The sensitivity entries of a study (written by ``boomrisk sensitivity``), checked to be its own."""
-    import json
-
-    try:
-        entries = json.loads(Path(path).read_text())
-    except (OSError, ValueError) as exc:
-        raise CommandError(f"{path}: cannot read the sensitivity summary ({exc})") from None
-    if entries.get("provenance", {}).get("scenario_sha256") != scenario.sha256():
-        raise CommandError(f"{path}: the sensitivity summary of another study (scenario hash differs)")
+    from boomrisk.io import read_json
     from boomrisk.study.sensitivity import SUMMARY_KEYS
 
+    entries = read_json(path, "sensitivity summary")
+    provenance = entries.get("provenance") if isinstance(entries, dict) else None
+    if not isinstance(provenance, dict) or any(k not in entries for k in SUMMARY_KEYS):
+        raise CommandError(f"{path}: not a sensitivity summary of boomrisk sensitivity (it needs the fields "
+                           f"provenance, {', '.join(SUMMARY_KEYS)})")
+    if provenance.get("scenario_sha256") != scenario.sha256():
+        raise CommandError(f"{path}: the sensitivity summary of another study (scenario hash differs)")
     return {k: entries[k] for k in SUMMARY_KEYS}
 
 
@@ -320,14 +330,9 @@ COMPARED = {"scenario": None, "mode": None, "design": None, "samples": None,
 
 
 def _read_summary(path) -> dict:
-    import json
+    from boomrisk.io import read_json
 
-    try:
-        summary = json.loads(open(path).read())
-    except FileNotFoundError:
-        raise CommandError(f"summary not found: {path}") from None
-    except ValueError as exc:
-        raise CommandError(f"{path}: not valid JSON ({exc})") from None
+    summary = read_json(path, "summary")
     if not isinstance(summary, dict):
         raise CommandError(f"{path}: a study summary is a JSON object")
     for key, fields in COMPARED.items():
@@ -342,20 +347,19 @@ def _read_summary(path) -> dict:
 def _cmd_compare(args):
     import pandas as pd
 
-    from boomrisk.io import all_or_nothing, check_output_path, write_table
+    from boomrisk.io import all_or_nothing, check_output_path, read_json, write_table
     from boomrisk.report.plots import plot_comparison
-
-    import json
 
     check_output_path(args.table)
     summaries = [_read_summary(path) for path in args.summaries]
     campaigns = {}
     for path in args.campaigns:
+        entries = read_json(path, "campaign summary")
         try:
-            entries = json.loads(open(path).read())
             campaigns[entries["provenance"]["scenario_name"]] = entries["campaigns"]
-        except (OSError, ValueError, KeyError, TypeError) as exc:
-            raise CommandError(f"{path}: not a campaign summary of boomrisk campaign ({exc})") from None
+        except (KeyError, TypeError):
+            raise CommandError(f"{path}: not a campaign summary of boomrisk campaign (it needs the fields "
+                               f"provenance.scenario_name and campaigns)") from None
     rows = []
     for s in summaries:
         row = {key: s[key] for key, fields in COMPARED.items() if fields is None}
@@ -400,61 +404,91 @@ FLIGHT_COLUMNS = {"mach": True, "altitude_m": True, "length_m": True, "weight_kg
                   "flight_path_deg": False}
 
 
-def _flights_from_csv(path) -> list[dict]:
-    """The flights of a CSV file, each checked field by field (the message names the row and the column)."""
-    import csv
+def _flights_from_csv(path) -> list[tuple[str, dict]]:
+    """The flights of a CSV file, each checked field by field, with where each is ("file, row k (line L)").
 
+    Read by :func:`boomrisk.io.read_csv` (UTF-8, a byte-order mark allowed, any line ends);
+    values are stripped of surrounding spaces and numbers parsed as in every numeric table.
+    """
+    from boomrisk.io import InputError, parse_real, read_csv
     from boomrisk.physics.flight import AIRCRAFT_CLASSES
-    from boomrisk.io import InputError
 
-    try:
-        with open(path, newline="") as handle:
-            rows = list(csv.DictReader(handle))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise InputError(f"{path}: cannot read the flights ({exc})") from None
-    if not rows:
-        raise InputError(f"{path}: no flights (a header line and one row per flight are needed)")
-    unknown = sorted(set(rows[0]) - set(FLIGHT_COLUMNS))
+    table = read_csv(path, "flights file")
+    unknown = [name for name in table.names if name not in FLIGHT_COLUMNS]
     if unknown:
         raise InputError(f"{path}: unknown column {unknown[0]!r} (allowed: {', '.join(FLIGHT_COLUMNS)})")
+    missing = [name for name, required in FLIGHT_COLUMNS.items() if required and name not in table.names]
+    if missing:
+        raise InputError(f"{path}: column {missing[0]!r} is required (columns: {', '.join(table.names)})")
     flights = []
-    for k, row in enumerate(rows, start=1):
-        where = f"{path}: row {k}"
+    for k, (line, fields) in enumerate(table.records(), start=1):
+        where = f"{path}, row {k} (line {line})"
         flight = {}
-        for column, value in row.items():
-            if value is None or value == "":
+        for column, value in zip(table.names, fields):
+            value = value.strip()
+            if not value:
                 continue
             if column == "class":
                 if value not in AIRCRAFT_CLASSES:
-                    raise InputError(f"{where}: class = {value!r} is not one of {', '.join(AIRCRAFT_CLASSES)}")
+                    raise InputError(f"{where}, column 'class': {value!r} is not one of {', '.join(AIRCRAFT_CLASSES)}")
                 flight[column] = value
                 continue
-            try:
-                number = float(value)
-            except ValueError:
-                raise InputError(f"{where}: {column} = {value!r} is not a number") from None
+            number = parse_real(value, column, where)
             if not math.isfinite(number):
-                raise InputError(f"{where}: {column} = {value!r}: a finite number is needed")
+                raise InputError(f"{where}, column {column!r}: {value!r}; a finite number is needed")
             flight[column] = number
         for column, required in FLIGHT_COLUMNS.items():
             if required and column not in flight:
-                raise InputError(f"{where}: {column} is required")
+                raise InputError(f"{where}, column {column!r}: empty; a number is needed")
         for a, b in (("weight_kg", "weight_n"), ("class", "shape_factor")):
             if (a in flight) == (b in flight):
                 raise InputError(f"{where}: give {a} or {b} (exactly one)")
-        flights.append(flight)
+        flights.append((where, flight))
+    if not flights:
+        raise InputError(f"{path}: no flights (a header line and one row per flight are needed)")
     return flights
+
+
+def _weight_n(flight) -> float:
+    """The flight's weight in N: ``weight_n``, or ``weight_kg`` converted, refused in the unit it was given in."""
+    from boomrisk.physics.flight import WEIGHT_KG_TO_N
+
+    if "weight_n" in flight:
+        return flight["weight_n"]  # carlson_boom checks it, as weight_n
+    kg = flight["weight_kg"]
+    largest = sys.float_info.max / WEIGHT_KG_TO_N
+    if not 0.0 < kg <= largest:
+        raise ValueError(f"weight_kg = {kg:g} is outside the allowed range (0, {largest:.3g}]")
+    return kg * WEIGHT_KG_TO_N
 
 
 def _carpet_rows(flight, points):
     """One flight (a row of a flights file, or the flags) across its carpet: :func:`boomrisk.physics.flight.carpet`."""
-    from boomrisk.physics.flight import WEIGHT_KG_TO_N, carpet
+    from boomrisk.physics.flight import carpet
 
-    weight = flight["weight_n"] if "weight_n" in flight else flight["weight_kg"] * WEIGHT_KG_TO_N
-    return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], weight, aircraft_class=flight.get("class"),
-                  shape=flight.get("shape_factor"), ground_m=flight.get("ground_m", 0.0),
-                  flight_path_deg=flight.get("flight_path_deg", 0.0),
+    return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], _weight_n(flight),
+                  aircraft_class=flight.get("class"), shape=flight.get("shape_factor"),
+                  ground_m=flight.get("ground_m", 0.0), flight_path_deg=flight.get("flight_path_deg", 0.0),
                   reflection_factor=flight.get("reflection_factor", 1.9), points=points)
+
+
+#: Most lateral offsets of one flight's carpet: below a metre apart across any carpet (a half-width
+#: of at most some 60 km), far finer than the method resolves; about 160 MB at the peak.
+MAX_POINTS = 100_000
+#: Most rows of a ``boomrisk boom`` table (flights times points): about 300 bytes a row at the peak,
+#: so some 450 MB, within a workflow job's 1 GB.
+MAX_ROWS = 1_000_000
+
+
+def _whole_number(text) -> int:
+    """argparse type of ``--points``: a whole number, also written as 1e5 (then bounded by the command)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value) or value != int(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number")
+    return int(value)
 
 
 def _cmd_boom(args):
@@ -464,6 +498,9 @@ def _cmd_boom(args):
 
     if args.output:
         check_output_path(args.output, *([args.flights] if args.flights else []))
+    if not 2 <= args.points <= MAX_POINTS:
+        raise CommandError(f"--points = {args.points}: outside the allowed range [2, {MAX_POINTS:,}] (2: the track "
+                           f"and the carpet's edge; {MAX_POINTS:,}: under a metre apart across any carpet)")
     if args.flights:
         given = [f for f in ("mach", "altitude_m", "length_m", "weight_kg", "weight_n", "aircraft_class",
                              "shape_factor") if getattr(args, f) is not None]
@@ -471,6 +508,10 @@ def _cmd_boom(args):
             raise CommandError(f"--flights: give the flights in the file or by flags, not both (also got "
                                f"--{given[0].replace('_', '-')})")
         flights = _flights_from_csv(args.flights)
+        if len(flights) * args.points > MAX_ROWS:
+            raise CommandError(f"{args.flights}: {len(flights):,} flights of --points {args.points:,} make "
+                               f"{len(flights) * args.points:,} rows, more than the {MAX_ROWS:,} allowed; use fewer "
+                               f"--points or split the file")
     else:
         missing = [f for f in ("mach", "altitude_m", "length_m") if getattr(args, f) is None]
         if missing:
@@ -485,17 +526,16 @@ def _cmd_boom(args):
         flight.update({k: v for k, v in (("weight_kg", args.weight_kg), ("weight_n", args.weight_n),
                                           ("class", args.aircraft_class), ("shape_factor", args.shape_factor))
                        if v is not None})
-        flights = [flight]
-    if args.points < 2:
-        raise CommandError(f"--points = {args.points}: at least 2 (the track and the carpet's edge)")
-    tables, edges = [], []
-    for k, flight in enumerate(flights):
+        flights = [("", flight)]
+    tables, edges, level = [], [], []
+    for k, (where, flight) in enumerate(flights):
         try:
             table, valid, cutoff = _carpet_rows(flight, args.points)
         except ValueError as exc:
-            raise CommandError(f"{'flight ' + str(k + 1) + ': ' if args.flights else ''}{exc}") from None
+            raise CommandError(f"{where + ': ' if where else ''}{exc}") from None
         tables.append(table.assign(flight=k + 1) if args.flights else table)
         edges.append((valid, cutoff))
+        level.append(flight.get("flight_path_deg", 0.0) == 0.0)
     table = pd.concat(tables, ignore_index=True)
     if args.flights:
         table = table[["flight"] + [c for c in table.columns if c != "flight"]]
@@ -509,6 +549,10 @@ def _cmd_boom(args):
         plot_carpet(tables, edges, args.plot)
     for k, (valid, cutoff) in enumerate(edges):
         label = f"flight {k + 1}: " if args.flights else ""
+        if not level[k]:
+            print(f"{label}on the track only: a climbing or descending flight's carpet is not predicted "
+                  f"(Carlson's on-track geometry)")
+            continue
         print(f"{label}carpet half-width {valid:,.0f} m chart-valid (M_e >= 1.2), {cutoff:,.0f} m to the cutoff "
               f"(M_e a_v = a_g; derived, straight rays, wind ignored)")
     if not args.output:
@@ -678,7 +722,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--flight-path-deg", type=float, default=0.0,
                    help="climb (+) or descent (-) angle, deg (not 0: on the track only)")
     p.add_argument("--flights", help="a CSV of flights instead of the flags")
-    p.add_argument("--points", type=int, default=21, help="lateral offsets from the track to the cutoff (default 21)")
+    p.add_argument("--points", type=_whole_number, default=21,
+                   help=f"lateral offsets from the track to the cutoff, 2 to {MAX_POINTS:,} (default 21)")
     p.add_argument("-o", "--output", help="write the table (CSV or Parquet, by extension)")
     p.add_argument("--plot", help="draw overpressure and duration against lateral offset (PNG)")
     p.set_defaults(func=_cmd_boom)
@@ -692,17 +737,89 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: Each command's output arguments: (files, folders). :func:`main` checks them before the command
+#: runs (:func:`boomrisk.io.check_output_file`, :func:`boomrisk.io.check_output_folder`), so an
+#: output that cannot be written is refused before anything is computed or written.
+OUTPUTS = {
+    "dmf": (("output",), ()),
+    "spectrum": (("output", "plot"), ()),
+    "simulate": (("output",), ()),
+    "sample": (("output",), ()),
+    "solve": (("output",), ()),
+    "aggregate": (("summary",), ("tables",)),
+    "breakage": (("summary",), ("tables",)),
+    "campaign": (("summary", "figure"), ("tables",)),
+    "sensitivity-shard": (("output",), ()),
+    "sensitivity": (("table", "summary", "figure"), ()),
+    "plot": (("precision",), ("figures",)),
+    "compare": (("table", "figure", "field"), ()),
+    "envelope": (("output",), ()),
+    "boom": (("output", "plot"), ()),
+    "paper": ((), ("out_dir",)),
+}
+
+
+def _check_outputs(args) -> None:
+    """Refuse an output argument that cannot be written, or one file given for two outputs."""
+    from boomrisk.io import check_output_file, check_output_folder
+
+    files, folders = OUTPUTS.get(args.command, ((), ()))
+    seen = {}
+    for name in files:
+        value = getattr(args, name, None)
+        if not value:
+            continue
+        check_output_file(value)
+        key = os.path.realpath(value)
+        if key in seen:
+            raise CommandError(f"--{name.replace('_', '-')} {value}: also given as --{seen[key].replace('_', '-')}; "
+                               f"each output needs its own file")
+        seen[key] = name
+    for name in folders:
+        value = getattr(args, name, None)
+        if value:
+            check_output_folder(value)
+
+
+def _one_line(exc) -> str:
+    """The message of an error as one line; an operating-system error from elsewhere names its file."""
+    from boomrisk.io import OutputError
+
+    if isinstance(exc, OSError) and not isinstance(exc, OutputError) and exc.filename and exc.strerror:
+        message = f"{exc.filename}: {exc.strerror}"
+    else:
+        message = str(exc)
+    return " ".join(message.splitlines())
+
+
 def main(argv=None) -> int:
-    """Run one command; bad input gives one line on stderr and status 2 (argparse's own usage errors too)."""
+    """Run one command; bad input gives one line on stderr and status 2 (argparse's own usage errors too).
+
+    The outputs are checked first (:data:`OUTPUTS`), the command writes all its files or none
+    (:func:`boomrisk.io.all_or_nothing`), and what it prints on stdout is shown only once its
+    files are in place (its warnings too, on stderr): a command that fails prints no result, only the error.
+    """
+    import contextlib
+    import io
+
     parser = build_parser()
     args = parser.parse_args(argv)
+    printed = io.StringIO()
+    _NOTES.clear()
     try:
-        with _all_or_nothing():
+        _check_outputs(args)
+        with contextlib.redirect_stdout(printed), _all_or_nothing():
             args.func(args)
     except (CommandError, ValueError, OSError) as exc:  # ParameterError, ScenarioError, InputError... are ValueErrors
-        message = str(exc).replace("\n", " ")
-        print(f"boomrisk: error: {message}", file=sys.stderr)
+        print(f"boomrisk: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    finally:
+        notes = list(_NOTES)
+        _NOTES.clear()
+    sys.stdout.write(printed.getvalue())
+    sys.stdout.flush()
+    for line in notes:
+        print(line, file=sys.stderr)
     return 0
 
 
