@@ -690,16 +690,13 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     baseline, summary = campaign_table(scenario, design, prediction=False)
     step = min(s["rule_step"] for s in summary.values())  # the baseline's step serves every variant
     base = baseline[baseline["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
+    # The panes per region scale every region's count and leave each pane's P alone: the count moves in
+    # proportion (x0.5 and x2 are exact in doubles), with no campaign to integrate again.
+    rows = [{"campaign": name, "assumption": "panes per region", "value": f"x{factor:g}",
+             "expected_broken": float(base[name] * factor), "baseline": float(base[name]),
+             "ratio": float(base[name] * factor / base[name]) if base[name] > 0 else math.nan}
+            for factor in (0.5, 2.0) for name in base.index]
     variants = []
-
-    def scale_panes(factor):
-        def change(c):
-            for campaign in c.get("campaigns", []):
-                for region in campaign["regions"]:
-                    region["panes"] *= factor
-        return change
-
-    variants += [("panes per region", "x0.5", scale_panes(0.5)), ("panes per region", "x2", scale_panes(2.0))]
     pressure, _ = scenario.overpressure
     if pressure.spec.get("dist") == "lognorm":
         key = pressure.field.split(".")[1]
@@ -746,7 +743,6 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     if alternative != "equivalent" or scenario.parameters["window.damping"].attainable()[0] >= 1e-3:
         variants.append(("load duration", alternative,
                          lambda c: c["glass"].__setitem__("load_duration", alternative)))
-    rows = []
     for assumption, value, change in variants:
         variant = validate_config(_variant(base_config, change), scenario.source)
         table, _ = campaign_table(variant, design, prediction=False, step=step)
