@@ -276,3 +276,99 @@ def test_lint_and_format_are_clean(tmp_path):
                            str(tmp_path / ".test")], capture_output=True, text=True, env=env)
     findings = {line.strip() for line in (lint.stdout + lint.stderr).splitlines() if line.startswith("    * ")}
     assert findings == {"* Specify a conda environment or container for each rule.:"}, lint.stdout + lint.stderr
+
+
+def _dry_run(directory, *scenarios):
+    """A dry run of the workflow on these scenario files (paths relative to ``directory``)."""
+    import json as _json
+
+    return snakemake(directory, "-n", "--config", f"scenarios={_json.dumps(list(scenarios))}", "paper=False",
+                     check=False)
+
+
+def _refusal(result):
+    """The one line a refused run prints (status 2, no traceback from Snakemake's Python)."""
+    output = result.stdout + result.stderr
+    assert result.returncode == 2, output
+    assert "Traceback" not in output and 'File "' not in output, output
+    lines = [line for line in output.splitlines() if line.startswith("boomrisk: error: ")]
+    assert len(lines) == 1, output
+    return lines[0]
+
+
+def test_two_scenario_files_with_one_name_are_refused(tmp_path, example_config):
+    # Issue 20.3: two files of one name would write one results/<name>/. Refused when the workflow reads
+    # the scenarios, naming both files and the name: in one configuration (also when the names differ only
+    # in case: one folder on a case-insensitive file system), a file listed twice, and a file whose name is
+    # that of a study already in results/<name>/ from another file (make run SCENARIO=copy.yaml).
+    wd = workdir(tmp_path, tiny(example_config, samples=1024, shards=1))
+    write_yaml(wd / "config/other.yaml", tiny(example_config, samples=1024, shards=1, seed=7))
+    write_yaml(wd / "config/upper.yaml", tiny(example_config, samples=1024, shards=1, name="Tiny"))
+    line = _refusal(_dry_run(wd, "config/tiny.yaml", "config/other.yaml"))
+    assert "'tiny'" in line and "config/tiny.yaml" in line and "config/other.yaml" in line, line
+    line = _refusal(_dry_run(wd, "config/tiny.yaml", "config/upper.yaml"))
+    assert "'Tiny'" in line and "'tiny'" in line and "config/upper.yaml" in line, line
+    assert "listed twice" in _refusal(_dry_run(wd, "config/tiny.yaml", "./config/tiny.yaml"))
+    assert not (wd / "results").exists()
+    # Across runs: the study of config/tiny.yaml is in results/tiny/; another file named tiny is refused
+    # and changes nothing, an unchanged copy or the same file by another path is the same study.
+    assert _dry_run(wd, "config/tiny.yaml").returncode == 0
+    recorded = (wd / "results/tiny/scenario.json").read_bytes()
+    line = _refusal(_dry_run(wd, "config/other.yaml"))
+    assert "'tiny'" in line and "config/other.yaml" in line and "config/tiny.yaml" in line, line
+    assert (wd / "results/tiny/scenario.json").read_bytes() == recorded
+    shutil.copy(wd / "config/tiny.yaml", wd / "config/copy.yaml")
+    assert _dry_run(wd, "config/copy.yaml").returncode == 0
+    assert _dry_run(wd, "./config/tiny.yaml").returncode == 0
+    # Once the first file is gone (renamed, or given another name), the other file's study replaces it.
+    (wd / "config/tiny.yaml").unlink()
+    (wd / "config/copy.yaml").unlink()
+    assert _dry_run(wd, "config/other.yaml").returncode == 0
+    assert json.loads((wd / "results/tiny/scenario.json").read_text())["source"] == "config/other.yaml"
+
+
+def test_periodic_scenario_name_is_refused_before_anything_is_written(tmp_path, example_config):
+    # Issue 20.4: Snakemake tests every wildcard value for a substring repeated 20 or more times at its end
+    # (PeriodicWildcardError), after matching the wildcard constraints, so no constraint avoids it: the
+    # workflow refuses such a name when it reads the scenarios, before writing results/<name>/scenario.json.
+    name = "tiny-" + "ab" * 20
+    wd = workdir(tmp_path, tiny(example_config, samples=1024, shards=1, name=name))
+    line = _refusal(_dry_run(wd, f"config/{name}.yaml"))
+    assert f"config/{name}.yaml" in line and "'ab'" in line and "PeriodicWildcardError" in line, line
+    assert not (wd / "results").exists()
+    # 19 repeats are no problem, and a '.' in a name is matched as a dot (the constraint is escaped).
+    for ok in ("tiny-" + "ab" * 19, "tiny.v2"):
+        write_yaml(wd / f"config/{ok}.yaml", tiny(example_config, samples=1024, shards=1, name=ok))
+        result = _dry_run(wd, f"config/{ok}.yaml")
+        assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_missing_unreadable_or_invalid_scenario_file_is_one_line(tmp_path, example_config):
+    # Issue 20.5: what `boomrisk validate` says, as one line naming the file, status 2, no traceback,
+    # nothing written; and a bad workflow configuration names its key.
+    wd = workdir(tmp_path, tiny(example_config, samples=1024, shards=1))
+    (wd / "config/empty.yaml").write_text("")
+    (wd / "config/binary.yaml").write_bytes(b"\xff\xfe\x00")
+    bad = tiny(example_config, samples=1024, shards=1)
+    bad["window"]["damping"] = {"dist": "uniform", "loc": 0.5, "scale": 1.0}
+    write_yaml(wd / "config/bad.yaml", bad)
+    cases = {"config/missing.yaml": "scenario file not found: config/missing.yaml",
+             "config/empty.yaml": "config/empty.yaml: a scenario is a mapping",
+             "config/binary.yaml": "config/binary.yaml: not a text file",
+             "config/bad.yaml": "config/bad.yaml: window.damping: uniform takes values in [0.5, 1.5]"}
+    if Path("/proc/self/mem").is_file():  # a file that exists but cannot be read, even by root
+        (wd / "config/unreadable.yaml").symlink_to("/proc/self/mem")
+        cases["config/unreadable.yaml"] = "config/unreadable.yaml: cannot read the scenario file"
+    for path, message in cases.items():
+        line = _refusal(_dry_run(wd, path))
+        assert message in line, line
+    line = _refusal(snakemake(wd, "-n", "--config", "scenarios=config/tiny.yaml", check=False))
+    assert "scenarios: 'config/tiny.yaml' is not of type 'array'" in line, line
+    assert not (wd / "results").exists()
+
+
+def test_damaged_shard_is_rebuilt_by_running_again(tmp_path, example_config):
+    # Issue 20.1: a truncated shard (even with its modification time kept) is found before the graph is
+    # built, removed and rebuilt in the same run; the tables come out byte-identical. The same for a shard
+    # of the sensitivity design (a target too, now).
+ 

@@ -1,8 +1,11 @@
 # Configuration, validation and file names. Every scenario is validated in full here,
-# before any job runs: a bad field stops the workflow with a message naming it, and
-# nothing is written. Then each scenario's canonical results/<name>/scenario.json is
-# (re)written only when the parsed scenario changes, so that a comment-only edit of a
-# YAML file, or a touched envelope file, re-runs nothing; the jobs read that file.
+# before any job runs, as `boomrisk validate` does, with the checks across files (a file
+# listed twice, two files with one name, a study of another file already in results/<name>/,
+# a name Snakemake cannot take as a wildcard value): bad input stops the workflow with one
+# line naming the file, exit status 2, and nothing is written. Then each scenario's canonical
+# results/<name>/scenario.json is (re)written only when the parsed scenario changes, so that a
+# comment-only edit of a YAML file, or a touched envelope file, re-runs nothing; the jobs read
+# that file.
 import re
 import sys
 from pathlib import Path
@@ -18,25 +21,47 @@ from boomrisk.layout import (
     shard_file,
     study_figures,
 )
-from boomrisk.study.scenario import ScenarioError, load_scenario, schema_path
+from boomrisk.study.scenario import schema_path
+from boomrisk.study.workflow import WorkflowInputError, read_scenarios
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-validate(config, schema="../schemas/config.schema.yaml")
 
-SCENARIOS = {}
-for _path in config["scenarios"]:
-    try:
-        _scenario = load_scenario(_path)
-        # (load_scenario has validated it already; this only checks, it fills in no default)
+def _refuse(message):
+    print(f"boomrisk: error: {' '.join(str(message).split())}", file=sys.stderr)
+    sys.exit(2)
+
+
+def _config_problem():
+    # The first problem of the workflow configuration as one line naming the key (Snakemake's
+    # validate prints the whole schema), or None.
+    import jsonschema
+    import yaml
+
+    with open(workflow.source_path("../schemas/config.schema.yaml")) as f:
+        schema = yaml.safe_load(f)
+    validator = jsonschema.validators.validator_for(schema)(schema)
+    error = jsonschema.exceptions.best_match(validator.iter_errors(config))
+    if error is None:
+        return None
+    where = ".".join(str(p) for p in error.absolute_path) or "top level"
+    return f"the workflow configuration (config/config.yaml, --config), {where}: {error.message}"
+
+
+_problem = _config_problem()
+if _problem:
+    _refuse(_problem)
+validate(config, schema="../schemas/config.schema.yaml")  # fills in the defaults
+
+try:
+    SCENARIOS = read_scenarios(config["scenarios"])
+    for _name, (_path, _scenario) in SCENARIOS.items():
+        # (read_scenarios has validated it already; this only checks, it fills in no default)
         validate(_scenario.config, schema=schema_path(), set_default=False)
-    except ScenarioError as _error:
-        sys.exit(f"boomrisk: invalid scenario: {_error}")
-    if _scenario.name in SCENARIOS:
-        sys.exit(
-            f"boomrisk: two scenarios are named {_scenario.name!r}: "
-            f"{SCENARIOS[_scenario.name][0]} and {_path}"
-        )
-    SCENARIOS[_scenario.name] = (_path, _scenario)
+except WorkflowInputError as _error:
+    _refuse(_error)
+except WorkflowError as _error:
+    _refuse(f"{_path}: {str(_error).splitlines()[0]}")
 
 
 for _name, (_path, _scenario) in SCENARIOS.items():
@@ -46,8 +71,16 @@ VERSION = boomrisk.__version__
 FIG20 = str(fig20_path())
 
 
+def _alternation(names):
+    # A pattern matching exactly these names (or nothing): a rule for scenarios of one kind.
+    return "|".join(re.escape(n) for n in names) or "(?!)"
+
+
+# The scenario wildcard matches exactly the configured names (escaped: a '.' in a name is a
+# dot). No constraint keeps Snakemake from testing each wildcard value for a periodic suffix
+# (it tests the value after matching), so read_scenarios refuses such names up front.
 wildcard_constraints:
-    scenario="|".join(SCENARIOS) or "none",
+    scenario=_alternation(SCENARIOS),
     shard=r"\d{4}",
 
 
@@ -62,11 +95,6 @@ def study_shards(name):
 
 def shard_files(wildcards):
     return study_shards(wildcards.scenario)
-
-
-def _alternation(names):
-    # A pattern matching exactly these names (or nothing): a rule for scenarios of one kind.
-    return "|".join(re.escape(n) for n in names) or "(?!)"
 
 
 PLAIN_SCENARIOS = _alternation(

@@ -1,0 +1,138 @@
+"""What the Snakemake workflow checks before it builds its graph (``workflow/rules/common.smk``).
+
+:func:`read_scenarios` reads the configured scenario files with the validation of ``boomrisk validate``
+(:func:`boomrisk.study.scenario.load_scenario`) and adds the checks that need every file at once: a file
+listed twice, two files with the same ``name`` (in this configuration, or a file whose study is already in
+``results/<name>/``), and a name Snakemake cannot take as a wildcard value. Each refusal is a
+:class:`WorkflowInputError` whose message is one line naming the file(s)."""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+__all__ = ["WorkflowInputError", "read_scenarios", "periodic_suffix"]
+
+#: Snakemake refuses a wildcard value ending in a substring repeated this many times or more
+#: (``snakemake.io.PeriodicityDetector``'s default, raised as ``PeriodicWildcardError``).
+PERIODIC_REPEATS = 20
+
+
+class WorkflowInputError(ValueError):
+    """A configuration the workflow refuses; the message is one line naming the file(s)."""
+
+
+def periodic_suffix(value: str, repeats: int = PERIODIC_REPEATS):
+    """The substring that ``value`` ends in ``repeats`` or more times in a row, or None.
+
+    Snakemake's own detector when it can be imported (the test it applies to every wildcard
+    value while building the graph), else the same regular expression.
+    """
+    try:
+        from snakemake.io import PeriodicityDetector
+
+        return PeriodicityDetector(min_repeat=repeats).is_periodic(value)
+    except ImportError:  # pragma: no cover - snakemake is a dependency
+        match = re.search(rf"((?P<value>.+)(?P=value){{{repeats - 1},}})$", value)
+        return match.group("value") if match else None
+
+
+def _one_line(text) -> str:
+    return " ".join(str(text).split())
+
+
+def _load(path):
+    """:func:`load_scenario` as ``boomrisk validate`` calls it, every failure as one line naming the file."""
+    from boomrisk.study.scenario import load_scenario
+
+    try:
+        return load_scenario(path)
+    except OSError as exc:  # unreadable (permissions, I/O error): load_scenario only checks that it exists
+        raise WorkflowInputError(f"{path}: cannot read the scenario file ({exc.strerror or exc})") from None
+    except ValueError as exc:  # ScenarioError, and the checks it calls
+        message = _one_line(exc)
+        raise WorkflowInputError(message if str(path) in message else f"{path}: {message}") from None
+
+
+def _same_file(a, b) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return os.path.abspath(a) == os.path.abspath(b)
+
+
+def _recorded_source(results, name):
+    """The scenario file recorded in ``results/<name>/scenario.json`` and that study's hash, if any."""
+    import json
+
+    from boomrisk.study.scenario import load_scenario
+
+    path = Path(results) / name / "scenario.json"
+    try:
+        source = json.loads(path.read_text()).get("source")
+    except (OSError, ValueError, AttributeError):
+        return None, None
+    try:
+        recorded = load_scenario(path).sha256()
+    except (OSError, ValueError):
+        recorded = None
+    return source, recorded
+
+
+def _claims_name(source, name) -> bool:
+    """Whether the file ``source`` exists now and is a scenario named ``name`` (in any case)."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(source).read_text())
+    except (OSError, ValueError, yaml.YAMLError):
+        return False
+    return isinstance(data, dict) and str(data.get("name", "")).casefold() == name.casefold()
+
+
+def read_scenarios(paths, results="results") -> dict:
+    """The configured scenarios as ``{name: (path, Scenario)}``, in the order given, each checked in full.
+
+    Refused, with one line naming the file(s): a file that is missing, unreadable or invalid (the
+    checks of ``boomrisk validate``); a file listed twice; two files whose names are the same, or differ
+    only in case (one folder on a case-insensitive file system); a file whose name is that of the study
+    already in ``results/<name>/`` from another scenario file that still exists and still has that
+    name (a copy that kept its name would silently replace it); a name ending in a substring repeated
+    :data:`PERIODIC_REPEATS` times or more, which Snakemake cannot take as a wildcard value.
+
+    Raises
+    ------
+    WorkflowInputError
+    """
+    scenarios, folded, files = {}, {}, []
+    for path in paths:
+        path = str(path)
+        for other in files:
+            if _same_file(path, other):
+                raise WorkflowInputError(f"{path}: listed twice in scenarios (also as {other})")
+        files.append(path)
+        scenario = _load(path)
+        name = scenario.name
+        repeated = periodic_suffix(name)
+        if repeated is not None:
+            raise WorkflowInputError(
+                f"{path}: name = {name!r} ends in {repeated!r} repeated {PERIODIC_REPEATS} or more times, which "
+                f"Snakemake refuses as a wildcard value (PeriodicWildcardError); choose another name")
+        if name.casefold() in folded:
+            first = folded[name.casefold()]
+            case = "" if first == name else f" (differing only in case: {first!r})"
+            raise WorkflowInputError(
+                f"two scenario files are named {name!r}{case}: {scenarios[first][0]} and {path}; each study "
+                f"needs its own name (its folder results/<name>/)")
+        folded[name.casefold()] = name
+        scenarios[name] = (path, scenario)
+    for name, (path, scenario) in scenarios.items():
+        source, recorded = _recorded_source(results, name)
+        if (source and recorded != scenario.sha256() and not _same_file(source, path)
+                and _claims_name(source, name)):
+            raise WorkflowInputError(
+                f"{path}: name = {name!r} is also the name of {source}, whose (different) study is in "
+                f"{Path(results) / name}/; rename one of them, or delete {Path(results) / name}/ to replace it")
+    return scenarios
+
