@@ -371,4 +371,42 @@ def test_damaged_shard_is_rebuilt_by_running_again(tmp_path, example_config):
     # Issue 20.1: a truncated shard (even with its modification time kept) is found before the graph is
     # built, removed and rebuilt in the same run; the tables come out byte-identical. The same for a shard
     # of the sensitivity design (a target too, now).
- 
+    config = tiny(example_config, samples=2048, shards=2, analysis={"sensitivity": {"n": 64, "bootstrap": 20}})
+    wd = workdir(tmp_path, config)
+    out = wd / "results/tiny"
+    snakemake(wd, cores=1)
+    reference = {name: (out / "tables" / f"{name}.parquet").read_bytes() for name in TABLES}
+    summary = (out / "summary.json").read_bytes()
+    shard = out / "samples/shard-0001.parquet"
+    good = shard.read_bytes()
+    stat = shard.stat()
+    with open(shard, "r+b") as f:
+        f.truncate(len(good) // 2)
+    os.utime(shard, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    result = snakemake(wd, cores=1)
+    assert f"{shard.relative_to(wd)} is damaged" in result.stderr, result.stderr[-3000:]
+    assert job_stats(result.stderr).get("simulate") == 1
+    assert shard.read_bytes() == good
+    assert all((out / "tables" / f"{n}.parquet").read_bytes() == b for n, b in reference.items())
+    assert (out / "summary.json").read_bytes() == summary
+
+    rows = out / "sensitivity/shard-0000.parquet"
+    good_rows = rows.read_bytes()
+    rows.write_bytes(good_rows[: len(good_rows) // 3])
+    result = snakemake(wd, cores=1)
+    assert "is damaged" in result.stderr and rows.read_bytes() == good_rows
+    assert job_stats(result.stderr).get("sensitivity_shard") == 1
+    assert (out / "summary.json").read_bytes() == summary
+
+    # An emptied one too; a dry run says so (and removes it), and the run rebuilds it.
+    shard.write_bytes(b"")
+    result = snakemake(wd, "-n", cores=1)
+    assert "is damaged" in result.stderr and not shard.exists()
+    snakemake(wd, cores=1)
+    assert shard.read_bytes() == good
+
+
+def test_outputs_the_scenario_no_longer_produces_are_removed(tmp_path, example_config):
+    # Issue 20.2: a study's folder holds the outputs of its current scenario only. Its sensitivity step
+    # removed: the run removes that step's figure, table, summary and shards. No figure stays beside tables
+    # that are gone (a report would show it

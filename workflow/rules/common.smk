@@ -5,7 +5,7 @@
 # line naming the file, exit status 2, and nothing is written. Then each scenario's canonical
 # results/<name>/scenario.json is (re)written only when the parsed scenario changes, so that a
 # comment-only edit of a YAML file, or a touched envelope file, re-runs nothing; the jobs read
-# that file.
+# that file. Last, damaged shard files are removed (see repair_results below).
 import re
 import sys
 from pathlib import Path
@@ -22,7 +22,7 @@ from boomrisk.layout import (
     study_figures,
 )
 from boomrisk.study.scenario import schema_path
-from boomrisk.study.workflow import WorkflowInputError, read_scenarios
+from boomrisk.study.workflow import WorkflowInputError, read_scenarios, repair_shards
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
@@ -104,14 +104,20 @@ GLASS_SCENARIOS = _alternation([n for n, (_, sc) in SCENARIOS.items() if sc.brea
 FLIGHT_SCENARIOS = _alternation([n for n, (_, sc) in SCENARIOS.items() if sc.flight])
 
 
-def sensitivity_shard_files(wildcards):
+def study_sensitivity_shards(name):
     from boomrisk.study.sensitivity import sensitivity_shards
 
-    scenario = SCENARIOS[wildcards.scenario][1]
+    scenario = SCENARIOS[name][1]
+    if "sensitivity" not in scenario.analysis:
+        return []
     return [
-        f"results/{wildcards.scenario}/sensitivity/{shard_file(i)}"
+        f"results/{name}/sensitivity/{shard_file(i)}"
         for i in range(sensitivity_shards(scenario))
     ]
+
+
+def sensitivity_shard_files(wildcards):
+    return study_sensitivity_shards(wildcards.scenario)
 
 
 def sensitivity_summary(wildcards):
@@ -151,11 +157,11 @@ STUDY_FIGURES = list(FIGURES)
 
 
 def final_targets():
-    # Every shard is a target, so that a deleted shard is rebuilt (Snakemake does not rebuild
-    # a missing intermediate whose consumers are newer).
+    # Every shard (of the samples and of the sensitivity design) is a target, so that a deleted
+    # shard is rebuilt (Snakemake does not rebuild a missing intermediate whose consumers are newer).
     targets = []
     for name in SCENARIOS:
-        targets += study_shards(name)
+        targets += study_shards(name) + study_sensitivity_shards(name)
         targets.append(f"results/{name}/summary.json")
         targets.append(f"results/{name}/precision.csv")
         targets += [
@@ -169,3 +175,24 @@ def final_targets():
     if config.get("paper", False):
         targets.append("results/paper/checks.csv")
     return targets
+
+
+# Before Snakemake builds its graph, a shard file that is not a complete Parquet file (truncated,
+# emptied, overwritten) is removed, so that this run rebuilds it (every shard is a target).
+# Snakemake decides what to run from files' existence and modification times only (its checksums
+# only spare consumers a rerun) and has no hook to validate an output that exists. Only the
+# footers are read. Job processes of a cluster executor parse this file again; the main process
+# has done it.
+def repair_results():
+    for name in SCENARIOS:
+        for path, reason in repair_shards(
+            study_shards(name) + study_sensitivity_shards(name)
+        ):
+            print(
+                f"boomrisk: {path} is damaged ({reason}); removed, so that this run rebuilds it",
+                file=sys.stderr,
+            )
+
+
+if getattr(workflow, "is_main_process", True):
+    repair_results()

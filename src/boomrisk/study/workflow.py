@@ -4,7 +4,11 @@
 (:func:`boomrisk.study.scenario.load_scenario`) and adds the checks that need every file at once: a file
 listed twice, two files with the same ``name`` (in this configuration, or a file whose study is already in
 ``results/<name>/``), and a name Snakemake cannot take as a wildcard value. Each refusal is a
-:class:`WorkflowInputError` whose message is one line naming the file(s)."""
+:class:`WorkflowInputError` whose message is one line naming the file(s).
+
+:func:`repair_shards` removes shard files that are not complete Parquet files (truncated, emptied or
+overwritten), so that the run rebuilds them: Snakemake decides what to run from whether files exist and
+their modification times, and has no hook to validate an existing output."""
 
 from __future__ import annotations
 
@@ -12,7 +16,7 @@ import os
 import re
 from pathlib import Path
 
-__all__ = ["WorkflowInputError", "read_scenarios", "periodic_suffix"]
+__all__ = ["WorkflowInputError", "read_scenarios", "periodic_suffix", "shard_damage", "repair_shards"]
 
 #: Snakemake refuses a wildcard value ending in a substring repeated this many times or more
 #: (``snakemake.io.PeriodicityDetector``'s default, raised as ``PeriodicWildcardError``).
@@ -135,4 +139,36 @@ def read_scenarios(paths, results="results") -> dict:
                 f"{path}: name = {name!r} is also the name of {source}, whose (different) study is in "
                 f"{Path(results) / name}/; rename one of them, or delete {Path(results) / name}/ to replace it")
     return scenarios
+
+
+def shard_damage(path):
+    """Why the shard file ``path`` is not a complete Parquet file (truncated, emptied, overwritten), or None.
+
+    None also when the file is not there or cannot be opened (a missing file is rebuilt anyway; an
+    unreadable one is left for the aggregation to report). Only the file's footer is read.
+    """
+    import pyarrow.parquet as pq
+
+    try:
+        handle = open(path, "rb")
+    except OSError:
+        return None
+    with handle:
+        try:
+            metadata = pq.ParquetFile(handle).metadata
+            metadata.schema  # noqa: B018 (decodes the footer's schema too)
+        except Exception as exc:  # noqa: BLE001 - whatever Arrow says about a file that is not Parquet
+            return _one_line(exc) or type(exc).__name__
+    return None
+
+
+def repair_shards(paths) -> list:
+    """Remove each file of ``paths`` that :func:`shard_damage` finds damaged; the ``(path, reason)`` removed."""
+    removed = []
+    for path in paths:
+        reason = shard_damage(path)
+        if reason is not None:
+            os.remove(path)
+            removed.append((str(path), reason))
+    return removed
 
