@@ -159,6 +159,10 @@ def test_faults_resume_rebuild_and_refuse(tmp_path, example_config):
     assert failed.returncode != 0 and not (out / "summary.json").exists()
     log = (wd / "logs/tiny/aggregate.log").read_text()
     assert "samples [2048, 4096) are also in" in log, log
+    # Snakemake removed the failed job's outputs (the tables); the figures drawn from them went too
+    # (the onerror handler), so that no report shows them beside tables that are not there.
+    assert not (out / "tables/exceedance.parquet").exists()
+    assert not any((out / "figures").glob("*.png")) and not (out / "precision.csv").exists()
 
 
 @pytest.mark.parametrize("design", ["sobol", "lhs"])
@@ -409,4 +413,27 @@ def test_damaged_shard_is_rebuilt_by_running_again(tmp_path, example_config):
 def test_outputs_the_scenario_no_longer_produces_are_removed(tmp_path, example_config):
     # Issue 20.2: a study's folder holds the outputs of its current scenario only. Its sensitivity step
     # removed: the run removes that step's figure, table, summary and shards. No figure stays beside tables
-    # that are gone (a report would show it
+    # that are gone (a report would show it): they are removed before the graph is built, so a report
+    # without a run refuses rather than showing them.
+    config = tiny(example_config, samples=1024, shards=1, analysis={"sensitivity": {"n": 64, "bootstrap": 20}})
+    wd = workdir(tmp_path, config)
+    out = wd / "results/tiny"
+    snakemake(wd, cores=1)
+    assert (out / "figures/sensitivity.png").is_file() and (out / "sensitivity.json").is_file()
+
+    write_yaml(wd / "config/tiny.yaml", {k: v for k, v in config.items() if k != "analysis"})
+    snakemake(wd, cores=1)
+    assert sorted(p.stem for p in (out / "figures").iterdir()) == sorted(FIGURES)
+    assert sorted(p.stem for p in (out / "tables").iterdir()) == sorted(TABLES)
+    assert not (out / "sensitivity.json").exists() and not (out / "sensitivity").exists()
+    assert "sensitivity_top" not in json.loads((out / "summary.json").read_text())
+
+    # Tables deleted: the figures drawn from them go, and a report without a run is refused.
+    (out / "tables/exceedance.parquet").unlink()
+    result = snakemake(wd, "--report", "results/report.html", cores=1, check=False)
+    assert result.returncode != 0 and not (wd / "results/report.html").exists()
+    assert not any((out / "figures").iterdir()) and (out / "precision.csv").exists()  # (from the summary)
+    assert "drawn from tables or a summary that are not there" in result.stderr
+    snakemake(wd, "--report", "results/report.html", "--report-after-run", cores=1)
+    assert sorted(p.stem for p in (out / "figures").iterdir()) == sorted(FIGURES)
+    assert (wd / "results/report.html").is_file()

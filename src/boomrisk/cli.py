@@ -218,6 +218,10 @@ def _cmd_aggregate(args):
         for folder in sorted(folders):
             for path in remove_stale_shards(folder, args.shards):
                 print(f"removed stale shard {path} (not one of this scenario's shards)")
+        from boomrisk.study.workflow import remove_stale_outputs
+
+        for path in remove_stale_outputs(Path(args.summary).parent, scenario):
+            print(f"removed stale output {path} (the scenario no longer produces it)")
     p = summary["p_exceed"]
     print(f"{summary['scenario']}: P(DMF > envelope) = {p['p']:.4g} [{p['ci_low']:.4g}, {p['ci_high']:.4g}] "
           f"(k = {p['k']} of n = {p['n']})")
@@ -586,7 +590,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--breakage", action="store_true", help="also P_b, the fragility curves and the breakage table")
     p.add_argument("--sensitivity", help="the study's sensitivity JSON, whose top inputs go into the summary")
     p.add_argument("--remove-stale", action="store_true",
-                   help="delete other shard-*.parquet files in the shards' folder (left by a run with more shards)")
+                   help="delete other shard-*.parquet files in the shards' folder (left by a run with more shards), "
+                        "and the figures, tables and summaries beside the summary that the scenario no longer "
+                        "produces (a campaign, the sensitivity step or the glass removed)")
     p.set_defaults(func=_cmd_aggregate)
 
     p = sub.add_parser("breakage", help="P_b per boom, fragility curves and the breakage table of a study")

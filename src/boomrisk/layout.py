@@ -37,3 +37,33 @@ def study_figures(scenario) -> tuple:
             + (CAMPAIGN_FIGURES if scenario.config.get("campaigns") else ())
             + ((SENSITIVITY_FIGURE,) if "sensitivity" in scenario.analysis else ())
             + (FLIGHT_FIGURES if scenario.flight else ()))
+
+
+def study_tables(scenario) -> tuple:
+    """The tables of a scenario (the aggregation's, and the campaign and sensitivity steps')."""
+    return (TABLES + (BREAKAGE_TABLES if scenario.breakage else ())
+            + (CAMPAIGN_TABLES if scenario.config.get("campaigns") else ())
+            + ((SENSITIVITY_TABLE,) if "sensitivity" in scenario.analysis else ()))
+
+
+def drawn_from(scenario) -> dict:
+    """Each figure of a scenario, and ``precision.csv``, with the tables and summaries it is drawn from
+    (paths relative to ``results/<name>/``): without one of them it is not a figure of the current results."""
+    summary = ("summary.json",)
+    tables = lambda names: tuple(f"tables/{t}.parquet" for t in names)  # noqa: E731
+    out = {f"figures/{f}.png": tables(TABLES) + summary for f in FIGURES}
+    out["precision.csv"] = summary
+    if scenario.breakage:
+        out.update({f"figures/{f}.png": tables(BREAKAGE_TABLES) + summary for f in BREAKAGE_FIGURES})
+    if scenario.config.get("campaigns"):
+        out.update({f"figures/{f}.png": tables(CAMPAIGN_TABLES) + ("campaign.json",) for f in CAMPAIGN_FIGURES})
+    if "sensitivity" in scenario.analysis:
+        out[f"figures/{SENSITIVITY_FIGURE}.png"] = tables((SENSITIVITY_TABLE,)) + ("sensitivity.json",)
+    if scenario.flight:
+        out.update({f"figures/{f}.png": summary for f in FLIGHT_FIGURES})
+    return out
+
+
+#: Every figure and table a study can have: what the workflow owns in ``figures/`` and ``tables/``.
+ALL_FIGURES = FIGURES + BREAKAGE_FIGURES + CAMPAIGN_FIGURES + (SENSITIVITY_FIGURE,) + FLIGHT_FIGURES
+ALL_TABLES = TABLES + BREAKAGE_TABLES + CAMPAIGN_TABLES + (SENSITIVITY_TABLE,)

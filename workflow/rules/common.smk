@@ -5,7 +5,7 @@
 # line naming the file, exit status 2, and nothing is written. Then each scenario's canonical
 # results/<name>/scenario.json is (re)written only when the parsed scenario changes, so that a
 # comment-only edit of a YAML file, or a touched envelope file, re-runs nothing; the jobs read
-# that file. Last, damaged shard files are removed (see repair_results below).
+# that file. Last, each study folder is repaired (see repair_results below).
 import re
 import sys
 from pathlib import Path
@@ -22,7 +22,12 @@ from boomrisk.layout import (
     study_figures,
 )
 from boomrisk.study.scenario import schema_path
-from boomrisk.study.workflow import WorkflowInputError, read_scenarios, repair_shards
+from boomrisk.study.workflow import (
+    WorkflowInputError,
+    read_scenarios,
+    remove_orphan_outputs,
+    repair_shards,
+)
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
@@ -177,22 +182,37 @@ def final_targets():
     return targets
 
 
-# Before Snakemake builds its graph, a shard file that is not a complete Parquet file (truncated,
-# emptied, overwritten) is removed, so that this run rebuilds it (every shard is a target).
-# Snakemake decides what to run from files' existence and modification times only (its checksums
-# only spare consumers a rerun) and has no hook to validate an output that exists. Only the
-# footers are read. Job processes of a cluster executor parse this file again; the main process
-# has done it.
-def repair_results():
-    for name in SCENARIOS:
-        for path, reason in repair_shards(
-            study_shards(name) + study_sensitivity_shards(name)
-        ):
+# Before Snakemake builds its graph, each study's folder is made consistent:
+# * a shard file that is not a complete Parquet file (truncated, emptied, overwritten) is removed,
+#   so that this run rebuilds it (every shard is a target). Snakemake decides what to run from
+#   files' existence and modification times only (its checksums only spare consumers a rerun)
+#   and has no hook to validate an output that exists. Only the footers are read.
+# * a figure whose tables or summary are gone (deleted, or removed by Snakemake with the outputs
+#   of a failed job) is removed, so that no report shows it beside results that are not there;
+#   the run draws it again. The onerror handler does the same after a failed run.
+# Job processes of a cluster executor parse this file again; the main process has done it.
+def repair_results(shards=True):
+    for name, (_, scenario) in SCENARIOS.items():
+        if shards:
+            for path, reason in repair_shards(
+                study_shards(name) + study_sensitivity_shards(name)
+            ):
+                print(
+                    f"boomrisk: {path} is damaged ({reason}); removed, so that this run rebuilds it",
+                    file=sys.stderr,
+                )
+        removed = remove_orphan_outputs(f"results/{name}", scenario)
+        if removed:
             print(
-                f"boomrisk: {path} is damaged ({reason}); removed, so that this run rebuilds it",
+                f"boomrisk: removed {', '.join(removed)}: drawn from tables or a summary that are "
+                "not there (the run draws them again)",
                 file=sys.stderr,
             )
 
 
 if getattr(workflow, "is_main_process", True):
     repair_results()
+
+
+onerror:
+    repair_results(shards=False)

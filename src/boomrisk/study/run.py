@@ -144,6 +144,9 @@ class Study:
             bar.update()
         if figures:
             self._figures(out, campaign, sensitivity)
+        from boomrisk.study.workflow import remove_stale_outputs
+
+        remove_stale_outputs(out, sc)  # what an earlier scenario of this name produced and this one does not
         bar.update()
         bar.close()
         summary = _read_json(out / "summary.json")

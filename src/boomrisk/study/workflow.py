@@ -1,4 +1,4 @@
-"""What the Snakemake workflow checks before it builds its graph (``workflow/rules/common.smk``).
+"""What the Snakemake workflow checks and repairs around its jobs (``workflow/rules/common.smk``, ``aggregate``).
 
 :func:`read_scenarios` reads the configured scenario files with the validation of ``boomrisk validate``
 (:func:`boomrisk.study.scenario.load_scenario`) and adds the checks that need every file at once: a file
@@ -8,7 +8,14 @@ listed twice, two files with the same ``name`` (in this configuration, or a file
 
 :func:`repair_shards` removes shard files that are not complete Parquet files (truncated, emptied or
 overwritten), so that the run rebuilds them: Snakemake decides what to run from whether files exist and
-their modification times, and has no hook to validate an existing output."""
+their modification times, and has no hook to validate an existing output.
+
+:func:`remove_stale_outputs` removes the outputs the workflow owns in ``results/<name>/`` that the scenario
+no longer produces (a campaign, the sensitivity step or the glass removed), so that a study's folder holds
+the outputs of its current scenario only; :func:`remove_orphan_outputs` removes the figures whose tables or
+summary are gone (deleted by the user, or by Snakemake with the outputs of a failed job), so that no report
+shows figures of earlier results beside tables that are not there.
+"""
 
 from __future__ import annotations
 
@@ -16,7 +23,17 @@ import os
 import re
 from pathlib import Path
 
-__all__ = ["WorkflowInputError", "read_scenarios", "periodic_suffix", "shard_damage", "repair_shards"]
+from boomrisk.layout import (
+    ALL_FIGURES,
+    ALL_TABLES,
+    drawn_from,
+    shard_file,
+    study_figures,
+    study_tables,
+)
+
+__all__ = ["WorkflowInputError", "read_scenarios", "periodic_suffix", "shard_damage", "repair_shards",
+           "stale_outputs", "remove_stale_outputs", "orphan_outputs", "remove_orphan_outputs"]
 
 #: Snakemake refuses a wildcard value ending in a substring repeated this many times or more
 #: (``snakemake.io.PeriodicityDetector``'s default, raised as ``PeriodicWildcardError``).
@@ -172,3 +189,56 @@ def repair_shards(paths) -> list:
             removed.append((str(path), reason))
     return removed
 
+
+def stale_outputs(folder, scenario) -> list:
+    """The outputs the workflow owns in ``folder`` (``results/<name>``) that ``scenario`` does not produce.
+
+    Owned: every figure (``figures/<name>.png``) and table (``tables/<name>.parquet``) a study can have,
+    ``campaign.json``, ``sensitivity.json`` and the sensitivity design's shards. Any other file is left alone.
+    The samples' shards are :func:`boomrisk.study.shards.remove_stale_shards`' (the aggregation's own input).
+    """
+    folder = Path(folder)
+    figures, tables = set(study_figures(scenario)), set(study_tables(scenario))
+    candidates = [folder / "figures" / f"{name}.png" for name in ALL_FIGURES if name not in figures]
+    candidates += [folder / "tables" / f"{name}.parquet" for name in ALL_TABLES if name not in tables]
+    if not scenario.config.get("campaigns"):
+        candidates.append(folder / "campaign.json")
+    keep = set()
+    if "sensitivity" in scenario.analysis:
+        from boomrisk.study.sensitivity import sensitivity_shards
+
+        keep = {shard_file(k) for k in range(sensitivity_shards(scenario))}
+    else:
+        candidates.append(folder / "sensitivity.json")
+    if (folder / "sensitivity").is_dir():
+        candidates += [p for p in sorted((folder / "sensitivity").glob("shard-*.parquet")) if p.name not in keep]
+    return [p for p in candidates if p.is_file() or p.is_symlink()]
+
+
+def remove_stale_outputs(folder, scenario) -> list:
+    """Remove :func:`stale_outputs` (and the sensitivity folder if that leaves it empty); the paths removed."""
+    removed = []
+    for path in stale_outputs(folder, scenario):
+        path.unlink()
+        removed.append(str(path))
+    empty = Path(folder) / "sensitivity"
+    if empty.is_dir() and not any(empty.iterdir()):
+        empty.rmdir()
+    return removed
+
+
+def orphan_outputs(folder, scenario) -> list:
+    """The figures (and ``precision.csv``) in ``folder`` one of whose tables or summaries is missing
+    (:func:`boomrisk.layout.drawn_from`): drawn from results that are no longer there."""
+    folder = Path(folder)
+    return [folder / output for output, sources in drawn_from(scenario).items()
+            if (folder / output).is_file() and not all((folder / s).is_file() for s in sources)]
+
+
+def remove_orphan_outputs(folder, scenario) -> list:
+    """Remove :func:`orphan_outputs` (the run draws them again from the rebuilt tables); the paths removed."""
+    removed = []
+    for path in orphan_outputs(folder, scenario):
+        path.unlink()
+        removed.append(str(path))
+    return removed
