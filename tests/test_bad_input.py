@@ -387,3 +387,21 @@ def test_replicates_and_sensitivity_refused(tmp_path, capsys, base, change, mess
     assert main(["validate", str(scenario)]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
+
+
+def test_aggregate_names_a_shard_damaged_past_its_footer(tmp_path, capsys, study):
+    # A complete footer, corrupted data pages: the aggregation's one line names the file and the fix
+    # (Arrow's own message, such as "ZSTD decompression failed", named none).
+    folder, scenario_path, shards = study
+    data = bytearray(shards[1].read_bytes())
+    footer = int.from_bytes(data[-8:-4], "little")
+    for i in range(4, len(data) - 8 - footer, 7):
+        data[i] ^= 0x5A
+    damaged = tmp_path / "shard-0001.parquet"
+    damaged.write_bytes(bytes(data))
+    args = ["aggregate", str(scenario_path), str(shards[0]), str(damaged), "--tables", str(tmp_path / "t"),
+            "--summary", str(tmp_path / "summary.json")]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert f"{damaged}: damaged, its data cannot be read" in err and "delete it and run again" in err, err
+    assert err.count("\n") == 1 and sorted(p.name for p in tmp_path.iterdir()) == ["shard-0001.parquet"]

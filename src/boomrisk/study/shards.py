@@ -301,6 +301,17 @@ def simulate_shard(scenario: Scenario, shard: int, path, stages: dict | None = N
     return rows
 
 
+def _read_shard(path, columns) -> pa.Table:
+    """Columns of a shard file; one whose data cannot be read (damaged past its footer) is refused by name."""
+    try:
+        return pq.read_table(path, columns=list(columns))
+    except MemoryError:
+        raise
+    except (pa.ArrowException, OSError) as exc:
+        raise ShardError(f"{path}: damaged, its data cannot be read ({' '.join(str(exc).split())}); delete it and "
+                         f"run again (the workflow rebuilds it)") from None
+
+
 def check_shards(scenario: Scenario, paths) -> list[str]:
     """The shard files in sample order, after checking that they are exactly this study's shards.
 
@@ -342,7 +353,7 @@ def check_shards(scenario: Scenario, paths) -> list[str]:
         n_rows = pq.ParquetFile(path).metadata.num_rows
         if n_rows != (hi - lo) * grid:
             raise ShardError(f"{path}: holds {n_rows} rows, its sample range [{lo}, {hi}) needs {(hi - lo) * grid}")
-        samples = pq.read_table(path, columns=["sample"]).column("sample").to_numpy()
+        samples = _read_shard(path, ["sample"]).column("sample").to_numpy()
         if not np.array_equal(samples, np.repeat(np.arange(lo, hi, dtype=np.int64), grid)):
             raise ShardError(f"{path}: its sample ids are not its recorded range [{lo}, {hi})")
         ranges.append((lo, hi, path))
@@ -410,7 +421,7 @@ def read_columns(paths, columns, categories=None) -> dict:
         out[c] = np.empty(sum(sizes), dtype=dtype)
     start = 0
     for path, size in zip(paths, sizes):
-        table = pq.read_table(path, columns=list(columns))
+        table = _read_shard(path, columns)
         for c in columns:
             out[c][start:start + size] = _numpy(table.column(c), categories.get(c))
         start += size
