@@ -111,3 +111,53 @@ def test_study_indices_have_sense(example_config):
     assert abs(row("dmf", "boom.overpressure_psf")["total_order"]) < 1e-12
     assert row("log p_break", "boom.overpressure_psf")["total_order"] > 0.2
     assert "exceeds" in notes and "fewer than 500" in notes["exceeds"]
+
+
+def test_one_input_indices_are_one_by_definition():
+    # One input: the output is a function of it alone, so S_1 = S_T = Var(E[Y | X]) / Var(Y) = 1 by definition.
+    # scipy's sobol_indices raises a TypeError for d = 1; the table reports the definition, and Saltelli's
+    # estimators on the same design (AB_0 = B) agree with it within their bootstrap error.
+    from boomrisk.study.sensitivity import SINGLE_INPUT_METHOD, _saltelli
+
+    n = 2**10
+    base = unit_design("sobol", 2, n, 2, 0, n, STREAM)
+    f_a, f_b = np.exp(3.0 * base[:, 0]), np.exp(3.0 * base[:, 1])
+    f_ab = f_b[None, :]
+    table, notes = sobol_table({"y": np.concatenate([f_a, f_b, f_ab.ravel()])}, ["x"], n, ANALYSIS, seed=1)
+    assert len(table) == 1 and not notes
+    row = table.iloc[0]
+    for key in ("first_order", "first_low", "first_high", "total_order", "total_low", "total_high"):
+        assert row[key] == 1.0, key
+    assert row["method"] == SINGLE_INPUT_METHOD and row["variance"] == pytest.approx(np.var(np.r_[f_a, f_b]))
+    first, total = _saltelli(f_a, f_b, f_ab)
+    _, (first_se, total_se) = bootstrap_indices(f_a, f_b, f_ab, 100, 0.95, seed=1)
+    assert abs(first[0] - 1.0) < 4 * first_se[0] and abs(total[0] - 1.0) < 4 * total_se[0]
+
+
+def test_a_constant_output_has_no_index():
+    # Var(Y) = 0: no index is defined (scipy reports 0, which reads as "no influence"); the output is left out
+    # with a note, and with every output left out the table keeps its columns.
+    from boomrisk.study.sensitivity import TABLE_COLUMNS
+
+    n = 64
+    table, notes = sobol_table({"dmf": np.full(n * 4, 1.7)}, ["x1", "x2"], n, ANALYSIS, seed=1)
+    assert table.empty and list(table.columns) == list(TABLE_COLUMNS)
+    assert "constant" in notes["dmf"]
+
+
+def test_study_with_one_sampled_input(example_config, tmp_path):
+    from boomrisk.report.plots import plot_sensitivity
+    from boomrisk.study.sensitivity import write_sensitivity, write_shard
+
+    config = copy.deepcopy(example_config)
+    config.update(name="one", samples=256)
+    config["boom"] = {"s": 2.0, "positive_duration_s": 0.15}
+    config["window"]["frequency_hz"] = 15.0
+    config["analysis"] = {"sensitivity": {"n": 64, "bootstrap": 20}}
+    scenario = validate_config(config)
+    assert sensitivity_inputs(scenario) == ["window.damping"]
+    write_shard(scenario, 0, tmp_path / "s.parquet")
+    entries, table = write_sensitivity(scenario, [tmp_path / "s.parquet"], tmp_path / "t.parquet", tmp_path / "s.json")
+    assert set(table["output"]) == {"dmf", "dmf / envelope"} and np.all(table["total_order"] == 1.0)
+    plot_sensitivity(table, entries["sensitivity"]["notes"], "one input", tmp_path / "s.png")
+    assert (tmp_path / "s.png").stat().st_size > 5000

@@ -18,7 +18,10 @@ wave: most of its effect shows in its total index, not its first-order one.
 Outputs: ``dmf``, ``dmf / envelope``, and with breakage ``log p_break`` (smooth, the one to read
 for breakage) and ``p_break`` (flagged noisy when few samples carry its mean: a rare outcome's
 variance is carried by a handful of rows). The exceedance indicator is reported only with at
-least :data:`MIN_EVENTS` events in A and B.
+least :data:`MIN_EVENTS` events in A and B. An output that is constant over the design (the DMF
+when only breakage inputs are sampled) has no index and is left out with a note. With a single
+sampled input the output is a function of that input alone: both its indices are 1 by definition,
+reported as such (``scipy.stats.sobol_indices`` is not called: it fails for one input).
 
 References
 ----------
@@ -180,12 +183,25 @@ def bootstrap_indices(f_a, f_b, f_ab, resamples, confidence, seed, batch=25):
     return (f_low, f_high, t_low, t_high), (first.std(axis=0, ddof=1), total.std(axis=0, ddof=1))
 
 
+#: Columns of the index table (also when every output is left out and it has no rows).
+TABLE_COLUMNS = {"output": str, "input": str, "first_order": float, "first_low": float, "first_high": float,
+                 "total_order": float, "total_low": float, "total_high": float, "variance": float, "flag": str,
+                 "method": str}
+
+#: The method of the indices of a study with one sampled input: no estimate is needed.
+SINGLE_INPUT_METHOD = ("exact: one sampled input, so the output is a function of it alone and carries all of its "
+                       "variance, S_1 = S_T = Var(E[Y | X]) / Var(Y) = 1 by definition (no estimate, no bootstrap)")
+
+
 def sobol_table(outputs: dict, inputs, n, analysis, seed) -> tuple[pd.DataFrame, dict]:
     """Indices with intervals per output, and the notes (flags, outputs left out).
 
-    ``outputs``: {name: values over the n (d + 2) rows in design order}. Columns: output, input,
-    first_order, first_low, first_high, total_order, total_low, total_high, variance, flag,
-    method.
+    ``outputs``: {name: values over the n (d + 2) rows in design order}. Columns
+    :data:`TABLE_COLUMNS`: output, input, first_order, first_low, first_high, total_order,
+    total_low, total_high, variance, flag, method. An output that takes one value only has no
+    index (its variance is 0) and is left out with a note. With a single input (d = 1) both
+    indices of a varying output are 1 by definition (:data:`SINGLE_INPUT_METHOD`); scipy's
+    ``sobol_indices`` is called for d >= 2 only (it fails for d = 1).
     """
     from scipy.stats import sobol_indices
 
@@ -213,17 +229,28 @@ def sobol_table(outputs: dict, inputs, n, analysis, seed) -> tuple[pd.DataFrame,
         if not np.all(np.isfinite(values)):
             notes[name] = "left out: non-finite values"
             continue
-        result = sobol_indices(func={"f_A": f_a[None, :], "f_B": f_b[None, :], "f_AB": f_ab[:, None, :]}, n=n)
-        (f_low, f_high, t_low, t_high), _ = bootstrap_indices(f_a, f_b, f_ab, resamples, confidence, seed)
-        first, total = np.atleast_1d(result.first_order), np.atleast_1d(result.total_order)
+        if values.min() == values.max():
+            notes[name] = (f"left out: the output is constant ({values[0]:.6g} in every row): its variance is 0, "
+                           f"so no index is defined")
+            continue
+        if d == 1:  # the definition, not an estimate (module docstring; scipy fails here): never noisy
+            first = total = f_low = f_high = t_low = t_high = np.ones(1)
+            method, flag = SINGLE_INPUT_METHOD, ""
+            notes.pop(name, None)
+        else:
+            result = sobol_indices(func={"f_A": f_a[None, :], "f_B": f_b[None, :], "f_AB": f_ab[:, None, :]}, n=n)
+            (f_low, f_high, t_low, t_high), _ = bootstrap_indices(f_a, f_b, f_ab, resamples, confidence, seed)
+            first, total = np.atleast_1d(result.first_order), np.atleast_1d(result.total_order)
+            method = (f"scipy.stats.sobol_indices (Saltelli 2010), n = {n}; {confidence:.0%} percentile "
+                      f"bootstrap over rows, {resamples} resamples")
         variance = float(np.var(np.concatenate([f_a, f_b])))
         for k, input_name in enumerate(inputs):
             rows.append({"output": name, "input": input_name, "first_order": float(first[k]),
                          "first_low": float(f_low[k]), "first_high": float(f_high[k]),
                          "total_order": float(total[k]), "total_low": float(t_low[k]),
-                         "total_high": float(t_high[k]), "variance": variance, "flag": flag,
-                         "method": (f"scipy.stats.sobol_indices (Saltelli 2010), n = {n}; {confidence:.0%} percentile "
-                                    f"bootstrap over rows, {resamples} resamples")})
+                         "total_high": float(t_high[k]), "variance": variance, "flag": flag, "method": method})
+    if not rows:  # every output left out: the same columns, no rows (the notes say why)
+        return pd.DataFrame({column: pd.Series(dtype=dtype) for column, dtype in TABLE_COLUMNS.items()}), notes
     return pd.DataFrame(rows), notes
 
 
