@@ -178,3 +178,74 @@ def test_summaries_are_strict_json(tmp_path):
     write_json({"rhw": math.inf, "nan": math.nan, "x": np.float64(1.5), "a": np.arange(2)}, tmp_path / "s.json")
     text = (tmp_path / "s.json").read_text()
     assert json.loads(text) == {"rhw": None, "nan": None, "x": 1.5, "a": [0, 1]} and "Infinity" not in text
+
+
+def _untruncated_interval(values, replicates, confidence=0.95):
+    """p -+ z se (one replicate) or p -+ t se over the replicate means: the interval before truncation."""
+    if replicates == 1:
+        return values.mean(), special.ndtri(0.5 + confidence / 2) * values.std(ddof=1) / math.sqrt(values.size)
+    means = values.reshape(replicates, -1).mean(axis=1)
+    return means.mean(), stats.t.ppf(0.5 + confidence / 2, replicates - 1) * means.std(ddof=1) / math.sqrt(
+        replicates)
+
+
+@pytest.mark.parametrize("replicates", [1, 4, 16])
+def test_mean_intervals_stay_in_the_unit_interval_brute_force(replicates):
+    # Means of probabilities near 1 (and near 0) over few samples: p + z se passed 1 (the P_b interval reached
+    # 1.000124). Every interval is now truncated to [0, 1], and says so; by brute force over 2,000 data sets, the
+    # truncated interval holds the true mean exactly when the untruncated one does (coverage unchanged).
+    from boomrisk.study.fragility import mean_estimate
+
+    rng = np.random.default_rng(replicates)
+    outside, covered, covered_before = 0, 0, 0
+    for trial in range(2000):
+        a, b = (50.0, 0.05) if trial % 2 else (0.05, 50.0)  # Beta: mass piled at 1, or at 0
+        values = rng.beta(a, b, size=replicates * 16)
+        truth = a / (a + b)
+        est = mean_estimate(values, 0.95, 100, replicates)
+        p, half = _untruncated_interval(values, replicates)
+        outside += (p + half > 1) or (p - half < 0)
+        assert 0.0 <= est["ci_low"] <= est["p"] <= est["ci_high"] <= 1.0, (trial, est)
+        assert "truncated to [0, 1]" in est["method"]
+        covered += est["ci_low"] <= truth <= est["ci_high"]
+        covered_before += p - half <= truth <= p + half
+    assert outside > 0 and covered == covered_before  # (the brute force met untruncated limits outside [0, 1])
+
+
+def test_replicate_and_importance_sampling_intervals_are_truncated_at_one():
+    est = replicate_interval(np.array([15.9, 16.0, 15.7, 16.0]), np.full(4, 16.0))
+    assert est["p"] < 1.0 < est["p"] + est["relative_half_width"] * est["p"] and est["ci_high"] == 1.0
+    assert "truncated to [0, 1]" in est["method"]
+    assert replicate_interval(np.array([16.0]), np.array([16.0]))["ci_high"] == 1.0  # one replicate: [0, 1]
+    values = np.r_[np.ones(9), 0.2]
+    est = importance_sampling_estimate(values, np.zeros(10))
+    assert est["ci_high"] == 1.0 and "truncated to [0, 1]" in est["method"]
+    assert importance_sampling_estimate(values, np.zeros(10), upper=None)["ci_high"] > 1.0  # other values: at 0 only
+
+
+def test_fragility_intervals_stay_below_one(example_config, tmp_path):
+    # Weak panes under a strong boom: P(break) near 1 at the curves' top. The nominal curve's interval, widened by
+    # the quadrature's error bound, passed 1 by that bound; it is truncated at 1.
+    from boomrisk.study.aggregation import breakage_aggregates
+    from boomrisk.study.shards import simulate_shard
+
+    config = copy.deepcopy(example_config)
+    config.update(name="weak", samples=256, design="random", seed=3)
+    config["boom"] = {"s": 2.0, "positive_duration_s": 0.15,
+                      "overpressure_psf": {"dist": "lognorm", "s": 0.4, "scale": 30.0}}
+    config["window"] = {"damping": {"dist": "lognorm", "s": 0.5, "scale": 0.02, "bounds": [0.005, 0.1]},
+                        "frequency_hz": 15.0}
+    config["glass"] = {"panes": [{"name": "p", "share": 1.0, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3,
+                                  "type": "annealed", "strength": {"model": "lognormal", "median_pa": 300.0,
+                                                                   "sigma_ln": 0.3, "duration_s": 1.0}}],
+                       "load_duration": 1.0}
+    scenario = validate_config(config)
+    simulate_shard(scenario, 0, tmp_path / "s.parquet")
+    tables, entries = breakage_aggregates(scenario, [tmp_path / "s.parquet"])
+    fragility = tables["fragility"]
+    assert fragility["p"].max() > 0.999 and fragility["ci_high"].max() <= 1.0 and fragility["ci_low"].min() >= 0.0
+    assert (fragility["ci_low"] <= fragility["p"]).all() and (fragility["p"] <= fragility["ci_high"]).all()
+    for key in ("p_break", "p_break_sampled", "p_break_plain"):
+        assert 0.0 <= entries[key]["ci_low"] <= entries[key]["ci_high"] <= 1.0, key
+    breakage = tables["breakage"]
+    assert breakage["ci_high"].max() <= 1.0

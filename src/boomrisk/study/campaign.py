@@ -578,11 +578,12 @@ def _campaign_summary(scenario, design, campaign, confidence, resample, predicti
         boot_by_region.append(boot)
     low, high = np.quantile(boot_total, [(1 - confidence) / 2, (1 + confidence) / 2])
     rule_error = max(rule_errors)  # the rule's measured error, added to the interval as the quadratures' elsewhere
-    low, high = max(0.0, low - rule_error * expected_total), high + rule_error * expected_total
+    panes = sum(region["panes"] for region in campaign["regions"])  # no more can break
+    low, high = max(0.0, low - rule_error * expected_total), min(panes, high + rule_error * expected_total)
     pred = (_prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence, steps)
             if prediction else (None, None, "not computed", None))
     summary = {"expected_broken": expected_total, "ci_low": float(low), "ci_high": float(high),
-               "interval": BOOTSTRAP_METHOD + ", widened by the rule's measured error",
+               "interval": BOOTSTRAP_METHOD + ", widened by the rule's measured error (within 0 and the panes)",
                "relative_half_width": float((high - low) / 2 / expected_total) if expected_total > 0 else math.inf,
                "quadrature_error": rule_error, "rule_step": min(steps),
                "prediction_low": pred[0], "prediction_high": pred[1], "prediction": pred[2],

@@ -36,7 +36,7 @@ from boomrisk.physics.glass import PSF
 __all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates", "fragility_grid", "fragility_table",
            "breakage_table", "coverage_note", "MEAN_METHOD"]
 
-MEAN_METHOD = "normal interval on the mean (conditional Monte Carlo)"
+MEAN_METHOD = "normal interval on the mean (conditional Monte Carlo), truncated to [0, 1]"
 
 
 def coverage_note(design: str, replicates: int) -> str:
@@ -62,7 +62,7 @@ def estimate_from_moments(n, mean, m2, confidence=0.95, min_effective=100.0) -> 
     half = _z(confidence) * sd / math.sqrt(n)
     squares = m2 + n * mean * mean
     effective = (n * mean) ** 2 / squares if squares > 0 else 0.0
-    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": mean + half, "n": n,
+    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": min(1.0, mean + half), "n": n,
             "relative_half_width": half / mean if mean > 0 else math.inf, "effective_n": effective,
             "flagged": bool(effective < min_effective), "method": MEAN_METHOD}
 
@@ -75,7 +75,8 @@ def mean_estimate(values, confidence=0.95, min_effective=100.0, replicates=1, ma
     otherwise the normal one on the mean. ``mask`` keeps a subset of the rows.
 
     Returns ``{p, ci_low, ci_high, n, relative_half_width, effective_n, flagged, method}``
-    (and ``replicates``); the lower limit is truncated at 0. ``flagged``: effective_n below
+    (and ``replicates``); the limits are truncated to [0, 1] (a mean of probabilities; the method
+    says so). ``flagged``: effective_n below
     ``min_effective`` (with replicates: per replicate).
     """
     from boomrisk.study.precision import replicate_interval, replicate_means
@@ -188,7 +189,8 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
                 if curve == "nominal":  # the interval also holds the quadrature's error bound
                     estimate["method"] += ", overpressure integrated out by quadrature"
                     bound = estimate["p"] * quadrature_error
-                    estimate.update(ci_low=max(0.0, estimate["ci_low"] - bound), ci_high=estimate["ci_high"] + bound,
+                    estimate.update(ci_low=max(0.0, estimate["ci_low"] - bound),
+                                    ci_high=min(1.0, estimate["ci_high"] + bound),
                                     relative_half_width=estimate["relative_half_width"] + quadrature_error)
                 rows.append({"curve": curve, "pane_class": name, "overpressure_psf": float(x),
                              "overpressure_pa": float(x * PSF), **estimate,

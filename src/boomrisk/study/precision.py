@@ -40,7 +40,7 @@ __all__ = ["replicate_means", "replicate_interval", "rqmc_proportion", "with_tar
 
 def t_method(replicates: int) -> str:
     """The name of the replicate interval, said beside every number that carries it."""
-    return f"Student-t over {replicates} independent replicate means (randomised QMC)"
+    return f"Student-t over {replicates} independent replicate means (randomised QMC), truncated to [0, 1]"
 
 
 def replicate_means(values, replicates: int, mask=None):
@@ -59,21 +59,23 @@ def replicate_means(values, replicates: int, mask=None):
 
 
 def replicate_interval(sums, counts, confidence=0.95) -> dict:
-    """Point estimate (pooled mean) and Student-t interval over the replicate means.
+    """Point estimate (pooled mean) and Student-t interval over the replicate means of probabilities.
 
     Parameters
     ----------
     sums, counts : array_like
         Per replicate, the sum and the count of the values (count 0: the replicate is left out).
+        The values are probabilities (0/1 events or P(break | sample)), so their mean is in [0, 1].
     confidence : float
 
     Returns
     -------
     dict
         ``p`` (the pooled mean: sum of sums over sum of counts; the mean of the replicate means
-        when they have equal counts), ``ci_low`` (truncated at 0), ``ci_high``,
-        ``relative_half_width``, ``replicates`` (those with a count) and ``method``.
-        Fewer than two replicates: an infinite interval.
+        when they have equal counts), ``ci_low`` and ``ci_high`` (p -+ t se, truncated to [0, 1]:
+        the truncated interval covers whenever the untruncated one does, and the method says so),
+        ``relative_half_width`` (of the untruncated interval), ``replicates`` (those with a count)
+        and ``method``. Fewer than two replicates: the interval [0, 1].
     """
     sums, counts = np.asarray(sums, dtype=float), np.asarray(counts, dtype=float)
     keep = counts > 0
@@ -84,7 +86,7 @@ def replicate_interval(sums, counts, confidence=0.95) -> dict:
         half = math.inf
     else:
         half = float(stats.t.ppf(0.5 + confidence / 2.0, r - 1) * np.std(means, ddof=1) / math.sqrt(r))
-    return {"p": p, "ci_low": max(0.0, p - half), "ci_high": p + half,
+    return {"p": p, "ci_low": max(0.0, p - half), "ci_high": min(1.0, p + half),
             "relative_half_width": half / p if p > 0 else math.inf, "replicates": r, "method": t_method(r)}
 
 
@@ -143,11 +145,13 @@ def proposal_draws(proposal: dict, uniforms):
     return np.exp(log_x), log_w
 
 
-def importance_sampling_estimate(values, log_weights, confidence=0.95, proposal=None) -> dict:
+def importance_sampling_estimate(values, log_weights, confidence=0.95, proposal=None, upper=1.0) -> dict:
     """Mean of ``values`` under the nominal law from draws of a proposal, with likelihood-ratio weights.
 
-    The unbiased estimate mean(w f) with its normal interval; the weights' mean (1 within its
-    error when the proposal is right) and the effective sample size (sum w)^2 / sum w^2 (Owen [3]).
+    The unbiased estimate mean(w f) with its normal interval, truncated to [0, ``upper``] (the
+    values are probabilities, whose mean cannot pass 1; ``upper=None`` for other values); the
+    weights' mean (1 within its error when the proposal is right) and the effective sample size
+    (sum w)^2 / sum w^2 (Owen [3]).
     """
     w = np.exp(np.asarray(log_weights, dtype=float))
     f = np.asarray(values, dtype=float)
@@ -156,11 +160,13 @@ def importance_sampling_estimate(values, log_weights, confidence=0.95, proposal=
     mean = float(terms.mean())
     half = float(special.ndtri(0.5 + confidence / 2.0) * terms.std(ddof=1) / math.sqrt(n))
     w_mean = float(w.mean())
-    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": mean + half,
+    high = mean + half if upper is None else min(float(upper), mean + half)
+    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": high,
             "relative_half_width": half / mean if mean > 0 else math.inf,
             "weights_mean": w_mean, "weights_mean_se": float(w.std(ddof=1) / math.sqrt(n)),
             "effective_n": float(w.sum() ** 2 / np.sum(w * w)), "n": n, "proposal": proposal,
-            "method": "importance sampling, likelihood-ratio weights, normal interval on the weighted mean"}
+            "method": ("importance sampling, likelihood-ratio weights, normal interval on the weighted mean, "
+                       + ("truncated at 0" if upper is None else f"truncated to [0, {float(upper):g}]"))}
 
 
 def precision_rows(summary: dict):
