@@ -188,3 +188,22 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
     for q in (0.05, 0.5, 0.95):
         assert np.quantile(estimate, q) == pytest.approx(np.quantile(brute, q), rel=0.10), q
     assert estimate.std() > 0.2 * estimate.mean()  # the common part moves P-bar: the test can fail
+
+
+def test_large_region_counts_follow_the_binomial_limits():
+    # A region may have any number of panes (1e300): numpy's binomial takes a 64-bit count (it raised
+    # OverflowError); beyond 2^62 panes the realised count comes from the binomial's limits.
+    from boomrisk.study.campaign import BINOMIAL_MAX_PANES, _binomial_counts
+
+    rng = np.random.default_rng(1)
+    p = np.array([[1e-302], [1e-290], [0.3], [1.0]])
+    counts = _binomial_counts(rng, 1e300, p, (4, 20000))
+    assert np.all(np.isfinite(counts)) and np.all(counts >= 0)
+    mean = 1e300 * p[:, 0]
+    np.testing.assert_allclose(counts.mean(axis=1)[1:], mean[1:], rtol=1e-6)  # N p = 1e10, 3e299, 1e300: normal
+    assert counts[0].mean() == pytest.approx(mean[0], rel=0.25)  # N p = 0.01: Poisson, a few ones among zeros
+    assert set(np.unique(counts[0])) <= {0.0, 1.0, 2.0}
+    assert counts[3].min() == counts[3].max() == 1e300  # p = 1: every pane breaks
+    # up to 2^62 panes the count is numpy's binomial itself
+    exact = _binomial_counts(np.random.default_rng(2), BINOMIAL_MAX_PANES, p, (4, 3))
+    assert np.array_equal(exact, np.random.default_rng(2).binomial(BINOMIAL_MAX_PANES, p, size=(4, 3)))

@@ -519,7 +519,7 @@ def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by
     share = campaign.get("common_variance_share", COMMON_VARIANCE_SHARE)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 98)))
     total = np.zeros((COMMON_DRAWS, PREDICTION_BINOMIALS))
-    common_used = False
+    common_used = approximated = False
     for region, per_pane, boot, step in zip(campaign["regions"], per_pane_by_region, boot_by_region, steps):
         _, mix = _by_class(scenario, design, per_pane)
         p_bar = np.full(COMMON_DRAWS, mix)
@@ -533,13 +533,45 @@ def _prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by
             common_used = True
         ratio = boot[rng.integers(0, boot.size, COMMON_DRAWS)] / mix if mix > 0 else np.ones(COMMON_DRAWS)
         p = np.clip(p_bar * ratio, 0.0, 1.0)[:, None]
-        total += rng.binomial(int(round(region["panes"])), p, size=total.shape)
+        panes = round(region["panes"])
+        approximated |= panes > BINOMIAL_MAX_PANES
+        total += _binomial_counts(rng, panes, p, total.shape)
     alpha = (1.0 - confidence) / 2.0
     low, high = np.quantile(total.ravel(), [alpha, 1.0 - alpha], method="inverted_cdf")
     method = PREDICTION_METHOD + (f"; a share {share:g} of the variance of ln p and the positive-phase duration "
                                   f"common to every pane under a boom ({COMMON_DRAWS} draws of the booms' common "
                                   f"parts)" if common_used else "; no common part of the booms")
-    return int(low), int(high), method, share if common_used else 0.0
+    if approximated:
+        method += f"; {LARGE_REGION_METHOD}"
+    return _count(low), _count(high), method, share if common_used else 0.0
+
+
+#: Regions of more panes than this draw their realised count from the binomial's limit laws (numpy's binomial
+#: takes a 64-bit count of trials).
+BINOMIAL_MAX_PANES = 2**62
+LARGE_REGION_METHOD = ("a region of more than 2^62 panes: its count drawn from the binomial's limits, Poisson(N p) "
+                       "where N p < 1e6, else the normal law of mean N p and variance N p (1 - p), rounded")
+
+
+def _binomial_counts(rng, panes, p, shape):
+    """Realised broken-pane counts of a region of ``panes`` panes, each breaking with probability ``p``.
+
+    Binomial(panes, p), exactly, up to :data:`BINOMIAL_MAX_PANES` panes; beyond, the binomial's limits
+    (:data:`LARGE_REGION_METHOD`), so that a region of 1e300 panes gives finite counts near panes x p.
+    """
+    if panes <= BINOMIAL_MAX_PANES:
+        return rng.binomial(int(panes), p, size=shape)
+    mean = float(panes) * p
+    small = mean < 1e6
+    poisson = rng.poisson(np.where(small, mean, 0.0), size=shape)
+    normal = mean + np.sqrt(mean * (1.0 - p)) * rng.standard_normal(shape)
+    return np.where(small, poisson, np.maximum(np.round(normal), 0.0))
+
+
+def _count(value):
+    """A realised count as a JSON number: an int where a float holds it exactly (below 2^53), else the float."""
+    value = float(value)
+    return int(value) if abs(value) < 2.0**53 else value
 
 
 def _campaign_summary(scenario, design, campaign, confidence, resample, prediction=True, step=None):
