@@ -306,3 +306,30 @@ def test_equivalent_load_duration_in_a_study(tmp_path, breakage_config):
     config["window"]["damping"] = {"dist": "uniform", "loc": 0.0, "scale": 0.05}
     with pytest.raises(ScenarioError, match="needs window.damping >= 0.001"):
         validate_config(config)
+
+
+def test_p_b_flag_prints_what_it_compares(tmp_path, example_config):
+    # The flag compares the effective sample size per replicate (the t-interval holds when each replicate mean
+    # is near-normal) with analysis.min_effective_samples; it printed the total beside "(< 100)" ("645.8 (< 100)").
+    import re
+
+    config = copy.deepcopy(example_config)
+    config.update(name="flagged", samples=1024, design="sobol", seed=11)  # 16 replicates of 64
+    config["boom"] = {"s": 2.0, "positive_duration_s": 0.15,
+                      "overpressure_psf": {"dist": "lognorm", "s": 0.3, "scale": 1.5}}
+    config["window"] = {"damping": 0.02, "frequency_hz": 15.0}
+    small = {"name": "small-3mm", "share": 0.5, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3, "type": "annealed"}
+    config["glass"] = {"panes": [small, {**small, "name": "picture-6mm", "width_m": 2.4, "height_m": 1.5,
+                                         "thickness_mm": 6}]}
+    scenario = validate_config(config)
+    simulate_shard(scenario, 0, tmp_path / "s.parquet")
+    _, entries = breakage_aggregates(scenario, [tmp_path / "s.parquet"])
+    p_b, minimum = entries["p_break"], scenario.analysis["min_effective_samples"]
+    per_replicate = p_b["effective_n"] / scenario.replicates
+    assert p_b["flagged"] and per_replicate < minimum <= p_b["effective_n"]  # the case the message misread
+    (warning,) = [w for w in entries["warnings"] if w.startswith("P_b's effective sample size")]
+    printed = re.search(r"is ([0-9.]+) per replicate \(([0-9.]+) over all 16 replicates\), below "
+                        r"analysis.min_effective_samples = 100", warning)
+    assert printed, warning
+    assert float(printed[1]) == pytest.approx(per_replicate, abs=0.05) and float(printed[1]) < minimum
+    assert float(printed[2]) == pytest.approx(p_b["effective_n"], abs=0.05)

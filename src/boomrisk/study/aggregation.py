@@ -567,9 +567,8 @@ def _breakage_aggregates(scenario: Scenario, paths):
             warnings.append(f"{len(missed)} of {len(fragility)} fragility points miss the target relative error "
                             f"{target:g} (target_met false in tables/fragility.parquet)")
     if integrated["flagged"]:
-        warnings.append(f"P_b's effective sample size is {integrated['effective_n']:.1f} (< "
-                        f"{analysis['min_effective_samples']:g}): a mean carried by a few samples; its interval "
-                        f"undercovers. Run more samples")
+        warnings.append(_effective_n_warning(integrated["effective_n"], replicates,
+                                             analysis["min_effective_samples"]))
     panes = [{"name": p.name, "share": p.share, "type": p.glass_type, "width_m": p.width_m, "height_m": p.height_m,
               "thickness_mm": p.thickness_mm, "min_thickness_mm": p.min_thickness_m * 1e3,
               "plate_frequency_hz": p.frequency_hz, "strength_model": "plate" if p.from_plate else p.model,
@@ -605,6 +604,21 @@ def _breakage_aggregates(scenario: Scenario, paths):
         "warnings": warnings,
     }
     return tables, entries
+
+
+def _effective_n_warning(effective_n, replicates, min_effective) -> str:
+    """The flag of P_b's interval, with the value it compares: the effective sample size per replicate.
+
+    The interval is the Student-t one over the R replicate means, which holds when each replicate
+    mean is near-normal, that is, carried by enough samples of its own: the flag compares the
+    effective sample size of one replicate, (sum p)^2 / sum p^2 over all the samples divided by R,
+    with ``analysis.min_effective_samples`` (with R = 1, the whole design's).
+    """
+    per = effective_n / replicates
+    value = (f"{per:.1f} per replicate ({effective_n:.1f} over all {replicates} replicates)" if replicates > 1
+             else f"{effective_n:.1f}")
+    return (f"P_b's effective sample size is {value}, below analysis.min_effective_samples = {min_effective:g}: a mean "
+            f"carried by a few samples; its interval undercovers. Run more samples")
 
 
 def _weakened_share(scenario: Scenario, paths, p_break):
