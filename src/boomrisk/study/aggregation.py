@@ -54,6 +54,47 @@ DENSITY_BINS = (160, 120)
 #: Spearman's rho then has a standard error near 1e-3. The conditional counts use every row.
 RANK_ROWS = 1 << 20
 
+#: Columns of the drivers table and of the rank-correlation table (also when they are empty).
+DRIVERS_COLUMNS = {"parameter": str, "bin_low": float, "bin_high": float, "label": str, "n": np.int64,
+                   "k": np.int64, "p": float, "ci_low": float, "ci_high": float, "method": str,
+                   "confidence": float}
+RANK_COLUMNS = {"parameter": str, "n": np.int64, "spearman_dmf": float, "spearman_ratio": float}
+
+
+
+def no_varying_input(names) -> str:
+    """The note of a study none of whose binned inputs varies: its drivers tables are written empty."""
+    checked = f"none of {', '.join(names)} takes more than one value" if names else "no input is sampled"
+    return (f"no varying input: {checked}, so there is nothing to bin the exceedance by (the drivers and "
+            f"rank-correlation tables are empty)")
+
+
+def dmf_inputs_constant(scenario: Scenario) -> bool:
+    """Whether every input that acts on the DMF is a constant of the scenario (not only of the samples drawn).
+
+    The DMF's inputs are the design's dimensions (sampled fields but the breakage ones, and each
+    optional effect's presence) and, where the frequency comes from the pane, the pane class and
+    the frequency factor. With none sampled every sample has the same DMF and envelope.
+    """
+    if design_dimensions(scenario):
+        return False
+    if scenario.breakage and scenario.frequency_from_pane:
+        return len(scenario.panes) == 1 and not scenario.parameters["window.frequency_factor"].sampled
+    return True
+
+
+def exact_by_construction(p) -> str:
+    """The note of an exceedance probability that is 0 or 1 exactly: every sample has the same DMF."""
+    return (f"exact: every sample has the same DMF and envelope (every input that acts on the DMF is constant), so "
+            f"P(DMF > envelope) is {p:g} by construction; more samples change nothing (the interval stated is "
+            f"the binomial one of the sample count, conservative here)")
+
+
+#: What a flight study none of whose samples hears a boom says instead of "run more samples".
+NO_BOOM_HEARD = ("no sample hears a boom: the flight's boom reaches no house (every sample is beyond the carpet's "
+                 "cutoff{dropped}), so every exceedance and breakage probability is exactly 0 by construction; "
+                 "there is nothing to estimate, and more samples change nothing")
+
 
 def binomial_interval(k, n, confidence=0.95, method="wilson"):
     """Two-sided interval for a binomial proportion k / n.
@@ -230,12 +271,15 @@ def dmf_density(nu, dmf, nu_max, dmf_top, bins=DENSITY_BINS) -> pd.DataFrame:
 
 
 def _rank_correlation(rank_a, rank_b) -> float:
-    """Pearson correlation of two rank arrays, by dot products (no centred copies)."""
+    """Pearson correlation of two rank arrays, by dot products (no centred copies); NaN (not defined) where
+    either takes one value only (a DMF that no input moves)."""
     n = rank_a.size
     mean_a, mean_b = rank_a.mean(), rank_b.mean()
     cov = np.dot(rank_a, rank_b) / n - mean_a * mean_b
     var_a = np.dot(rank_a, rank_a) / n - mean_a * mean_a
     var_b = np.dot(rank_b, rank_b) / n - mean_b * mean_b
+    if rank_a.min() == rank_a.max() or rank_b.min() == rank_b.max():
+        return math.nan
     return float(cov / np.sqrt(var_a * var_b))
 
 
@@ -248,7 +292,9 @@ def drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis, bins=10):
     on deciles of each parameter (with intervals), and Spearman's rank
     correlation of each parameter with the DMF and with DMF / envelope, over the
     rows where the parameter is defined (delay: repeated booms only) among the
-    rows that ``rank_dmf`` covers (the first :data:`RANK_ROWS`).
+    rows that ``rank_dmf`` covers (the first :data:`RANK_ROWS`). A parameter that
+    takes one value only is left out; when none varies, both tables are empty, with
+    the columns :data:`DRIVERS_COLUMNS` and :data:`RANK_COLUMNS`.
     """
     conditional, ranks = [], []
     for name in names:
@@ -284,7 +330,14 @@ def drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis, bins=10):
             "spearman_ratio": _rank_correlation(rank_values, sub_ratio),
         })
         del rank_values, sub_dmf, sub_ratio
+    if not conditional:  # no input varies: the same schema, no rows (the summary says why)
+        return _empty_table(DRIVERS_COLUMNS), _empty_table(RANK_COLUMNS)
     return pd.concat(conditional, ignore_index=True), pd.DataFrame(ranks)
+
+
+def _empty_table(columns: dict) -> pd.DataFrame:
+    """A table with no rows and the given column dtypes (the schema of its non-empty version)."""
+    return pd.DataFrame({name: pd.Series(dtype=dtype) for name, dtype in columns.items()})
 
 
 def convergence(indicator, analysis) -> pd.DataFrame:
@@ -332,6 +385,8 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
             {"nu": float})
         per_boom = exceeds
         out["quantiles"] = quantile_curves(nu, dmf, edges=edges)
+    # Every input of the DMF a constant: every sample is the same boom and window, the exceedance 0 or 1 exactly.
+    deterministic = dmf_inputs_constant(scenario)
     density_grid = {"nu_max": float(np.quantile(nu, 0.999)), "dmf_top": max(3.0, float(dmf.max()) * 1.02),
                     "bins": list(DENSITY_BINS)}
     out["dmf_density"] = dmf_density(nu, dmf, density_grid["nu_max"], density_grid["dmf_top"])
@@ -350,13 +405,27 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
     names = sampled + (["nu"] if scenario.mode == "population" else [])
     column = lambda name: read_columns(shard_paths, [name])[name]  # noqa: E731
     out["drivers"], out["rank_correlation"] = drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis)
+    # notes: a table's or estimate's name -> what it says when degenerate (summary.json "notes"; a table's
+    # metadata "note")
+    notes = {}
+    if out["drivers"].empty:
+        notes["drivers"] = notes["rank_correlation"] = no_varying_input(names)
     out["convergence"] = convergence(per_boom, analysis)
 
     overall = out["exceedance"].iloc[0]
     curve = out["exceedance_curve"]
     warnings = []
     k_boom = int(per_boom.sum())
-    if k_boom < analysis["min_exceedances"]:
+    flight_entries, flight_warnings = _flight_entries(scenario, shard_paths) if scenario.flight else ({}, [])
+    if scenario.flight and flight_entries["flight"]["heard"] == 0:
+        dropped = flight_entries["flight"]["dropped"]
+        notes["p_exceed"] = NO_BOOM_HEARD.format(
+            dropped=f" or, {dropped} of them, dropped beyond its chart-valid edge by beyond_chart: drop" if dropped
+            else "")
+        warnings.append(notes["p_exceed"])
+    elif deterministic:
+        notes["p_exceed"] = exact_by_construction(k_boom / per_boom.size)
+    elif k_boom < analysis["min_exceedances"]:
         warnings.append(
             f"only {k_boom} exceedance(s) in {per_boom.size} samples (fewer than {analysis['min_exceedances']}): "
             f"the estimate means little beyond its upper bound; run more samples"
@@ -399,12 +468,12 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
         "relative_half_width": float(last["relative_half_width"]) if last["p"] > 0 else None,
         "density_grid": density_grid,
         "warnings": warnings,
+        "notes": notes,
     }
     if scenario.mode == "spectrum":
         summary["p_curve_crosses_envelope"] = estimate(last)
     if scenario.flight:
-        entries, flight_warnings = _flight_entries(scenario, shard_paths)
-        summary.update(entries)
+        summary.update(flight_entries)
         summary["warnings"] += flight_warnings
         summary["p_exceed"]["per"] = "flight-window pair (no boom heard: no exceedance)"
     return {"tables": out, "summary": summary}
@@ -510,6 +579,11 @@ def _breakage_aggregates(scenario: Scenario, paths):
     integrated = {key: _plain(at_median[key]) for key in ("p", "ci_low", "ci_high", "n", "relative_half_width",
                                                           "effective_n", "flagged", "method")}
     integrated["quadrature_error"] = float(at_median["quadrature_error"])
+    no_load = median_pa <= 0 and not pressure.sampled  # a constant overpressure of 0: P_b is 0, not a grid point's
+    if no_load:
+        integrated.update(p=0.0, ci_low=0.0, ci_high=0.0, relative_half_width=math.inf, effective_n=0.0,
+                          flagged=False, quadrature_error=0.0,
+                          method="exact: the overpressure is a constant 0 (no load, no break)")
     integrated = with_target({**integrated, "coverage": coverage}, n, target, scenario.design)
     per_boom_heard = None
     if heard is not None:
@@ -518,7 +592,8 @@ def _breakage_aggregates(scenario: Scenario, paths):
         per_boom_heard["method"] += ", overpressure scatter integrated out by quadrature; samples with a boom only"
         per_boom_heard = with_target({**per_boom_heard, "heard_share": float(heard.mean())}, n, target,
                                      scenario.design)
-        del heard
+    no_boom_heard = heard is not None and not heard.any()
+    del heard
     data = read_columns(paths, ["p_break", "broken", "overpressure_pa", "pane_class", "nu", "peaked", "repeated"],
                         categories=categories)
     conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"],
@@ -544,6 +619,7 @@ def _breakage_aggregates(scenario: Scenario, paths):
     names += ["peaked", "repeated"]
     tables["failure_shift"] = failure_shift(lambda name: read_columns(paths, [name])[name], names, weights,
                                             integrated_weights)
+    no_break = not (np.any(weights > 0) or np.any(integrated_weights > 0))  # P(break) 0 in every sample
     del weights, integrated_weights
 
     def curve_points(curve):
@@ -556,19 +632,34 @@ def _breakage_aggregates(scenario: Scenario, paths):
                                                                              "method")}, n, target, scenario.design)
         return out
 
-    warnings = []
-    if conditional["flagged"] and not integrated["flagged"]:
-        warnings.append(f"P_b from the sampled overpressure (p_break_sampled) rests on {conditional['effective_n']:.0f} "
-                        f"effective samples ({conditional['effective_n'] / replicates:.0f} per replicate): its "
-                        f"interval may undercover; read p_break, with the overpressure integrated out")
-    if target is not None:
-        missed = fragility[fragility["relative_half_width"] > target]
-        if len(missed):
-            warnings.append(f"{len(missed)} of {len(fragility)} fragility points miss the target relative error "
-                            f"{target:g} (target_met false in tables/fragility.parquet)")
-    if integrated["flagged"]:
-        warnings.append(_effective_n_warning(integrated["effective_n"], replicates,
-                                             analysis["min_effective_samples"]))
+    warnings, notes = [], {}
+    no_break = no_break or no_load
+    if no_boom_heard or no_break:  # P_b is 0 exactly: nothing to estimate, and the flags' "run more samples" is wrong
+        why = ("no sample hears a boom (the flight's boom reaches no house)" if no_boom_heard else
+               "the overpressure is a constant 0 (no load)" if no_load else
+               "P(break) is 0 in every sample to double precision (every load is far below the panes' strength)")
+        notes["p_break"] = f"exactly 0: {why}; there is nothing to estimate, and more samples change nothing"
+        notes["failure_shift"] = f"empty: {why}, so there is no law of the inputs given a break"
+        if per_boom_heard is not None and no_boom_heard:
+            notes["p_break_per_boom_heard"] = "nothing to estimate: no sample hears a boom"
+        warnings.append(f"P_b = 0 exactly: {why}; there is nothing to estimate, and more samples change nothing")
+    else:
+        if tables["failure_shift"].empty:
+            notes["failure_shift"] = ("empty: no input varies across the samples, so no input shifts given a "
+                                      "break")
+        if conditional["flagged"] and not integrated["flagged"]:
+            warnings.append(f"P_b from the sampled overpressure (p_break_sampled) rests on "
+                            f"{conditional['effective_n']:.0f} effective samples "
+                            f"({conditional['effective_n'] / replicates:.0f} per replicate): its interval may "
+                            f"undercover; read p_break, with the overpressure integrated out")
+        if target is not None:
+            missed = fragility[fragility["relative_half_width"] > target]
+            if len(missed):
+                warnings.append(f"{len(missed)} of {len(fragility)} fragility points miss the target relative "
+                                f"error {target:g} (target_met false in tables/fragility.parquet)")
+        if integrated["flagged"]:
+            warnings.append(_effective_n_warning(integrated["effective_n"], replicates,
+                                                 analysis["min_effective_samples"]))
     panes = [{"name": p.name, "share": p.share, "type": p.glass_type, "width_m": p.width_m, "height_m": p.height_m,
               "thickness_mm": p.thickness_mm, "min_thickness_mm": p.min_thickness_m * 1e3,
               "plate_frequency_hz": p.frequency_hz, "strength_model": "plate" if p.from_plate else p.model,
@@ -592,7 +683,7 @@ def _breakage_aggregates(scenario: Scenario, paths):
         "p_break_plain": plain,
         "fragility_fixed": curve_points("fixed"),
         "fragility_nominal": curve_points("nominal"),
-        "overpressure_median_pa": median_pa,
+        "overpressure_median_pa": math.nan if no_boom_heard else median_pa,  # (of the booms heard; none: null)
         "glass": {"panes": panes, "load_duration": scenario.config["glass"]["load_duration"],
                   "load_duration_note": ("positive phase tau' [uncertain; conservative: the static-fatigue-equivalent "
                                          "duration of the response is shorter]")
@@ -602,6 +693,7 @@ def _breakage_aggregates(scenario: Scenario, paths):
                                 if scenario.frequency_from_pane else "window.frequency_hz as given (glass: sets "
                                                                      "the strength only)")},
         "warnings": warnings,
+        "notes": notes,
     }
     return tables, entries
 
@@ -671,10 +763,13 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
         tables, entries = _breakage_aggregates(scenario, paths)
         result["tables"].update(tables)
         result["summary"]["warnings"] += entries.pop("warnings")
+        result["summary"]["notes"].update(entries.pop("notes"))
         result["summary"].update(entries)
+    notes = result["summary"]["notes"]
     for name in TABLES + (tuple(BREAKAGE_TABLES) if breakage else ()):
         table = pa.Table.from_pandas(result["tables"][name], preserve_index=False)
-        write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet", meta)
+        write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet",
+                      {**meta, **({"note": notes[name]} if name in notes else {})})
     summary = {**result["summary"], **(extra or {}), "provenance": meta}
     write_json(summary, summary_path)
     return summary

@@ -295,10 +295,12 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
                        np.array([float(t[2].size) for t in tables]), log_cdf, log_sf,
                        np.array([t[4] for t in tables]), float(dl), float(dv), float(step), counts, part)
             else:
-                log_p = [math.log(float(p.ppf(np.array([0.5]))[0]) * to_pa) + scale for p, to_pa, scale in phases]
-                risks = np.stack([np.exp(_log_risk_pairs(pane, lp + offset + dl, v + dv)) for lp in log_p], axis=1)
-                part = np.stack([pane_campaign_probability(risks, c, lambda r: np.log(-np.expm1(-r)))
-                                 for c in counts], axis=1)
+                with np.errstate(divide="ignore"):  # a phase at overpressure 0: ln p = -inf, risk 0
+                    log_p = [np.log(float(p.ppf(np.array([0.5]))[0]) * to_pa) + scale for p, to_pa, scale in phases]
+                    risks = np.stack([np.exp(_log_risk_pairs(pane, lp + offset + dl, v + dv)) for lp in log_p],
+                                     axis=1)
+                    part = np.stack([pane_campaign_probability(risks, c, lambda r: np.log(-np.expm1(-r)))
+                                     for c in counts], axis=1)
             total += weight * part
         out[(rows & subset)[subset]] = total
     return out, sampled

@@ -38,6 +38,11 @@ __all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates",
 
 MEAN_METHOD = "normal interval on the mean (conditional Monte Carlo), truncated to [0, 1]"
 
+#: Columns of the failure-shift table (also when it has no rows).
+FAILURE_SHIFT_COLUMNS = {"parameter": str, "n": np.int64, "mean": float, "mean_given_break": float,
+                         "shift_sd": float, "median": float, "median_given_break": float, "q90_given_break": float,
+                         "effective_n": float, "weights": str}
+
 
 def coverage_note(design: str, replicates: int) -> str:
     """What the interval's coverage is for a design (said beside every mean-type estimate)."""
@@ -95,10 +100,11 @@ def mean_estimate(values, confidence=0.95, min_effective=100.0, replicates=1, ma
 
 
 def fragility_grid(analysis, median_psf) -> np.ndarray:
-    """Overpressures (psf) of the fragility curves: log-spaced, plus ``at_psf`` and the scenario's median."""
+    """Overpressures (psf) of the fragility curves: log-spaced, plus ``at_psf`` and the scenario's median
+    (when above 0: a constant overpressure of 0 has no point on the curves' log scale)."""
     grid = analysis["fragility"]
     points = np.geomspace(grid["start_psf"], grid["stop_psf"], grid["num"])
-    return np.unique(np.concatenate([points, grid["at_psf"], [median_psf]]))
+    return np.unique(np.concatenate([points, grid["at_psf"], [median_psf] if median_psf > 0 else []]))
 
 
 def estimate_from_replicates(moments, confidence=0.95, min_effective=100.0, replicates=1) -> dict:
@@ -141,7 +147,7 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     point (:func:`boomrisk.study._binning.fragility_moments`): the memory of one column, and the same
     numbers whatever the number of threads. With ``per_sample``, also each sample's probability
     of breaking with the overpressure integrated out at the scenario's median (float32; the
-    weights of :func:`failure_shift`).
+    weights of :func:`failure_shift`; all 0 for a constant overpressure of 0).
     """
     from boomrisk.physics.quadrature import strength_integral
     from boomrisk.study._binning import fragility_moments, fragility_terms
@@ -160,8 +166,9 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
             integrals[c] = strength_integral(c[0], c[1], pressure, to_pa)
     tables = [integrals.get(c) for c in classes]
     scale = data.get("pressure_scale")  # a flight: each sample's nominal overpressure over their median
-    risk = _GfpmSamples(data, panes, gfpm, scale, share, factor, pressure, to_pa, grid_psf * PSF, median_pa,
-                        replicates)
+    loaded = median_pa > 0  # (a constant overpressure of 0: no load, no break)
+    risk = _GfpmSamples(data, panes, gfpm, scale, share, factor, pressure, to_pa, grid_psf * PSF,
+                        median_pa if loaded else grid_psf[0] * PSF, replicates)
     quadrature_error = max([t.error for t in tables if t is not None] + risk.errors)
     user = len(gfpm) < len(panes)
     if user:
@@ -197,7 +204,9 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
                              "quadrature_error": quadrature_error if curve == "nominal" else 0.0})
     if not per_sample:
         return pd.DataFrame(rows)
-    out = np.empty(group.size, dtype=np.float32)
+    out = np.zeros(group.size, dtype=np.float32)
+    if not loaded:
+        return pd.DataFrame(rows), out
     if user:
         out[:] = _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor)
     for k in gfpm:
@@ -355,7 +364,9 @@ def failure_shift(column, names, weights, integrated=None, sampled_only=("overpr
     and median, their values given a break, the shift of the mean in standard deviations of X,
     and the weights' effective sample size (sum w)^2 / sum w^2, which says how many samples
     carry the conditional law. ``column(name)`` returns one input's values. Two more rows give
-    the presence of the effects (``peaked``, ``repeated``) as 0/1 variables.
+    the presence of the effects (``peaked``, ``repeated``) as 0/1 variables. An input that takes
+    one value only, or whose weights are all 0 (no sample can break), has no row; with none left
+    the table is empty, with the columns :data:`FAILURE_SHIFT_COLUMNS`.
     """
     weights = np.asarray(weights, dtype=float)
     rows = []
@@ -377,4 +388,6 @@ def failure_shift(column, names, weights, integrated=None, sampled_only=("overpr
                      "effective_n": float(w.sum() ** 2 / np.sum(w * w)),
                      "weights": "overpressure integrated out" if use_integrated else "p_break (sampled overpressure)"})
         del values, x, w, order, cumulative
+    if not rows:
+        return pd.DataFrame({name: pd.Series(dtype=dtype) for name, dtype in FAILURE_SHIFT_COLUMNS.items()})
     return pd.DataFrame(rows)
