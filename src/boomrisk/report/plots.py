@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import matplotlib
@@ -53,8 +54,39 @@ def plot_spectrum(table, params, path, title=None, ax=None, xlabel=NU_LABEL):
     return ax
 
 
+#: Said on a figure whose table has null (NaN) interval bounds: the band is not drawn there.
+NO_BAND = "interval band not drawn where its bounds are null (not defined: e.g. a confidence too near 1)"
+
+
 def _band(ax, x, table, color, label):
     ax.fill_between(x, table["ci_low"], table["ci_high"], color=color, alpha=0.25, lw=0, label=f"{label} interval")
+    _say_missing_bands(ax, table["ci_low"], table["ci_high"])
+
+
+def _bound(value) -> float:
+    """An interval bound read from a summary (None: null, not defined) or a table, as a float (NaN: not defined)."""
+    return math.nan if value is None else float(value)
+
+
+def _interval_text(entry, fmt=".3g") -> str:
+    """A summary entry's interval as "[low, high]", or what it is when its bounds are null."""
+    low, high = _bound(entry.get("ci_low")), _bound(entry.get("ci_high"))
+    if math.isnan(low) or math.isnan(high):
+        return "(interval not defined)"
+    return f"[{low:{fmt}}, {high:{fmt}}]"
+
+
+def _say_missing_bands(ax, *bounds) -> bool:
+    """Write :data:`NO_BAND` on ``ax`` when any of the interval ``bounds`` (arrays) is null; True if it did."""
+    import textwrap
+
+    import numpy as np
+
+    missing = any(np.isnan(np.asarray(b, dtype=float)).any() for b in bounds)
+    if missing:
+        ax.text(0.02, 0.02, textwrap.fill(NO_BAND, 48), transform=ax.transAxes, fontsize=6.5, color="C3",
+                va="bottom", ha="left", bbox=dict(facecolor="white", edgecolor="none", alpha=0.8), zorder=5)
+    return missing
 
 
 def plot_dmf_density(nu_edges, dmf_edges, counts, quantiles, envelope, title, path):
@@ -116,6 +148,7 @@ def plot_exceedance_curve(table, title, path):
     for ax, quantity, marks in ((axes[0], "dmf", (2.0, 2.5)), (axes[1], "dmf / envelope", (1.0,))):
         part = table[(table["quantity"] == quantity) & (table["n"] > 0)]
         ax.fill_between(part["x"], part["ci_low"], part["ci_high"], color="C0", alpha=0.25, lw=0, label="95% interval")
+        _say_missing_bands(ax, part["ci_low"], part["ci_high"])
         ax.step(part["x"], part["p"], where="post", color="C0", label="estimate")
         for m in marks:
             ax.axvline(m, color="C3", lw=0.8, ls="--")
@@ -129,10 +162,27 @@ def plot_exceedance_curve(table, title, path):
     save_figure(fig, path)
 
 
-def plot_drivers(conditional, ranks, title, path):
-    """Exceedance probability by decile of each parameter, and rank correlations."""
+def _message_figure(title, message, path, figsize=(7, 3)):
+    """A figure that says, in words, why there is nothing to draw (an empty table), instead of empty axes."""
+    import textwrap
+
+    fig, ax = plt.subplots(figsize=figsize)
+    ax.axis("off")
+    ax.text(0.5, 0.5, textwrap.fill(message, 80), transform=ax.transAxes, ha="center", va="center", fontsize=9)
+    ax.set_title(title, fontsize=9)
+    save_figure(fig, path)
+
+
+def plot_drivers(conditional, ranks, title, path, note=None):
+    """Exceedance probability by decile of each parameter, and rank correlations.
+
+    With no varying input the tables are empty: the figure says so (``note``, the summary's).
+    """
     import numpy as np
 
+    if conditional.empty:
+        _message_figure(title, note or "no varying input: nothing to bin the exceedance by", path)
+        return
     names = list(dict.fromkeys(conditional["parameter"]))
     cols = 3
     rows = int(np.ceil((len(names) + 1) / cols))
@@ -142,6 +192,7 @@ def plot_drivers(conditional, ranks, title, path):
         centre = 0.5 * (part["bin_low"] + part["bin_high"])
         ax.errorbar(centre, part["p"], yerr=[part["p"] - part["ci_low"], part["ci_high"] - part["p"]],
                     fmt="o-", ms=3, capsize=2)
+        _say_missing_bands(ax, part["ci_low"], part["ci_high"])
         ax.set_title(name, fontsize=9)
         ax.set_ylabel("P(exceed | bin)", fontsize=8)
         ax.grid(alpha=0.3)
@@ -161,6 +212,7 @@ def plot_convergence(table, title, path, warnings=()):
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.fill_between(table["samples"], table["ci_low"], table["ci_high"], color="C0", alpha=0.25, lw=0,
                     label="95% interval")
+    _say_missing_bands(ax, table["ci_low"], table["ci_high"])
     ax.plot(table["samples"], table["p"], "o-", ms=3, color="C0", label="running estimate")
     ax.set_xscale("log", base=2)
     ax.set_xlabel("samples (in design order)")
@@ -175,13 +227,27 @@ def plot_convergence(table, title, path, warnings=()):
 
 
 def plot_fragility(table, summary, title, path):
-    """Both fragility curves, per pane class and for the mix, log-log, with interval bands."""
+    """Both fragility curves, per pane class and for the mix, log-log, with interval bands.
+
+    A curve that is 0 everywhere (no boom heard, or loads far below the strength) has nothing to
+    draw on a log scale: its panel says so (the summary's note on ``p_break``), and with no
+    positive probability at all the probability axis is linear.
+    """
+    import textwrap
+
     import numpy as np
 
+    anything = bool((table["p"] > 0).any())
+    nothing = summary.get("notes", {}).get("p_break", "P(break) is 0 at every overpressure")
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
     for ax, curve, label in ((axes[0], "fixed", "at fixed overpressure p = x"),
                              (axes[1], "nominal", "at median overpressure x (the scenario's scatter integrated)")):
         rows = table[table["curve"] == curve]
+        if not (rows["p"] > 0).any():
+            if len(rows):
+                ax.set_xlim(rows["overpressure_psf"].min(), rows["overpressure_psf"].max())
+            ax.text(0.5, 0.5, textwrap.fill(f"nothing to draw: {nothing}", 50), transform=ax.transAxes,
+                    ha="center", va="center", fontsize=8, bbox=dict(facecolor="white", edgecolor="0.5"), zorder=5)
         for k, (name, part) in enumerate(rows.groupby("pane_class", sort=False)):
             part = part.sort_values("overpressure_psf")
             positive = part["p"] > 0
@@ -191,10 +257,15 @@ def plot_fragility(table, summary, title, path):
             low = np.maximum(part["ci_low"], part["p"] * 1e-3)
             ax.fill_between(part["overpressure_psf"][positive], low[positive], part["ci_high"][positive],
                             color=style["color"], alpha=0.15, lw=0)
-        median = summary["overpressure_median_pa"] / 47.880
-        ax.axvline(median, color="0.4", ls=":", lw=1, label=f"scenario median {median:.2g} psf")
+        _say_missing_bands(ax, rows["ci_low"], rows["ci_high"])
+        if summary.get("overpressure_median_pa") is not None:  # (null: no boom heard, no median)
+            median = summary["overpressure_median_pa"] / 47.880
+            ax.axvline(median, color="0.4", ls=":", lw=1, label=f"scenario median {median:.2g} psf")
         ax.set_xscale("log")
-        ax.set_yscale("log")
+        if anything:
+            ax.set_yscale("log")
+        else:
+            ax.set_ylim(-0.05, 1.05)
         ax.set_xlabel("overpressure x [psf]")
         ax.set_title(label, fontsize=9)
         ax.grid(alpha=0.3, which="both")
@@ -233,6 +304,9 @@ def plot_breakage_shares(table, title, path):
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
     for ax, grouping in zip(axes, ("pane class", "effect group", "overpressure band")):
         rows = table[table["grouping"] == grouping]
+        if not (rows["share_of_p_break"] >= 0).any():  # P_b = 0: a share of nothing is not defined (NaN)
+            ax.text(0.5, 0.5, "P_b = 0: no share of P_b\n(shares of samples only)", transform=ax.transAxes,
+                    ha="center", va="center", fontsize=8, bbox=dict(facecolor="white", edgecolor="0.5"), zorder=5)
         y = np.arange(len(rows))
         ax.barh(y - 0.2, rows["share_of_p_break"], height=0.4, color="C3", label="share of P_b")
         ax.barh(y + 0.2, rows["sampled_share"], height=0.4, color="0.6", label="share of samples")
@@ -245,10 +319,16 @@ def plot_breakage_shares(table, title, path):
     save_figure(fig, path)
 
 
-def plot_failure_shift(table, title, path):
-    """How the inputs of broken panes differ: the shift of each input's mean given a break, in its standard deviations."""
+def plot_failure_shift(table, title, path, note=None):
+    """How the inputs of broken panes differ: the shift of each input's mean given a break, in its standard deviations.
+
+    An empty table (no sample can break, or no input varies) gives a figure that says why (``note``).
+    """
     import numpy as np
 
+    if table.empty:
+        _message_figure(f"{title}\ninputs of broken panes", note or "no input shifts given a break", path)
+        return
     fig, ax = plt.subplots(figsize=(7, 0.35 * len(table) + 1.6))
     y = np.arange(len(table))
     ax.barh(y, table["shift_sd"], color=np.where(table["shift_sd"] >= 0, "C3", "C0"))
@@ -264,9 +344,17 @@ def plot_failure_shift(table, title, path):
 
 
 def plot_sensitivity(table, notes, title, path):
-    """First-order and total Sobol indices with their intervals, one panel per output."""
+    """First-order and total Sobol indices with their intervals, one panel per output.
+
+    With every output left out (constant outputs, too few events) the table is empty and the
+    figure says why (``notes``).
+    """
     import numpy as np
 
+    if table.empty:
+        left = "; ".join(f"{k}: {v}" for k, v in notes.items()) or "no index to show"
+        _message_figure(f"{title}\nSobol indices: none defined", left, path)
+        return
     outputs = list(dict.fromkeys(table["output"]))
     fig, axes = plt.subplots(1, max(1, len(outputs)), figsize=(3.4 * max(1, len(outputs)) + 1.5,
                                                                  0.32 * table["input"].nunique() + 2.2),
@@ -280,6 +368,7 @@ def plot_sensitivity(table, notes, title, path):
             ax.barh(y + offset, value, height=0.36, color=color, label=label)
             ax.errorbar(value, y + offset, xerr=[np.maximum(value - low, 0), np.maximum(high - value, 0)], fmt="none",
                         ecolor="k", lw=0.8, capsize=2)
+        _say_missing_bands(ax, rows["first_low"], rows["first_high"], rows["total_low"], rows["total_high"])
         ax.set_yticks(y, rows["input"], fontsize=7)
         flag = rows["flag"].iloc[0]
         ax.set_title(name + (" (noisy)" if flag else ""), fontsize=9)
@@ -287,9 +376,12 @@ def plot_sensitivity(table, notes, title, path):
         ax.grid(alpha=0.3, axis="x")
     axes[0][0].invert_yaxis()
     axes[0][0].legend(fontsize=7)
+    import textwrap
+
     method = table["method"].iloc[0] if len(table) else ""
-    left = "; ".join(f"{k}: {v}" for k, v in notes.items())
-    fig.suptitle(f"{title}\nSobol indices, {method}" + (f"\n{left}" if left else ""), fontsize=8)
+    left = "\n".join(textwrap.fill(f"{k}: {v}", 150) for k, v in notes.items())
+    fig.suptitle(f"{title}\n" + textwrap.fill(f"Sobol indices, {method}", 150) + (f"\n{left}" if left else ""),
+                 fontsize=8)
     fig.tight_layout()
     save_figure(fig, path)
 
@@ -321,19 +413,32 @@ def plot_carpet(tables, edges, path, title=None):
 
 
 def plot_campaign(curve, summary, title, path):
-    """Expected broken panes against the number of booms, per campaign, with the campaign's own point and interval."""
+    """Expected broken panes against the number of booms, per campaign, with the campaign's own point and interval.
+
+    Log-log where any count is above 0 (a count of 0 has no point there); with none, a linear axis and
+    a figure that says every expected count is 0.
+    """
+    observed = [count for c in summary.values() for count in c.get("observed", {}).get("counts", {}).values()]
+    anything = bool((curve["expected_broken"] > 0).any()) or any(count > 0 for count in observed)
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for k, (name, part) in enumerate(curve.groupby("campaign", sort=False)):
-        ax.plot(part["booms"], part["expected_broken"], color=f"C{k}", label=name)
+        shown = part[part["expected_broken"] > 0] if anything else part
+        ax.plot(shown["booms"], shown["expected_broken"], color=f"C{k}", label=name)
         c = summary[name]
         n = part["booms"].max()
-        ax.errorbar([n], [c["expected_broken"]], yerr=[[c["expected_broken"] - c["ci_low"]],
-                                                       [c["ci_high"] - c["expected_broken"]]],
+        low, high = _bound(c["ci_low"]), _bound(c["ci_high"])  # (null: drawn without its bar, and said)
+        ax.errorbar([n], [c["expected_broken"]], yerr=[[c["expected_broken"] - low], [high - c["expected_broken"]]],
                     fmt="o", color=f"C{k}", capsize=3)
+        _say_missing_bands(ax, [low, high])
         for j, (label, count) in enumerate(c.get("observed", {}).get("counts", {}).items()):
             ax.plot([n], [count], marker="s^vD"[j % 4], color="k", ls="none", label=f"{name}: {label} (stated)")
     ax.set_xscale("log")
-    ax.set_yscale("log")
+    if anything:
+        ax.set_yscale("log")
+    else:
+        ax.text(0.5, 0.5, "expected broken panes 0 at every N: no pane can break (P(break) is 0)",
+                transform=ax.transAxes, ha="center", va="center", fontsize=8,
+                bbox=dict(facecolor="white", edgecolor="0.5"))
     ax.set_xlabel("booms N (each phase in proportion)")
     ax.set_ylabel("expected broken panes")
     ax.grid(alpha=0.3, which="both")
@@ -352,8 +457,9 @@ def plot_comparison(summaries, path):
     y = np.arange(len(names))
     for ax, key, label in ((axes[0], "p_exceed", "P(DMF > envelope)"), (axes[1], "p_dmf_gt_2.5", "P(DMF > 2.5)")):
         p = np.array([s[key]["p"] for s in summaries])
-        lo = np.array([s[key]["ci_low"] for s in summaries])
-        hi = np.array([s[key]["ci_high"] for s in summaries])
+        lo = np.array([_bound(s[key]["ci_low"]) for s in summaries])  # null bounds: NaN, no bar (and said)
+        hi = np.array([_bound(s[key]["ci_high"]) for s in summaries])
+        _say_missing_bands(ax, lo, hi)
         ax.errorbar(np.maximum(p, 1e-9), y, xerr=[np.maximum(p, 1e-9) - np.maximum(lo, 1e-9), hi - p], fmt="o",
                     capsize=3)
         for yi, pi, ki in zip(y, p, [s[key]["k"] for s in summaries]):
@@ -372,13 +478,36 @@ def plot_flight(scenario, figures_dir):
     """The carpet figure of a study that starts from a flight: its nominal flight from the track to the cutoff."""
     from boomrisk.study.aggregation import flight_carpet
 
+    import json
+
     table, valid, cutoff = flight_carpet(scenario)
     cls = scenario.aircraft_class or "user shape factor"
     f = table.iloc[0]
     title = (f"{scenario.name}: nominal flight ({cls}); on the track {f['overpressure_psf']:.3g} psf, "
              f"{1000 * f['duration_s']:.0f} ms; carpet half-width {valid / 1000:.2f} km charted, "
              f"{cutoff / 1000:.2f} km to the cutoff")
+    summary_path = Path(figures_dir).parent / "summary.json"  # the study's, when aggregated: how many heard a boom
+    try:
+        summary = json.loads(summary_path.read_text())
+    except (OSError, ValueError):
+        summary = {}
+    if (summary.get("provenance", {}).get("scenario_sha256") == scenario.sha256()
+            and summary.get("flight", {}).get("heard") == 0):
+        offset = scenario.config["flight"]["lateral_offset_m"]
+        where = "" if offset == "carpet" else f" (lateral offset {_describe(offset)} m)"
+        edge = ("beyond the cutoff or dropped beyond the chart-valid edge (beyond_chart: drop)"
+                if summary["flight"].get("dropped") else "beyond the cutoff")
+        title += f"\nno sample hears a boom: the study's houses{where} lie {edge}, so the boom reaches no house"
     plot_carpet([table], [(valid, cutoff)], Path(figures_dir) / "carpet.png", title)
+
+
+def _describe(parameter) -> str:
+    """A scenario parameter as written: a number, or its distribution's name and parameters."""
+    if isinstance(parameter, dict):
+        if "value" in parameter:
+            return f"{parameter['value']:g}"
+        return ", ".join(f"{k} {v}" for k, v in parameter.items())
+    return f"{parameter:g}"
 
 
 def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None):
@@ -403,7 +532,7 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None
         raise InputError(f"{summary_path}: the summary of another study (scenario hash differs); aggregate first")
     p = summary["p_exceed"]
     head = (f"{scenario.name}: {scenario.samples:,} samples ({scenario.design}), "
-            f"P(DMF > envelope) = {p['p']:.3g} [{p['ci_low']:.3g}, {p['ci_high']:.3g}]")
+            f"P(DMF > envelope) = {p['p']:.3g} {_interval_text(p)}")
     if precision:
         from boomrisk.io import write_table
         from boomrisk.study.precision import precision_rows
@@ -412,10 +541,12 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None
     if breakage:
         plot_fragility(table("fragility"), summary, head, figures_dir / "fragility.png")
         plot_breakage_shares(table("breakage"), head, figures_dir / "breakage_shares.png")
-        plot_failure_shift(table("failure_shift"), head, figures_dir / "failure_shift.png")
+        plot_failure_shift(table("failure_shift"), head, figures_dir / "failure_shift.png",
+                           summary.get("notes", {}).get("failure_shift"))
         return
     plot_dmf_density(*density_grid(table("dmf_density"), summary["density_grid"]), table("quantiles"), scenario.envelope(), head, figures_dir / "dmf_density.png")
     plot_exceedance_vs_nu(table("exceedance_nu"), head, figures_dir / "exceedance_vs_nu.png")
     plot_exceedance_curve(table("exceedance_curve"), head, figures_dir / "exceedance_curve.png")
-    plot_drivers(table("drivers"), table("rank_correlation"), head, figures_dir / "drivers.png")
+    plot_drivers(table("drivers"), table("rank_correlation"), head, figures_dir / "drivers.png",
+                 summary.get("notes", {}).get("drivers"))
     plot_convergence(table("convergence"), head, figures_dir / "convergence.png", summary["warnings"])

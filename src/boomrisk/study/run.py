@@ -44,12 +44,13 @@ class StudyResult:
     figures: dict = field(repr=False)
 
     def __repr__(self):
-        p = self.summary["p_exceed"]
-        text = (f"StudyResult({self.scenario.name!r}: P(DMF > envelope) = {p['p']:.4g} "
-                f"[{p['ci_low']:.4g}, {p['ci_high']:.4g}]")
+        def estimate(entry):  # (a null bound, read back from JSON: not defined, said so)
+            value = lambda v: "null" if v is None else f"{v:.4g}"  # noqa: E731
+            return f"{value(entry['p'])} [{value(entry['ci_low'])}, {value(entry['ci_high'])}]"
+
+        text = f"StudyResult({self.scenario.name!r}: P(DMF > envelope) = {estimate(self.summary['p_exceed'])}"
         if "p_break" in self.summary:
-            b = self.summary["p_break"]
-            text += f", P_b = {b['p']:.4g} [{b['ci_low']:.4g}, {b['ci_high']:.4g}]"
+            text += f", P_b = {estimate(self.summary['p_break'])}"
         return text + f"; {len(self.tables)} tables, {len(self.figures)} figures in {self.folder})"
 
 
