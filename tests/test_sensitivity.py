@@ -74,7 +74,7 @@ def _breakage_config(example_config, n=256):
     config.update(name="sens", samples=1024)
     config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
     del config["window"]["frequency_hz"]
-    config["glass"] = {"panes": [PANE, {**PANE, "name": "q", "thickness_mm": 6, "width_m": 2.4, "height_m": 1.5}]}
+    config["glass"] = {"panes": [dict(PANE), {**PANE, "name": "q", "thickness_mm": 6, "width_m": 2.4, "height_m": 1.5}]}
     config["glass"]["panes"][0]["share"] = 0.6
     config["glass"]["panes"][1]["share"] = 0.4
     config["analysis"] = {"sensitivity": {"n": n, "bootstrap": 30}}
