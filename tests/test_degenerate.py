@@ -84,6 +84,23 @@ def test_every_input_constant_without_glass(tmp_path):
     assert "by construction" in result.summary["notes"]["p_exceed"]
 
 
+def test_spectrum_of_one_boom_is_exact(tmp_path):
+    # Spectrum mode with nothing sampled: every sample is the same curve. This one crosses the envelope (a
+    # repeated wave, delay 1 tau, amp 1: about half the grid above it): the curve-crossing probability is 1
+    # exactly, P(DMF > envelope) over the rows the share of the grid above the envelope, and neither asks for
+    # more samples.
+    config = {"name": "one-curve", "samples": 16, "seed": 1, "design": "random",
+              "boom": {"s": 2.0, "delay": 1.0, "amp": 1.0}, "window": {"damping": 0.0},
+              "nu_grid": {"start": 0.1, "stop": 3.0, "num": 60, "spacing": "linear"}, "envelope": ENVELOPE}
+    result = run(config, tmp_path)
+    check_outputs(result)
+    summary = result.summary
+    crossing, share = summary["p_curve_crosses_envelope"]["p"], summary["p_exceed"]["p"]
+    assert crossing == 1.0 and 0 < share < 1 and result.tables["drivers"].empty
+    assert "P(the curve crosses the envelope) is 1" in summary["notes"]["p_exceed"]
+    assert not asks_for_more_samples(summary)
+
+
 def test_only_breakage_inputs_random(tmp_path):
     # The DMF constant; the pane class, the weakened share and the overpressure sampled; a campaign.
     config = constant_dmf_config(name="breakage-only")

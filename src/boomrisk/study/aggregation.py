@@ -83,11 +83,19 @@ def dmf_inputs_constant(scenario: Scenario) -> bool:
     return True
 
 
-def exact_by_construction(p) -> str:
-    """The note of an exceedance probability that is 0 or 1 exactly: every sample has the same DMF."""
+def exact_by_construction(p, spectrum=False) -> str:
+    """The note of a study whose every sample is the same boom and window: its exceedance is exact.
+
+    ``p``: the share of samples that exceed (population mode) or whose curve crosses the envelope
+    (spectrum mode), 0 or 1; in spectrum mode each grid point's exceedance is 0 or 1 too, and
+    P(DMF > envelope) over the rows is the share of the grid where the one curve is above it.
+    """
+    what = (f"P(DMF > envelope) is {p:g}" if not spectrum else
+            f"P(the curve crosses the envelope) is {p:g} and P(DMF > envelope) is the share of the grid where the "
+            f"one curve exceeds it")
     return (f"exact: every sample has the same DMF and envelope (every input that acts on the DMF is constant), so "
-            f"P(DMF > envelope) is {p:g} by construction; more samples change nothing (the interval stated is "
-            f"the binomial one of the sample count, conservative here)")
+            f"{what} by construction; more samples change nothing (the interval stated is the binomial one of the "
+            f"sample count, conservative here)")
 
 
 #: What a flight study none of whose samples hears a boom says instead of "run more samples".
@@ -424,7 +432,7 @@ def _aggregate(scenario: Scenario, shard_paths) -> dict:
             else "")
         warnings.append(notes["p_exceed"])
     elif deterministic:
-        notes["p_exceed"] = exact_by_construction(k_boom / per_boom.size)
+        notes["p_exceed"] = exact_by_construction(k_boom / per_boom.size, scenario.mode == "spectrum")
     elif k_boom < analysis["min_exceedances"]:
         warnings.append(
             f"only {k_boom} exceedance(s) in {per_boom.size} samples (fewer than {analysis['min_exceedances']}): "
