@@ -99,9 +99,13 @@ def main(argv: list[str] | None = None) -> int:
         result["install_s"], status = _timed(["make", "install"], a, env, log_a)
         if status:
             raise SystemExit(f"make install failed (exit {status}); log: {log_a}")
+        installed = time.time()
         result["run_s"], status = _timed(["make", "run"], a, env, log_a)
         if status:
             raise SystemExit(f"make run failed (exit {status}); log: {log_a}")
+        # numba writes a kernel's cache files when it compiles it: any written during the run was compiled by a job
+        result["compiled_by_jobs"] = sorted({p.name.split("-")[0] for p in (a / "src").rglob("*.nb[ic]")
+                                             if p.stat().st_mtime > installed})
         result["install_and_run_s"] = result["install_s"] + result["run_s"]
         if not args.skip_test:
             b = scratch / "b"
@@ -127,10 +131,12 @@ def main(argv: list[str] | None = None) -> int:
         f"| `make run` after it (the workflow) | {result['run_s']:.0f} s |",
         f"| **`make run` from a fresh clone** (install + workflow) | **{result['install_and_run_s']:.0f} s** |",
     ]
+    compiled = ", ".join(result["compiled_by_jobs"]) or "none"
     if "test_s" in result:
         lines.append(f"| **`make test` from a fresh clone** (install + suite) | **{result['test_s']:.0f} s** |")
         lines.append("")
         lines.append(f"suite: {result['suite'] or 'no summary line'} (exit {result['test_status']})")
+    lines += ["", f"kernels compiled by the run's jobs (not at install): {compiled}"]
     text = "\n".join(lines) + "\n"
     print(text)
     RECORDS.mkdir(parents=True, exist_ok=True)

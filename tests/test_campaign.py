@@ -96,6 +96,7 @@ def _brute_force(scenario, design, n_booms, seed):
     return (1 - share) * sound + share * weak
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("weakened", [None, {"share": 0.05, "strength_factor": 0.4}])
 def test_paired_brute_force_with_more_booms_than_sampled(example_config, weakened):
     n_booms, booms = 730, 64
@@ -151,6 +152,7 @@ def test_retired_and_bad_campaign_keys(tmp_path, capsys, example_config, change,
     assert message in err and err.count("\n") == 1, err
 
 
+@pytest.mark.slow
 def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_config, monkeypatch):
     # The booms' common parts (a share phi of the variance of ln p and the positive-phase duration, one draw per
     # boom for every pane) against a brute force: per draw of the N booms' common parts, every pane under N fully

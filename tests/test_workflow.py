@@ -116,6 +116,7 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config, monkeypatch):
     assert stats.get("simulate") == 1, stats
 
 
+@pytest.mark.slow
 def test_faults_resume_rebuild_and_refuse(tmp_path, example_config):
     """A failing shard job, then resume; a deleted shard; a comment-only edit; fewer shards; a copied shard."""
     config = tiny(example_config, shards=3)
@@ -165,6 +166,7 @@ def test_faults_resume_rebuild_and_refuse(tmp_path, example_config):
     assert not any((out / "figures").glob("*.png")) and not (out / "precision.csv").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("design", ["sobol", "lhs"])
 def test_tables_are_identical_whatever_shards_and_cores(tmp_path, example_config, design):
     one = workdir(tmp_path / "one", tiny(example_config, shards=1, design=design))
@@ -194,6 +196,7 @@ def test_invalid_scenario_stops_before_any_job(tmp_path, example_config):
     assert not (wd / "results").exists()
 
 
+@pytest.mark.slow
 def test_cluster_executor_runs_jobs_as_separate_processes(tmp_path, example_config):
     # The non-local path: the cluster-generic executor plugin with a local submit command
     # (tests/local_submit.sh) standing in for sbatch/qsub; jobs are separate processes
@@ -206,6 +209,7 @@ def test_cluster_executor_runs_jobs_as_separate_processes(tmp_path, example_conf
     assert json.loads((wd / "results/tiny/summary.json").read_text())["samples"] == 2048
 
 
+@pytest.mark.slow
 def test_dot_test_config_runs_the_whole_workflow(tmp_path):
     # The catalog's .test/ folder: two tiny scenarios (population and spectrum), the comparison,
     # the quick paper reproduction and the report, in one Snakemake call. Run in a copy so that
@@ -371,6 +375,7 @@ def test_missing_unreadable_or_invalid_scenario_file_is_one_line(tmp_path, examp
     assert not (wd / "results").exists()
 
 
+@pytest.mark.slow
 def test_damaged_shard_is_rebuilt_by_running_again(tmp_path, example_config):
     # Issue 20.1: a truncated shard (even with its modification time kept) is found before the graph is
     # built, removed and rebuilt in the same run; the tables come out byte-identical. The same for a shard
@@ -410,6 +415,7 @@ def test_damaged_shard_is_rebuilt_by_running_again(tmp_path, example_config):
     assert shard.read_bytes() == good
 
 
+@pytest.mark.slow
 def test_outputs_the_scenario_no_longer_produces_are_removed(tmp_path, example_config):
     # Issue 20.2: a study's folder holds the outputs of its current scenario only. Its sensitivity step
     # removed: the run removes that step's figure, table, summary and shards. No figure stays beside tables
