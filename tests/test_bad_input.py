@@ -217,6 +217,13 @@ SCENARIOS = [
     (("analysis",), {"replicates": 4097}, "analysis.replicates = 4097: must be at most 4096"),
     (("analysis",), {"replicates": 2.0}, "analysis.replicates = 2.0: must be a whole number"),
     (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0: must be greater than 0"),
+    (("analysis",), {"min_exceedances": 10**400}, "analysis.min_exceedances = an integer of 401 digits: must be at "
+                                                  "most 1e+09"),
+    (("seed",), 10**400, "seed = an integer of 401 digits: must be at most 9223372036854775807"),
+    (("boom", "s", "loc"), 10**400, "boom.s.loc = an integer of 401 digits: too large; must be a number of "
+                                    "magnitude at most 1.798e+308"),
+    (("boom", "positive_duration_s"), -10**400, "boom.positive_duration_s = an integer of 401 digits: too large"),
+    (("window", "damping"), "0.02", "window.damping = '0.02': must be of type number or object ('0.02' is text"),
     (("analysis",), {"target_relative_error": 1.0}, "analysis.target_relative_error = 1.0: must be less than 1"),
     (("analysis",), {"target_relative_error": -0.1}, "analysis.target_relative_error = -0.1"),
     (("analysis",), {"sensitivity": {"n": 1000}}, "analysis.sensitivity.n = 1000 is not a power of two (nearest: 1024)"),
@@ -246,6 +253,50 @@ def test_scenario_files_that_are_not_scenarios(tmp_path, capsys, text, message):
     assert main(["validate", str(tmp_path / "s.yaml")]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def _yaml_with(config, path, literal):
+    """The scenario as YAML text with the value at ``path`` written as ``literal`` (text, as typed)."""
+    import yaml
+
+    marker = 987654321012345
+    text = yaml.safe_dump(_set(config, path, marker), sort_keys=False)
+    assert text.count(str(marker)) == 1
+    return text.replace(str(marker), literal)
+
+
+@pytest.mark.parametrize("path,literal,message", [
+    (("seed",), "9" * 401, "seed = an integer of 401 digits: must be at most 9223372036854775807"),
+    (("seed",), "9" * 5000, "seed = an integer of 5000 digits: too large; must be at most 9223372036854775807"),
+    (("boom", "positive_duration_s"), "9" * 5000, "boom.positive_duration_s = an integer of 5000 digits: too large"),
+    (("boom", "s", "loc"), "9" * 401, "boom.s.loc = an integer of 401 digits: too large"),
+    (("seed",), "010", "010 is an integer in octal to YAML 1.1 (8) but not to YAML 1.2; write the number without"),
+    (("seed",), "12:30", "12:30 is an integer in base 60 to YAML 1.1 (750) but not to YAML 1.2"),
+    (("boom", "s", "scale"), "'2e-2'", "boom.s.scale = '2e-2': must be a number ('2e-2' is text here"),
+    (("boom", "s", "sclae"), "'2e-2'", "boom.s.sclae: unknown key 'sclae'; did you mean 'scale'?"),
+    (("window", "damping"), "1e999", "window.damping = .inf: a finite number is needed"),
+    (("description",), "[" * 3000 + "]" * 3000, "nested too deeply to read"),
+])
+def test_scenario_numbers_as_written(tmp_path, capsys, base, path, literal, message):
+    # Typed literals: huge integers (a 401-digit one crashed validate with OverflowError), YAML 1.1's
+    # octal and base-60 integers (silently 8 and 750), quoted numbers and typos.
+    (tmp_path / "s.yaml").write_text(_yaml_with(base, path, literal))
+    assert main(["validate", str(tmp_path / "s.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(tmp_path / "s.yaml") in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_study_from_dict_takes_numpy_numbers(base):
+    config = copy.deepcopy(base)
+    config.update(samples=np.int64(1024), seed=np.uint32(config["seed"]), shards=np.int16(2))
+    config["window"]["damping"]["bounds"] = np.array([0.005, 0.10])
+    config["window"]["frequency_hz"]["s"] = np.float32(0.5)
+    study = br.Study.from_dict(config)
+    plain = copy.deepcopy(base)
+    plain["window"]["frequency_hz"]["s"] = float(np.float32(0.5))
+    assert study.scenario.sha256() == validate_config(plain).sha256()
+    assert type(study.scenario.samples) is int and study.scenario.shards == 2
 
 
 def test_shard_index_outside_the_scenario(tmp_path, capsys, base):

@@ -14,6 +14,7 @@ import hashlib
 import json
 import math
 import re
+import sys
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -217,6 +218,7 @@ def _parameter(field, spec) -> Parameter:
     missing = [s for s in shapes if s not in spec]
     if missing:
         raise ScenarioError(f"{field}: {name} needs its shape parameter(s) {', '.join(missing)}")
+    spec = {key: float(value) for key, value in spec.items()}  # an int as scipy's float, however large
     if spec.get("scale", 1.0) <= 0:
         raise ScenarioError(f"{field}.scale = {spec['scale']:g} must be > 0")
     dist = family(**spec)
@@ -431,13 +433,37 @@ def _is_integer(checker, instance) -> bool:
 
 
 def _is_number(checker, instance) -> bool:
-    # YAML has .nan and .inf; no field of a scenario means them.
-    return isinstance(instance, (int, float)) and not isinstance(instance, bool) and math.isfinite(instance)
+    # YAML has .nan and .inf; no field of a scenario means them. An integer is compared exactly
+    # however large (math.isfinite would overflow on one beyond the floats); a number field refuses
+    # one too large for a float in _type_keyword.
+    if isinstance(instance, bool):
+        return False
+    return isinstance(instance, int) or (isinstance(instance, float) and math.isfinite(instance))
+
+
+def _beyond_floats(value) -> bool:
+    """An integer too large for a float (or too long for Python to convert at all)."""
+    if isinstance(value, _OversizedInteger):
+        return True
+    return isinstance(value, int) and not isinstance(value, bool) and abs(value) > sys.float_info.max
+
+
+_DRAFT_TYPE = jsonschema.Draft202012Validator.VALIDATORS["type"]
+
+
+def _type_keyword(validator, types, instance, schema):
+    """JSON Schema's ``type``, and a number field refusing an integer beyond the floats (1.8e308)."""
+    wanted = types if isinstance(types, list) else [types]
+    if "number" in wanted and "integer" not in wanted and _beyond_floats(instance):
+        yield jsonschema.ValidationError(f"{_describe_value(instance)} is too large for a number")
+        return
+    yield from _DRAFT_TYPE(validator, types, instance, schema)
 
 
 _STRICT_TYPES = jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
     {"integer": _is_integer, "number": _is_number})
-_StrictValidator = jsonschema.validators.extend(jsonschema.Draft202012Validator, type_checker=_STRICT_TYPES)
+_StrictValidator = jsonschema.validators.extend(jsonschema.Draft202012Validator, type_checker=_STRICT_TYPES,
+                                                validators={"type": _type_keyword})
 
 #: The keys a parameter mapping knows besides its distribution's own parameters.
 PARAMETER_KEYS = ("value", "dist", "bounds", "probability")
@@ -453,12 +479,45 @@ def _known_keys(schema, path) -> list[str]:
     return sorted(node.get("properties", {}))
 
 
+#: Integers longer than this are described by their length, not written out.
+_LONGEST_INTEGER_SHOWN = 20
+
+
 def _describe_value(value) -> str:
     if isinstance(value, bool):
         return repr(value).lower()
     if isinstance(value, float) and not math.isfinite(value):
         return {"nan": ".nan", "inf": ".inf", "-inf": "-.inf"}[repr(value)]
+    if isinstance(value, _OversizedInteger):
+        return f"an integer of {'about ' if value.about else ''}{value.digits} digits"
+    if isinstance(value, int) and len(str(abs(value))) > _LONGEST_INTEGER_SHOWN:
+        return f"an integer of {len(str(abs(value)))} digits"
     return repr(value) if not isinstance(value, (dict, list)) else type(value).__name__
+
+
+def _short_number(number) -> str:
+    """A number as text: short (1e+09) where that is exact, else every digit (0.999999999, 85999.95)."""
+    short = f"{number:g}"
+    return short if float(short) == number else repr(number if isinstance(number, int) else float(number))
+
+
+def _numeric_text_hint(value) -> str:
+    """' (text: ...)' for a string that reads as a finite number, e.g. a quoted '0.02'."""
+    try:
+        number = float(value) if isinstance(value, str) else math.nan
+    except ValueError:
+        return ""
+    return f" ({value!r} is text here: write the number without quotes)" if math.isfinite(number) else ""
+
+
+def _distribution_parameters(name) -> tuple:
+    """The parameters a scipy.stats continuous distribution takes by name (shapes, loc, scale), or ()."""
+    from scipy import stats
+
+    family = getattr(stats, name, None) if isinstance(name, str) else None
+    if not isinstance(family, stats.rv_continuous):
+        return ()
+    return (*(s.strip() for s in (family.shapes or "").split(",") if s.strip()), "loc", "scale")
 
 
 #: Keys that scenarios no longer take, and what to write instead.
@@ -470,28 +529,40 @@ RETIRED_KEYS = {
 }
 
 
-def _schema_message(error, schema) -> str:
+def _schema_message(error, schema, config=None) -> str:
     if error.validator == "oneOf" and error.context:  # e.g. shards: an integer or auto; explain the first
-        return _schema_message(sorted(error.context, key=lambda e: e.schema_path)[0], schema)
+        return _schema_message(sorted(error.context, key=lambda e: e.schema_path)[0], schema, config)
     path = list(error.absolute_path)
     where = ".".join(str(p) for p in path) or "(top level)"
     value = error.instance
     if error.validator == "type":
         wanted = error.validator_value
         wanted = wanted if isinstance(wanted, list) else [wanted]
+        if _beyond_floats(value):
+            limit = error.schema.get("maximum")
+            allowed = (f"at most {_short_number(limit)}" if limit is not None and "integer" in wanted else
+                       f"a number of magnitude at most {sys.float_info.max:.4g}")
+            return f"{where} = {_describe_value(value)}: too large; must be {allowed}"
         parent = path[:-1]
         known = _known_keys(schema, parent) if path and isinstance(path[-1], str) else []
         if "number" in wanted and isinstance(path[-1] if path else None, str) and known == sorted(PARAMETER_KEYS) \
                 and path[-1] not in PARAMETER_KEYS and not isinstance(value, (int, float)):
-            hint = difflib.get_close_matches(path[-1], PARAMETER_KEYS, n=1)
-            return (f"{where}: unknown key {path[-1]!r}" + (f"; did you mean {hint[0]!r}?" if hint else "") +
-                    f" (a parameter takes {', '.join(PARAMETER_KEYS)} and its distribution's parameters)")
+            mapping = config
+            for key in parent:
+                mapping = mapping[key] if isinstance(mapping, (dict, list)) else None
+            own = _distribution_parameters(mapping.get("dist")) if isinstance(mapping, dict) else ()
+            if path[-1] not in own:
+                hint = difflib.get_close_matches(path[-1], PARAMETER_KEYS + own, n=1)
+                return (f"{where}: unknown key {path[-1]!r}" + (f"; did you mean {hint[0]!r}?" if hint else "") +
+                        f" (a parameter takes {', '.join(PARAMETER_KEYS)} and its distribution's parameters" +
+                        (f": {', '.join(own)})" if own else ")"))
+            return f"{where} = {_describe_value(value)}: must be a number{_numeric_text_hint(value)}"
         if isinstance(value, float) and not math.isfinite(value):
             return f"{where} = {_describe_value(value)}: a finite number is needed"
         if wanted == ["integer"] and isinstance(value, float):
-            return f"{where} = {value!r}: must be a whole number written without a decimal point (e.g. {int(value)})" \
-                if value.is_integer() else f"{where} = {value!r}: must be a whole number"
-        return f"{where} = {_describe_value(value)}: must be of type {' or '.join(wanted)}"
+            return (f"{where} = {value!r}: must be a whole number written without a decimal point or exponent "
+                    f"(e.g. {int(value)})" if value.is_integer() else f"{where} = {value!r}: must be a whole number")
+        return f"{where} = {_describe_value(value)}: must be of type {' or '.join(wanted)}{_numeric_text_hint(value)}"
     if error.validator == "additionalProperties":
         known = _known_keys(schema, path)
         extra = sorted(set(value) - set(known)) if isinstance(value, dict) else []
@@ -508,7 +579,7 @@ def _schema_message(error, schema) -> str:
     bound = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
              "exclusiveMaximum": "less than"}.get(error.validator)
     if bound:
-        return f"{where} = {_describe_value(value)}: must be {bound} {error.validator_value:g}"
+        return f"{where} = {_describe_value(value)}: must be {bound} {_short_number(error.validator_value)}"
     if error.validator == "required":
         return f"{where}: {error.message}"
     return f"{where} = {_describe_value(value)}: {error.message}"
@@ -524,15 +595,42 @@ def _check_name(name, source):
                             f"({', '.join(RESERVED_NAMES)}); choose another")
 
 
+def _plain(value):
+    """``value`` in Python's own types: numpy scalars and arrays (np.int64(4096), np.float32(0.02))
+    as int, float, bool, str and lists, tuples as lists, so that a dict built in Python validates
+    as its YAML file would."""
+    if isinstance(value, dict):
+        return {_plain(key): _plain(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(item) for item in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, np.generic):
+        return _plain(value.item())
+    if isinstance(value, int) and value.bit_length() > _LONGEST_INTEGER_BITS:
+        try:
+            return _OversizedInteger(len(str(abs(value))))
+        except ValueError:  # beyond Python's integer-string limit
+            return _OversizedInteger(int(value.bit_length() * math.log10(2)) + 1, about=True)
+    return value
+
+
 def validate_config(config: dict, source: str = "scenario") -> Scenario:
-    """Validate a scenario dict (schema, then physics and design) and build a :class:`Scenario`."""
+    """Validate a scenario dict (schema, then physics and design) and build a :class:`Scenario`.
+
+    Numpy scalars and arrays are taken as the Python numbers and lists they hold.
+    """
     if not isinstance(config, dict):
         raise ScenarioError(f"{source}: a scenario is a mapping of fields, got {type(config).__name__}")
+    try:
+        config = _plain(config)
+    except RecursionError:
+        raise ScenarioError(f"{source}: not a scenario: its lists or mappings are nested too deeply") from None
     schema = scenario_schema()
     errors = sorted(_StrictValidator(schema).iter_errors(config), key=lambda e: [str(p) for p in e.absolute_path])
     if errors:
         best = jsonschema.exceptions.best_match(errors)
-        message = _schema_message(best, schema)
+        message = _schema_message(best, schema, config)
         if list(best.absolute_path) == ["shards"]:
             message += " (or auto)"
         raise ScenarioError(f"{source}: {message}")
@@ -822,18 +920,121 @@ def _check_nu_range(parameters, panes, source):
             f"add or narrow 'bounds' on either")
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """YAML's safe loader, refusing a key given twice in one mapping (YAML would keep the last silently)."""
+_MERGE_TAG = "tag:yaml.org,2002:merge"
 
-    def construct_mapping(self, node, deep=False):
-        seen = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)
-            if key in seen:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark)
-            seen.add(key)
-        return super().construct_mapping(node, deep)
+#: YAML 1.2's floats that YAML 1.1 (PyYAML) reads as text: an exponent without a decimal point
+#: (``2e-2``) or without a sign (``1.5e3``). Only numbers with an exponent: the 1.1 rules already
+#: read ``0.02``, ``.5`` and ``5.``, and an integer (``4096``) stays an integer.
+_EXPONENT_FLOAT = re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$")
+
+
+class _OversizedInteger:
+    """An integer far beyond any field (a YAML literal too long for Python to convert, or an int of
+    over :data:`_LONGEST_INTEGER_BITS` bits from Python); validation refuses it by field, and no
+    message writes it out (Python refuses to, beyond 4300 digits)."""
+
+    def __init__(self, digits: int, about: bool = False):
+        self.digits = digits
+        self.about = about
+
+
+#: Integers longer than this are taken as :class:`_OversizedInteger` (about 1233 digits).
+_LONGEST_INTEGER_BITS = 4096
+
+
+class _ScenarioLoader(yaml.SafeLoader):
+    """YAML's safe loader for scenario files.
+
+    * a key given twice in one mapping is refused (YAML would keep the last silently); merge keys
+      (``<<: *defaults``) work, and a key written beside a merge overrides the merged one, as YAML says;
+    * YAML 1.2 floats with an exponent (``2e-2``, ``1e-1``, ``1.5e3``) are numbers, not text; this
+      also reads back the canonical ``scenario.json``, where JSON writes 0.00001 as ``1e-05``;
+    * an integer too long to convert becomes :class:`_OversizedInteger`, refused by field.
+    """
+
+    def construct_document(self, node):
+        self._refuse_repeated_keys(node)
+        return super().construct_document(node)
+
+    def _refuse_repeated_keys(self, root):
+        """Walk every mapping once (aliases and recursive anchors included), before anything is built."""
+        stack, visited = [root], set()
+        while stack:
+            node = stack.pop()
+            if id(node) in visited:
+                continue
+            visited.add(id(node))
+            if isinstance(node, yaml.SequenceNode):
+                stack.extend(node.value)
+            elif isinstance(node, yaml.MappingNode):
+                seen = set()
+                for key_node, value_node in node.value:
+                    stack.append(value_node)
+                    if key_node.tag == _MERGE_TAG:
+                        continue  # the merged mapping's keys are checked in it; here they may be overridden
+                    if not isinstance(key_node, yaml.ScalarNode):
+                        continue  # the constructor refuses an unhashable key itself
+                    key = self.construct_object(key_node)
+                    if key in seen:
+                        raise yaml.constructor.ConstructorError(
+                            None, None, f"key {key!r} appears twice in one mapping", key_node.start_mark)
+                    seen.add(key)
+
+    def flatten_mapping(self, node):
+        """Resolve merge keys with YAML's precedence: a key written in the mapping, then the merged
+        mappings in order (each as it resolves itself, its own merges included).
+
+        PyYAML's own flattening keeps the first pair of each key in the merged list, which gives
+        a merged mapping's overridden value instead of its override (``{<<: *base}`` where base is
+        ``{<<: *defaults, damping: 0.03}`` gets the defaults' damping).
+        """
+        merged, written = [], []
+        flattening = self.__dict__.setdefault("_flattening", set())
+        if id(node) in flattening:
+            raise yaml.constructor.ConstructorError(None, None, "a mapping merges itself (<<: through its own "
+                                                    "anchor)", node.start_mark)
+        flattening.add(id(node))
+        for key_node, value_node in node.value:
+            if key_node.tag != _MERGE_TAG:
+                if key_node.tag == "tag:yaml.org,2002:value":
+                    key_node.tag = "tag:yaml.org,2002:str"
+                written.append((key_node, value_node))
+                continue
+            sources = value_node.value if isinstance(value_node, yaml.SequenceNode) else [value_node]
+            for source in sources:
+                if not isinstance(source, yaml.MappingNode):
+                    raise yaml.constructor.ConstructorError(
+                        "while constructing a mapping", node.start_mark,
+                        f"expected a mapping or list of mappings for merging, but found {source.id}",
+                        source.start_mark)
+                self.flatten_mapping(source)
+                merged.append(source.value)
+        # Built in order, a later pair overriding an earlier one: the last merged mapping first.
+        pairs = [pair for source in reversed(merged) for pair in source] + written
+        last = {}
+        for index, (key_node, _) in enumerate(pairs):
+            if isinstance(key_node, yaml.ScalarNode):
+                last[self.construct_object(key_node)] = index
+        node.value = [pair for index, pair in enumerate(pairs)
+                      if not isinstance(pair[0], yaml.ScalarNode) or last[self.construct_object(pair[0])] == index]
+        flattening.discard(id(node))
+
+    def construct_yaml_int(self, node):
+        text = self.construct_scalar(node).replace("_", "").lstrip("+-")
+        if ":" in text or (len(text) > 1 and text[0] == "0" and text[1] not in "xXbB"):
+            meaning, advice = (("base 60", "write the number in decimal digits, or quote it if it is text")
+                               if ":" in text else ("octal", "write the number without a leading 0"))
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{self.construct_scalar(node)} is an integer in {meaning} to YAML 1.1 "
+                f"({super().construct_yaml_int(node)}) but not to YAML 1.2; {advice}", node.start_mark)
+        try:
+            return super().construct_yaml_int(node)
+        except ValueError:  # longer than Python's integer-string limit
+            return _OversizedInteger(len(text))
+
+
+_ScenarioLoader.add_constructor("tag:yaml.org,2002:int", _ScenarioLoader.construct_yaml_int)
+_ScenarioLoader.add_implicit_resolver("tag:yaml.org,2002:float", _EXPONENT_FLOAT, list("-+0123456789."))
 
 
 def load_scenario(path) -> Scenario:
@@ -842,11 +1043,13 @@ def load_scenario(path) -> Scenario:
     if not path.is_file():
         raise ScenarioError(f"scenario file not found: {path}")
     try:
-        config = yaml.load(path.read_text(), Loader=_UniqueKeyLoader)  # noqa: S506 (a safe loader)
+        config = yaml.load(path.read_text(), Loader=_ScenarioLoader)  # noqa: S506 (a safe loader)
     except yaml.YAMLError as exc:
         raise ScenarioError(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from None
     except UnicodeDecodeError:
         raise ScenarioError(f"{path}: not a text file (YAML expected)") from None
+    except RecursionError:
+        raise ScenarioError(f"{path}: not a scenario: its lists or mappings are nested too deeply to read") from None
     if isinstance(config, dict) and "boomrisk_scenario" in config:  # a canonical results/<name>/scenario.json
         scenario = validate_config(config["boomrisk_scenario"], source=str(config.get("source", path)))
         if scenario.envelope_sha256 != config.get("envelope_sha256"):
