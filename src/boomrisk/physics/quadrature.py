@@ -100,11 +100,9 @@ def score_rule(parameter, to_pa=1.0, step=0.1):
     half = int(round(SCORE_LIMIT / step))
     z = step * np.arange(-half, half + 1)
     w = np.exp(-0.5 * z * z)
-    lo, hi = parameter.cdf_range
-    dist = parameter.dist
     with np.errstate(all="ignore"):
-        lower = dist.ppf(lo + special.ndtr(z) * (hi - lo))
-        upper = dist.isf((1.0 - hi) + special.ndtr(-z) * (hi - lo))
+        lower = parameter.ppf(special.ndtr(z))
+        upper = parameter.isf(special.ndtr(-z))
     x = np.where(z <= 0, lower, upper) * to_pa
     keep = (w > 0) & np.isfinite(x) & (x > 0)
     return x[keep] / median, w[keep] / w.sum(), median

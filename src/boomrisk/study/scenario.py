@@ -139,6 +139,13 @@ class Parameter:
         CDF of the truncation bounds (0, 1 when untruncated).
     probability : float
         Probability that an optional effect is present (1 otherwise).
+    spec : dict
+        The parameter as written (numbers as floats).
+    sf_range : (float, float)
+        Survival function of the truncation bounds (1, 0 when untruncated): where the CDF is near 1
+        it has no digits left, the survival function has them all.
+    bounds : (float, float) or None
+        The truncation bounds inside the distribution's support (None when untruncated).
     """
 
     field: str
@@ -147,18 +154,56 @@ class Parameter:
     cdf_range: tuple
     probability: float
     spec: dict
+    sf_range: tuple = (1.0, 0.0)
+    bounds: tuple | None = None
 
     @property
     def sampled(self) -> bool:
         """Whether the parameter is drawn from a distribution (not a constant)."""
         return self.dist is not None
 
+    @property
+    def mass(self) -> float:
+        """The probability of the truncation interval, from the CDF below the median and from the survival
+        function above it (1 when untruncated)."""
+        (lo_cdf, hi_cdf), (lo_sf, hi_sf) = self.cdf_range, self.sf_range
+        return lo_sf - hi_sf if lo_sf <= 0.5 else hi_cdf - lo_cdf
+
     def ppf(self, uniform):
-        """Inverse CDF on the truncated range: x = F^-1(F(lo) + U (F(hi) - F(lo)))."""
+        """Inverse CDF on the truncated range, x = F^-1(F(lo) + U (F(hi) - F(lo))).
+
+        Untruncated, x = F^-1(U). Truncated, each value is inverted on the side with precision:
+        through F^-1 where F(x) <= 1/2, through the survival function's inverse
+        S^-1(S(hi) + (1 - U) mass) above, and kept inside the bounds; so an interval in a far upper
+        tail is drawn as accurately as its mirror image in the lower tail.
+        """
         if self.dist is None:
             return np.full(np.shape(uniform), self.value, dtype=float)
-        lo, hi = self.cdf_range
-        return self.dist.ppf(lo + np.asarray(uniform) * (hi - lo))
+        u = np.asarray(uniform, dtype=float)
+        if self.bounds is None:
+            return self.dist.ppf(u)
+        return self._inverse(u, 1.0 - u)
+
+    def isf(self, upper):
+        """Inverse survival function on the truncated range: x with P(X > x) = ``upper`` (the mirror
+        image of :meth:`ppf`, exact where ``upper`` is tiny)."""
+        if self.dist is None:
+            return np.full(np.shape(upper), self.value, dtype=float)
+        v = np.asarray(upper, dtype=float)
+        if self.bounds is None:
+            return self.dist.isf(v)
+        return self._inverse(1.0 - v, v)
+
+    def _inverse(self, u, v):
+        """x with truncated CDF u and survival function v (= 1 - u, each given with its own precision)."""
+        lo_cdf, hi_sf, mass = self.cdf_range[0], self.sf_range[1], self.mass
+        below = lo_cdf + u * mass
+        lower = below <= 0.5
+        x = np.empty(np.shape(below))
+        with np.errstate(all="ignore"):
+            x[lower] = self.dist.ppf(below[lower])
+            x[~lower] = self.dist.isf((hi_sf + v * mass)[~lower])
+        return np.clip(x, *self.bounds)
 
     def attainable(self):
         """The least and greatest values the designs can draw (inverse CDF at the extreme uniforms)."""
@@ -171,8 +216,15 @@ class Parameter:
         """The parameter's range: its truncation bounds, or the distribution's support."""
         if self.dist is None:
             return self.value, self.value
+        if self.bounds is not None:
+            return self.bounds
         lo, hi = self.cdf_range
         return float(self.dist.ppf(lo)), float(self.dist.ppf(hi))
+
+
+#: The least probability a truncation interval may hold: below it the designs' uniforms (down to
+#: 2^-53) would ask for probabilities under the smallest normal double, with digits lost.
+SMALLEST_TRUNCATED_MASS = sys.float_info.min / _UNIFORM_EDGE
 
 
 def _parameter(field, spec) -> Parameter:
@@ -226,17 +278,25 @@ def _parameter(field, spec) -> Parameter:
         raise ScenarioError(f"{field}: invalid parameters for {name}: {spec}")
     support = dist.support()
     if bounds is None:
-        lo_cdf, hi_cdf = 0.0, 1.0
+        lo_cdf, hi_cdf, lo_sf, hi_sf = 0.0, 1.0, 1.0, 0.0
         b_lo, b_hi = support
     else:
         b_lo, b_hi = (float(b) for b in bounds)
         if not b_lo < b_hi:
             raise ScenarioError(f"{field}.bounds: need low < high, got [{b_lo:g}, {b_hi:g}]")
         lo_cdf, hi_cdf = float(dist.cdf(b_lo)), float(dist.cdf(b_hi))
-        if not hi_cdf > lo_cdf:
+        lo_sf, hi_sf = float(dist.sf(b_lo)), float(dist.sf(b_hi))
+        mass = lo_sf - hi_sf if lo_sf <= 0.5 else hi_cdf - lo_cdf
+        if not mass > 0:
             raise ScenarioError(
-                f"{field}.bounds: [{b_lo:g}, {b_hi:g}] holds no probability of {name} "
-                f"(support [{support[0]:g}, {support[1]:g}])"
+                f"{field}.bounds: [{b_lo:g}, {b_hi:g}] holds no probability of {name} in floating point "
+                f"(support [{support[0]:g}, {support[1]:g}]); move the bounds towards its bulk"
+            )
+        if not mass >= SMALLEST_TRUNCATED_MASS:
+            raise ScenarioError(
+                f"{field}.bounds: [{b_lo:g}, {b_hi:g}] holds a probability of only {mass:.3g} of {name}, too "
+                f"little to draw from in floating point (at least {SMALLEST_TRUNCATED_MASS:.3g}); move the "
+                f"bounds towards its bulk"
             )
         b_lo, b_hi = max(b_lo, support[0]), min(b_hi, support[1])
     if not (inside(b_lo) or (b_lo == low and low_open and lo_cdf == 0.0 and dist.pdf(low) == 0)) or not inside(b_hi):
@@ -244,7 +304,8 @@ def _parameter(field, spec) -> Parameter:
             f"{field}: {name} takes values in [{b_lo:g}, {b_hi:g}], outside the allowed range {interval}; "
             f"add or narrow 'bounds'"
         )
-    return Parameter(field, None, dist, (lo_cdf, hi_cdf), probability, {"dist": name, **spec})
+    return Parameter(field, None, dist, (lo_cdf, hi_cdf), probability, {"dist": name, **spec}, (lo_sf, hi_sf),
+                     None if bounds is None else (b_lo, b_hi))
 
 
 @dataclass(frozen=True)
