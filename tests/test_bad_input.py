@@ -216,7 +216,11 @@ SCENARIOS = [
     (("analysis",), {"replicates": 256}, "analysis.replicates = 256 leaves 4 samples per replicate; at least 8"),
     (("analysis",), {"replicates": 4097}, "analysis.replicates = 4097: must be at most 4096"),
     (("analysis",), {"replicates": 2.0}, "analysis.replicates = 2.0: must be a whole number"),
-    (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0: must be greater than 0"),
+    (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0: must be at least 1e-06"),
+    (("analysis",), {"target_relative_error": 1e-300}, "analysis.target_relative_error = 1e-300: must be at least 1e-06"),
+    (("analysis",), {"confidence": 0.9999999999999999},
+     "analysis.confidence = 0.9999999999999999: must be at most 0.999999999"),
+    (("analysis",), {"confidence": 1e-300}, "analysis.confidence = 1e-300: must be at least 0.5"),
     (("analysis",), {"min_exceedances": 10**400}, "analysis.min_exceedances = an integer of 401 digits: must be at "
                                                   "most 1e+09"),
     (("seed",), 10**400, "seed = an integer of 401 digits: must be at most 9223372036854775807"),
@@ -289,6 +293,71 @@ def test_scenario_numbers_as_written(tmp_path, capsys, base, path, literal, mess
     err = capsys.readouterr().err
     assert message in err and str(tmp_path / "s.yaml") in err, err
     assert err.count("\n") == 1 and "Traceback" not in err
+
+
+@pytest.fixture(scope="module")
+def glass_base():
+    import yaml
+
+    config = yaml.safe_load((REPO / "config/scenarios/residential-breakage.yaml").read_text())
+    del config["analysis"]["sensitivity"]
+    return {**config, "name": "tiny", "samples": 1024, "shards": 1}
+
+
+@pytest.fixture(scope="module")
+def flight_base():
+    import yaml
+
+    config = yaml.safe_load((REPO / "config/scenarios/fighter-overflight-breakage.yaml").read_text())
+    return {**config, "name": "tiny", "samples": 64, "shards": 1, "design": "random"}
+
+
+GLASS_SCENARIOS = [
+    (("boom", "overpressure_psf"), 0, "boom.overpressure_psf.value = 0; the overpressure's median must lie in "
+                                      "[0.0001, 100000] psf"),
+    (("boom", "overpressure_psf"), 1e-300, "boom.overpressure_psf.value = 1e-300; the overpressure's median must lie"),
+    (("boom", "overpressure_psf"), {"dist": "lognorm", "s": 0.3, "scale": 1e6},
+     "boom.overpressure_psf: lognorm has median 1e+06; the overpressure's median must lie in [0.0001, 100000] psf"),
+    (("campaigns", 0, "regions", 0, "phases"), [{"booms": 10, "overpressure_scale": 1e300}],
+     "campaigns.0.regions.0.phases.0: overpressure_scale = 1e+300 times boom.overpressure_psf: lognorm has median 1.5"),
+    (("campaigns", 0, "regions", 0, "panes"), 1e300, "campaigns.0.regions.0.panes = 1e+300: must be at most 1e+12"),
+    (("glass", "panes", 0, "width_m"), 1e300, "glass.panes.0.width_m = 1e+300: must be at most 100"),
+    (("glass", "panes", 0, "width_m"), 100.0, "glass.panes.0 (small-3mm): 100 m x 0.6 m: the long side may be at most "
+                                              "20 times the short one"),
+    (("glass", "weakened"), {"share": 0.01, "strength_factor": 1e-300},
+     "glass.weakened.strength_factor = 1e-300: must be at least 0.01"),
+    (("analysis", "fragility"), {"start_psf": 1e-300}, "analysis.fragility.start_psf = 1e-300: must be at least 0.0001"),
+    (("analysis", "fragility"), {"at_psf": [1.0, 1e300]}, "analysis.fragility.at_psf.1 = 1e+300: must be at most 100000"),
+    (("campaigns", 0, "regions", 0, "phases"), [{"booms": 10, "overpressure_psf": 0.0}],
+     "campaigns.0.regions.0.phases.0: boom.overpressure_psf.value = 0; the overpressure's median must lie in"),
+]
+
+
+@pytest.mark.parametrize("path,value,message", GLASS_SCENARIOS, ids=[m[:40] for _, _, m in GLASS_SCENARIOS])
+def test_breakage_scenarios_refused_by_field(tmp_path, capsys, glass_base, path, value, message):
+    config = copy.deepcopy(glass_base)
+    if path == ("campaigns", 1):
+        config["campaigns"].append(value)
+    else:
+        config = _set(config, path, value)
+    assert main(["validate", str(write_yaml(tmp_path / "s.yaml", config))]) == 2
+    err = capsys.readouterr().err
+    assert message in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_the_extreme_allowed_precision_settings_run(tmp_path, base):
+    # The largest confidence and the smallest target allowed: finite intervals and a samples_needed.
+    config = {**base, "name": "edges", "analysis": {"confidence": 0.999999999, "target_relative_error": 1e-6}}
+    scenario = write_yaml(tmp_path / "s.yaml", config)
+    shards = [tmp_path / f"shard-{k}.parquet" for k in range(2)]
+    for k, path in enumerate(shards):
+        assert main(["simulate", str(scenario), "--shard", str(k), "-o", str(path)]) == 0
+    summary = tmp_path / "summary.json"
+    assert main(["aggregate", str(scenario), *map(str, shards), "--tables", str(tmp_path / "t"),
+                 "--summary", str(summary)]) == 0
+    p = json.loads(summary.read_text())["p_exceed"]
+    assert 0 <= p["ci_low"] <= p["p"] <= p["ci_high"] <= 1 and p["target_met"] is False and p["samples_needed"] > 0
 
 
 def test_study_from_dict_takes_numpy_numbers(base):

@@ -742,6 +742,12 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
         elif field in DEFAULTS:
             default = DEFAULTS[field]
             parameters[field] = Parameter(field, default, None, (0.0, 1.0), 1.0, {"value": default})
+    for field in ("boom.overpressure_pa", "boom.overpressure_psf"):
+        if field in parameters:
+            try:
+                _check_overpressure_median(parameters[field])
+            except ScenarioError as exc:
+                raise ScenarioError(f"{source}: {exc}") from None
     if panes and "window.frequency_hz" not in config["window"]:
         parameters.setdefault("window.frequency_factor",
                               Parameter("window.frequency_factor", 1.0, None, (0.0, 1.0), 1.0, {"value": 1.0}))
@@ -872,6 +878,10 @@ def _check_flight_ranges(parameters, source):
                             f"charts start at M = 1.2 (below it no part of the carpet is charted)")
 
 
+#: The long side of a pane may be at most this many times the short one.
+MAX_PANE_ASPECT = 20.0
+
+
 def _check_breakage(config, present, spectrum, source) -> tuple:
     """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ()."""
     from boomrisk.physics.breakage import pane_class
@@ -901,6 +911,12 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
         raise ScenarioError(f"{source}: glass.panes: the name {twice[0]!r} is given twice")
+    for k, spec in enumerate(glass_section["panes"]):
+        long_side, short_side = max(spec["width_m"], spec["height_m"]), min(spec["width_m"], spec["height_m"])
+        if long_side > MAX_PANE_ASPECT * short_side:
+            raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {spec['width_m']:g} m x "
+                                f"{spec['height_m']:g} m: the long side may be at most {MAX_PANE_ASPECT:g} times the "
+                                f"short one (the plate solve's grid grows with the ratio: a minute at 10 on 2 cores)")
     total = math.fsum(p["share"] for p in glass_section["panes"])
     if abs(total - 1.0) > 1e-9:
         raise ScenarioError(f"{source}: glass.panes: the shares sum to {total!r}; they must sum to 1 (within 1e-9)")
@@ -908,7 +924,7 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
     for k, spec in enumerate(glass_section["panes"]):
         try:
             panes.append(pane_class(spec, dynamic_stress=glass_section.get("dynamic_stress", True)))
-        except ValueError as exc:
+        except (ValueError, ArithmeticError) as exc:
             raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {exc}") from None
     config["glass"] = {"load_duration": "positive_phase", "dynamic_stress": True, **glass_section}
     config["analysis"] = {**{k: copy.deepcopy(v) for k, v in BREAKAGE_ANALYSIS.items()}, **config["analysis"]}
@@ -954,13 +970,46 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
                 if len(given) > 1:
                     raise ScenarioError(f"{source}: {where}: give one of overpressure_scale, overpressure_pa, "
                                         f"overpressure_psf (got {', '.join(given)})")
-                for key in ("overpressure_pa", "overpressure_psf"):
-                    if key in phase:
-                        try:
-                            _parameter(f"boom.{key}", phase[key])
-                        except ScenarioError as exc:
-                            raise ScenarioError(f"{source}: {where}: {exc}") from None
+                try:
+                    for key in ("overpressure_pa", "overpressure_psf"):
+                        if key in phase:
+                            _check_overpressure_median(_parameter(f"boom.{key}", phase[key]))
+                    if "overpressure_scale" in phase and pressures:
+                        _check_overpressure_median(_parameter(pressures[0], config["boom"][pressures[0].split(".")[1]]),
+                                                   phase["overpressure_scale"])
+                except ScenarioError as exc:
+                    raise ScenarioError(f"{source}: {where}: {exc}") from None
     return tuple(panes)
+
+
+#: The medians an overpressure may have, psf (as the fragility grid's overpressures): the risk tables
+#: of breakage are tabulated in ln p from the grid to the median at steps of 0.05, so a median of
+#: 1e-300 Pa would ask for some 14,000 rows a class (and hours); a boom beyond 1e5 psf (48 bar) is none.
+OVERPRESSURE_MEDIAN_PSF = (1e-4, 1e5)
+
+
+def _check_overpressure_median(parameter, scale=1.0):
+    """Refuse an overpressure (times ``scale``, a campaign phase's) whose median is not in
+    :data:`OVERPRESSURE_MEDIAN_PSF`.
+
+    Every breakage estimate integrates the overpressure out in ln p about its median (the nominal
+    fragility curves scale its law by the median, the campaigns read it in ln p), so a zero median
+    has no scale to work in; and a boom of 0 Pa breaks no pane (P_b = 0, nothing to estimate).
+    """
+    from boomrisk.physics.glass import PSF
+
+    median = float(parameter.ppf(np.array([0.5]))[0])
+    in_pa = parameter.field.endswith("_pa")
+    psf = median * scale / PSF if in_pa else median * scale
+    low, high = OVERPRESSURE_MEDIAN_PSF
+    if not low <= psf <= high:
+        edges = f"[{low * PSF:.4g}, {high * PSF:.4g}] Pa" if in_pa else f"[{low:g}, {high:g}] psf"
+        what = (f"{parameter.field}.value = {_short_number(median)}" if not parameter.sampled else
+                f"{parameter.field}: {parameter.spec['dist']} has median {median:g}")
+        if scale != 1.0:
+            what = f"overpressure_scale = {_short_number(scale)} times {what}"
+        raise ScenarioError(f"{what}; the overpressure's median must lie in {edges} (breakage is integrated in "
+                            f"ln p about it; a boom of 0 breaks no pane)")
 
 
 def _check_nu_range(parameters, panes, source):
