@@ -346,6 +346,69 @@ def test_breakage_scenarios_refused_by_field(tmp_path, capsys, glass_base, path,
     assert err.count("\n") == 1 and "Traceback" not in err
 
 
+def _flight(config, **changes):
+    config = copy.deepcopy(config)
+    for key, value in changes.items():
+        node = config["flight"]
+        *parents, last = key.split("__")
+        for parent in parents:
+            node = node[parent]
+        node[last] = value
+    return config
+
+
+FLIGHTS = [
+    ({"altitude_m": 86000}, "flight.altitude_m.value = 86000 is outside the allowed range [-4996.07, 85999.95]"),
+    ({"altitude_m": 85999.96}, "flight.altitude_m.value = 85999.96 is outside the allowed range [-4996.07, 85999.95]"),
+    ({"ground_elevation_m": -5000}, "flight.ground_elevation_m.value = -5000 is outside the allowed range "
+                                    "[-4996.07, 85999.95]"),
+    ({"altitude_m": {"dist": "uniform", "loc": 9000, "scale": 80000}},
+     "flight.altitude_m: uniform takes values in [9000, 89000], outside the allowed range [-4996.07, 85999.95]"),
+    ({"altitude_m": 30000, "flight_path_angle_deg": -10, "lateral_offset_m": 0},
+     "flight.altitude_m reaches 30000 m; a climbing or descending flight (flight_path_angle_deg not 0) needs K_d, "
+     "charted up to 28750 m"),
+    ({"mach": 1.2, "flight_path_angle_deg": 10, "lateral_offset_m": 0},
+     "flight.flight_path_angle_deg reaches 10 deg at flight.mach 1.2: the boom's effective Mach number is 1.09, "
+     "below the charts' 1.2"),
+    ({"mach": 50, "flight_path_angle_deg": -45, "lateral_offset_m": 0},
+     "flight.flight_path_angle_deg reaches -45 deg with flight.mach up to 50: the on-track geometry of so steep and "
+     "fast a descent gives no positive effective altitude"),
+    ({"aircraft__length_m": 1e300}, "the window frequency x the flight's positive-phase duration (bounded over the "
+                                    "flight inputs the design can draw) reaches nu = "),
+    ({"duration_scatter": 1e300}, "outside the solver's range (0, 1e+06]"),
+    ({"lateral_offset_m": 1e300}, "outside the solver's range (0, 1e+06]"),
+    ({"aircraft": {"length_m": 17.1, "weight_kg": 15000, "shape_factor": 1e300}},
+     "outside the solver's range (0, 1e+06]"),
+]
+
+
+@pytest.mark.parametrize("changes,message", FLIGHTS, ids=[m[:40] for _, m in FLIGHTS])
+def test_flights_the_simulation_cannot_run_are_refused(tmp_path, capsys, flight_base, changes, message):
+    # Each of these validated before, then failed in the simulate job (or gave NaN booms).
+    scenario = write_yaml(tmp_path / "s.yaml", _flight(flight_base, **changes))
+    assert main(["simulate", str(scenario), "--shard", "0", "-o", str(tmp_path / "shard.parquet")]) == 2
+    err = capsys.readouterr().err
+    assert message in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+@pytest.mark.parametrize("changes", [
+    {"altitude_m": 85999.95, "ground_elevation_m": -4996.07},
+    {"mach": 50},
+    {"mach": 3, "flight_path_angle_deg": -45, "lateral_offset_m": 0},
+    {"mach": 1.5, "altitude_m": 28750, "flight_path_angle_deg": 5, "lateral_offset_m": 0},
+    {"aircraft__length_m": 1e-300},
+    {"duration_scatter": 1e-300},
+])
+def test_flights_at_the_edges_of_their_ranges_run(tmp_path, flight_base, changes):
+    out = tmp_path / "shard.parquet"
+    assert main(["simulate", str(write_yaml(tmp_path / "s.yaml", _flight(flight_base, **changes))), "--shard", "0",
+                 "-o", str(out)]) == 0
+    table = pd.read_parquet(out)
+    assert len(table) == 64 and np.isfinite(table["nu"]).all() and np.isfinite(table["overpressure_pa"]).all()
+
+
 def test_the_extreme_allowed_precision_settings_run(tmp_path, base):
     # The largest confidence and the smallest target allowed: finite intervals and a samples_needed.
     config = {**base, "name": "edges", "analysis": {"confidence": 0.999999999, "target_relative_error": 1e-6}}

@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["geopotential_altitude", "temperature", "pressure", "speed_of_sound", "standard_atmosphere",
-           "TOP_GEOPOTENTIAL_M", "G0", "R_AIR", "GAMMA_AIR"]
+__all__ = ["geopotential_altitude", "geometric_altitude", "temperature", "pressure", "speed_of_sound",
+           "standard_atmosphere", "TOP_GEOPOTENTIAL_M", "BOTTOM_GEOPOTENTIAL_M", "ALTITUDE_RANGE_M", "G0", "R_AIR",
+           "GAMMA_AIR"]
 
 #: Standard gravity, m/s^2.
 G0 = 9.80665
@@ -32,6 +33,8 @@ GAMMA_AIR = 1.4
 EARTH_RADIUS_M = 6_356_766.0
 #: Top of the tabulated standard, geopotential m.
 TOP_GEOPOTENTIAL_M = 84_852.0
+#: Bottom of the range served (the standard's tables start at -5 km geopotential), geopotential m.
+BOTTOM_GEOPOTENTIAL_M = -5_000.0
 
 _BASE_H = np.array([0.0, 11_000.0, 20_000.0, 32_000.0, 47_000.0, 51_000.0, 71_000.0])
 _LAPSE = np.array([-0.0065, 0.0, 0.001, 0.0028, 0.0, -0.0028, -0.002])  # K per geopotential m
@@ -66,13 +69,26 @@ def geopotential_altitude(z_m):
     return EARTH_RADIUS_M * z / (EARTH_RADIUS_M + z)
 
 
+def geometric_altitude(h_m):
+    """z = r0 H / (r0 - H): geometric altitude (m above mean sea level) of a geopotential altitude H (m)."""
+    h = np.asarray(h_m, dtype=float)
+    return EARTH_RADIUS_M * h / (EARTH_RADIUS_M - h)
+
+
+#: The geometric altitudes served, m above mean sea level: the geopotential range
+#: [-5000, 84852] m converted (-4996.0703 to 85999.9529 m) and rounded inward to the centimetre,
+#: so that every altitude inside is served whatever the rounding.
+ALTITUDE_RANGE_M = (float(np.ceil(geometric_altitude(BOTTOM_GEOPOTENTIAL_M) * 100.0) / 100.0),
+                    float(np.floor(geometric_altitude(TOP_GEOPOTENTIAL_M) * 100.0) / 100.0))
+
+
 def _layers(z_m):
     h = geopotential_altitude(z_m)
-    if np.any(~np.isfinite(h)) or np.any(h < -5000.0) or np.any(h > TOP_GEOPOTENTIAL_M):
-        bad = np.asarray(z_m, dtype=float)[~((h >= -5000.0) & (h <= TOP_GEOPOTENTIAL_M))].ravel()
-        raise ValueError(f"altitude = {bad[0]:g} m is outside the standard atmosphere's range "
-                         f"[-5000, {TOP_GEOPOTENTIAL_M * EARTH_RADIUS_M / (EARTH_RADIUS_M - TOP_GEOPOTENTIAL_M):.0f}] m "
-                         f"(geometric; 84,852 m geopotential)")
+    if np.any(~np.isfinite(h)) or np.any(h < BOTTOM_GEOPOTENTIAL_M) or np.any(h > TOP_GEOPOTENTIAL_M):
+        bad = np.asarray(z_m, dtype=float)[~((h >= BOTTOM_GEOPOTENTIAL_M) & (h <= TOP_GEOPOTENTIAL_M))].ravel()
+        raise ValueError(f"altitude = {bad[0]:.10g} m is outside the standard atmosphere's range "
+                         f"[{ALTITUDE_RANGE_M[0]:.2f}, {ALTITUDE_RANGE_M[1]:.2f}] m (geometric; -5,000 to 84,852 m "
+                         f"geopotential)")
     k = np.clip(np.searchsorted(_BASE_H, h, side="right") - 1, 0, len(_BASE_H) - 1)
     return h, k
 

@@ -24,6 +24,7 @@ import numpy as np
 import yaml
 
 from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
+from boomrisk.physics.atmosphere import ALTITUDE_RANGE_M
 from boomrisk.physics.envelope import EnvelopeError, load_envelope
 
 __all__ = [
@@ -54,8 +55,9 @@ PARAMETER_DOMAINS = {
     "window.frequency_factor": (0.0, np.inf, True, False),
     # A flight (boomrisk.physics.flight): its inputs, in this order, after every field above.
     "flight.mach": (1.0, 50.0, True, False),
-    "flight.altitude_m": (-5000.0, 86_000.0, False, False),
-    "flight.ground_elevation_m": (-5000.0, 86_000.0, False, False),
+    # (the US 1976 atmosphere's range of boomrisk.physics.atmosphere, -5 to 84.852 km geopotential)
+    "flight.altitude_m": (*ALTITUDE_RANGE_M, False, False),
+    "flight.ground_elevation_m": (*ALTITUDE_RANGE_M, False, False),
     "flight.flight_path_angle_deg": (-45.0, 45.0, False, False),
     "flight.length_m": (0.0, np.inf, True, False),
     "flight.weight_n": (0.0, np.inf, True, False),
@@ -242,7 +244,8 @@ def _parameter(field, spec) -> Parameter:
     if ("value" in spec) == ("dist" in spec):
         raise ScenarioError(f"{field}: give either 'value' (a constant) or 'dist' (a scipy.stats distribution)")
     low, high, low_open, high_open = PARAMETER_DOMAINS[field]
-    interval = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open or high == np.inf else ']'}"
+    interval = (f"{'(' if low_open else '['}{_short_number(low)}, {_short_number(high)}"
+                f"{')' if high_open or high == np.inf else ']'}")
 
     def inside(x):
         return (x > low if low_open else x >= low) and (x < high if high_open else x <= high)
@@ -253,7 +256,7 @@ def _parameter(field, spec) -> Parameter:
             raise ScenarioError(f"{field}: a constant takes no {extra[0]!r}")
         value = float(spec["value"])
         if not (np.isfinite(value) and inside(value)):
-            raise ScenarioError(f"{field}.value = {value:g} is outside the allowed range {interval}")
+            raise ScenarioError(f"{field}.value = {_short_number(value)} is outside the allowed range {interval}")
         return Parameter(field, value, None, (0.0, 1.0), probability, spec)
 
     name = spec.pop("dist")
@@ -761,7 +764,7 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
     if config["shards"] != "auto" and config["shards"] > config["samples"]:
         raise ScenarioError(f"{source}: shards = {config['shards']} exceeds samples = {config['samples']}")
     if "flight" in config:
-        _check_flight_ranges(parameters, source)
+        _check_flight_ranges(parameters, config["flight"]["aircraft"].get("class"), panes, source)
     elif not spectrum:
         _check_nu_range(parameters, panes, source)
     if "sensitivity" in config["analysis"]:
@@ -861,9 +864,12 @@ def _check_flight(config, present, spectrum, source) -> dict:
     return flat
 
 
-def _check_flight_ranges(parameters, source):
-    """Across the values the designs can draw: the aircraft above the ground, level flight off the track."""
-    low_altitude = parameters["flight.altitude_m"].attainable()[0]
+def _check_flight_ranges(parameters, aircraft_class, panes, source):
+    """Across the values the designs can draw: the aircraft above the ground, level flight off the track,
+    a climbing or descending flight inside K_d's chart with a positive effective altitude."""
+    from boomrisk.physics.flight import MIN_EFFECTIVE_MACH, chart, effective_mach
+
+    low_altitude, high_altitude = parameters["flight.altitude_m"].attainable()
     high_ground = parameters["flight.ground_elevation_m"].attainable()[1]
     if not low_altitude > high_ground:
         raise ScenarioError(f"{source}: flight.altitude_m reaches {low_altitude:g} m, not above "
@@ -873,9 +879,112 @@ def _check_flight_ranges(parameters, source):
     if angle.attainable() != (0.0, 0.0) and off_track:
         raise ScenarioError(f"{source}: flight.flight_path_angle_deg: a climbing or descending flight is predicted on "
                             f"the track only (Carlson's on-track geometry); set lateral_offset_m: 0, or level flight")
-    if parameters["flight.mach"].attainable()[0] < 1.2:
-        raise ScenarioError(f"{source}: flight.mach reaches {parameters['flight.mach'].attainable()[0]:g}; Carlson's "
+    mach_lo, mach_hi = parameters["flight.mach"].attainable()
+    if mach_lo < MIN_EFFECTIVE_MACH:
+        raise ScenarioError(f"{source}: flight.mach reaches {mach_lo:g}; Carlson's "
                             f"charts start at M = 1.2 (below it no part of the carpet is charted)")
+    gamma_lo, gamma_hi = angle.attainable()
+    if (gamma_lo, gamma_hi) != (0.0, 0.0):
+        # The on-track geometry of a climb or descent reads K_d, charted to 28.75 km and from M_e = 1.2.
+        distance = chart("kd")
+        top_m = 1000.0 * min(distance.top(j) for j in range(distance.curves.size))
+        if high_altitude > top_m:
+            raise ScenarioError(f"{source}: flight.altitude_m reaches {high_altitude:g} m; a climbing or descending "
+                                f"flight (flight_path_angle_deg not 0) needs K_d, charted up to {top_m:g} m")
+        # M_e falls as the climb steepens and rises with M: its least value is at the slowest, steepest climb.
+        if gamma_hi > 0 and not effective_mach(mach_lo, 0.0, math.radians(gamma_hi)) >= MIN_EFFECTIVE_MACH:
+            raise ScenarioError(
+                f"{source}: flight.flight_path_angle_deg reaches {gamma_hi:g} deg at flight.mach {mach_lo:g}: the "
+                f"boom's effective Mach number is {float(effective_mach(mach_lo, 0.0, math.radians(gamma_hi))):.3g}, "
+                f"below the charts' {MIN_EFFECTIVE_MACH:g}; a shallower climb or a faster flight")
+        if gamma_lo < 0 and not _least_descent_altitude_ratio(mach_lo, mach_hi, gamma_lo, min(gamma_hi, 0.0)) > 0:
+            raise ScenarioError(
+                f"{source}: flight.flight_path_angle_deg reaches {gamma_lo:g} deg with flight.mach up to "
+                f"{mach_hi:g}: the on-track geometry of so steep and fast a descent gives no positive effective "
+                f"altitude h_e = h (cos(gamma) + K_d sin(gamma) / sqrt(M_e^2 - 1)) (with K_d up to its chart's "
+                f"{float(np.nanmax(chart('kd').values)):g}); a shallower descent or a slower flight")
+    _check_flight_durations(parameters, aircraft_class, panes, source)
+
+
+def _least_descent_altitude_ratio(mach_lo, mach_hi, gamma_lo, gamma_hi):
+    """The least h_e / h = cos(gamma) + K_d sin(gamma) / sqrt(M_e^2 - 1) of descents over the given ranges,
+    with K_d at its chart's greatest value (the bound that makes h_e least).
+
+    For a given angle sqrt(M_e^2 - 1) is greatest where tan(-gamma) = 1 / beta and falls away on both
+    sides, so its least value over a Mach range is at one of the two ends; the angle is scanned finely.
+    """
+    from boomrisk.physics.flight import chart, effective_mach
+
+    k_d = float(np.nanmax(chart("kd").values))
+    gamma = np.radians(np.unique(np.r_[np.linspace(gamma_lo, gamma_hi, 4097), gamma_lo, gamma_hi]))
+    gamma = gamma[gamma < 0]
+    least = np.inf
+    for mach in (mach_lo, mach_hi):
+        with np.errstate(all="ignore"):
+            m_e = effective_mach(mach, 0.0, gamma)
+            ratio = np.cos(gamma) + k_d * np.sin(gamma) / np.sqrt(m_e * m_e - 1.0)
+        least = min(least, float(np.nanmin(np.where(np.isfinite(m_e), ratio, np.cos(gamma)))))
+    return least
+
+
+def _check_flight_durations(parameters, aircraft_class, panes, source):
+    """nu = f_d tau' inside the solver's range for every flight the design can draw, through bounds on tau'.
+
+    Carlson's total duration dt = K_t (3.42 / a_v) M (M^2 - 1)^(-3/8) h_e^(1/4) l^(3/4) K_S, times the
+    duration scatter, and tau' = (1 + r) dt / (s + 2r): each factor is bounded over the values the design
+    can draw (K_t and K_S by their charts, a_v over the altitudes, h_e by the carpet's or the lateral
+    offset's reach, or the on-track climb's factor), so the bound holds for every sample.
+    """
+    from boomrisk.physics import atmosphere
+    from boomrisk.physics.flight import DURATION_CONSTANT, LIFT_RANGE, MIN_EFFECTIVE_MACH, chart, shape_factor
+
+    def span(field):
+        return np.array(parameters[field].attainable(), dtype=float)
+
+    kt = chart("kt").values
+    kt_lo, kt_hi = np.nanmin(kt), np.nanmax(kt)
+    z_lo, z_hi = span("flight.altitude_m")
+    # a follows T, linear in geopotential altitude within each layer: its extremes are at the ends or layer bases.
+    bases = atmosphere.geometric_altitude(atmosphere._BASE_H)
+    z = np.r_[z_lo, z_hi, bases[(bases > z_lo) & (bases < z_hi)]]
+    sound = atmosphere.speed_of_sound(z)
+    mach = span("flight.mach")
+    mach_factor = lambda m: m * (m * m - 1.0) ** -0.375  # noqa: E731  (least at M = 2)
+    mach_factors = mach_factor(np.r_[mach, 2.0] if mach[0] < 2.0 < mach[1] else mach)
+    ground_lo, ground_hi = span("flight.ground_elevation_m")
+    h_lo, h_hi = z_lo - ground_hi, z_hi - ground_lo
+    gamma = np.radians(span("flight.flight_path_angle_deg"))
+    with np.errstate(over="ignore"):
+        if gamma.any():  # on the track: h_e = h (cos(gamma) + K_d sin(gamma) / sqrt(M_e^2 - 1)), M_e >= 1.2
+            k_d = float(np.nanmax(chart("kd").values))
+            ratio_hi = 1.0 + k_d / math.sqrt(MIN_EFFECTIVE_MACH**2 - 1.0)
+            ratio_lo = min(math.cos(max(abs(gamma[0]), abs(gamma[1]))),
+                           _least_descent_altitude_ratio(*mach, math.degrees(min(gamma[0], 0.0)), 0.0)
+                           if gamma[0] < 0 else 1.0)
+            reach_lo, reach_hi = h_lo * ratio_lo, h_hi * ratio_hi
+        else:
+            if "flight.carpet_position" in parameters:  # the chart-valid half-width: tan(theta) below this
+                cos2 = (MIN_EFFECTIVE_MACH**2 - 1.0) / MIN_EFFECTIVE_MACH**2
+                offset = h_hi * math.sqrt(1.0 / cos2 - 1.0)
+            else:
+                offset = float(np.max(np.abs(span("flight.lateral_offset_m"))))
+            reach_lo, reach_hi = h_lo, float(np.hypot(h_hi, offset))
+        if aircraft_class is None:
+            k_s = span("flight.shape_factor")
+        else:
+            lifts = np.r_[LIFT_RANGE[0], chart("ks").x, LIFT_RANGE[1]]
+            k_s = shape_factor(lifts[(lifts >= LIFT_RANGE[0]) & (lifts <= LIFT_RANGE[1])], aircraft_class)[0]
+        length = span("flight.length_m")
+        scatter = span("flight.duration_scatter")
+        s, r = span("boom.s"), span("boom.r")
+        phase = np.array([(1.0 + b) / (a + 2.0 * b) for a in s for b in r])  # tau' / dt at the corners
+        tau_lo = (phase.min() * kt_lo * DURATION_CONSTANT / sound.max() * mach_factors.min() * reach_lo**0.25
+                  * length[0]**0.75 * np.min(k_s) * scatter[0])
+        tau_hi = (phase.max() * kt_hi * DURATION_CONSTANT / sound.min() * mach_factors.max() * reach_hi**0.25
+                  * length[1]**0.75 * np.max(k_s) * scatter[1])
+    _check_nu_range(parameters, panes, source, (float(tau_lo), float(tau_hi)),
+                    "the flight's positive-phase duration (bounded over the flight inputs the design can draw)",
+                    "on the flight's length, shape factor, duration scatter or lateral offset, or the frequency")
 
 
 #: The long side of a pane may be at most this many times the short one.
@@ -1012,22 +1121,26 @@ def _check_overpressure_median(parameter, scale=1.0):
                             f"ln p about it; a boom of 0 breaks no pane)")
 
 
-def _check_nu_range(parameters, panes, source):
-    """nu = f_n sqrt(1 - delta^2) tau' over the values the design can draw stays inside the solver's range."""
+def _check_nu_range(parameters, panes, source, durations=None, duration_name="boom.positive_duration_s",
+                    advice="on either"):
+    """nu = f_n sqrt(1 - delta^2) tau' over the values the design can draw stays inside the solver's range.
+
+    ``durations``: the least and greatest tau' (s), when they are not boom.positive_duration_s's (a flight).
+    """
     low, high = PARAMETER_RANGES["nu"][:2]
     if "window.frequency_hz" in parameters:
         f_lo, f_hi = parameters["window.frequency_hz"].attainable()
     else:
         k_lo, k_hi = parameters["window.frequency_factor"].attainable()
         f_lo, f_hi = min(p.frequency_hz for p in panes) * k_lo, max(p.frequency_hz for p in panes) * k_hi
-    t_lo, t_hi = parameters["boom.positive_duration_s"].attainable()
+    t_lo, t_hi = durations or parameters["boom.positive_duration_s"].attainable()
     d_hi = parameters["window.damping"].attainable()[1]
     nu_hi, nu_lo = f_hi * t_hi, f_lo * np.sqrt(1.0 - d_hi**2) * t_lo
     if not nu_hi <= high or not nu_lo > low:
         raise ScenarioError(
-            f"{source}: the window frequency x boom.positive_duration_s reaches nu = "
+            f"{source}: the window frequency x {duration_name} reaches nu = "
             f"{nu_hi if not nu_hi <= high else nu_lo:g}, outside the solver's range (0, {high:g}]; "
-            f"add or narrow 'bounds' on either")
+            f"add or narrow 'bounds' {advice}")
 
 
 _MERGE_TAG = "tag:yaml.org,2002:merge"
