@@ -232,6 +232,10 @@ SCENARIOS = [
      "boom.r.bounds: [0.5, 0.6] holds no probability of norm in floating point"),
     (("boom", "r"), {"dist": "norm", "loc": 0.0, "scale": 0.01, "bounds": [0.37, 0.5]},
      "boom.r.bounds: [0.37, 0.5] holds a probability of only 5.73e-300 of norm, too little to draw from"),
+    (("name",), "run-" + "x" * 20, "name = 'run-xxxxxxxxxxxxxxxxxxxx' ends in 'x' repeated 20 times; the workflow "
+                                   "(Snakemake) refuses"),
+    (("name",), "s" + "ab" * 20, "ends in 'ab' repeated 20 times"),
+    (("name",), "a-" * 32, "ends in 'a-' repeated 32 times"),
     (("analysis",), {"target_relative_error": 1.0}, "analysis.target_relative_error = 1.0: must be less than 1"),
     (("analysis",), {"target_relative_error": -0.1}, "analysis.target_relative_error = -0.1"),
     (("analysis",), {"sensitivity": {"n": 1000}}, "analysis.sensitivity.n = 1000 is not a power of two (nearest: 1024)"),
@@ -330,6 +334,14 @@ GLASS_SCENARIOS = [
     (("analysis", "fragility"), {"at_psf": [1.0, 1e300]}, "analysis.fragility.at_psf.1 = 1e+300: must be at most 100000"),
     (("campaigns", 0, "regions", 0, "phases"), [{"booms": 10, "overpressure_psf": 0.0}],
      "campaigns.0.regions.0.phases.0: boom.overpressure_psf.value = 0; the overpressure's median must lie in"),
+    (("campaigns", 0, "regions"), [{"name": "town", "panes": 10, "phases": [{"booms": 1}]},
+                                   {"name": "farm", "panes": 10, "phases": [{"booms": 1}]},
+                                   {"name": "town", "panes": 5, "phases": [{"booms": 2}]}],
+     "campaigns.0.regions.2.name = 'town' is also the name of campaigns.0.regions.0; the regions of a campaign need "
+     "names of their own"),
+    (("campaigns", 1), {"name": "town-year", "regions": [{"name": "town", "panes": 10, "phases": [{"booms": 1}]}]},
+     "campaigns.1.name = 'town-year' is also the name of campaigns.0"),
+    (("glass", "panes", 2, "name"), "small-3mm", "glass.panes.2.name = 'small-3mm' is also the name of glass.panes.0"),
 ]
 
 
@@ -407,6 +419,48 @@ def test_flights_at_the_edges_of_their_ranges_run(tmp_path, flight_base, changes
                  "-o", str(out)]) == 0
     table = pd.read_parquet(out)
     assert len(table) == 64 and np.isfinite(table["nu"]).all() and np.isfinite(table["overpressure_pa"]).all()
+
+
+def test_scenario_names_are_refused_exactly_as_snakemake_refuses_wildcards():
+    import random
+
+    from snakemake.io import PeriodicityDetector
+
+    from boomrisk.study.scenario import ScenarioError, _check_name
+
+    detector, rng = PeriodicityDetector(), random.Random(20)
+    names = ["a" * 19, "a" * 20, "x" + "ab" * 19 + "a", "sst-residential", "run-" + "0" * 19, "run-" + "0" * 20]
+    for _ in range(3000):
+        unit = "".join(rng.choice("ab-0.") for _ in range(rng.randint(1, 3)))
+        names.append(("x" + "".join(rng.choice("ab-0.") for _ in range(rng.randint(0, 8))) +
+                      unit * rng.randint(17, 64 // len(unit)))[:64])
+    refused = 0
+    for name in names:
+        try:
+            _check_name(name, "s.yaml")
+            accepted = True
+        except ScenarioError:
+            accepted = False
+        assert accepted == (detector.is_periodic(name) is None), name
+        refused += not accepted
+    assert 0 < refused < len(names)
+
+
+def test_one_sample_and_one_replicate_is_a_study(tmp_path, capsys, base):
+    # samples: 1 was refused as "analysis.replicates = 1 ... leaves 1 samples per replicate"; a single design
+    # has no interval over replicates to need 8 of them.
+    for design, extra in (("random", {}), ("lhs", {"replicates": 1}), ("sobol", {"replicates": 1})):
+        config = {**base, "samples": 1, "shards": 1, "design": design, "analysis": extra}
+        scenario = write_yaml(tmp_path / f"{design}.yaml", config)
+        assert main(["validate", str(scenario)]) == 0
+        out = tmp_path / f"{design}.parquet"
+        assert main(["simulate", str(scenario), "--shard", "0", "-o", str(out)]) == 0
+        assert len(pd.read_parquet(out)) == 1
+    capsys.readouterr()
+    config = {**base, "samples": 4, "shards": 1, "design": "random", "analysis": {"replicates": 2}}
+    assert main(["validate", str(write_yaml(tmp_path / "r2.yaml", config))]) == 2
+    assert ("analysis.replicates = 2 leaves 2 samples per replicate; at least 8 are needed for the interval over "
+            "replicates") in capsys.readouterr().err
 
 
 def test_the_extreme_allowed_precision_settings_run(tmp_path, base):

@@ -97,6 +97,12 @@ POPULATION_ONLY = ("boom.positive_duration_s", "window.frequency_hz")
 #: A scenario name: a folder under results/ (letters, digits, '_', '-', '.'; no leading '.'), matched whole.
 NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
 
+#: Snakemake's test for a runaway wildcard (snakemake.io.PeriodicityDetector, as in Snakemake 9.27, applied
+#: to every wildcard value by DAG.check_periodic_wildcards): a value ending in a substring repeated 20 to 100
+#: times is refused with PeriodicWildcardError. A scenario name is the workflow's {scenario} wildcard, so
+#: validation refuses such a name by the same rule.
+PERIODIC_WILDCARD = re.compile(r"((?P<value>.+)(?P=value){19,99})$")
+
 #: Names under results/ that the workflow writes itself; a scenario may not take them.
 RESERVED_NAMES = ("paper", "comparison", "report.html", "logs", "benchmarks")
 
@@ -657,6 +663,12 @@ def _check_name(name, source):
     if name.lower() in RESERVED_NAMES:
         raise ScenarioError(f"{source}: name = {name!r} is reserved for the workflow's own outputs "
                             f"({', '.join(RESERVED_NAMES)}); choose another")
+    periodic = PERIODIC_WILDCARD.search(name)
+    if periodic:
+        unit = periodic.group("value")
+        raise ScenarioError(f"{source}: name = {name!r} ends in {unit!r} repeated {len(periodic.group(0)) // len(unit)} "
+                            f"times; the workflow (Snakemake) refuses a name ending in a substring repeated 20 or "
+                            f"more times, as a runaway wildcard; choose another name")
 
 
 def _plain(value):
@@ -810,9 +822,11 @@ def _check_replicates(config, source):
     if n % r:
         raise ScenarioError(f"{source}: {where} does not divide samples = {n}; give a divisor of samples "
                             f"(1 keeps a single design)")
-    if n // r < MIN_PER_REPLICATE:
+    if r > 1 and n // r < MIN_PER_REPLICATE:
+        # (a single design, r = 1, has no replicate interval to need them: one sample is a study)
         raise ScenarioError(f"{source}: {where} leaves {n // r} samples per replicate; at least {MIN_PER_REPLICATE} "
-                            f"are needed (fewer replicates, or more samples)")
+                            f"are needed for the interval over replicates (fewer replicates, or more samples; "
+                            f"replicates: 1 takes any number)")
     # (design: sobol has samples a power of two, so a divisor leaves a power of two per replicate)
 
 
@@ -991,6 +1005,14 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
 MAX_PANE_ASPECT = 20.0
 
 
+def _check_unique_names(names, where, what, source):
+    """Refuse a name given to two entries of one list, naming both (e.g. campaigns.0.regions.1.name)."""
+    for index, name in enumerate(names):
+        if name in names[:index]:
+            raise ScenarioError(f"{source}: {where}.{index}.name = {name!r} is also the name of "
+                                f"{where}.{names.index(name)}; the {what} need names of their own")
+
+
 def _check_breakage(config, present, spectrum, source) -> tuple:
     """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ()."""
     from boomrisk.physics.breakage import pane_class
@@ -1016,10 +1038,7 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
     if "window.frequency_hz" in present and "window.frequency_factor" in present:
         raise ScenarioError(f"{source}: window.frequency_factor scales the panes' plate frequency; with "
                             f"window.frequency_hz given it has no effect: give one of the two")
-    names = [p["name"] for p in glass_section["panes"]]
-    twice = sorted({n for n in names if names.count(n) > 1})
-    if twice:
-        raise ScenarioError(f"{source}: glass.panes: the name {twice[0]!r} is given twice")
+    _check_unique_names([p["name"] for p in glass_section["panes"]], "glass.panes", "pane classes", source)
     for k, spec in enumerate(glass_section["panes"]):
         long_side, short_side = max(spec["width_m"], spec["height_m"]), min(spec["width_m"], spec["height_m"])
         if long_side > MAX_PANE_ASPECT * short_side:
@@ -1052,13 +1071,10 @@ def _check_breakage(config, present, spectrum, source) -> tuple:
             if design[key] & (design[key] - 1):
                 raise ScenarioError(f"{source}: analysis.campaign_design.{key} = {design[key]} must be a power of two "
                                     f"for design: sobol")
-    names = [c["name"] for c in config.get("campaigns", [])]
-    if len(set(names)) != len(names):
-        raise ScenarioError(f"{source}: campaigns: two campaigns have the same name")
+    _check_unique_names([c["name"] for c in config.get("campaigns", [])], "campaigns", "campaigns", source)
     for c, campaign in enumerate(config.get("campaigns", [])):
-        regions = [region["name"] for region in campaign["regions"]]
-        if len(set(regions)) != len(regions):
-            raise ScenarioError(f"{source}: campaigns.{c}.regions: two regions have the same name")
+        _check_unique_names([region["name"] for region in campaign["regions"]], f"campaigns.{c}.regions",
+                            "regions of a campaign", source)
         for r, region in enumerate(campaign["regions"]):
             if "facade_factor" in region:
                 try:
