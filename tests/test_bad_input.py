@@ -391,6 +391,12 @@ FLIGHTS = [
     ({"lateral_offset_m": 1e300}, "outside the solver's range (0, 1e+06]"),
     ({"aircraft": {"length_m": 17.1, "weight_kg": 15000, "shape_factor": 1e300}},
      "outside the solver's range (0, 1e+06]"),
+    # (these hung the aggregate: breakage tabulates the overpressure in ln p about its median)
+    ({"reflection_factor": 1e-300}, "the flight's median overpressure can reach 4.8e-301 psf (its nominal boom, "
+                                    "bounded over the flight inputs the design can draw, times the median of "
+                                    "flight.overpressure_scatter), outside [0.0001, 100000] psf"),
+    ({"overpressure_scatter": 1e300}, "the flight's median overpressure can reach 9.11e+299 psf"),
+    ({"aircraft__length_m": 1e-300}, "the flight's median overpressure can reach 1.08e-226 psf"),
 ]
 
 
@@ -410,7 +416,6 @@ def test_flights_the_simulation_cannot_run_are_refused(tmp_path, capsys, flight_
     {"mach": 50},
     {"mach": 3, "flight_path_angle_deg": -45, "lateral_offset_m": 0},
     {"mach": 1.5, "altitude_m": 28750, "flight_path_angle_deg": 5, "lateral_offset_m": 0},
-    {"aircraft__length_m": 1e-300},
     {"duration_scatter": 1e-300},
 ])
 def test_flights_at_the_edges_of_their_ranges_run(tmp_path, flight_base, changes):

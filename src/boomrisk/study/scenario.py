@@ -999,6 +999,32 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
     _check_nu_range(parameters, panes, source, (float(tau_lo), float(tau_hi)),
                     "the flight's positive-phase duration (bounded over the flight inputs the design can draw)",
                     "on the flight's length, shape factor, duration scatter or lateral offset, or the frequency")
+    if not panes:
+        return
+    # With breakage the overpressure is integrated in ln p about its median, the median heard boom's
+    # times the scatter's (see _check_overpressure_median): dp = K_p K_R sqrt(p_v p_g) (M^2 - 1)^(1/8)
+    # h_e^(-3/4) l^(3/4) K_S, bounded factor by factor as tau' (the pressures fall with altitude).
+    from boomrisk.physics.glass import PSF
+
+    kp = chart("kp").values
+    p_v = atmosphere.pressure(np.array([z_lo, z_hi]))
+    p_g = atmosphere.pressure(np.array([ground_lo, ground_hi]))
+    reflection = span("flight.reflection_factor")
+    beta_factor = (mach * mach - 1.0) ** 0.125
+    with np.errstate(over="ignore", under="ignore", divide="ignore"):
+        dp_lo = (np.nanmin(kp) * reflection[0] * math.sqrt(p_v[1] * p_g[1]) * beta_factor[0] * reach_hi**-0.75
+                 * length[0]**0.75 * np.min(k_s))
+        dp_hi = (np.nanmax(kp) * reflection[1] * math.sqrt(p_v[0] * p_g[0]) * beta_factor[1] * reach_lo**-0.75
+                 * length[1]**0.75 * np.max(k_s))
+    median = float(parameters["flight.overpressure_scatter"].ppf(np.array([0.5]))[0])
+    low, high = OVERPRESSURE_MEDIAN_PSF
+    reach = [v for v in (median * dp_lo / PSF, median * dp_hi / PSF) if not low <= v <= high]
+    if reach:
+        raise ScenarioError(
+            f"{source}: the flight's median overpressure can reach {reach[0]:.3g} psf (its nominal boom, bounded over "
+            f"the flight inputs the design can draw, times the median of flight.overpressure_scatter), outside "
+            f"[{low:g}, {high:g}] psf (breakage is integrated in ln p about it); bound the flight's inputs or the "
+            f"scatter")
 
 
 #: The long side of a pane may be at most this many times the short one.
