@@ -223,7 +223,26 @@ SCENARIOS = [
     (("analysis",), {"replicates": 256}, "analysis.replicates = 256 leaves 4 samples per replicate; at least 8"),
     (("analysis",), {"replicates": 4097}, "analysis.replicates = 4097: must be at most 4096"),
     (("analysis",), {"replicates": 2.0}, "analysis.replicates = 2.0: must be a whole number"),
-    (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0: must be greater than 0"),
+    (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0: must be at least 1e-06"),
+    (("analysis",), {"target_relative_error": 1e-300}, "analysis.target_relative_error = 1e-300: must be at least 1e-06"),
+    (("analysis",), {"confidence": 0.9999999999999999},
+     "analysis.confidence = 0.9999999999999999: must be at most 0.999999999"),
+    (("analysis",), {"confidence": 1e-300}, "analysis.confidence = 1e-300: must be at least 0.5"),
+    (("analysis",), {"min_exceedances": 10**400}, "analysis.min_exceedances = an integer of 401 digits: must be at "
+                                                  "most 1e+09"),
+    (("seed",), 10**400, "seed = an integer of 401 digits: must be at most 9223372036854775807"),
+    (("boom", "s", "loc"), 10**400, "boom.s.loc = an integer of 401 digits: too large; must be a number of "
+                                    "magnitude at most 1.798e+308"),
+    (("boom", "positive_duration_s"), -10**400, "boom.positive_duration_s = an integer of 401 digits: too large"),
+    (("window", "damping"), "0.02", "window.damping = '0.02': must be of type number or object ('0.02' is text"),
+    (("boom", "r"), {"dist": "norm", "loc": 0.0, "scale": 0.01, "bounds": [0.5, 0.6]},
+     "boom.r.bounds: [0.5, 0.6] holds no probability of norm in floating point"),
+    (("boom", "r"), {"dist": "norm", "loc": 0.0, "scale": 0.01, "bounds": [0.37, 0.5]},
+     "boom.r.bounds: [0.37, 0.5] holds a probability of only 5.73e-300 of norm, too little to draw from"),
+    (("name",), "run-" + "x" * 20, "name = 'run-xxxxxxxxxxxxxxxxxxxx' ends in 'x' repeated 20 times; the workflow "
+                                   "(Snakemake) refuses"),
+    (("name",), "s" + "ab" * 20, "ends in 'ab' repeated 20 times"),
+    (("name",), "a-" * 32, "ends in 'a-' repeated 32 times"),
     (("analysis",), {"target_relative_error": 1.0}, "analysis.target_relative_error = 1.0: must be less than 1"),
     (("analysis",), {"target_relative_error": -0.1}, "analysis.target_relative_error = -0.1"),
     (("analysis",), {"sensitivity": {"n": 1000}}, "analysis.sensitivity.n = 1000 is not a power of two (nearest: 1024)"),
@@ -253,6 +272,233 @@ def test_scenario_files_that_are_not_scenarios(tmp_path, capsys, text, message):
     assert main(["validate", str(tmp_path / "s.yaml")]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def _yaml_with(config, path, literal):
+    """The scenario as YAML text with the value at ``path`` written as ``literal`` (text, as typed)."""
+    import yaml
+
+    marker = 987654321012345
+    text = yaml.safe_dump(_set(config, path, marker), sort_keys=False)
+    assert text.count(str(marker)) == 1
+    return text.replace(str(marker), literal)
+
+
+@pytest.mark.parametrize("path,literal,message", [
+    (("seed",), "9" * 401, "seed = an integer of 401 digits: must be at most 9223372036854775807"),
+    (("seed",), "9" * 5000, "seed = an integer of 5000 digits: too large; must be at most 9223372036854775807"),
+    (("boom", "positive_duration_s"), "9" * 5000, "boom.positive_duration_s = an integer of 5000 digits: too large"),
+    (("boom", "s", "loc"), "9" * 401, "boom.s.loc = an integer of 401 digits: too large"),
+    (("seed",), "010", "010 is an integer in octal to YAML 1.1 (8) but not to YAML 1.2; write the number without"),
+    (("seed",), "12:30", "12:30 is an integer in base 60 to YAML 1.1 (750) but not to YAML 1.2"),
+    (("boom", "s", "scale"), "'2e-2'", "boom.s.scale = '2e-2': must be a number ('2e-2' is text here"),
+    (("boom", "s", "sclae"), "'2e-2'", "boom.s.sclae: unknown key 'sclae'; did you mean 'scale'?"),
+    (("window", "damping"), "1e999", "window.damping = .inf: a finite number is needed"),
+    (("description",), "[" * 3000 + "]" * 3000, "nested too deeply to read"),
+])
+def test_scenario_numbers_as_written(tmp_path, capsys, base, path, literal, message):
+    # Typed literals: huge integers (a 401-digit one crashed validate with OverflowError), YAML 1.1's
+    # octal and base-60 integers (silently 8 and 750), quoted numbers and typos.
+    (tmp_path / "s.yaml").write_text(_yaml_with(base, path, literal))
+    assert main(["validate", str(tmp_path / "s.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and str(tmp_path / "s.yaml") in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+@pytest.fixture(scope="module")
+def glass_base():
+    import yaml
+
+    config = yaml.safe_load((REPO / "config/scenarios/residential-breakage.yaml").read_text())
+    del config["analysis"]["sensitivity"]
+    return {**config, "name": "tiny", "samples": 1024, "shards": 1}
+
+
+@pytest.fixture(scope="module")
+def flight_base():
+    import yaml
+
+    config = yaml.safe_load((REPO / "config/scenarios/fighter-overflight-breakage.yaml").read_text())
+    return {**config, "name": "tiny", "samples": 64, "shards": 1, "design": "random"}
+
+
+GLASS_SCENARIOS = [
+    (("boom", "overpressure_psf"), 0, "boom.overpressure_psf.value = 0; the overpressure's median must lie in "
+                                      "[0.0001, 100000] psf"),
+    (("boom", "overpressure_psf"), 1e-300, "boom.overpressure_psf.value = 1e-300; the overpressure's median must lie"),
+    (("boom", "overpressure_psf"), {"dist": "lognorm", "s": 0.3, "scale": 1e6},
+     "boom.overpressure_psf: lognorm has median 1e+06; the overpressure's median must lie in [0.0001, 100000] psf"),
+    (("campaigns", 0, "regions", 0, "phases"), [{"booms": 10, "overpressure_scale": 1e300}],
+     "campaigns.0.regions.0.phases.0: overpressure_scale = 1e+300 times boom.overpressure_psf: lognorm has median 1.5"),
+    (("campaigns", 0, "regions", 0, "panes"), 1e300, "campaigns.0.regions.0.panes = 1e+300: must be at most 1e+12"),
+    (("glass", "panes", 0, "width_m"), 1e300, "glass.panes.0.width_m = 1e+300: must be at most 100"),
+    (("glass", "panes", 0, "width_m"), 100.0, "glass.panes.0 (small-3mm): 100 m x 0.6 m: the long side may be at most "
+                                              "20 times the short one"),
+    (("glass", "weakened"), {"share": 0.01, "strength_factor": 1e-300},
+     "glass.weakened.strength_factor = 1e-300: must be at least 0.01"),
+    (("analysis", "fragility"), {"start_psf": 1e-300}, "analysis.fragility.start_psf = 1e-300: must be at least 0.0001"),
+    (("analysis", "fragility"), {"at_psf": [1.0, 1e300]}, "analysis.fragility.at_psf.1 = 1e+300: must be at most 100000"),
+    (("campaigns", 0, "regions", 0, "phases"), [{"booms": 10, "overpressure_psf": 0.0}],
+     "campaigns.0.regions.0.phases.0: boom.overpressure_psf.value = 0; the overpressure's median must lie in"),
+    (("campaigns", 0, "regions"), [{"name": "town", "panes": 10, "phases": [{"booms": 1}]},
+                                   {"name": "farm", "panes": 10, "phases": [{"booms": 1}]},
+                                   {"name": "town", "panes": 5, "phases": [{"booms": 2}]}],
+     "campaigns.0.regions.2.name = 'town' is also the name of campaigns.0.regions.0; the regions of a campaign need "
+     "names of their own"),
+    (("campaigns", 1), {"name": "town-year", "regions": [{"name": "town", "panes": 10, "phases": [{"booms": 1}]}]},
+     "campaigns.1.name = 'town-year' is also the name of campaigns.0"),
+    (("glass", "panes", 2, "name"), "small-3mm", "glass.panes.2.name = 'small-3mm' is also the name of glass.panes.0"),
+]
+
+
+@pytest.mark.parametrize("path,value,message", GLASS_SCENARIOS, ids=[m[:40] for _, _, m in GLASS_SCENARIOS])
+def test_breakage_scenarios_refused_by_field(tmp_path, capsys, glass_base, path, value, message):
+    config = copy.deepcopy(glass_base)
+    if path == ("campaigns", 1):
+        config["campaigns"].append(value)
+    else:
+        config = _set(config, path, value)
+    assert main(["validate", str(write_yaml(tmp_path / "s.yaml", config))]) == 2
+    err = capsys.readouterr().err
+    assert message in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def _flight(config, **changes):
+    config = copy.deepcopy(config)
+    for key, value in changes.items():
+        node = config["flight"]
+        *parents, last = key.split("__")
+        for parent in parents:
+            node = node[parent]
+        node[last] = value
+    return config
+
+
+FLIGHTS = [
+    ({"altitude_m": 86000}, "flight.altitude_m.value = 86000 is outside the allowed range [-4996.07, 85999.95]"),
+    ({"altitude_m": 85999.96}, "flight.altitude_m.value = 85999.96 is outside the allowed range [-4996.07, 85999.95]"),
+    ({"ground_elevation_m": -5000}, "flight.ground_elevation_m.value = -5000 is outside the allowed range "
+                                    "[-4996.07, 85999.95]"),
+    ({"altitude_m": {"dist": "uniform", "loc": 9000, "scale": 80000}},
+     "flight.altitude_m: uniform takes values in [9000, 89000], outside the allowed range [-4996.07, 85999.95]"),
+    ({"altitude_m": 30000, "flight_path_angle_deg": -10, "lateral_offset_m": 0},
+     "flight.altitude_m reaches 30000 m; a climbing or descending flight (flight_path_angle_deg not 0) needs K_d, "
+     "charted up to 28750 m"),
+    ({"mach": 1.2, "flight_path_angle_deg": 10, "lateral_offset_m": 0},
+     "flight.flight_path_angle_deg reaches 10 deg at flight.mach 1.2: the boom's effective Mach number is 1.09, "
+     "below the charts' 1.2"),
+    ({"mach": 50, "flight_path_angle_deg": -45, "lateral_offset_m": 0},
+     "flight.flight_path_angle_deg reaches -45 deg with flight.mach up to 50: the on-track geometry of so steep and "
+     "fast a descent gives no positive effective altitude"),
+    ({"aircraft__length_m": 1e300}, "the window frequency x the flight's positive-phase duration (bounded over the "
+                                    "flight inputs the design can draw) reaches nu = "),
+    ({"duration_scatter": 1e300}, "outside the solver's range (0, 1e+06]"),
+    ({"lateral_offset_m": 1e300}, "outside the solver's range (0, 1e+06]"),
+    ({"aircraft": {"length_m": 17.1, "weight_kg": 15000, "shape_factor": 1e300}},
+     "outside the solver's range (0, 1e+06]"),
+    # (these hung the aggregate: breakage tabulates the overpressure in ln p about its median)
+    ({"reflection_factor": 1e-300}, "the flight's median overpressure can reach 4.8e-301 psf (its nominal boom, "
+                                    "bounded over the flight inputs the design can draw, times the median of "
+                                    "flight.overpressure_scatter), outside [0.0001, 100000] psf"),
+    ({"overpressure_scatter": 1e300}, "the flight's median overpressure can reach 9.11e+299 psf"),
+    ({"aircraft__length_m": 1e-300}, "the flight's median overpressure can reach 1.08e-226 psf"),
+]
+
+
+@pytest.mark.parametrize("changes,message", FLIGHTS, ids=[m[:40] for _, m in FLIGHTS])
+def test_flights_the_simulation_cannot_run_are_refused(tmp_path, capsys, flight_base, changes, message):
+    # Each of these validated before, then failed in the simulate job (or gave NaN booms).
+    scenario = write_yaml(tmp_path / "s.yaml", _flight(flight_base, **changes))
+    assert main(["simulate", str(scenario), "--shard", "0", "-o", str(tmp_path / "shard.parquet")]) == 2
+    err = capsys.readouterr().err
+    assert message in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+@pytest.mark.parametrize("changes", [
+    {"altitude_m": 85999.95, "ground_elevation_m": -4996.07},
+    {"mach": 50},
+    {"mach": 3, "flight_path_angle_deg": -45, "lateral_offset_m": 0},
+    {"mach": 1.5, "altitude_m": 28750, "flight_path_angle_deg": 5, "lateral_offset_m": 0},
+    {"duration_scatter": 1e-300},
+])
+def test_flights_at_the_edges_of_their_ranges_run(tmp_path, flight_base, changes):
+    out = tmp_path / "shard.parquet"
+    assert main(["simulate", str(write_yaml(tmp_path / "s.yaml", _flight(flight_base, **changes))), "--shard", "0",
+                 "-o", str(out)]) == 0
+    table = pd.read_parquet(out)
+    assert len(table) == 64 and np.isfinite(table["nu"]).all() and np.isfinite(table["overpressure_pa"]).all()
+
+
+def test_scenario_names_are_refused_exactly_as_snakemake_refuses_wildcards():
+    import random
+
+    from snakemake.io import PeriodicityDetector
+
+    from boomrisk.study.scenario import ScenarioError, _check_name
+
+    detector, rng = PeriodicityDetector(), random.Random(20)
+    names = ["a" * 19, "a" * 20, "x" + "ab" * 19 + "a", "sst-residential", "run-" + "0" * 19, "run-" + "0" * 20]
+    for _ in range(3000):
+        unit = "".join(rng.choice("ab-0.") for _ in range(rng.randint(1, 3)))
+        names.append(("x" + "".join(rng.choice("ab-0.") for _ in range(rng.randint(0, 8))) +
+                      unit * rng.randint(17, 64 // len(unit)))[:64])
+    refused = 0
+    for name in names:
+        try:
+            _check_name(name, "s.yaml")
+            accepted = True
+        except ScenarioError:
+            accepted = False
+        assert accepted == (detector.is_periodic(name) is None), name
+        refused += not accepted
+    assert 0 < refused < len(names)
+
+
+def test_one_sample_and_one_replicate_is_a_study(tmp_path, capsys, base):
+    # samples: 1 was refused as "analysis.replicates = 1 ... leaves 1 samples per replicate"; a single design
+    # has no interval over replicates to need 8 of them.
+    for design, extra in (("random", {}), ("lhs", {"replicates": 1}), ("sobol", {"replicates": 1})):
+        config = {**base, "samples": 1, "shards": 1, "design": design, "analysis": extra}
+        scenario = write_yaml(tmp_path / f"{design}.yaml", config)
+        assert main(["validate", str(scenario)]) == 0
+        out = tmp_path / f"{design}.parquet"
+        assert main(["simulate", str(scenario), "--shard", "0", "-o", str(out)]) == 0
+        assert len(pd.read_parquet(out)) == 1
+    capsys.readouterr()
+    config = {**base, "samples": 4, "shards": 1, "design": "random", "analysis": {"replicates": 2}}
+    assert main(["validate", str(write_yaml(tmp_path / "r2.yaml", config))]) == 2
+    assert ("analysis.replicates = 2 leaves 2 samples per replicate; at least 8 are needed for the interval over "
+            "replicates") in capsys.readouterr().err
+
+
+def test_the_extreme_allowed_precision_settings_run(tmp_path, base):
+    # The largest confidence and the smallest target allowed: finite intervals and a samples_needed.
+    config = {**base, "name": "edges", "analysis": {"confidence": 0.999999999, "target_relative_error": 1e-6}}
+    scenario = write_yaml(tmp_path / "s.yaml", config)
+    shards = [tmp_path / f"shard-{k}.parquet" for k in range(2)]
+    for k, path in enumerate(shards):
+        assert main(["simulate", str(scenario), "--shard", str(k), "-o", str(path)]) == 0
+    summary = tmp_path / "summary.json"
+    assert main(["aggregate", str(scenario), *map(str, shards), "--tables", str(tmp_path / "t"),
+                 "--summary", str(summary)]) == 0
+    p = json.loads(summary.read_text())["p_exceed"]
+    assert 0 <= p["ci_low"] <= p["p"] <= p["ci_high"] <= 1 and p["target_met"] is False and p["samples_needed"] > 0
+
+
+def test_study_from_dict_takes_numpy_numbers(base):
+    config = copy.deepcopy(base)
+    config.update(samples=np.int64(1024), seed=np.uint32(config["seed"]), shards=np.int16(2))
+    config["window"]["damping"]["bounds"] = np.array([0.005, 0.10])
+    config["window"]["frequency_hz"]["s"] = np.float32(0.5)
+    study = br.Study.from_dict(config)
+    plain = copy.deepcopy(base)
+    plain["window"]["frequency_hz"]["s"] = float(np.float32(0.5))
+    assert study.scenario.sha256() == validate_config(plain).sha256()
+    assert type(study.scenario.samples) is int and study.scenario.shards == 2
 
 
 def test_shard_index_outside_the_scenario(tmp_path, capsys, base):
