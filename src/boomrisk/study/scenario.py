@@ -666,9 +666,10 @@ def _check_name(name, source):
     periodic = PERIODIC_WILDCARD.search(name)
     if periodic:
         unit = periodic.group("value")
-        raise ScenarioError(f"{source}: name = {name!r} ends in {unit!r} repeated {len(periodic.group(0)) // len(unit)} "
-                            f"times; the workflow (Snakemake) refuses a name ending in a substring repeated 20 or "
-                            f"more times, as a runaway wildcard; choose another name")
+        repeats = len(periodic.group(0)) // len(unit)
+        raise ScenarioError(f"{source}: name = {name!r} ends in {unit!r} repeated {repeats} times; the workflow "
+                            f"(Snakemake) refuses a name ending in a substring repeated 20 or more times, as a "
+                            f"runaway wildcard; choose another name")
 
 
 def _plain(value):
@@ -942,7 +943,8 @@ def _least_descent_altitude_ratio(mach_lo, mach_hi, gamma_lo, gamma_hi):
 
 
 def _check_flight_durations(parameters, aircraft_class, panes, source):
-    """nu = f_d tau' inside the solver's range for every flight the design can draw, through bounds on tau'.
+    """nu = f_d tau' inside the solver's range for every flight the design can draw, through bounds on tau';
+    with breakage, the median overpressure inside :data:`OVERPRESSURE_MEDIAN_PSF`, through bounds on dp.
 
     Carlson's total duration dt = K_t (3.42 / a_v) M (M^2 - 1)^(-3/8) h_e^(1/4) l^(3/4) K_S, times the
     duration scatter, and tau' = (1 + r) dt / (s + 2r): each factor is bounded over the values the design
