@@ -101,8 +101,9 @@ def main(argv: list[str] | None = None) -> int:
             raise SystemExit(f"make install failed (exit {status}); log: {log_a}")
         installed = time.time()
         result["run_s"], status = _timed(["make", "run"], a, env, log_a)
+        result["run_status"] = status
         if status:
-            raise SystemExit(f"make run failed (exit {status}); log: {log_a}")
+            print(f"make run failed (exit {status}); log: {log_a}")
         # numba writes a kernel's cache files when it compiles it: any written during the run was compiled by a job
         result["compiled_by_jobs"] = sorted({p.name.split("-")[0] for p in (a / "src").rglob("*.nb[ic]")
                                              if p.stat().st_mtime > installed})
@@ -128,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
         "| step (fresh clone, no caches) | wall time |",
         "|---|---:|",
         f"| `make install` | {result['install_s']:.0f} s |",
-        f"| `make run` after it (the workflow) | {result['run_s']:.0f} s |",
+        f"| `make run` after it (the workflow) | {result['run_s']:.0f} s (exit {result['run_status']}) |",
         f"| **`make run` from a fresh clone** (install + workflow) | **{result['install_and_run_s']:.0f} s** |",
     ]
     compiled = ", ".join(result["compiled_by_jobs"]) or "none"

@@ -178,32 +178,35 @@ def test_a_flight_whose_boom_reaches_no_house(tmp_path):
     assert result.figures["carpet"].stat().st_size > 5000
 
 
-def test_no_load_gives_p_b_exactly_zero(tmp_path):
-    # A constant overpressure of 0: before, "math domain error" (ln 0) in aggregate and in the campaign.
+def test_no_load_is_refused_with_the_median_range(tmp_path):
+    # A constant overpressure of 0: before, "math domain error" (ln 0) in aggregate and in the campaign. Breakage
+    # is integrated in ln p about the median, so validation refuses a median of 0 with its range (a boom of 0
+    # breaks no pane); below validation the compiled kernels give ln P = -inf at no load (physics/breakage.py).
+    from boomrisk.study.scenario import ScenarioError
+
     config = constant_dmf_config(name="no-load")
     config["boom"]["overpressure_pa"] = 0.0
     del config["boom"]["overpressure_psf"]
-    config["campaigns"] = [{"name": "c", "regions": [{"name": "town", "panes": 1000, "phases": [{"booms": 10}]}]}]
-    result = run(config, tmp_path)
-    check_outputs(result, breakage=True)
-    p_b = result.summary["p_break"]
-    assert (p_b["p"], p_b["ci_low"], p_b["ci_high"]) == (0.0, 0.0, 0.0) and "exact" in p_b["method"]
-    assert not asks_for_more_samples(result.summary)
-    campaign = json.loads((result.folder / "campaign.json").read_text())["campaigns"]["c"]
-    assert campaign["expected_broken"] == 0 and campaign["prediction_high"] == 0
-    assert result.figures["campaign"].stat().st_size > 5000
+    with pytest.raises(ScenarioError, match=r"boom.overpressure_pa.value = 0; the overpressure's median must lie in"):
+        Study.from_dict(config)
 
 
-def test_a_region_of_1e300_panes(tmp_path):
-    # Before: OverflowError (a Python int of 1e300 panes into numpy's binomial).
+def test_a_region_of_1e300_panes_is_refused_and_the_largest_allowed_runs(tmp_path):
+    # Before: OverflowError (a Python int of 1e300 panes into numpy's binomial). Validation bounds a region's panes
+    # (1e12); the binomial's limits beyond 2^62 panes are tested on the function (test_campaign).
+    from boomrisk.study.scenario import ScenarioError
+
     config = constant_dmf_config(name="huge-region")
     config["boom"]["s"] = {"dist": "uniform", "loc": 1.6, "scale": 0.6}
     config["campaigns"] = [{"name": "c", "regions": [{"name": "town", "panes": 1e300, "phases": [{"booms": 10}]}]}]
+    with pytest.raises(ScenarioError, match="panes"):
+        Study.from_dict(config)
+    config["campaigns"][0]["regions"][0]["panes"] = 1e12
     result = run(config, tmp_path)
     c = json.loads((result.folder / "campaign.json").read_text())["campaigns"]["c"]
     values = [c[k] for k in ("expected_broken", "ci_low", "ci_high", "prediction_low", "prediction_high")]
-    assert all(np.isfinite(values)) and c["ci_low"] <= c["expected_broken"] <= c["ci_high"] <= 1e300
-    assert c["prediction_low"] <= c["expected_broken"] <= c["prediction_high"] and "2^62" in c["prediction"]
+    assert all(np.isfinite(values)) and c["ci_low"] <= c["expected_broken"] <= c["ci_high"] <= 1e12
+    assert c["prediction_low"] <= c["expected_broken"] <= c["prediction_high"]
     assert result.figures["campaign"].stat().st_size > 5000
 
 

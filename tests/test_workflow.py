@@ -342,7 +342,7 @@ def test_periodic_scenario_name_is_refused_before_anything_is_written(tmp_path, 
     name = "tiny-" + "ab" * 20
     wd = workdir(tmp_path, tiny(example_config, samples=1024, shards=1, name=name))
     line = _refusal(_dry_run(wd, f"config/{name}.yaml"))
-    assert f"config/{name}.yaml" in line and "'ab'" in line and "PeriodicWildcardError" in line, line
+    assert f"config/{name}.yaml" in line and "'ab' repeated 20 times" in line and "Snakemake" in line, line
     assert not (wd / "results").exists()
     # 19 repeats are no problem, and a '.' in a name is matched as a dot (the constraint is escaped).
     for ok in ("tiny-" + "ab" * 19, "tiny.v2"):
