@@ -40,7 +40,9 @@ autosummary_generate = True
 autodoc_default_options = {"members": True, "undoc-members": False}
 numpydoc_show_class_members = False
 numpydoc_validation_checks = {"GL08"}
-numpydoc_validation_exclude = {r"\.__init__$"}
+# A dataclass field with a default is a class attribute whose doc is its ``#:`` comment, which autodoc shows and
+# numpydoc's GL08 check does not read.
+numpydoc_validation_exclude = {r"\.__init__$", r"\.NumericTable\.(lines|source)$"}
 # A References section lists sources without citing them inline (the project's style).
 suppress_warnings = ["ref.citation"]
 numpydoc_xref_param_type = False
