@@ -67,6 +67,14 @@ def _clone(rev: str, into: Path) -> None:
     subprocess.run(["git", "checkout", "--quiet", rev], cwd=into, check=True)
 
 
+def _fresh_clone(rev: str, scratch: Path, label: str) -> tuple[Path, dict, Path]:
+    """A new clone ``scratch/label`` of ``rev``, its newcomer's environment (empty caches) and its log file."""
+    clone = scratch / label
+    _clone(rev, clone)
+    (scratch / f"{label}-caches").mkdir()
+    return clone, _fresh_env(scratch / f"{label}-caches"), scratch / f"{label}.log"
+
+
 def _suite_summary(log: Path) -> str:
     """The pytest summary line (``N passed ... in T s``) from the log, if there is one."""
     lines = [line for line in log.read_text().splitlines() if " passed" in line and " in " in line]
@@ -91,11 +99,7 @@ def main(argv: list[str] | None = None) -> int:
         "python": sys.version.split()[0],
     }
     try:
-        a = scratch / "a"
-        _clone(rev, a)
-        (scratch / "a-caches").mkdir()
-        env = _fresh_env(scratch / "a-caches")
-        log_a = scratch / "a.log"
+        a, env, log_a = _fresh_clone(rev, scratch, "a")
         result["install_s"], status = _timed(["make", "install"], a, env, log_a)
         if status:
             raise SystemExit(f"make install failed (exit {status}); log: {log_a}")
@@ -109,11 +113,7 @@ def main(argv: list[str] | None = None) -> int:
                                              if p.stat().st_mtime > installed})
         result["install_and_run_s"] = result["install_s"] + result["run_s"]
         if not args.skip_test:
-            b = scratch / "b"
-            _clone(rev, b)
-            (scratch / "b-caches").mkdir()
-            env = _fresh_env(scratch / "b-caches")
-            log_b = scratch / "b.log"
+            b, env, log_b = _fresh_clone(rev, scratch, "b")
             result["test_s"], status = _timed(["make", "test"], b, env, log_b)
             result["test_status"] = status
             result["suite"] = _suite_summary(log_b)

@@ -375,15 +375,20 @@ def test_missing_unreadable_or_invalid_scenario_file_is_one_line(tmp_path, examp
     assert not (wd / "results").exists()
 
 
+def _sensitivity_study_run_once(tmp_path, example_config, samples, shards):
+    """The tiny study with a sensitivity design, run once on one core: (its config, work folder, results folder)."""
+    config = tiny(example_config, samples=samples, shards=shards, analysis={"sensitivity": {"n": 64, "bootstrap": 20}})
+    wd = workdir(tmp_path, config)
+    snakemake(wd, cores=1)
+    return config, wd, wd / "results/tiny"
+
+
 @pytest.mark.slow
 def test_damaged_shard_is_rebuilt_by_running_again(tmp_path, example_config):
     # Issue 20.1: a truncated shard (even with its modification time kept) is found before the graph is
     # built, removed and rebuilt in the same run; the tables come out byte-identical. The same for a shard
     # of the sensitivity design (a target too, now).
-    config = tiny(example_config, samples=2048, shards=2, analysis={"sensitivity": {"n": 64, "bootstrap": 20}})
-    wd = workdir(tmp_path, config)
-    out = wd / "results/tiny"
-    snakemake(wd, cores=1)
+    _, wd, out = _sensitivity_study_run_once(tmp_path, example_config, samples=2048, shards=2)
     reference = {name: (out / "tables" / f"{name}.parquet").read_bytes() for name in TABLES}
     summary = (out / "summary.json").read_bytes()
     shard = out / "samples/shard-0001.parquet"
@@ -421,10 +426,7 @@ def test_outputs_the_scenario_no_longer_produces_are_removed(tmp_path, example_c
     # removed: the run removes that step's figure, table, summary and shards. No figure stays beside tables
     # that are gone (a report would show it): they are removed before the graph is built, so a report
     # without a run refuses rather than showing them.
-    config = tiny(example_config, samples=1024, shards=1, analysis={"sensitivity": {"n": 64, "bootstrap": 20}})
-    wd = workdir(tmp_path, config)
-    out = wd / "results/tiny"
-    snakemake(wd, cores=1)
+    config, wd, out = _sensitivity_study_run_once(tmp_path, example_config, samples=1024, shards=1)
     assert (out / "figures/sensitivity.png").is_file() and (out / "sensitivity.json").is_file()
 
     write_yaml(wd / "config/tiny.yaml", {k: v for k, v in config.items() if k != "analysis"})
