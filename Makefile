@@ -13,18 +13,21 @@ SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:Runtime
 
 install: $(STAMP)
 
-# The package and its pinned dependencies (no bytecode compiled ahead: Python compiles the modules a run
-# imports, the first time it imports them), then every compiled kernel compiled once into numba's cache
-# (beside the sources, where every job finds it) by running tiny studies, so that no job compiles.
+# The package and its pinned dependencies, their bytecode compiled on both cores (pip would compile it on one;
+# and where PYTHONDONTWRITEBYTECODE is set, as on some CI machines, Python would otherwise compile every module
+# again in every job: about 5 s a job), then every compiled kernel compiled once into numba's cache (beside the
+# sources, where every job finds it) by running tiny studies, so that no job compiles.
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e .
+	$(BIN)/python -m compileall -q -j 0 src "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')" > /dev/null
 	$(BIN)/python -m boomrisk._warmup
 	touch $(STAMP)
 
 # The test tools (pytest, pytest-xdist, snakefmt, SALib), once.
 $(VENV)/.installed-test: $(STAMP)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test]"
+	$(BIN)/python -m compileall -q -j 0 tests "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')" > /dev/null
 	touch $@
 
 # SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml, and

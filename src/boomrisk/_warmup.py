@@ -4,7 +4,7 @@ numba compiles a kernel for each set of argument types it is called with and cac
 code beside the sources (``cache=True``); a job that calls a kernel with types not yet cached
 compiles it (seconds to a minute), and two jobs may compile the same kernel side by side. The
 surest way to compile exactly what the jobs call is to run what they run: :func:`compile_kernels`
-runs, in this process, tiny studies that take every path of the package's kernels (an envelope
+runs, in two processes side by side (:data:`GROUPS`), tiny studies that take every path of the package's kernels (an envelope
 study with spikes, a second wave and amplitudes; breakage with the GFPM, a user model, a
 log-normal and a Weibull class, a heat-treated pane, fragility, a campaign with two phases and
 its one-at-a-time table, the sensitivity design; the static-fatigue-equivalent load duration; a
@@ -84,16 +84,13 @@ def warmup_scenarios(envelope: str) -> list[dict]:
     return [envelope_study, breakage, equivalent, flight]
 
 
-def compile_kernels(progress=print) -> float:
-    """Run the tiny studies and the solver's entry points once (compiling what is not cached); returns seconds."""
+def _solver_entry_points():
+    """The public solver's entry points with each kind of argument the package calls them with."""
     import numpy as np
 
-    from boomrisk.physics.envelope import fig20_path
     from boomrisk.physics.response import dmf, dmf_signature, equivalent_duration, response_history
     from boomrisk.physics.signatures import n_wave
-    from boomrisk.study.run import Study
 
-    start = time.perf_counter()
     nu = np.linspace(0.1, 2.0, 8)
     dmf(0.5)
     dmf(nu, s=1.8, r=0.1, u=0.1, h=0.5, delay=1.0, amp=0.5, damping=0.02, extremes=True)
@@ -101,12 +98,51 @@ def compile_kernels(progress=print) -> float:
     dmf_signature(n_wave(r=0.1), nu, damping=0.02)
     response_history(n_wave(), 0.5, 0.02, np.linspace(0.0, 3.0, 16))
     equivalent_duration(nu, damping=0.02)
+
+
+#: The two groups of work run side by side, one process each (a kernel both need is compiled in both, and
+#: cached by whichever finishes first: numba writes its cache files whole): the solver's entry points with the
+#: envelope and flight studies, and the breakage studies (the campaign kernel is the costliest to compile).
+#: Measured: 69 s on two cores, against 80-86 s one after the other.
+GROUPS = ((None, "warmup-envelope", "warmup-flight"), ("warmup-breakage", "warmup-equivalent"))
+
+
+def _run_group(names) -> list[tuple[str, float]]:
+    """Run one group of :data:`GROUPS` in this process; (name, seconds) of each step."""
+    from boomrisk.physics.envelope import fig20_path
+    from boomrisk.study.run import Study
+
+    configs = {c["name"]: c for c in warmup_scenarios(str(fig20_path()))}
+    done = []
     with tempfile.TemporaryDirectory(prefix="boomrisk-warmup-") as folder:
-        for config in warmup_scenarios(str(fig20_path())):
-            Study.from_dict(config, source=f"<{config['name']}>").run(folder=folder, progress=False, figures=False)
-            progress(f"compiled the kernels of {config['name']} ({time.perf_counter() - start:.0f} s)")
+        for name in names:
+            start = time.perf_counter()
+            if name is None:
+                _solver_entry_points()
+            else:
+                Study.from_dict(configs[name], source=f"<{name}>").run(folder=folder, progress=False, figures=False)
+            done.append((name or "the solver's entry points", time.perf_counter() - start))
+    return done
+
+
+def compile_kernels(progress=print, processes=2) -> float:
+    """Run the tiny studies and the solver's entry points once (compiling what is not cached), the
+    :data:`GROUPS` in ``processes`` processes side by side (1: one after the other, here); returns seconds."""
+    import concurrent.futures
+    import multiprocessing
+
+    start = time.perf_counter()
+    if processes <= 1:
+        results = [_run_group(group) for group in GROUPS]
+    else:
+        context = multiprocessing.get_context("spawn")  # a fresh interpreter: no state shared with this one
+        with concurrent.futures.ProcessPoolExecutor(min(processes, len(GROUPS)), mp_context=context) as pool:
+            results = list(pool.map(_run_group, GROUPS))
+    for steps in results:
+        for name, seconds in steps:
+            progress(f"compiled the kernels of {name} ({seconds:.0f} s)")
     return time.perf_counter() - start
 
 
 if __name__ == "__main__":
-    compile_kernels()
+    print(f"every kernel compiled into the cache in {compile_kernels():.0f} s")

@@ -70,9 +70,12 @@ COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 40
 DURATION_SETS = 5
 #: Fine bins of the common normal score the draws are counted in (z in [-5, 5], the tails in the end bins).
 FINE_BINS = 4000
-#: The trapezoid rule in ln E starts at this step, halved (down to RULE_STEP / 16) until the campaign's mean over
-#: the first RULE_PROBE panes moves by less than RULE_TOLERANCE between two steps; the last move is reported.
-RULE_STEP, RULE_PROBE, RULE_TOLERANCE = 0.25, 128, 1e-4
+#: The trapezoid rule in ln E starts at this step, halved (down to RULE_MIN_STEP) until the campaign's mean over
+#: the first RULE_PROBE panes moves by less than RULE_TOLERANCE between two steps; the finer of the two is used and
+#: the last move reported. The integrand is smooth and decays at both ends, so the rule converges fast: a step of
+#: 1 is within 3e-6 of the limit for the UK campaign's few booms, 0.5 within 7e-5 for a town's 730
+#: (benchmarks/records/campaign_rule.md).
+RULE_STEP, RULE_MIN_STEP, RULE_PROBE, RULE_TOLERANCE = 1.0, 1.0 / 64, 128, 1e-4
 #: Panes of the design the one-at-a-time table is computed on (the baseline on the same panes: paired ratios).
 ONE_AT_A_TIME_PANES = 256
 SMOOTH = "overpressure integrated inside each boom's load distribution"
@@ -232,12 +235,13 @@ def _pair_terms(scenario, design, pane_index, facade):
 
 
 def campaign_probabilities(scenario, design, campaign, region, counts, tables=None, subset=None,
-                           booms=None, step=RULE_STEP, term_sets=None, phase_set=None) -> tuple[np.ndarray, bool]:
+                           booms=None, step=0.25, term_sets=None, phase_set=None) -> tuple[np.ndarray, bool]:
     """P(break at least once) of the design's panes for each row of ``counts`` (vectors of booms per phase).
 
     ``tables``: the phases' overpressure tables (:func:`_pressure_table`), by default the region's own;
     ``subset``: a mask of the design's panes to compute (default all); ``booms``: use only each pane's
-    first so many sampled booms (default all); ``step``: the trapezoid rule's step in ln E;
+    first so many sampled booms (default all); ``step``: the trapezoid rule's step in ln E (default 0.25; the
+    tables choose theirs, :func:`_rule_step`);
     ``term_sets``: designs whose pane-boom terms the phases take, ``phase_set`` the index of each phase's
     (default: ``design`` for every phase). Returns (P of shape (panes,
     vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
@@ -368,6 +372,18 @@ def _by_class(scenario, design, values):
     return means, sum(p.share * means[p.name] for p in scenario.panes)
 
 
+def _bootstrap_mix(scenario, classes, values):
+    """:func:`_by_class`'s mix for each row of a bootstrap (``classes``, ``values``: resamples x panes): the class
+    means of the row's values (0 for a class the row lacks), weighted by the class shares."""
+    mix = np.zeros(classes.shape[0])
+    for k, pane in enumerate(scenario.panes):
+        member = classes == k
+        n = member.sum(axis=1)
+        total = np.where(member, values, 0.0).sum(axis=1)
+        mix += pane.share * np.divide(total, n, out=np.zeros_like(total), where=n > 0)
+    return mix
+
+
 def _counts_of(region, scale=None):
     """Booms per phase of a region, scaled to ``scale`` booms in all (at least one boom)."""
     counts = np.array([phase["booms"] for phase in region["phases"]], dtype=float)
@@ -392,7 +408,7 @@ def _rule_step(scenario, design, campaign, region, counts):
         a, b = float(coarse.mean()), float(fine.mean())
         error = abs(a - b) / b if b > 0 else 0.0
         step /= 2
-        if error < RULE_TOLERANCE or step <= RULE_STEP / 16:
+        if error < RULE_TOLERANCE or step <= RULE_MIN_STEP:
             return step, error
         coarse = fine
 
@@ -465,7 +481,7 @@ def _duration_sets(scenario, design):
     return sets
 
 
-def _common_probabilities(scenario, design, campaign, region, split, rng, step=RULE_STEP):
+def _common_probabilities(scenario, design, campaign, region, split, rng, step=0.25):
     """P-bar over the design's first COMMON_PANES panes (each with its first COMMON_BOOMS sampled booms) for each
     of COMMON_DRAWS draws of the booms' common parts: the common factor of the overpressure and the
     positive-phase duration, both one draw per boom for every pane under it.
@@ -591,12 +607,7 @@ def _campaign_summary(scenario, design, campaign, confidence, resample, predicti
         steps.append(region_step)
         smooth_all &= smooth
         by_class, mix = _by_class(scenario, design, per_pane)
-        boot = np.empty(n_boot)
-        for i in range(n_boot):
-            pick = resample[i]
-            sub = {p.name: float(per_pane[pick][classes[pick] == k].mean()) if (classes[pick] == k).any() else 0.0
-                   for k, p in enumerate(scenario.panes)}
-            boot[i] = sum(p.share * sub[p.name] for p in scenario.panes)
+        boot = _bootstrap_mix(scenario, classes[resample], per_pane[resample])
         low, high = np.quantile(boot, [(1 - confidence) / 2, (1 + confidence) / 2])
         booms = sum(phase["booms"] for phase in region["phases"])
         for name, p in [("all", mix)] + [(c.name, by_class[c.name]) for c in scenario.panes]:
