@@ -13,21 +13,22 @@ SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:Runtime
 
 install: $(STAMP)
 
-# The package and its pinned dependencies, their bytecode compiled on both cores (pip would compile it on one;
-# and where PYTHONDONTWRITEBYTECODE is set, as on some CI machines, Python would otherwise compile every module
-# again in every job: about 5 s a job), then every compiled kernel compiled once into numba's cache (beside the
-# sources, where every job finds it) by running tiny studies, so that no job compiles.
+# The package and its pinned dependencies; then, side by side, their bytecode compiled (pip would compile it on
+# one core; and where PYTHONDONTWRITEBYTECODE is set, as on some CI machines, Python would otherwise compile every
+# module again in every job: about 5 s a job) and every compiled kernel compiled once into numba's cache (beside
+# the sources, where every job finds it) by running tiny studies, so that no job compiles.
+PURELIB = "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')"
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e .
-	$(BIN)/python -m compileall -q -j 0 src "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')" > /dev/null
-	$(BIN)/python -m boomrisk._warmup
+	$(BIN)/python -m compileall -q -j 0 src $(PURELIB) > /dev/null & compiling=$$!; \
+	  $(BIN)/python -m boomrisk._warmup && wait $$compiling
 	touch $(STAMP)
 
 # The test tools (pytest, pytest-xdist, snakefmt, SALib), once.
 $(VENV)/.installed-test: $(STAMP)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test]"
-	$(BIN)/python -m compileall -q -j 0 tests "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')" > /dev/null
+	$(BIN)/python -m compileall -q -j 0 tests $(PURELIB) > /dev/null
 	touch $@
 
 # SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml, and

@@ -186,3 +186,22 @@ def test_a_pane_the_plate_solve_cannot_cover_is_refused(tmp_path, capsys, exampl
     err = capsys.readouterr().err
     assert "glass.panes.0 (huge): plate solution out of range" in err and err.count("\n") == 1, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+
+
+def test_risk_g_against_the_sum_term_by_term():
+    # The GFPM table's inner sum takes 1 - exp(-B) as B below B = e^-32 and as 1 above B = 40; against the sum
+    # written out term by term, over rows wholly in either range, across both ends and between.
+    from boomrisk.physics.quadrature import _risk_g
+
+    rng = np.random.default_rng(5)
+    lam = np.sort(rng.uniform(-80.0, 20.0, size=(40, 300)), axis=1)
+    lam[0] = np.linspace(-90.0, -60.0, 300)  # every term linear
+    lam[1] = np.linspace(10.0, 30.0, 300)  # every term 1
+    weight = rng.uniform(0.0, 1.0, 300)
+    weight /= weight.sum()
+    v = np.linspace(-40.0, 40.0, 33)
+    got = _risk_g(lam, v, weight)
+    for j, vj in enumerate(v):
+        expected = np.array([math.fsum(w * -math.expm1(-math.exp(min(x + vj, 700.0))) for x, w in zip(row, weight))
+                             for row in lam])
+        np.testing.assert_allclose(got[:, j], expected, rtol=1e-13, atol=0.0)

@@ -100,11 +100,29 @@ def _solver_entry_points():
     equivalent_duration(nu, damping=0.02)
 
 
-#: The two groups of work run side by side, one process each (a kernel both need is compiled in both, and
-#: cached by whichever finishes first: numba writes its cache files whole): the solver's entry points with the
-#: envelope and flight studies, and the breakage studies (the campaign kernel is the costliest to compile).
-#: Measured: 69 s on two cores, against 80-86 s one after the other.
-GROUPS = ((None, "warmup-envelope", "warmup-flight"), ("warmup-breakage", "warmup-equivalent"))
+def _campaign_kernel(config):
+    """The campaign kernel compiled through its own wrapper (the types the jobs pass) on a hand-made nested design
+    of four panes and four booms (DMF 1.5, no solver call: this runs before the solver's kernels are cached)."""
+    import numpy as np
+
+    from boomrisk.study import campaign
+    from boomrisk.study.run import Study
+
+    scenario = Study.from_dict(config, source=f"<{config['name']}>").scenario
+    m, b = 4, 4
+    pairs = {"s": 2.0, "r": 0.0, "u": 0.0, "h": 0.5, "delay": 0.0, "amp": 0.0, "positive_duration_s": 0.15,
+             "dmf": 1.5, "nu": 0.5}
+    design = campaign.NestedDesign({k: np.full((m, b), v) for k, v in pairs.items()},
+                                   pane_class=np.arange(m) % len(scenario.panes), damping=np.full(m, 0.02))
+    plan, region = scenario.config["campaigns"][0], scenario.config["campaigns"][0]["regions"][0]
+    campaign.campaign_probabilities(scenario, design, plan, region, campaign._counts_of(region)[None, :])
+
+
+#: The two groups of work run side by side, one process each: the solver's entry points with the envelope and
+#: flight studies; and the campaign kernel (the costliest to compile after the solver's), then the breakage
+#: studies, which by then find the solver's kernels in the cache (a kernel both groups reach first is compiled
+#: in both, and cached by whichever finishes first: numba writes its cache files whole).
+GROUPS = ((None, "warmup-envelope", "warmup-flight"), ("campaign", "warmup-breakage", "warmup-equivalent"))
 
 
 def _run_group(names) -> list[tuple[str, float]]:
@@ -119,6 +137,8 @@ def _run_group(names) -> list[tuple[str, float]]:
             start = time.perf_counter()
             if name is None:
                 _solver_entry_points()
+            elif name == "campaign":
+                _campaign_kernel(configs["warmup-breakage"])
             else:
                 Study.from_dict(configs[name], source=f"<{name}>").run(folder=folder, progress=False, figures=False)
             done.append((name or "the solver's entry points", time.perf_counter() - start))

@@ -17,6 +17,8 @@ rule campaign:
         "logs/{scenario}/campaign.log",
     benchmark:
         "results/{scenario}/benchmarks/campaign.tsv"
+    # the longest jobs of a run: started first, so that the short ones fill the cores around them
+    priority: 10
     resources:
         mem_mb=1000,
         runtime=30,

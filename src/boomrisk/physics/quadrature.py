@@ -41,6 +41,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from scipy import special
 
 __all__ = ["StrengthIntegral", "RiskIntegral", "score_rule", "strength_integral", "risk_integral",
@@ -241,10 +242,49 @@ RISK_V_STEP = 0.1
 RISK_RULE_TOLERANCE = 1e-6
 
 
+#: Below this ln B, 1 - exp(-B) is taken as B (its relative error B / 2 < 7e-15); above the second it is 1 in
+#: doubles (e^-40 < 2^-53): :func:`_risk_g`.
+LOG_RISK_LINEAR, LOG_RISK_ONE = -32.0, math.log(40.0)
+
+
+@njit(cache=True, inline="always")
+def _first_at_least(row, target):
+    """The first index of an ascending ``row`` whose value is >= ``target`` (its length if none)."""
+    lo, hi = 0, row.size
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if row[mid] < target:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
 def _risk_g(lam, v, weight):
-    out = np.empty((lam.shape[0], v.size))
-    for j, vj in enumerate(v):
-        out[:, j] = -np.expm1(-np.exp(np.minimum(lam + vj, 700.0))) @ weight
+    """G[i, j] = sum_y weight_y (1 - exp(-exp(lam[i, y] + v_j))), lam ascending along y (the nodes y ascend and
+    Lambda is increasing).
+
+    Where lam + v < LOG_RISK_LINEAR (most nodes at boom loads) the terms are e^v weight_y e^lam, summed once per
+    row as a prefix sum; where lam + v > LOG_RISK_ONE they are weight_y; between, term by term."""
+    rows, nodes = lam.shape
+    out = np.empty((rows, v.size))
+    linear = np.empty(nodes + 1)
+    weights = np.empty(nodes + 1)  # sum of the weights from node y on
+    weights[nodes] = 0.0
+    for y in range(nodes - 1, -1, -1):
+        weights[y] = weights[y + 1] + weight[y]
+    for i in range(rows):
+        linear[0] = 0.0
+        for y in range(nodes):
+            linear[y + 1] = linear[y] + weight[y] * math.exp(min(lam[i, y], 700.0))
+        for j in range(v.size):
+            lo = _first_at_least(lam[i], LOG_RISK_LINEAR - v[j])
+            hi = max(lo, _first_at_least(lam[i], LOG_RISK_ONE - v[j]))
+            total = linear[lo] * math.exp(v[j]) if lo > 0 else 0.0
+            for y in range(lo, hi):
+                total += weight[y] * -math.expm1(-math.exp(lam[i, y] + v[j]))
+            out[i, j] = total + weights[hi]
     return out
 
 
@@ -262,9 +302,9 @@ def risk_integral(law, parameter, to_pa, s_range, v_range) -> RiskIntegral:
     step, previous = 0.1, None
     while True:
         y, weight, _ = score_rule(parameter, to_pa, step)
-        lam = law.log_risk_60(s[:, None] + np.log(y)[None, :])
+        lam = np.ascontiguousarray(law.log_risk_60(s[:, None] + np.log(y)[None, :]))
         with np.errstate(divide="ignore"):
-            log_g = np.maximum(np.log(_risk_g(lam, v, weight)), LOG_ZERO)
+            log_g = np.maximum(np.log(_risk_g(lam, v, np.ascontiguousarray(weight))), LOG_ZERO)
         if previous is not None:
             ok = log_g > math.log(ERROR_FLOOR)
             quadrature = float(np.max(np.abs(np.expm1(previous[ok] - log_g[ok])))) if ok.any() else 0.0
