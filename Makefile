@@ -9,31 +9,34 @@ SCENARIO ?=
 # report; the filter applies to its own process only, not to the jobs.
 SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:RuntimeWarning" -m snakemake
 
-.PHONY: install run test test-slow bench docs paper paper-data unlock clean
+.PHONY: install run run-all test test-slow bench docs paper paper-data unlock clean
 
 install: $(STAMP)
 
-# The package and its pinned dependencies; then, side by side, their bytecode compiled (pip would compile it on
-# one core; and where PYTHONDONTWRITEBYTECODE is set, as on some CI machines, Python would otherwise compile every
-# module again in every job: about 5 s a job) and every compiled kernel compiled once into numba's cache (beside
-# the sources, where every job finds it) by running tiny studies, so that no job compiles.
+# The package and its pinned dependencies; their bytecode compiled on both cores, the libraries' own test suites
+# left out (pip would compile everything on one core; and where PYTHONDONTWRITEBYTECODE is set, as on some CI
+# machines, Python would otherwise compile every module again in every job: about 5 s a job); then every compiled
+# kernel compiled once into numba's cache (beside the sources, where every job finds it) by running tiny studies
+# in two processes, so that no job compiles. (Run side by side, the two steps took as long as one after the other.)
 PURELIB = "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')"
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e .
-	$(BIN)/python -m compileall -q -j 0 src $(PURELIB) > /dev/null & compiling=$$!; \
-	  $(BIN)/python -m boomrisk._warmup && wait $$compiling
+	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' src $(PURELIB) > /dev/null
+	$(BIN)/python -m boomrisk._warmup
 	touch $(STAMP)
 
 # The test tools (pytest, pytest-xdist, snakefmt, SALib), once.
 $(VENV)/.installed-test: $(STAMP)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test]"
-	$(BIN)/python -m compileall -q -j 0 tests $(PURELIB) > /dev/null
+	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' tests $(PURELIB) > /dev/null
 	touch $@
 
-# SCENARIO=path/to/file.yaml runs that scenario instead of those in config/config.yaml, and
+# CONFIG: the workflow configuration (`make run-all`: config/all.yaml, every shipped scenario).
+# SCENARIO=path/to/file.yaml runs that scenario instead of those in the configuration, and
 # writes its report to results/<name>/report.html (the main report is left alone).
-SMK_CONFIG := $(if $(SCENARIO),--config 'scenarios=["$(SCENARIO)"]' paper=False)
+CONFIG ?= config/config.yaml
+SMK_CONFIG := --configfile $(CONFIG) $(if $(SCENARIO),--config 'scenarios=["$(SCENARIO)"]' paper=False)
 
 run: install
 	@report=results/report.html; \
@@ -44,6 +47,9 @@ run: install
 	$(SMK) --cores $(CORES) $(SMK_CONFIG) --report $$report --report-after-run \
 	  || { echo "make run failed: see the log named above. If an earlier run was killed, 'make unlock' first."; exit 1; }; \
 	echo "results: results/<scenario>/{summary.json,tables,figures}, results/paper, report: $$report"
+
+run-all:
+	$(MAKE) run CONFIG=config/all.yaml
 
 # The suite on both cores (pytest-xdist); the slow statistical checks (marked slow) are left to `make test-slow`,
 # which CI runs too.
