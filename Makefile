@@ -76,6 +76,8 @@ bench: $(VENV)/.installed-test
 	$(BIN)/python benchmarks/bench_breakage.py
 	$(BIN)/python benchmarks/bench_rare.py
 	$(BIN)/python benchmarks/bench_flight.py
+	$(BIN)/python benchmarks/campaign_rule.py
+	$(BIN)/python benchmarks/campaign_prediction.py
 	$(BIN)/python benchmarks/coverage.py
 
 # After a hard kill Snakemake keeps its lock; this removes it (only when no run is going on).

@@ -95,6 +95,8 @@ def validation_records(root: Path) -> str:
              _markdown_table(checks[keep] if keep else checks), ""]
     for record in sorted((root / "benchmarks/records").glob("*.json")):
         data = json.loads(record.read_text())
+        if isinstance(data, list):  # a history of runs (fresh_clone.json): one row each
+            data = {"rows": data}
         machine = data.get("machine", {})
         lines += [f"## `{record.name}`", "", f"Machine: {json.dumps(machine)}", ""]
         rows = data.get("rows")

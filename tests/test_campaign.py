@@ -159,6 +159,7 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
     # sampled booms with its own local factors; P-bar = mean_j [1 - exp(-max_b B_jb)]. The 5%, 50% and 95% points of P-bar agree within 10%
     # (1,200 draws each: the sampling error of a 5% point is about 3% on either side).
     monkeypatch.setattr(cp, "COMMON_DRAWS", 1200)
+    monkeypatch.setattr(cp, "COMMON_PANES", 256)  # every pane of the design, as in the brute force
     n_booms, share = 50, 0.6
     scenario = _scenario(example_config, panes=256, booms=32, n_booms=n_booms,
                          weakened={"share": 0.05, "strength_factor": 0.4})

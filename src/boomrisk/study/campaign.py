@@ -64,8 +64,11 @@ PREDICTION_METHOD = ("binomial counts of the region's panes given the booms (eac
 #: Share of the variance of ln p common to every pane under a boom (flight-to-flight variation, weather) [uncertain].
 COMMON_VARIANCE_SHARE = 0.5
 #: Draws of the booms' common parts, the panes of the design and sampled booms per pane they are computed on,
-#: the grid of the common factor, and binomial counts per draw, for the prediction interval.
-COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 400, 256, 32, 25, 25
+#: the grid of the common factor, and binomial counts per draw, for the prediction interval. The draws set its
+#: precision: with 400 draws on 256 panes the UK campaign's upper end moved from 124 to 157 between seeds, and
+#: 64 panes moved it less than that; 1,600 draws on 64 panes take half the time
+#: (benchmarks/records/campaign_prediction.md).
+COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 1600, 64, 32, 25, 25
 #: Values of the positive-phase duration (equal-probability bins) the panes are re-solved at for its common part.
 DURATION_SETS = 5
 #: Fine bins of the common normal score the draws are counted in (z in [-5, 5], the tails in the end bins).
