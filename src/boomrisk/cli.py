@@ -805,7 +805,6 @@ def main(argv=None) -> int:
     (:func:`boomrisk.io.all_or_nothing`), and what it prints on stdout is shown only once its
     files are in place (its warnings too, on stderr): a command that fails prints no result, only the error.
     """
-    import contextlib
     import io
 
     parser = build_parser()

@@ -443,18 +443,8 @@ class CsvTable:
             raise self._unreadable(reader, exc) from None
 
     def count_rows(self) -> int:
-        """The number of data rows, every row checked as :meth:`records` checks it (the same loop, leaner)."""
-        reader = self._reader()
-        width, rows = len(self.names), 0
-        try:
-            for record in reader:
-                if len(record) != width or (width == 1 and not record[0].strip()):
-                    self._refuse(reader, record)
-                    continue
-                rows += 1
-        except csv.Error as exc:
-            raise self._unreadable(reader, exc) from None
-        return rows
+        """The number of data rows, every row checked as :meth:`records` checks it."""
+        return sum(1 for _ in self.records())
 
     def line_of_row(self, index: int) -> int:
         """The file line of data row ``index`` (counted from 0)."""

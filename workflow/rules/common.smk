@@ -83,7 +83,7 @@ def _alternation(names):
 
 # The scenario wildcard matches exactly the configured names (escaped: a '.' in a name is a
 # dot). No constraint keeps Snakemake from testing each wildcard value for a periodic suffix
-# (it tests the value after matching), so read_scenarios refuses such names up front.
+# (it tests the value after matching), so scenario validation refuses such names up front.
 wildcard_constraints:
     scenario=_alternation(SCENARIOS),
     shard=r"\d{4}",

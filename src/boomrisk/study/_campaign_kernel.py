@@ -101,6 +101,14 @@ def _log_g_all(s, j, offset, v, set_start, set_phases, y0, dy, ny, x_of_y, slope
         out_h[k] = h
 
 
+def term_set_phases(phase_set, sets):
+    """Each term set's phases (``phase_set[k]``: the set phase k takes, of ``sets``), for the kernel: (set starts,
+    phase index), set t's phases ``phase[start[t]:start[t + 1]]`` in increasing order."""
+    phase_set = np.asarray(phase_set, dtype=np.int64)
+    phases = np.argsort(phase_set, kind="stable").astype(np.int64)
+    return np.searchsorted(phase_set[phases], np.arange(sets + 1)).astype(np.int64), phases
+
+
 def sparse_counts(counts):
     """The rows of ``counts`` (vectors x phases) as compressed sparse rows: (row starts, phase index, count) of
     the non-zero entries, each row's in increasing phase order (a draw of the common parts has booms in a few
@@ -113,11 +121,11 @@ def sparse_counts(counts):
 
 
 @njit(cache=True, parallel=True)
-def campaign_probabilities(offset, v, phase_set, start, step, size, values, y0, dy, ny, x_of_y, slope_low, slope_high,
-                           p0, dp, np_, log_cdf, log_sf, log_median, shift_l, shift_v, h_s, nz_start, nz_phase,
-                           nz_count, out):
-    """P per pane (``offset``/``v``: sets x panes x booms, phase k on set ``phase_set[k]``) for every row of
-    ``counts`` (vectors x phases).
+def campaign_probabilities(offset, v, set_start, set_phases, start, step, size, values, y0, dy, ny, x_of_y, slope_low,
+                           slope_high, p0, dp, np_, log_cdf, log_sf, log_median, shift_l, shift_v, h_s, nz_start,
+                           nz_phase, nz_count, out):
+    """P per pane (``offset``/``v``: sets x panes x booms; ``set_start, set_phases``: each set's phases,
+    :func:`term_set_phases`) for every row of ``counts`` (vectors x phases).
 
     ``start, step, size, values``: Lambda on a uniform grid of ln q (class 0 of a RiskTables-like
     layout); ``y0, dy, ny, x_of_y``: its inverse on a uniform grid of y; ``p0, dp, np_, log_cdf,
@@ -128,8 +136,6 @@ def campaign_probabilities(offset, v, phase_set, start, step, size, values, y0, 
     phases = p0.size
     vectors = nz_start.size - 1
     low_slopes, high_slopes = np.full(1, slope_low), np.full(1, slope_high)
-    set_phases = np.argsort(phase_set, kind="mergesort")  # each term set's phases, in increasing order
-    set_start = np.searchsorted(phase_set[set_phases], np.arange(offset.shape[0] + 1))
     for j in prange(panes):
         # the start: the pane's median boom at the first phase's median overpressure
         centre = np.empty(offset.shape[2])

@@ -79,6 +79,8 @@ FINE_BINS = 4000
 #: 1 is within 3e-6 of the limit for the UK campaign's few booms, 0.5 within 7e-5 for a town's 730
 #: (benchmarks/records/campaign_rule.md).
 RULE_STEP, RULE_MIN_STEP, RULE_PROBE, RULE_TOLERANCE = 1.0, 1.0 / 64, 128, 1e-4
+#: The rule's step where a caller gives none (the tables choose theirs: :func:`_rule_step`).
+DEFAULT_STEP = 0.25
 #: Panes of the design the one-at-a-time table is computed on (the baseline on the same panes: paired ratios).
 ONE_AT_A_TIME_PANES = 256
 SMOOTH = "overpressure integrated inside each boom's load distribution"
@@ -238,19 +240,19 @@ def _pair_terms(scenario, design, pane_index, facade):
 
 
 def campaign_probabilities(scenario, design, campaign, region, counts, tables=None, subset=None,
-                           booms=None, step=0.25, term_sets=None, phase_set=None) -> tuple[np.ndarray, bool]:
+                           booms=None, step=DEFAULT_STEP, term_sets=None, phase_set=None) -> tuple[np.ndarray, bool]:
     """P(break at least once) of the design's panes for each row of ``counts`` (vectors of booms per phase).
 
     ``tables``: the phases' overpressure tables (:func:`_pressure_table`), by default the region's own;
     ``subset``: a mask of the design's panes to compute (default all); ``booms``: use only each pane's
-    first so many sampled booms (default all); ``step``: the trapezoid rule's step in ln E (default 0.25; the
-    tables choose theirs, :func:`_rule_step`);
+    first so many sampled booms (default all); ``step``: the trapezoid rule's step in ln E (the tables choose
+    theirs, :func:`_rule_step`);
     ``term_sets``: designs whose pane-boom terms the phases take, ``phase_set`` the index of each phase's
     (default: ``design`` for every phase). Returns (P of shape (panes,
     vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
     lower bound (module docstring).
     """
-    from boomrisk.study._campaign_kernel import campaign_probabilities as kernel, sparse_counts
+    from boomrisk.study._campaign_kernel import campaign_probabilities as kernel, sparse_counts, term_set_phases
 
     counts = np.atleast_2d(np.asarray(counts, dtype=float))
     nz_start, nz_phase, nz_count = sparse_counts(counts)
@@ -269,6 +271,9 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
         log_sf = np.full((len(tables), size), -1e300)
         for i, t in enumerate(tables):
             log_cdf[i, :t[2].size], log_sf[i, :t[3].size] = t[2], t[3]
+    phase_index = np.zeros(len(tables) if tables is not None else 1, dtype=np.int64) if phase_set is None \
+        else np.asarray(phase_set, dtype=np.int64)
+    set_start, set_phases = term_set_phases(phase_index, len(term_sets or [design]))
     out = np.zeros((int(subset.sum()), counts.shape[0]))
     for k, pane in enumerate(scenario.panes):
         rows = design["pane_class"] == k
@@ -282,8 +287,6 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
         offsets = np.ascontiguousarray(np.stack([o for o, _ in sets]))
         vs = np.ascontiguousarray(np.stack([w for _, w in sets]))
         offset, v = sets[0]
-        phase_index = np.zeros(len(tables) if tables is not None else 1, dtype=np.int64) if phase_set is None \
-            else np.asarray(phase_set, dtype=np.int64)
         states = [(0.0, 0.0, 1.0 - share)] + ([(shift_l, shift_v, share)] if share > 0 else [])
         total = np.zeros((offset.shape[0], counts.shape[0]))
         if sampled:  # the class's risk law and its inverse, and the phases' tables, for both states
@@ -297,7 +300,7 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
                 continue
             if sampled:
                 part = np.empty((offset.shape[0], counts.shape[0]))
-                kernel(offsets, vs, phase_index, np.array([start]), np.array([law_step]),
+                kernel(offsets, vs, set_start, set_phases, np.array([start]), np.array([law_step]),
                        np.array([float(values.size)]), np.ascontiguousarray(values[None, :]), float(y[0]), float(y[1] - y[0]), float(y.size), x_of_y,
                        float(low), float(high), np.array([t[0] for t in tables]), np.array([t[1] for t in tables]),
                        np.array([float(t[2].size) for t in tables]), log_cdf, log_sf,
@@ -484,7 +487,7 @@ def _duration_sets(scenario, design):
     return sets
 
 
-def _common_probabilities(scenario, design, campaign, region, split, rng, step=0.25):
+def _common_probabilities(scenario, design, campaign, region, split, rng, step=DEFAULT_STEP):
     """P-bar over the design's first COMMON_PANES panes (each with its first COMMON_BOOMS sampled booms) for each
     of COMMON_DRAWS draws of the booms' common parts: the common factor of the overpressure and the
     positive-phase duration, both one draw per boom for every pane under it.

@@ -132,6 +132,13 @@ def schema_path() -> str:
     return str(resources.files("boomrisk").joinpath("schemas/scenario.schema.json"))
 
 
+def _interval_mass(cdf_range, sf_range) -> float:
+    """The probability of an interval from its ends' CDF and survival values: from the survival function where
+    the lower end is above the median, else from the CDF (the side that keeps its precision)."""
+    (lo_cdf, hi_cdf), (lo_sf, hi_sf) = cdf_range, sf_range
+    return lo_sf - hi_sf if lo_sf <= 0.5 else hi_cdf - lo_cdf
+
+
 @dataclass(frozen=True)
 class Parameter:
     """One scenario parameter: a constant or a (truncated) frozen distribution.
@@ -174,8 +181,7 @@ class Parameter:
     def mass(self) -> float:
         """The probability of the truncation interval, from the CDF below the median and from the survival
         function above it (1 when untruncated)."""
-        (lo_cdf, hi_cdf), (lo_sf, hi_sf) = self.cdf_range, self.sf_range
-        return lo_sf - hi_sf if lo_sf <= 0.5 else hi_cdf - lo_cdf
+        return _interval_mass(self.cdf_range, self.sf_range)
 
     def ppf(self, uniform):
         """Inverse CDF on the truncated range, x = F^-1(F(lo) + U (F(hi) - F(lo))).
@@ -295,7 +301,7 @@ def _parameter(field, spec) -> Parameter:
             raise ScenarioError(f"{field}.bounds: need low < high, got [{b_lo:g}, {b_hi:g}]")
         lo_cdf, hi_cdf = float(dist.cdf(b_lo)), float(dist.cdf(b_hi))
         lo_sf, hi_sf = float(dist.sf(b_lo)), float(dist.sf(b_hi))
-        mass = lo_sf - hi_sf if lo_sf <= 0.5 else hi_cdf - lo_cdf
+        mass = _interval_mass((lo_cdf, hi_cdf), (lo_sf, hi_sf))
         if not mass > 0:
             raise ScenarioError(
                 f"{field}.bounds: [{b_lo:g}, {b_hi:g}] holds no probability of {name} in floating point "
@@ -952,7 +958,8 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
     offset's reach, or the on-track climb's factor), so the bound holds for every sample.
     """
     from boomrisk.physics import atmosphere
-    from boomrisk.physics.flight import DURATION_CONSTANT, LIFT_RANGE, MIN_EFFECTIVE_MACH, chart, shape_factor
+    from boomrisk.physics.flight import (DURATION_CONSTANT, LIFT_RANGE, MIN_EFFECTIVE_MACH, chart,
+                                         positive_phase_duration, shape_factor)
 
     def span(field):
         return np.array(parameters[field].attainable(), dtype=float)
@@ -993,7 +1000,7 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
         length = span("flight.length_m")
         scatter = span("flight.duration_scatter")
         s, r = span("boom.s"), span("boom.r")
-        phase = np.array([(1.0 + b) / (a + 2.0 * b) for a in s for b in r])  # tau' / dt at the corners
+        phase = positive_phase_duration(1.0, *np.meshgrid(s, r))  # tau' / dt at the corners
         tau_lo = (phase.min() * kt_lo * DURATION_CONSTANT / sound.max() * mach_factors.min() * reach_lo**0.25
                   * length[0]**0.75 * np.min(k_s) * scatter[0])
         tau_hi = (phase.max() * kt_hi * DURATION_CONSTANT / sound.min() * mach_factors.max() * reach_hi**0.25

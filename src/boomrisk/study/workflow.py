@@ -20,7 +20,6 @@ shows figures of earlier results beside tables that are not there.
 from __future__ import annotations
 
 import os
-import re
 from pathlib import Path
 
 from boomrisk.layout import (
@@ -32,31 +31,11 @@ from boomrisk.layout import (
     study_tables,
 )
 
-__all__ = ["WorkflowInputError", "read_scenarios", "periodic_suffix", "shard_damage", "repair_shards",
+__all__ = ["WorkflowInputError", "read_scenarios", "shard_damage", "repair_shards",
            "stale_outputs", "remove_stale_outputs", "orphan_outputs", "remove_orphan_outputs"]
-
-#: Snakemake refuses a wildcard value ending in a substring repeated this many times or more
-#: (``snakemake.io.PeriodicityDetector``'s default, raised as ``PeriodicWildcardError``).
-PERIODIC_REPEATS = 20
-
 
 class WorkflowInputError(ValueError):
     """A configuration the workflow refuses; the message is one line naming the file(s)."""
-
-
-def periodic_suffix(value: str, repeats: int = PERIODIC_REPEATS):
-    """The substring that ``value`` ends in ``repeats`` or more times in a row, or None.
-
-    Snakemake's own detector when it can be imported (the test it applies to every wildcard
-    value while building the graph), else the same regular expression.
-    """
-    try:
-        from snakemake.io import PeriodicityDetector
-
-        return PeriodicityDetector(min_repeat=repeats).is_periodic(value)
-    except ImportError:  # pragma: no cover - snakemake is a dependency
-        match = re.search(rf"((?P<value>.+)(?P=value){{{repeats - 1},}})$", value)
-        return match.group("value") if match else None
 
 
 def _one_line(text) -> str:
@@ -84,21 +63,23 @@ def _same_file(a, b) -> bool:
 
 
 def _recorded_source(results, name):
-    """The scenario file recorded in ``results/<name>/scenario.json`` and that study's hash, if any."""
+    """The scenario file recorded in ``results/<name>/scenario.json``, if any."""
     import json
 
+    try:
+        return json.loads((Path(results) / name / "scenario.json").read_text()).get("source")
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
+def _recorded_sha256(results, name):
+    """The hash of the study recorded in ``results/<name>/scenario.json`` (None if it cannot be read)."""
     from boomrisk.study.scenario import load_scenario
 
-    path = Path(results) / name / "scenario.json"
     try:
-        source = json.loads(path.read_text()).get("source")
-    except (OSError, ValueError, AttributeError):
-        return None, None
-    try:
-        recorded = load_scenario(path).sha256()
+        return load_scenario(Path(results) / name / "scenario.json").sha256()
     except (OSError, ValueError):
-        recorded = None
-    return source, recorded
+        return None
 
 
 def _claims_name(source, name) -> bool:
@@ -119,8 +100,9 @@ def read_scenarios(paths, results="results") -> dict:
     checks of ``boomrisk validate``); a file listed twice; two files whose names are the same, or differ
     only in case (one folder on a case-insensitive file system); a file whose name is that of the study
     already in ``results/<name>/`` from another scenario file that still exists and still has that
-    name (a copy that kept its name would silently replace it); a name ending in a substring repeated
-    :data:`PERIODIC_REPEATS` times or more, which Snakemake cannot take as a wildcard value.
+    name (a copy that kept its name would silently replace it). A name Snakemake cannot take as a
+    wildcard value (ending in a substring repeated 20 times or more) is refused by the scenario's own
+    validation (:func:`boomrisk.study.scenario.validate_config`).
 
     Raises
     ------
@@ -135,11 +117,6 @@ def read_scenarios(paths, results="results") -> dict:
         files.append(path)
         scenario = _load(path)
         name = scenario.name
-        repeated = periodic_suffix(name)
-        if repeated is not None:
-            raise WorkflowInputError(
-                f"{path}: name = {name!r} ends in {repeated!r} repeated {PERIODIC_REPEATS} or more times, which "
-                f"Snakemake refuses as a wildcard value (PeriodicWildcardError); choose another name")
         if name.casefold() in folded:
             first = folded[name.casefold()]
             case = "" if first == name else f" (differing only in case: {first!r})"
@@ -149,9 +126,9 @@ def read_scenarios(paths, results="results") -> dict:
         folded[name.casefold()] = name
         scenarios[name] = (path, scenario)
     for name, (path, scenario) in scenarios.items():
-        source, recorded = _recorded_source(results, name)
-        if (source and recorded != scenario.sha256() and not _same_file(source, path)
-                and _claims_name(source, name)):
+        source = _recorded_source(results, name)
+        if (source and not _same_file(source, path) and _claims_name(source, name)
+                and _recorded_sha256(results, name) != scenario.sha256()):
             raise WorkflowInputError(
                 f"{path}: name = {name!r} is also the name of {source}, whose (different) study is in "
                 f"{Path(results) / name}/; rename one of them, or delete {Path(results) / name}/ to replace it")
