@@ -173,6 +173,23 @@ def test_broadcasting_matches_elementwise():
             assert res.free[i, j] == one.free
 
 
+def test_read_only_inputs_reuse_the_compiled_kernel():
+    # A read-only array (a table's column, a broadcast view) gives the same numbers through the kernel already
+    # compiled for writeable arrays: numba would otherwise compile it again for each read-only combination
+    # (about 3 s each; the suite used to compile five such variants in each process).
+    from boomrisk.physics.response import _nwave_kernel
+
+    nu, s = np.linspace(0.2, 3.0, 7), np.linspace(1.5, 2.5, 7)
+    expected = br.dmf(nu, s=s, r=0.1, damping=0.02, extremes=True)
+    compiled = len(_nwave_kernel.signatures)
+    for array in (nu, s):
+        array.flags.writeable = False
+    again = br.dmf(nu, s=s, r=np.full(7, 0.1), damping=np.broadcast_to(0.02, (7,)), extremes=True)
+    assert len(_nwave_kernel.signatures) == compiled
+    for field in ("total", "forced", "free", "forced_max", "forced_min"):
+        assert np.array_equal(getattr(again, field), getattr(expected, field))
+
+
 def test_signed_and_unsigned_modes_agree():
     rng = np.random.default_rng(7)
     n = 3000

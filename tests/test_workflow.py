@@ -102,14 +102,14 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config, monkeypatch):
     counts = pd.read_parquet(out / "tables" / "exceedance.parquet").iloc[0]
     total = sum(int(pd.read_parquet(p, columns=["exceeds"])["exceeds"].sum()) for p in (out / "samples").iterdir())
     assert counts["label"] == "all" and counts["k"] == total == summary["p_exceed"]["k"]
-    # An interrupted run (one shard solved, nothing aggregated) resumes without recomputing it.
+    # An interrupted run (one shard solved, nothing aggregated) resumes without recomputing it (asked for the
+    # summary only: the figures are the plot job's, already run above).
     kept = out / "samples" / "shard-0000.parquet"
     stamps = {kept: kept.stat().st_mtime_ns}
     shard.unlink()
     shutil.rmtree(out / "tables")
-    shutil.rmtree(out / "figures")
     (out / "summary.json").unlink()
-    result = snakemake(wd)
+    result = snakemake(wd, "results/tiny/summary.json")
     assert shard.is_file() and (out / "summary.json").is_file()
     assert all(p.stat().st_mtime_ns == t for p, t in stamps.items())
     stats = job_stats(result.stderr)
@@ -304,19 +304,36 @@ def _refusal(result):
     return lines[0]
 
 
-def test_two_scenario_files_with_one_name_are_refused(tmp_path, example_config):
+def _refused_by_read_scenarios(directory, monkeypatch, *paths):
+    """The one-line message with which :func:`read_scenarios` (what the workflow calls on its scenarios, in
+    ``directory``) refuses these scenario files."""
+    from boomrisk.study.workflow import WorkflowInputError, read_scenarios
+
+    monkeypatch.chdir(directory)
+    with pytest.raises(WorkflowInputError) as refused:
+        read_scenarios(list(paths))
+    message = str(refused.value)
+    assert "\n" not in message, message
+    return message
+
+
+def test_two_scenario_files_with_one_name_are_refused(tmp_path, example_config, monkeypatch):
     # Issue 20.3: two files of one name would write one results/<name>/. Refused when the workflow reads
     # the scenarios, naming both files and the name: in one configuration (also when the names differ only
     # in case: one folder on a case-insensitive file system), a file listed twice, and a file whose name is
     # that of a study already in results/<name>/ from another file (make run SCENARIO=copy.yaml).
+    # The cases are read_scenarios' (called directly); the Snakemake runs show the workflow's wiring: a
+    # refusal is one line and exit status 2, and what it records in results/<name>/ is what it compares.
+    from boomrisk.study.workflow import read_scenarios
+
     wd = workdir(tmp_path, tiny(example_config, samples=1024, shards=1))
     write_yaml(wd / "config/other.yaml", tiny(example_config, samples=1024, shards=1, seed=7))
     write_yaml(wd / "config/upper.yaml", tiny(example_config, samples=1024, shards=1, name="Tiny"))
     line = _refusal(_dry_run(wd, "config/tiny.yaml", "config/other.yaml"))
     assert "'tiny'" in line and "config/tiny.yaml" in line and "config/other.yaml" in line, line
-    line = _refusal(_dry_run(wd, "config/tiny.yaml", "config/upper.yaml"))
+    line = _refused_by_read_scenarios(wd, monkeypatch, "config/tiny.yaml", "config/upper.yaml")
     assert "'Tiny'" in line and "'tiny'" in line and "config/upper.yaml" in line, line
-    assert "listed twice" in _refusal(_dry_run(wd, "config/tiny.yaml", "./config/tiny.yaml"))
+    assert "listed twice" in _refused_by_read_scenarios(wd, monkeypatch, "config/tiny.yaml", "./config/tiny.yaml")
     assert not (wd / "results").exists()
     # Across runs: the study of config/tiny.yaml is in results/tiny/; another file named tiny is refused
     # and changes nothing, an unchanged copy or the same file by another path is the same study.
@@ -326,8 +343,9 @@ def test_two_scenario_files_with_one_name_are_refused(tmp_path, example_config):
     assert "'tiny'" in line and "config/other.yaml" in line and "config/tiny.yaml" in line, line
     assert (wd / "results/tiny/scenario.json").read_bytes() == recorded
     shutil.copy(wd / "config/tiny.yaml", wd / "config/copy.yaml")
-    assert _dry_run(wd, "config/copy.yaml").returncode == 0
-    assert _dry_run(wd, "./config/tiny.yaml").returncode == 0
+    monkeypatch.chdir(wd)
+    assert list(read_scenarios(["config/copy.yaml"])) == ["tiny"]
+    assert list(read_scenarios(["./config/tiny.yaml"])) == ["tiny"]
     # Once the first file is gone (renamed, or given another name), the other file's study replaces it.
     (wd / "config/tiny.yaml").unlink()
     (wd / "config/copy.yaml").unlink()
@@ -344,16 +362,20 @@ def test_periodic_scenario_name_is_refused_before_anything_is_written(tmp_path, 
     line = _refusal(_dry_run(wd, f"config/{name}.yaml"))
     assert f"config/{name}.yaml" in line and "'ab' repeated 20 times" in line and "Snakemake" in line, line
     assert not (wd / "results").exists()
-    # 19 repeats are no problem, and a '.' in a name is matched as a dot (the constraint is escaped).
-    for ok in ("tiny-" + "ab" * 19, "tiny.v2"):
-        write_yaml(wd / f"config/{ok}.yaml", tiny(example_config, samples=1024, shards=1, name=ok))
-        result = _dry_run(wd, f"config/{ok}.yaml")
-        assert result.returncode == 0, result.stdout + result.stderr
+    # 19 repeats are no problem, and a '.' in a name is matched as a dot (the constraint is escaped): both
+    # studies in one run.
+    ok = ("tiny-" + "ab" * 19, "tiny.v2")
+    for other in ok:
+        write_yaml(wd / f"config/{other}.yaml", tiny(example_config, samples=1024, shards=1, name=other))
+    result = _dry_run(wd, *(f"config/{other}.yaml" for other in ok))
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert all((wd / "results" / other / "scenario.json").is_file() for other in ok)
 
 
-def test_missing_unreadable_or_invalid_scenario_file_is_one_line(tmp_path, example_config):
+def test_missing_unreadable_or_invalid_scenario_file_is_one_line(tmp_path, example_config, monkeypatch):
     # Issue 20.5: what `boomrisk validate` says, as one line naming the file, status 2, no traceback,
-    # nothing written; and a bad workflow configuration names its key.
+    # nothing written; and a bad workflow configuration names its key. Each case through read_scenarios
+    # (what the workflow calls); the first and the configuration's through Snakemake.
     wd = workdir(tmp_path, tiny(example_config, samples=1024, shards=1))
     (wd / "config/empty.yaml").write_text("")
     (wd / "config/binary.yaml").write_bytes(b"\xff\xfe\x00")
@@ -367,8 +389,10 @@ def test_missing_unreadable_or_invalid_scenario_file_is_one_line(tmp_path, examp
     if Path("/proc/self/mem").is_file():  # a file that exists but cannot be read, even by root
         (wd / "config/unreadable.yaml").symlink_to("/proc/self/mem")
         cases["config/unreadable.yaml"] = "config/unreadable.yaml: cannot read the scenario file"
+    line = _refusal(_dry_run(wd, "config/bad.yaml"))
+    assert cases["config/bad.yaml"] in line, line
     for path, message in cases.items():
-        line = _refusal(_dry_run(wd, path))
+        line = _refused_by_read_scenarios(wd, monkeypatch, path)
         assert message in line, line
     line = _refusal(snakemake(wd, "-n", "--config", "scenarios=config/tiny.yaml", check=False))
     assert "scenarios: 'config/tiny.yaml' is not of type 'array'" in line, line

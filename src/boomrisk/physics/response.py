@@ -678,11 +678,15 @@ def _broadcast_shape(arrays) -> tuple:
 
 
 def _flat_chunk(arr, shape, lo, hi):
+    # Always a writeable array: numba compiles a kernel again for each read-only/writeable combination of its
+    # arguments (a read-only column of a table would otherwise cost a compile of several seconds).
     if arr.size == 1:
-        return arr.reshape(1)
-    if arr.shape == shape and arr.flags.c_contiguous:
-        return arr.reshape(-1)[lo:hi]
-    return np.ascontiguousarray(np.broadcast_to(arr, shape).flat[lo:hi])
+        chunk = arr.reshape(1)
+    elif arr.shape == shape and arr.flags.c_contiguous:
+        chunk = arr.reshape(-1)[lo:hi]
+    else:
+        return np.ascontiguousarray(np.broadcast_to(arr, shape).flat[lo:hi])
+    return chunk if chunk.flags.writeable else chunk.copy()
 
 
 def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, extremes=False) -> DMF:

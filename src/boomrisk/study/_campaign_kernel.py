@@ -136,7 +136,8 @@ def campaign_probabilities(offset, v, set_start, set_phases, start, step, size, 
     phases = p0.size
     vectors = nz_start.size - 1
     low_slopes, high_slopes = np.full(1, slope_low), np.full(1, slope_high)
-    for j in prange(panes):
+    for pane in prange(panes):
+        j = np.int64(pane)  # one type for the loop's index (prange's is unsigned once parallel): one compile of _log_g_all
         # the start: the pane's median boom at the first phase's median overpressure
         centre = np.empty(offset.shape[2])
         for b in range(offset.shape[2]):

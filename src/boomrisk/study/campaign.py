@@ -526,7 +526,7 @@ def _common_probabilities(scenario, design, campaign, region, split, rng, step=D
         per_set = rng.multinomial(int(region["phases"][k]["booms"]), np.full(len(sets), 1.0 / len(sets)),
                                   size=COMMON_DRAWS)
         for g in range(len(sets)):
-            fine = np.array([rng.multinomial(n, fine_mass) for n in per_set[:, g]])
+            fine = rng.multinomial(per_set[:, g], fine_mass)  # one draw per row, in order (as a loop would)
             column = g * width + k * grid.size
             counts[:, column:column + grid.size] = fine @ spread
     probabilities, _ = campaign_probabilities(scenario, sub, campaign, region, counts, tables, None, COMMON_BOOMS,
