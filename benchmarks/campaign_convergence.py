@@ -28,7 +28,9 @@ BOOMS = (16, 32, 64, 128, 256, 512, 1024)
 
 
 def main():
-    from boomrisk.study.campaign import _by_class, _counts_of, campaign_probabilities, nested_design
+    from boomrisk.study.campaign import campaign_probabilities, nested_design
+    from boomrisk.study.campaign_design import mean_by_class
+    from boomrisk.study.campaign_integral import counts_of
     from boomrisk.study.scenario import validate_config
 
     lines = ["# Campaign estimate against the booms sampled per pane (B)", "",
@@ -50,9 +52,9 @@ def main():
             total = 0.0
             for campaign in scenario.config["campaigns"]:
                 for region in campaign["regions"]:
-                    p, _ = campaign_probabilities(scenario, design, campaign, region, _counts_of(region)[None, :],
+                    p, _ = campaign_probabilities(scenario, design, campaign, region, counts_of(region)[None, :],
                                                   booms=b, step=0.125)
-                    total += region["panes"] * _by_class(scenario, design, p[:, 0])[1]
+                    total += region["panes"] * mean_by_class(scenario, design, p[:, 0])[1]
             values[b] = total
             change = f"{100 * (total / values[b // 4] - 1):+.2f}%" if b // 4 in values else ""
             lines.append(f"| {b} | {total:.4g} | {change} |")

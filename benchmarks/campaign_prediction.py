@@ -1,6 +1,6 @@
 """The campaign prediction interval's Monte Carlo precision against its draws and panes, at every shipped campaign.
 
-The prediction interval of a campaign's realised count (``boomrisk.study.campaign._prediction_interval``)
+The prediction interval of a campaign's realised count (``boomrisk.study.campaign_prediction.prediction_interval``)
 draws the booms' common parts COMMON_DRAWS times and computes each draw's mean P on the first
 COMMON_PANES panes of the nested design. For each shipped scenario with campaigns: the interval at
 (256 panes, 400 draws), the former setting, and at the current constants, each for three seeds of
@@ -27,10 +27,11 @@ SEEDS = 3
 
 def main():
     from boomrisk.study import campaign as cp
+    from boomrisk.study import campaign_prediction as cpp
     from boomrisk.study.scenario import validate_config
 
-    settings = [(256, 400), (cp.COMMON_PANES, cp.COMMON_DRAWS)]
-    stream = cp.PANE_STREAM
+    settings = [(256, 400), (cpp.COMMON_PANES, cpp.COMMON_DRAWS)]
+    stream = cpp.PANE_STREAM
     lines = ["# The campaign prediction interval against its draws and panes", "",
              "The prediction interval of each shipped campaign's realised count at two settings of (panes, draws of "
              f"the booms' common parts), each for {SEEDS} seeds of the draws; the spread between seeds is the "
@@ -52,20 +53,20 @@ def main():
                 steps.append(step)
                 boots.append(cp._bootstrap_mix(scenario, design["pane_class"][resample], p[resample]))
             for panes, draws in settings:
-                cp.COMMON_PANES, cp.COMMON_DRAWS = panes, draws
+                cpp.COMMON_PANES, cpp.COMMON_DRAWS = panes, draws
                 intervals, times = [], []
                 for seed in range(SEEDS):
-                    cp.PANE_STREAM = stream + 100 * seed  # another stream for the draws; the design is made
+                    cpp.PANE_STREAM = stream + 100 * seed  # another stream for the draws; the design is made
                     start = time.perf_counter()
-                    low, high, _, _ = cp._prediction_interval(scenario, design, campaign, per_pane, boots,
+                    low, high, _, _ = cpp.prediction_interval(scenario, design, campaign, per_pane, boots,
                                                               scenario.analysis["confidence"], steps)
                     times.append(time.perf_counter() - start)
                     intervals.append(f"[{low}, {high}]")
-                cp.PANE_STREAM = stream
+                cpp.PANE_STREAM = stream
                 lines.append(f"| {campaign['name']} | {panes} | {draws} | {', '.join(intervals)} | "
                              f"{sorted(times)[len(times) // 2]:.1f} |")
                 print(lines[-1], flush=True)
-        cp.COMMON_PANES, cp.COMMON_DRAWS = settings[1]
+        cpp.COMMON_PANES, cpp.COMMON_DRAWS = settings[1]
     out = REPO / "benchmarks" / "records" / "campaign_prediction.md"
     out.write_text("\n".join(lines) + "\n")
     print(f"written: {out}")

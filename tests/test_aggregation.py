@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from boomrisk.study.aggregation import binomial_interval, convergence, exceedance_curve, quantile_curves
+from boomrisk.study.exceedance import convergence, exceedance_curve, quantile_curves
+from boomrisk.study.precision import binomial_interval
 
 ANALYSIS = {"confidence": 0.95, "interval": "wilson"}
 
@@ -75,7 +76,7 @@ def test_quantiles_per_grid_point():
 def test_drivers_without_a_varying_input_are_empty_with_their_columns():
     # Every input constant (only the overpressure random, or nothing at all): nothing to bin by. The tables keep
     # the columns of their non-empty version (Parquet readers and the figure rely on them).
-    from boomrisk.study.aggregation import DRIVERS_COLUMNS, RANK_COLUMNS, drivers, no_varying_input
+    from boomrisk.study.exceedance import DRIVERS_COLUMNS, RANK_COLUMNS, drivers, no_varying_input
 
     n = 500
     columns = {"s": np.full(n, 2.0), "nu": np.full(n, 2.25), "delay": np.full(n, np.nan)}
@@ -98,7 +99,7 @@ def test_drivers_without_a_varying_input_are_empty_with_their_columns():
 
 
 def test_rank_correlation_with_a_constant_dmf_is_not_defined():
-    from boomrisk.study.aggregation import _rank_correlation
+    from boomrisk.study.exceedance import _rank_correlation
 
     assert np.isnan(_rank_correlation(stats.rankdata(np.arange(10.0)), stats.rankdata(np.ones(10))))
     assert _rank_correlation(stats.rankdata(np.arange(10.0)), stats.rankdata(np.arange(10.0))) == pytest.approx(1.0)

@@ -438,7 +438,8 @@ def test_scenario_names_are_refused_exactly_as_snakemake_refuses_wildcards():
 
     from snakemake.io import PeriodicityDetector
 
-    from boomrisk.study.scenario import ScenarioError, _check_name
+    from boomrisk.study.checks import check_name
+    from boomrisk.study.scenario import ScenarioError
 
     detector, rng = PeriodicityDetector(), random.Random(20)
     names = ["a" * 19, "a" * 20, "x" + "ab" * 19 + "a", "sst-residential", "run-" + "0" * 19, "run-" + "0" * 20]
@@ -449,7 +450,7 @@ def test_scenario_names_are_refused_exactly_as_snakemake_refuses_wildcards():
     refused = 0
     for name in names:
         try:
-            _check_name(name, "s.yaml")
+            check_name(name, "s.yaml")
             accepted = True
         except ScenarioError:
             accepted = False

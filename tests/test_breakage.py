@@ -14,7 +14,7 @@ import pytest
 from scipy import special, stats
 
 from boomrisk.physics import glass
-from boomrisk.study.aggregation import breakage_aggregates
+from boomrisk.study.breakage_summary import breakage_aggregates
 from boomrisk.physics.breakage import pane_class
 from boomrisk.study.campaign import campaign_curve, campaign_table, nested_design, pane_campaign_probability
 from boomrisk.cli import main

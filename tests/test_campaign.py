@@ -19,6 +19,7 @@ from scipy import integrate, special, stats
 from boomrisk import dmf
 from boomrisk.physics.glass import PSF
 from boomrisk.study import campaign as cp
+from boomrisk.study import campaign_prediction as cpp
 from boomrisk.study.scenario import ScenarioError, validate_config
 
 from conftest import write_yaml
@@ -158,15 +159,15 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
     # boom for every pane) against a brute force: per draw of the N booms' common parts, every pane under N fully
     # sampled booms with its own local factors; P-bar = mean_j [1 - exp(-max_b B_jb)]. The 5%, 50% and 95% points of P-bar agree within 10%
     # (1,200 draws each: the sampling error of a 5% point is about 3% on either side).
-    monkeypatch.setattr(cp, "COMMON_DRAWS", 1200)
-    monkeypatch.setattr(cp, "COMMON_PANES", 256)  # every pane of the design, as in the brute force
+    monkeypatch.setattr(cpp, "COMMON_DRAWS", 1200)
+    monkeypatch.setattr(cpp, "COMMON_PANES", 256)  # every pane of the design, as in the brute force
     n_booms, share = 50, 0.6
     scenario = _scenario(example_config, panes=256, booms=32, n_booms=n_booms,
                          weakened={"share": 0.05, "strength_factor": 0.4})
     design = cp.nested_design(scenario)
     campaign, region = scenario.config["campaigns"][0], scenario.config["campaigns"][0]["regions"][0]
-    split = cp._common_split(scenario, region, share)
-    estimate, subset = cp._common_probabilities(scenario, design, campaign, region, split,
+    split = cpp.common_split(scenario, region, share)
+    estimate, subset = cpp.common_probabilities(scenario, design, campaign, region, split,
                                                 np.random.default_rng(5))
     assert subset.all()
     rng = np.random.default_rng(17)
@@ -174,8 +175,8 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
     sigma_c, sigma_l = 0.3 * math.sqrt(share), 0.3 * math.sqrt(1 - share)
     weak_share, c = scenario.weakened["share"], scenario.weakened["strength_factor"]
     m = design["pane_class"].size
-    brute = np.empty(cp.COMMON_DRAWS)
-    for d in range(cp.COMMON_DRAWS):
+    brute = np.empty(cpp.COMMON_DRAWS)
+    for d in range(cpp.COMMON_DRAWS):
         common = sigma_c * rng.standard_normal(n_booms)
         def draw(field):
             return params[field].ppf(rng.random((m, n_booms)))
@@ -196,11 +197,11 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
 def test_large_region_counts_follow_the_binomial_limits():
     # A region may have any number of panes (1e300): numpy's binomial takes a 64-bit count (it raised
     # OverflowError); beyond 2^62 panes the realised count comes from the binomial's limits.
-    from boomrisk.study.campaign import BINOMIAL_MAX_PANES, _binomial_counts
+    from boomrisk.study.campaign_prediction import BINOMIAL_MAX_PANES, binomial_counts
 
     rng = np.random.default_rng(1)
     p = np.array([[1e-302], [1e-290], [0.3], [1.0]])
-    counts = _binomial_counts(rng, 1e300, p, (4, 20000))
+    counts = binomial_counts(rng, 1e300, p, (4, 20000))
     assert np.all(np.isfinite(counts)) and np.all(counts >= 0)
     mean = 1e300 * p[:, 0]
     np.testing.assert_allclose(counts.mean(axis=1)[1:], mean[1:], rtol=1e-6)  # N p = 1e10, 3e299, 1e300: normal
@@ -208,5 +209,5 @@ def test_large_region_counts_follow_the_binomial_limits():
     assert set(np.unique(counts[0])) <= {0.0, 1.0, 2.0}
     assert counts[3].min() == counts[3].max() == 1e300  # p = 1: every pane breaks
     # up to 2^62 panes the count is numpy's binomial itself
-    exact = _binomial_counts(np.random.default_rng(2), BINOMIAL_MAX_PANES, p, (4, 3))
+    exact = binomial_counts(np.random.default_rng(2), BINOMIAL_MAX_PANES, p, (4, 3))
     assert np.array_equal(exact, np.random.default_rng(2).binomial(BINOMIAL_MAX_PANES, p, size=(4, 3)))

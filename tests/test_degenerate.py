@@ -12,7 +12,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from boomrisk.layout import BREAKAGE_FIGURES, BREAKAGE_TABLES, FIGURES, TABLES
-from boomrisk.study.run import Study
+from boomrisk.api import Study
 
 ENVELOPE = "config/envelopes/crocker_hudson_1969_fig20.csv"
 SMALL_PANE = {"name": "small-3mm", "share": 1.0, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3,
@@ -136,7 +136,7 @@ def test_one_sample_one_replicate_one_pane_class(tmp_path, monkeypatch, samples)
     # The smallest study: one sample (samples: 1 is the schema's minimum; scenario validation's own floor of
     # samples per replicate is set aside here, see the report), one replicate, one pane class, a campaign
     # of one pane and one boom on the schema's least nested design.
-    import boomrisk.study.scenario as scenario_module
+    import boomrisk.study.checks as scenario_module
 
     monkeypatch.setattr(scenario_module, "MIN_PER_REPLICATE", 1)
     config = constant_dmf_config(name="smallest", samples=samples, design="random")

@@ -222,7 +222,7 @@ def _flight_config(example_config, **flight):
 def test_flight_fills_overpressure_and_positive_phase(example_config, tmp_path):
     import pandas as pd
 
-    from boomrisk.study.aggregation import breakage_aggregates
+    from boomrisk.study.breakage_summary import breakage_aggregates
     from boomrisk.study.scenario import validate_config
     from boomrisk.study.shards import simulate_shard
 

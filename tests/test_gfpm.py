@@ -139,11 +139,11 @@ def test_overpressure_integrated_out_against_quad():
     from scipy import integrate, stats
 
     from boomrisk.physics.quadrature import risk_integral
-    from boomrisk.study.scenario import _parameter
+    from boomrisk.study.parameter import parse_parameter
 
     law = glass.gfpm_law(width_m=2.4, height_m=1.5, thickness_mm=6)
     sigma, median = 0.3, 1.5
-    parameter = _parameter("boom.overpressure_psf", {"dist": "lognorm", "s": sigma, "scale": median})
+    parameter = parse_parameter("boom.overpressure_psf", {"dist": "lognorm", "s": sigma, "scale": median})
     table = risk_integral(law, parameter, glass.PSF, (math.log(20.0), math.log(5000.0)), (-6.0, 6.0))
     assert table.error < 5e-3
     for load, v in ((40.0, -3.0), (150.0, -1.7), (600.0, -1.0), (1500.0, 0.5), (3000.0, 4.0)):

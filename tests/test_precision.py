@@ -14,7 +14,8 @@ from boomrisk.study.precision import (importance_sampling_estimate, lognormal_pr
                                 replicate_means, rqmc_proportion, with_target)
 from boomrisk.physics.quadrature import integrated_break_probability, strength_integral
 from boomrisk.study.sampling import unit_design
-from boomrisk.study.scenario import _parameter, validate_config
+from boomrisk.study.parameter import parse_parameter
+from boomrisk.study.scenario import validate_config
 
 # sigma_D 0.1: the upper tail of the default study's DMF (its 99.9th percentile is 1.53 times its median, a
 # log-normal with sigma 0.14 there; its 99th, 1.14 times, sigma 0.06).
@@ -42,7 +43,7 @@ def _all_lognormal(p_target, seed, n=2**16, replicates=16, table=None, design="s
     dmf = np.exp(0.4 + SIGMA_D * special.ndtri(u).sum(axis=1) / 2.0)
     group = np.zeros(n, dtype=np.int16)
     terms = fragility_terms(dmf, np.ones(n), 1.0, group, [pane])
-    pressure = _parameter("boom.overpressure_pa", {"dist": "lognorm", "s": SIGMA_P, "scale": MEDIAN_P})
+    pressure = parse_parameter("boom.overpressure_pa", {"dist": "lognorm", "s": SIGMA_P, "scale": MEDIAN_P})
     table = table or strength_integral(False, SIGMA_R, pressure)
     moments = fragility_moments(terms, group, [(False, SIGMA_R)], MEDIAN_P, 0.0, 1.0, [table], replicates)
     estimate = estimate_from_replicates(moments[:, 0], 0.95, 100.0, replicates)
@@ -75,7 +76,7 @@ def test_replicate_t_interval_covers_the_closed_form():
 
 
 def test_quadrature_matches_the_lognormal_closed_form_per_sample():
-    pressure = _parameter("boom.overpressure_psf", {"dist": "lognorm", "s": SIGMA_P, "scale": 1.5})
+    pressure = parse_parameter("boom.overpressure_psf", {"dist": "lognorm", "s": SIGMA_P, "scale": 1.5})
     table = strength_integral(False, SIGMA_R, pressure, 47.880)
     t = np.linspace(-60, 8, 200)
     exact = special.ndtr(t / math.sqrt(1 + (SIGMA_P / SIGMA_R) ** 2))
@@ -95,7 +96,7 @@ def test_quadrature_matches_the_lognormal_closed_form_per_sample():
 def test_quadrature_for_other_overpressure_laws_against_adaptive_integration(spec):
     from scipy import integrate
 
-    pressure = _parameter("boom.overpressure_psf", spec)
+    pressure = parse_parameter("boom.overpressure_psf", spec)
     table = strength_integral(True, 7.0, pressure, 47.880)
     median = float(pressure.ppf(np.array([0.5]))[0])
     lo, hi = pressure.support()
@@ -109,7 +110,7 @@ def test_quadrature_for_other_overpressure_laws_against_adaptive_integration(spe
 def test_quadrature_and_sampled_estimates_agree_where_both_are_precise(example_config):
     # An overpressure where P_b is about 1e-2: both conditional estimates are precise and agree
     # within their intervals.
-    from boomrisk.study.aggregation import breakage_aggregates
+    from boomrisk.study.breakage_summary import breakage_aggregates
     from boomrisk.study.shards import simulate_shard
 
     config = copy.deepcopy(example_config)
@@ -226,7 +227,7 @@ def test_replicate_and_importance_sampling_intervals_are_truncated_at_one():
 def test_fragility_intervals_stay_below_one(example_config, tmp_path):
     # Weak panes under a strong boom: P(break) near 1 at the curves' top. The nominal curve's interval, widened by
     # the quadrature's error bound, passed 1 by that bound; it is truncated at 1.
-    from boomrisk.study.aggregation import breakage_aggregates
+    from boomrisk.study.breakage_summary import breakage_aggregates
     from boomrisk.study.shards import simulate_shard
 
     config = copy.deepcopy(example_config)

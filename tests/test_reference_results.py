@@ -11,7 +11,7 @@ Each file has two digests: SHA-256 of its exact content (every float's bits; a J
 content with every float rounded to 12 significant digits. On a machine whose CPU features (numpy's SIMD
 dispatch, which picks the kernels of exp, log and the like) are those of the recording machine, the exact
 digests must be equal; elsewhere the last bits of a float may differ, and the rounded digests must be.
-The studies run through the :class:`~boomrisk.study.run.Study` API in this process (the workflow's jobs call the
+The studies run through the :class:`~boomrisk.api.Study` API in this process (the workflow's jobs call the
 same functions; ``tests/test_workflow.py`` checks the two agree).
 """
 
@@ -93,7 +93,7 @@ def compute(folder) -> dict:
     """Run the reference studies into ``folder``; the digests of every file they write, by path in it."""
     import os
 
-    from boomrisk.study.run import Study
+    from boomrisk.api import Study
 
     folder = Path(folder).resolve()
     here = os.getcwd()

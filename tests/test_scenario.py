@@ -115,9 +115,9 @@ window: {<<: *stiff, damping: 0.03}
 """
     import yaml
 
-    from boomrisk.study.scenario import _ScenarioLoader
+    from boomrisk.study.yaml_loader import ScenarioLoader
 
-    config = yaml.load(text, Loader=_ScenarioLoader)
+    config = yaml.load(text, Loader=ScenarioLoader)
     assert config["window"] == {"damping": 0.03, "frequency_hz": 30.0}
     assert config["stiff"] == {"damping": 0.02, "frequency_hz": 30.0}
     inline = TINY + "boom: {positive_duration_s: 0.15}\nwindow: {<<: {damping: 0.02}, frequency_hz: 15.0}\n"
@@ -192,10 +192,10 @@ def test_truncation_draws_agree_with_a_brute_force_truncated_normal(bounds):
     import numpy as np
     from scipy import stats
 
-    from boomrisk.study.scenario import _parameter
+    from boomrisk.study.parameter import parse_parameter
 
     scale = 0.01
-    parameter = _parameter("flight.lateral_offset_m", {"dist": "norm", "loc": 0.0, "scale": scale,
+    parameter = parse_parameter("flight.lateral_offset_m", {"dist": "norm", "loc": 0.0, "scale": scale,
                                                        "bounds": list(bounds)})
     u = np.array([2.0**-53, 1e-12, 1e-6, 0.01, 0.25, 0.5, 0.75, 0.99, 1 - 1e-6, 1 - 1e-12, 1 - 2.0**-53])
     a, b = bounds[0] / scale, bounds[1] / scale

@@ -15,8 +15,8 @@ _LAZY = {
     "from_breakpoints": "boomrisk.physics.signatures",
     "n_wave": "boomrisk.physics.signatures",
     "sine_pulse": "boomrisk.physics.signatures",
-    "Study": "boomrisk.study.run",
-    "StudyResult": "boomrisk.study.run",
+    "Study": "boomrisk.api",
+    "StudyResult": "boomrisk.api",
 }
 
 

@@ -106,7 +106,8 @@ def _campaign_kernel(config):
     import numpy as np
 
     from boomrisk.study import campaign
-    from boomrisk.study.run import Study
+    from boomrisk.study.campaign_integral import counts_of
+    from boomrisk.api import Study
 
     scenario = Study.from_dict(config, source=f"<{config['name']}>").scenario
     m, b = 4, 4
@@ -115,7 +116,7 @@ def _campaign_kernel(config):
     design = campaign.NestedDesign({k: np.full((m, b), v) for k, v in pairs.items()},
                                    pane_class=np.arange(m) % len(scenario.panes), damping=np.full(m, 0.02))
     plan, region = scenario.config["campaigns"][0], scenario.config["campaigns"][0]["regions"][0]
-    campaign.campaign_probabilities(scenario, design, plan, region, campaign._counts_of(region)[None, :])
+    campaign.campaign_probabilities(scenario, design, plan, region, counts_of(region)[None, :])
 
 
 #: The two groups of work run side by side, one process each: the solver's entry points with the envelope and
@@ -128,7 +129,7 @@ GROUPS = ((None, "warmup-envelope", "warmup-flight"), ("campaign", "warmup-break
 def _run_group(names) -> list[tuple[str, float]]:
     """Run one group of :data:`GROUPS` in this process; (name, seconds) of each step."""
     from boomrisk.physics.envelope import fig20_path
-    from boomrisk.study.run import Study
+    from boomrisk.api import Study
 
     configs = {c["name"]: c for c in warmup_scenarios(str(fig20_path()))}
     done = []

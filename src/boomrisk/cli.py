@@ -20,6 +20,7 @@ import numpy as np
 
 from boomrisk import __version__
 from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES, describe_range
+from boomrisk.constants import GROUND_REFLECTION_FACTOR
 
 __all__ = ["main"]
 
@@ -256,7 +257,7 @@ def _read_sensitivity(scenario, path) -> dict:
 
 
 def _cmd_breakage(args):
-    from boomrisk.study.aggregation import write_breakage
+    from boomrisk.study.breakage_summary import write_breakage
     from boomrisk.study.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
@@ -473,7 +474,7 @@ def _carpet_rows(flight, points):
     return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], _weight_n(flight),
                   aircraft_class=flight.get("class"), shape=flight.get("shape_factor"),
                   ground_m=flight.get("ground_m", 0.0), flight_path_deg=flight.get("flight_path_deg", 0.0),
-                  reflection_factor=flight.get("reflection_factor", 1.9), points=points)
+                  reflection_factor=flight.get("reflection_factor", GROUND_REFLECTION_FACTOR), points=points)
 
 
 #: Most lateral offsets of one flight's carpet: below a metre apart across any carpet (a half-width
@@ -723,8 +724,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--class", dest="aircraft_class", help="K_S chart class: large-fighter, small-fighter, "
                                                             "medium-bomber, large-bomber")
     p.add_argument("--shape-factor", type=float, help="a user K_S instead of the chart")
-    p.add_argument("--reflection-factor", type=float, default=1.9,
-                   help="ground reflection factor K_R (default 1.9 [uncertain]; 2.0 rigid ground)")
+    p.add_argument("--reflection-factor", type=float, default=GROUND_REFLECTION_FACTOR,
+                   help=f"ground reflection factor K_R (default {GROUND_REFLECTION_FACTOR:g} [uncertain]; 2.0 rigid "
+                        f"ground)")
     p.add_argument("--flight-path-deg", type=float, default=0.0,
                    help="climb (+) or descent (-) angle, deg (not 0: on the track only)")
     p.add_argument("--flights", help="a CSV of flights instead of the flags")

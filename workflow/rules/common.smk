@@ -21,7 +21,7 @@ from boomrisk.layout import (
     shard_file,
     study_figures,
 )
-from boomrisk.study.scenario import schema_path
+from boomrisk.study.schema import schema_path
 from boomrisk.study.workflow import (
     WorkflowInputError,
     read_scenarios,

@@ -18,12 +18,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from boomrisk.constants import STANDARD_GRAVITY
+
 __all__ = ["geopotential_altitude", "geometric_altitude", "temperature", "pressure", "speed_of_sound",
            "standard_atmosphere", "TOP_GEOPOTENTIAL_M", "BOTTOM_GEOPOTENTIAL_M", "ALTITUDE_RANGE_M", "G0", "R_AIR",
            "GAMMA_AIR"]
 
-#: Standard gravity, m/s^2.
-G0 = 9.80665
+#: Standard gravity, m/s^2 (:data:`boomrisk.constants.STANDARD_GRAVITY`).
+G0 = STANDARD_GRAVITY
 #: Specific gas constant of dry air, J/(kg K): the standard's R* = 8.31432 J/(mol K) over its molar mass
 #: M0 = 28.9644 g/mol (flight.md section 3 writes it rounded, 287.053).
 R_AIR = 8.31432 / 0.0289644

@@ -49,6 +49,7 @@ from importlib import resources
 
 import numpy as np
 
+from boomrisk.constants import GROUND_REFLECTION_FACTOR, PSF_PA, STANDARD_GRAVITY
 from boomrisk.physics import atmosphere
 
 __all__ = ["AIRCRAFT_CLASSES", "CarlsonBoom", "carlson_boom", "carpet", "carpet_half_widths", "positive_phase_duration",
@@ -58,13 +59,14 @@ __all__ = ["AIRCRAFT_CLASSES", "CarlsonBoom", "carlson_boom", "carpet", "carpet_
 #: The K_S chart's four curves (ks.csv columns), by scenario name.
 AIRCRAFT_CLASSES = {"large-fighter": "LF", "small-fighter": "SF", "medium-bomber": "MB", "large-bomber": "LB"}
 #: Weight in kg to N (standard gravity).
-WEIGHT_KG_TO_N = 9.80665
+WEIGHT_KG_TO_N = STANDARD_GRAVITY
 #: The charts stop at this effective Mach number.
 MIN_EFFECTIVE_MACH = 1.2
 #: The K_S chart's lift-parameter range.
 LIFT_RANGE = (0.0, 0.05)
-#: Default ground reflection factor [uncertain: 1.8-1.9 is common practice, not verified; 2.0 rigid ground].
-REFLECTION_FACTOR = 1.9
+#: Default ground reflection factor [uncertain: 1.8-1.9 is common practice, not verified; 2.0 rigid ground]
+#: (:data:`boomrisk.constants.GROUND_REFLECTION_FACTOR`).
+REFLECTION_FACTOR = GROUND_REFLECTION_FACTOR
 #: Whitham's far-field constant as Carlson writes it (2 (gamma + 1) / gamma = 3.4286).
 DURATION_CONSTANT = 3.42
 
@@ -403,7 +405,7 @@ def carpet(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None
         "lateral_offset_m": y, "azimuth_deg": boom.azimuth_deg, "effective_mach": boom.effective_mach,
         "effective_altitude_m": boom.effective_altitude_m, "K_L": boom.lift, "K_S": boom.shape, "K_p": boom.pressure,
         "K_t": boom.duration, "K_d": boom.distance, "overpressure_pa": boom.overpressure_pa,
-        "overpressure_psf": boom.overpressure_pa / 47.880, "duration_s": boom.duration_s,
+        "overpressure_psf": boom.overpressure_pa / PSF_PA, "duration_s": boom.duration_s,
         "positive_duration_s": boom.positive_duration_s, "valid": boom.valid, "flag": boom.reasons(),
     })
     return table, valid, cutoff

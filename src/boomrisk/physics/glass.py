@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import special
 
+from boomrisk.constants import GLASS_DENSITY, GLASS_POISSON, GLASS_YOUNG_MODULUS, PSF_PA
+
 __all__ = [
     "PSF",
     "YOUNG_MODULUS",
@@ -48,13 +50,11 @@ __all__ = [
     "gfpm_load_resistance",
 ]
 
-#: One pound per square foot in Pa, as the data sheet and the issue state it (breakage.md 1).
-PSF = 47.880
+#: One pound per square foot in Pa (:data:`boomrisk.constants.PSF_PA`, breakage.md 1), by its short name here.
+PSF = PSF_PA
 
 #: Glass constants of the plate formula (literature.md 3.1; breakage.md 2.1): Pa, -, kg/m^3.
-YOUNG_MODULUS = 71.7e9
-POISSON = 0.22
-DENSITY = 2500.0
+YOUNG_MODULUS, POISSON, DENSITY = GLASS_YOUNG_MODULUS, GLASS_POISSON, GLASS_DENSITY  # (boomrisk.constants')
 
 #: ASTM E1300 nominal -> minimum thickness, mm (breakage.md 2.1) [stated].
 MINIMUM_THICKNESS_MM = {2.5: 2.16, 2.7: 2.59, 3.0: 2.92, 4.0: 3.78, 5.0: 4.57, 6.0: 5.56, 8.0: 7.42, 10.0: 9.02,

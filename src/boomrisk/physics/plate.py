@@ -101,7 +101,8 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import linalg as sparse_linalg
 
-from boomrisk.physics.glass import POISSON, YOUNG_MODULUS
+from boomrisk.constants import GLASS_POISSON as POISSON
+from boomrisk.constants import GLASS_YOUNG_MODULUS as YOUNG_MODULUS
 
 __all__ = [
     "PlateSolveError",

@@ -92,7 +92,7 @@ def score_rule(parameter, to_pa=1.0, step=0.1):
     z_k = k h over [-Z, Z] (Z = 38: beyond it the normal weight is below 1e-313) and weights
     phi(z_k) h, normalised to sum 1; x_k = F_p^-1(Phi(z_k)) on the truncated range, through the
     survival function above the median. ``parameter``: the overpressure
-    :class:`boomrisk.study.scenario.Parameter` (a constant gives one node, y = 1). Returns
+    :class:`boomrisk.study.parameter.Parameter` (a constant gives one node, y = 1). Returns
     (y, weights, median in Pa).
     """
     median = float(parameter.ppf(np.array([0.5]))[0]) * to_pa

@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from boomrisk.constants import PSF_PA  # noqa: E402
 from boomrisk.io import atomic_path  # noqa: E402
 
 __all__ = ["save_figure", "plot_spectrum", "NU_LABEL"]
@@ -259,7 +260,7 @@ def plot_fragility(table, summary, title, path):
                             color=style["color"], alpha=0.15, lw=0)
         _say_missing_bands(ax, rows["ci_low"], rows["ci_high"])
         if summary.get("overpressure_median_pa") is not None:  # (null: no boom heard, no median)
-            median = summary["overpressure_median_pa"] / 47.880
+            median = summary["overpressure_median_pa"] / PSF_PA
             ax.axvline(median, color="0.4", ls=":", lw=1, label=f"scenario median {median:.2g} psf")
         ax.set_xscale("log")
         if anything:
@@ -476,7 +477,7 @@ def plot_comparison(summaries, path):
 
 def plot_flight(scenario, figures_dir):
     """The carpet figure of a study that starts from a flight: its nominal flight from the track to the cutoff."""
-    from boomrisk.study.aggregation import flight_carpet
+    from boomrisk.study.flight_report import flight_carpet
 
     import json
 

@@ -134,7 +134,7 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     """Both fragility curves per pane class and for the mix, with intervals, over :func:`fragility_grid`.
 
     ``data`` holds per-sample ``dmf``, ``load_duration_s`` and ``pane_class`` (index), in sample
-    order; ``overpressure`` is the scenario's (:class:`boomrisk.study.scenario.Parameter`, factor to Pa).
+    order; ``overpressure`` is the scenario's (:class:`boomrisk.study.parameter.Parameter`, factor to Pa).
     A flight's study also gives ``pressure_scale``, each sample's nominal overpressure over their
     median (0 where no boom is heard), with ``overpressure`` = (its scatter, that median in Pa):
     the scatter is integrated out, the flight's own variation sampled; both curves are then

@@ -25,6 +25,10 @@ References
    randomised QMC; R independent replicates, t interval with R - 1 degrees of freedom).
 .. [3] A. B. Owen, "Monte Carlo theory, methods and examples", 2013, chapter 9 (importance
    sampling, effective sample size (sum w)^2 / sum w^2).
+.. [4] E. B. Wilson, "Probable inference, the law of succession, and statistical
+   inference", J. Am. Stat. Assoc. 22, 209-212, 1927.
+.. [5] C. J. Clopper and E. S. Pearson, "The use of confidence or fiducial limits
+   illustrated in the case of the binomial", Biometrika 26, 404-413, 1934.
 """
 
 from __future__ import annotations
@@ -32,9 +36,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 from scipy import special, stats
 
-__all__ = ["replicate_means", "replicate_interval", "rqmc_proportion", "with_target", "importance_sampling_estimate",
+__all__ = ["binomial_interval", "proportion_table", "replicate_means", "replicate_interval", "rqmc_proportion", "with_target", "importance_sampling_estimate",
            "lognormal_proposal", "t_method"]
 
 
@@ -190,3 +195,55 @@ def precision_rows(summary: dict):
                      "method": e.get("method", ""), "relative_half_width": e.get("relative_half_width", math.nan),
                      "target_met": e.get("target_met"), "samples_needed": e.get("samples_needed")})
     return pd.DataFrame(rows)
+
+
+def binomial_interval(k, n, confidence=0.95, method="wilson"):
+    """Two-sided interval for a binomial proportion k / n.
+
+    Parameters
+    ----------
+    k, n : array_like of int
+        Successes and trials, 0 <= k <= n, n >= 1.
+    confidence : float
+        Coverage of the interval, e.g. 0.95.
+    method : {'wilson', 'clopper-pearson'}
+
+    Returns
+    -------
+    low, high : ndarray
+        At k = 0 the lower limit is 0 and the upper limit is about z^2 / n
+        (Wilson) or 1 - (alpha/2)^(1/n) (Clopper-Pearson).
+    """
+    k = np.asarray(k, dtype=float)
+    n = np.asarray(n, dtype=float)
+    if np.any(n < 1) or np.any(k < 0) or np.any(k > n):
+        raise ValueError("binomial_interval needs 0 <= k <= n and n >= 1")
+    alpha = 1.0 - confidence
+    if method == "wilson":
+        z = stats.norm.ppf(1 - alpha / 2)
+        centre = (k + z * z / 2) / (n + z * z)
+        half = z * np.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
+        return np.clip(centre - half, 0.0, 1.0), np.clip(centre + half, 0.0, 1.0)
+    if method == "clopper-pearson":
+        low = np.where(k > 0, stats.beta.ppf(alpha / 2, k, n - k + 1), 0.0)
+        high = np.where(k < n, stats.beta.ppf(1 - alpha / 2, k + 1, n - k), 1.0)
+        return low, high
+    raise ValueError(f"method = {method!r} is not one of wilson, clopper-pearson")
+
+
+def proportion_table(labels, k, n, analysis) -> pd.DataFrame:
+    """Rows of (label, n, k, p, ci_low, ci_high, method, confidence); empty groups dropped."""
+    k = np.asarray(k, dtype=np.int64)
+    n = np.asarray(n, dtype=np.int64)
+    keep = n > 0
+    low, high = binomial_interval(k[keep], n[keep], analysis["confidence"], analysis["interval"])
+    return pd.DataFrame({
+        "label": np.asarray(labels, dtype=object)[keep],
+        "n": n[keep],
+        "k": k[keep],
+        "p": k[keep] / n[keep],
+        "ci_low": low,
+        "ci_high": high,
+        "method": analysis["interval"],
+        "confidence": analysis["confidence"],
+    })

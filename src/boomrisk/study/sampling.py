@@ -18,7 +18,7 @@ permutations, so that mean-type estimates get a Student-t interval over R indepe
 replicate means. R = 1 is the single design above (design version 1).
 
 Each sampled parameter takes one dimension, in the order of
-:data:`boomrisk.study.scenario.PARAMETER_DOMAINS`, then each optional effect takes one
+:data:`boomrisk.study.parameter.PARAMETER_DOMAINS`, then each optional effect takes one
 more for its presence (U < probability means present).
 
 References
@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from boomrisk.study.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
+from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
+from boomrisk.study.scenario import Scenario
 
 __all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
            "apply_flight", "BREAKAGE_STREAM", "FLIGHT_COLUMNS"]

@@ -40,7 +40,8 @@ import numpy as np
 import pandas as pd
 
 from boomrisk.study.sampling import COLUMNS, unit_design
-from boomrisk.study.scenario import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, Scenario
+from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
+from boomrisk.study.scenario import Scenario
 
 __all__ = ["STREAM", "MIN_EVENTS", "sensitivity_inputs", "saltelli_rows", "sample_rows", "inputs_from_uniforms",
            "sobol_table",

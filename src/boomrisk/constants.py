@@ -1,0 +1,26 @@
+"""The physical constants and stated defaults the package uses, each in one place with its source.
+
+References
+----------
+.. [1] The project's breakage data sheet (docs/user-guide/breakage.md), sections 1 and 2.1; the literature data
+   sheet, section 3.1 (glass constants of the plate formula).
+.. [2] The flight data sheet (Carlson, NASA TP-1122, 1978): the ground reflection factor.
+.. [3] CGPM 1901, the standard acceleration of gravity (also that of the US Standard Atmosphere 1976).
+"""
+
+__all__ = ["PSF_PA", "STANDARD_GRAVITY", "GROUND_REFLECTION_FACTOR", "GLASS_YOUNG_MODULUS", "GLASS_POISSON",
+           "GLASS_DENSITY"]
+
+#: One pound per square foot in Pa, as the breakage data sheet states it (section 1). [Pa]
+PSF_PA = 47.880
+
+#: Standard acceleration of gravity, g_0 (a kilogram-force in newtons). [m/s^2]
+STANDARD_GRAVITY = 9.80665
+
+#: Default ground reflection factor K_R [uncertain: 1.8-1.9 is common practice, not verified; 2.0 is rigid ground].
+GROUND_REFLECTION_FACTOR = 1.9
+
+#: Glass constants of the plate formula: Young's modulus [Pa], Poisson's ratio [-], density [kg/m^3].
+GLASS_YOUNG_MODULUS = 71.7e9
+GLASS_POISSON = 0.22
+GLASS_DENSITY = 2500.0

@@ -1,0 +1,120 @@
+"""The nested design of a campaign: M panes (pane-level inputs from one design), each under B booms (boom-level
+inputs from another), both of the scenario's design type with their own seed streams; the DMF of every pane and
+boom solved (breakage.md 3: a pane's strength, frequency, damping, frequency factor, weakened state and facade
+factor are not redrawn between booms)."""
+
+from __future__ import annotations
+
+
+import numpy as np
+
+from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, parse_parameter
+from boomrisk.study.sampling import COLUMNS, unit_design
+from boomrisk.study.scenario import Scenario
+
+__all__ = ["NestedDesign", "nested_design", "MAX_PANES", "PANE_STREAM", "BOOM_STREAM"]
+
+
+#: Seed streams of the nested design's two levels (the study uses 0, its breakage design 1).
+PANE_STREAM, BOOM_STREAM = 2, 3
+
+#: The campaign design's panes double until the expected count reaches analysis.target_relative_error, up to this.
+MAX_PANES = 16384
+
+_PANE_FIELDS = ("window.damping", "window.frequency_hz", "window.frequency_factor")
+
+
+class NestedDesign(dict):
+    """Arrays of the nested design: per pane (M), per boom (M, B) and the DMF of each pair."""
+
+
+def _level(scenario, fields, presence, n, stream, extra):
+    dims = [f for f in fields if scenario.parameters[f].sampled]
+    dims += [f"present:{f}" for f in presence]
+    dims += extra
+    u = unit_design(scenario.design, scenario.seed, n, len(dims), 0, n, stream)
+    return {name: u[:, k] for k, name in enumerate(dims)}
+
+
+def facade_parameters(scenario):
+    """The facade factor of every campaign region: {(campaign, region): Parameter} (default exactly 1)."""
+    out = {}
+    for campaign in scenario.config.get("campaigns", []):
+        for region in campaign["regions"]:
+            out[campaign["name"], region["name"]] = parse_parameter("region.facade_factor",
+                                                               region.get("facade_factor", {"value": 1.0}))
+    return out
+
+
+def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
+    """Sample the campaign design (sizes from ``analysis.campaign_design``, or ``panes``) and solve every pair."""
+    from boomrisk.physics.response import dmf
+
+    sizes = scenario.analysis["campaign_design"]
+    m, b = panes or sizes["panes"], sizes["booms"]
+    params = scenario.parameters
+    pane_fields = [f for f in _PANE_FIELDS if f in params]
+    facades = [f"facade:{c}:{r}" for (c, r), p in facade_parameters(scenario).items() if p.sampled]
+    pane_u = _level(scenario, pane_fields, [], m, PANE_STREAM,
+                    (["pane_class", "weakened"] if len(scenario.panes) > 1 else ["weakened"]) + facades)
+    boom_fields = [f for f in params if f not in _PANE_FIELDS and f not in BREAKAGE_FIELDS]
+    presence = [f for f in boom_fields if f in OPTIONAL_EFFECTS and params[f].probability < 1]
+    pressure, _ = scenario.overpressure
+    boom_u = _level(scenario, boom_fields + [pressure.field], presence, m * b, BOOM_STREAM, [])
+    out = NestedDesign()
+    for field in pane_fields:
+        p = params[field]
+        out[COLUMNS.get(field, field.split(".")[1])] = p.ppf(pane_u[field]) if p.sampled else p.ppf(np.empty(m))
+    shares = np.cumsum([p.share for p in scenario.panes])
+    out["pane_class"] = (np.minimum(np.searchsorted(shares / shares[-1], pane_u["pane_class"], side="right"),
+                                    len(scenario.panes) - 1) if "pane_class" in pane_u else np.zeros(m, dtype=int))
+    out["weakened_uniform"] = pane_u["weakened"]
+    for name in facades:
+        out[name] = pane_u[name]  # a uniform: the factor is drawn from the scenario's law when used
+    if "frequency_hz" not in out:
+        out["frequency_hz"] = np.array([p.frequency_hz for p in scenario.panes])[out["pane_class"]] * out[
+            "frequency_factor"]
+    for field in boom_fields:
+        p = params[field]
+        values = p.ppf(boom_u[field]) if p.sampled else p.ppf(np.empty(m * b))
+        if f"present:{field}" in boom_u:
+            values = np.where(boom_u[f"present:{field}"] < p.probability, values, OPTIONAL_EFFECTS[field])
+        out[COLUMNS[field]] = values.reshape(m, b)
+    out["pressure_uniform"] = boom_u[pressure.field].reshape(m, b) if pressure.sampled else None
+    nu = (out["frequency_hz"] * np.sqrt(1.0 - out["damping"] ** 2))[:, None] * out["positive_duration_s"]
+    result = dmf(nu, **{k: out[k] for k in ("s", "r", "u", "h", "delay", "amp")},
+                 damping=np.broadcast_to(out["damping"][:, None], nu.shape))
+    out["dmf"] = result.total
+    out["nu"] = nu
+    return out
+
+
+def pane_durations(scenario, design, pane):
+    """Load durations (s) of the design's pane-boom pairs for a class's duration exponent (cached in ``design``)."""
+    from boomrisk.study.shards import load_durations
+
+    setting = scenario.config["glass"]["load_duration"]
+    key = ("duration", setting, pane.duration_exponent if setting == "equivalent" else None)
+    if key not in design:
+        m, b = design["dmf"].shape
+        columns = {k: design[k] for k in ("s", "r", "u", "h", "delay", "amp", "positive_duration_s", "dmf", "nu")}
+        columns["damping"] = np.broadcast_to(design["damping"][:, None], (m, b))
+        design[key] = load_durations(setting, columns, pane.duration_exponent)
+    return design[key]
+
+
+def mean_by_class(scenario, design, values):
+    """Class means of per-pane values, and their mix by the class shares."""
+    classes = design["pane_class"]
+    means = {p.name: float(values[classes == k].mean()) if (classes == k).any() else 0.0
+             for k, p in enumerate(scenario.panes)}
+    return means, sum(p.share * means[p.name] for p in scenario.panes)
+
+
+def first_panes(design: NestedDesign, n: int) -> NestedDesign:
+    """The nested design's first n panes (every array cut along its pane axis; cached durations too)."""
+    m = design["pane_class"].size
+    if n >= m:
+        return design
+    return NestedDesign({k: (v[:n] if isinstance(v, np.ndarray) and v.shape[:1] == (m,) else v)
+                         for k, v in design.items() if not (isinstance(k, tuple) and k[0] == "campaign")})

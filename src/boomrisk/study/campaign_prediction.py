@@ -1,0 +1,189 @@
+"""The prediction interval of a campaign's realised count: given the booms, binomial counts of each region's
+panes; their probability drawn from the bootstrap and, where the booms share a common part of the overpressure
+spread and the positive-phase duration, from draws of the booms' common factors (tested against a brute force in
+which all panes share each boom's draw)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import special
+
+from boomrisk.study.parameter import parse_parameter
+from boomrisk.study.campaign_design import PANE_STREAM, NestedDesign, first_panes, mean_by_class
+from boomrisk.study.campaign_integral import DEFAULT_STEP, campaign_probabilities, phase_parameter, pressure_table
+
+__all__ = ["prediction_interval", "binomial_counts", "COMMON_VARIANCE_SHARE", "BINOMIAL_MAX_PANES"]
+
+
+PREDICTION_METHOD = ("binomial counts of the region's panes given the booms (each pane breaks or not "
+                     "independently), their probability drawn from the bootstrap")
+#: Share of the variance of ln p common to every pane under a boom (flight-to-flight variation, weather) [uncertain].
+COMMON_VARIANCE_SHARE = 0.5
+#: Draws of the booms' common parts, the panes of the design and sampled booms per pane they are computed on,
+#: the grid of the common factor, and binomial counts per draw, for the prediction interval. The draws set its
+#: precision: with 400 draws on 256 panes the UK campaign's upper end moved from 124 to 157 between seeds, and
+#: 64 panes moved it less than that; 1,600 draws on 64 panes take half the time
+#: (benchmarks/records/campaign_prediction.md).
+COMMON_DRAWS, COMMON_PANES, COMMON_BOOMS, COMMON_GRID, PREDICTION_BINOMIALS = 1600, 64, 32, 25, 25
+#: Values of the positive-phase duration (equal-probability bins) the panes are re-solved at for its common part.
+DURATION_SETS = 5
+#: Fine bins of the common normal score the draws are counted in (z in [-5, 5], the tails in the end bins).
+FINE_BINS = 4000
+
+
+def common_split(scenario, region, share):
+    """Each phase's overpressure split into a common and a local part: [(local table, sigma_common)], or None.
+
+    ln p = ln p_median + sigma Z with Z = sqrt(share) Z_common + sqrt(1 - share) Z_local: the common part
+    is one draw per boom shared by every pane under it (flight-to-flight variation, weather), the local
+    part one per pane and boom (turbulence, site). Only a plain log-normal (no loc, no bounds) splits so;
+    any other phase gives None (no common part).
+    """
+    out = []
+    for phase in region["phases"]:
+        parameter, to_pa, scale = phase_parameter(scenario, phase)
+        spec = parameter.spec
+        if (not parameter.sampled or spec.get("dist") != "lognorm" or spec.get("loc", 0.0) != 0.0
+                or parameter.cdf_range != (0.0, 1.0)):
+            return None
+        sigma = float(spec["s"])
+        local = parse_parameter(parameter.field, {"dist": "lognorm", "s": sigma * math.sqrt(1.0 - share),
+                                             "scale": spec.get("scale", 1.0)})
+        out.append((pressure_table(local, to_pa, scale), sigma * math.sqrt(share)))
+    return out
+
+
+def duration_sets(scenario, design):
+    """The design's panes re-solved at each of DURATION_SETS equal-probability values of the positive-phase
+    duration (the conditional median of each bin), the duration being common to every pane under a boom; one
+    set, the design itself, when the duration is a constant."""
+    from boomrisk.physics.response import dmf
+
+    parameter = scenario.parameters["boom.positive_duration_s"]
+    if not parameter.sampled:
+        return [design]
+    sets = []
+    for i in range(DURATION_SETS):
+        variant = NestedDesign({k: v for k, v in design.items() if not isinstance(k, tuple)})
+        tau = float(parameter.ppf(np.array([(i + 0.5) / DURATION_SETS]))[0])
+        variant["positive_duration_s"] = np.full(design["dmf"].shape, tau)
+        variant["nu"] = (design["frequency_hz"] * np.sqrt(1.0 - design["damping"] ** 2))[:, None] * tau
+        variant["dmf"] = dmf(variant["nu"], **{k: design[k] for k in ("s", "r", "u", "h", "delay", "amp")},
+                             damping=np.broadcast_to(design["damping"][:, None], variant["nu"].shape)).total
+        sets.append(variant)
+    return sets
+
+
+def common_probabilities(scenario, design, campaign, region, split, rng, step=DEFAULT_STEP):
+    """P-bar over the design's first COMMON_PANES panes (each with its first COMMON_BOOMS sampled booms) for each
+    of COMMON_DRAWS draws of the booms' common parts: the common factor of the overpressure and the
+    positive-phase duration, both one draw per boom for every pane under it.
+
+    The common parts of a draw enter as pseudo-phases: for each of the duration's DURATION_SETS values (the
+    panes re-solved there, :func:`duration_sets`) each phase's local overpressure table shifted by ln eps on
+    a grid of COMMON_GRID points in [-5, 5] common standard deviations, each boom's eps split between its two
+    grid neighbours (linear weights), so that sum_i ln G(s; eps_i, tau_i) is one kernel call for all draws.
+    """
+    sub = first_panes(design, COMMON_PANES)
+    sets = duration_sets(scenario, sub)
+    grid = np.linspace(-5.0, 5.0, COMMON_GRID) if any(sigma > 0 for _, sigma in split) else np.zeros(1)
+    width = len(split) * grid.size
+    tables, phase_set, counts = [], [], np.zeros((COMMON_DRAWS, len(sets) * width))
+    # The booms' common normal scores, binned: a multinomial count over fine bins of z (memory independent of N;
+    # the tails beyond +-5 fall in the end bins), each fine bin split between its two grid neighbours.
+    fine_edges = np.concatenate([[-np.inf], np.linspace(-5.0, 5.0, FINE_BINS + 1)[1:-1], [np.inf]])
+    fine_mass = np.diff(special.ndtr(fine_edges))
+    fine_mass /= fine_mass.sum()
+    centres = np.linspace(-5.0, 5.0, FINE_BINS + 1)
+    centres = 0.5 * (centres[:-1] + centres[1:])
+    spread = np.ones((FINE_BINS, 1))
+    if grid.size > 1:
+        position = (centres + 5.0) / 10.0 * (grid.size - 1)
+        index = np.minimum(position.astype(np.int64), grid.size - 2)
+        frac = position - index
+        spread = np.zeros((FINE_BINS, grid.size))
+        spread[np.arange(FINE_BINS), index] = 1.0 - frac
+        spread[np.arange(FINE_BINS), index + 1] = frac
+    for g in range(len(sets)):
+        for k, ((p0, dp, log_cdf, log_sf, log_median), sigma_c) in enumerate(split):
+            tables += [(p0 + sigma_c * e, dp, log_cdf, log_sf, log_median + sigma_c * e) for e in grid]
+            phase_set += [g] * grid.size
+    for k in range(len(split)):
+        # each draw's booms of phase k over the duration bins (equal probabilities), then their eps over the grid
+        per_set = rng.multinomial(int(region["phases"][k]["booms"]), np.full(len(sets), 1.0 / len(sets)),
+                                  size=COMMON_DRAWS)
+        for g in range(len(sets)):
+            fine = rng.multinomial(per_set[:, g], fine_mass)  # one draw per row, in order (as a loop would)
+            column = g * width + k * grid.size
+            counts[:, column:column + grid.size] = fine @ spread
+    probabilities, _ = campaign_probabilities(scenario, sub, campaign, region, counts, tables, None, COMMON_BOOMS,
+                                              step, sets, phase_set)
+    classes = sub["pane_class"]
+    m = design["pane_class"].size
+    return (sum(p.share * probabilities[classes == k].mean(axis=0) for k, p in enumerate(scenario.panes)
+                if (classes == k).any()), np.arange(m) < classes.size)
+
+
+def prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence, steps):
+    """Quantiles of the realised count, and the method: given the booms, binomial counts of each region's
+    panes; their probability drawn from the bootstrap, and with a common part of the overpressure spread,
+    from the booms' common draws (:func:`common_probabilities`). Returns (low, high, method, the common
+    share applied: 0 where no phase splits)."""
+    share = campaign.get("common_variance_share", COMMON_VARIANCE_SHARE)
+    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 98)))
+    total = np.zeros((COMMON_DRAWS, PREDICTION_BINOMIALS))
+    common_used = approximated = False
+    for region, per_pane, boot, step in zip(campaign["regions"], per_pane_by_region, boot_by_region, steps):
+        _, mix = mean_by_class(scenario, design, per_pane)
+        p_bar = np.full(COMMON_DRAWS, mix)
+        duration = scenario.parameters["boom.positive_duration_s"].sampled
+        split = common_split(scenario, region, share) if (share > 0 or duration) else None
+        if split is not None and mix > 0:
+            common, _ = common_probabilities(scenario, design, campaign, region, split, rng, step)
+            # the draws give the spread; their mean is set to the marginal, which the expected count is (the
+            # draws' own mean carries the discretisation of the duration and the subset of panes and booms)
+            p_bar = common * (mix / common.mean()) if common.mean() > 0 else p_bar
+            common_used = True
+        ratio = boot[rng.integers(0, boot.size, COMMON_DRAWS)] / mix if mix > 0 else np.ones(COMMON_DRAWS)
+        p = np.clip(p_bar * ratio, 0.0, 1.0)[:, None]
+        panes = round(region["panes"])
+        approximated |= panes > BINOMIAL_MAX_PANES
+        total += binomial_counts(rng, panes, p, total.shape)
+    alpha = (1.0 - confidence) / 2.0
+    low, high = np.quantile(total.ravel(), [alpha, 1.0 - alpha], method="inverted_cdf")
+    method = PREDICTION_METHOD + (f"; a share {share:g} of the variance of ln p and the positive-phase duration "
+                                  f"common to every pane under a boom ({COMMON_DRAWS} draws of the booms' common "
+                                  f"parts)" if common_used else "; no common part of the booms")
+    if approximated:
+        method += f"; {LARGE_REGION_METHOD}"
+    return realised_count(low), realised_count(high), method, share if common_used else 0.0
+
+
+#: Regions of more panes than this draw their realised count from the binomial's limit laws (numpy's binomial
+#: takes a 64-bit count of trials).
+BINOMIAL_MAX_PANES = 2**62
+LARGE_REGION_METHOD = ("a region of more than 2^62 panes: its count drawn from the binomial's limits, Poisson(N p) "
+                       "where N p < 1e6, else the normal law of mean N p and variance N p (1 - p), rounded")
+
+
+def binomial_counts(rng, panes, p, shape):
+    """Realised broken-pane counts of a region of ``panes`` panes, each breaking with probability ``p``.
+
+    Binomial(panes, p), exactly, up to :data:`BINOMIAL_MAX_PANES` panes; beyond, the binomial's limits
+    (:data:`LARGE_REGION_METHOD`), so that a region of 1e300 panes gives finite counts near panes x p.
+    """
+    if panes <= BINOMIAL_MAX_PANES:
+        return rng.binomial(int(panes), p, size=shape)
+    mean = float(panes) * p
+    small = mean < 1e6
+    poisson = rng.poisson(np.where(small, mean, 0.0), size=shape)
+    normal = mean + np.sqrt(mean * (1.0 - p)) * rng.standard_normal(shape)
+    return np.where(small, poisson, np.maximum(np.round(normal), 0.0))
+
+
+def realised_count(value):
+    """A realised count as a JSON number: an int where a float holds it exactly (below 2^53), else the float."""
+    value = float(value)
+    return int(value) if abs(value) < 2.0**53 else value

@@ -1,0 +1,242 @@
+"""The checks of a scenario across its fields (its name, the replicates, glass and campaigns, the nu range the
+solver can take), each refusing with one line naming the field; and the analysis defaults they fill in."""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+
+import numpy as np
+
+from boomrisk._validation import PARAMETER_RANGES
+from boomrisk.study.parameter import ScenarioError, parse_parameter, short_number
+
+__all__ = ["check_name", "check_replicates", "check_breakage", "check_overpressure_median", "check_nu_range"]
+
+
+#: A scenario name: a folder under results/ (letters, digits, '_', '-', '.'; no leading '.'), matched whole.
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
+
+#: Snakemake's test for a runaway wildcard (snakemake.io.PeriodicityDetector, as in Snakemake 9.27, applied
+#: to every wildcard value by DAG.check_periodic_wildcards): a value ending in a substring repeated 20 to 100
+#: times is refused with PeriodicWildcardError. A scenario name is the workflow's {scenario} wildcard, so
+#: validation refuses such a name by the same rule.
+PERIODIC_WILDCARD = re.compile(r"((?P<value>.+)(?P=value){19,99})$")
+
+#: Names under results/ that the workflow writes itself; a scenario may not take them.
+RESERVED_NAMES = ("paper", "comparison", "report.html", "logs", "benchmarks")
+
+
+def check_name(name, source):
+    """Refuse, naming ``source``, a scenario name the workflow cannot take: not a folder name under results/, one
+    of the workflow's own outputs, or ending in a substring repeated 20 times or more (Snakemake's runaway
+    wildcard)."""
+    if not NAME_PATTERN.fullmatch(name):
+        raise ScenarioError(
+            f"{source}: name = {name!r}: use 1 to 64 letters, digits, '_', '-' or '.', starting with a letter or "
+            f"digit (it names the folder results/<name>)")
+    if name.lower() in RESERVED_NAMES:
+        raise ScenarioError(f"{source}: name = {name!r} is reserved for the workflow's own outputs "
+                            f"({', '.join(RESERVED_NAMES)}); choose another")
+    periodic = PERIODIC_WILDCARD.search(name)
+    if periodic:
+        unit = periodic.group("value")
+        repeats = len(periodic.group(0)) // len(unit)
+        raise ScenarioError(f"{source}: name = {name!r} ends in {unit!r} repeated {repeats} times; the workflow "
+                            f"(Snakemake) refuses a name ending in a substring repeated 20 or more times, as a "
+                            f"runaway wildcard; choose another name")
+
+
+#: Default replicates of the randomised QMC designs (lhs, sobol); random takes 1.
+DEFAULT_REPLICATES = 16
+#: Fewest samples a replicate may have.
+MIN_PER_REPLICATE = 8
+#: Design version: 2 is the replicate design (analysis.replicates); replicates 1 is version 1's design.
+DESIGN_VERSION = 2
+
+
+def check_replicates(config, source):
+    """Fill in analysis.replicates and check that the samples split into whole replicates."""
+    analysis = config["analysis"]
+    given = "replicates" in analysis
+    analysis.setdefault("replicates", 1 if config["design"] == "random" else DEFAULT_REPLICATES)
+    r, n = analysis["replicates"], config["samples"]
+    where = f"analysis.replicates = {r}" + ("" if given else " (the default for design: " + config["design"] + ")")
+    if n % r:
+        raise ScenarioError(f"{source}: {where} does not divide samples = {n}; give a divisor of samples "
+                            f"(1 keeps a single design)")
+    if r > 1 and n // r < MIN_PER_REPLICATE:
+        # (a single design, r = 1, has no replicate interval to need them: one sample is a study)
+        raise ScenarioError(f"{source}: {where} leaves {n // r} samples per replicate; at least {MIN_PER_REPLICATE} "
+                            f"are needed for the interval over replicates (fewer replicates, or more samples; "
+                            f"replicates: 1 takes any number)")
+    # (design: sobol has samples a power of two, so a divisor leaves a power of two per replicate)
+
+
+#: Defaults of the breakage analysis keys (added only to scenarios with glass, so that the hash
+#: and the tables of every other scenario stay as they were).
+BREAKAGE_ANALYSIS = {
+    "fragility": {"start_psf": 0.25, "stop_psf": 100.0, "num": 60, "at_psf": [1.0, 2.0, 5.0, 10.0, 20.0]},
+    "overpressure_bands_psf": [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 1e9],
+    "campaign_design": {"panes": 1024, "booms": 256, "bootstrap": 400},
+    "min_effective_samples": 100,
+}
+
+
+#: The long side of a pane may be at most this many times the short one.
+MAX_PANE_ASPECT = 20.0
+
+
+def check_unique_names(names, where, what, source):
+    """Refuse a name given to two entries of one list, naming both (e.g. campaigns.0.regions.1.name)."""
+    for index, name in enumerate(names):
+        if name in names[:index]:
+            raise ScenarioError(f"{source}: {where}.{index}.name = {name!r} is also the name of "
+                                f"{where}.{names.index(name)}; the {what} need names of their own")
+
+
+def check_breakage(config, present, spectrum, source) -> tuple:
+    """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ()."""
+    from boomrisk.physics.breakage import pane_class
+
+    pressures = [f for f in ("boom.overpressure_pa", "boom.overpressure_psf") if f in present]
+    glass_section = config.get("glass")
+    if len(pressures) == 2:
+        raise ScenarioError(f"{source}: give boom.overpressure_pa or boom.overpressure_psf, not both")
+    if glass_section is None:
+        if pressures:
+            raise ScenarioError(f"{source}: {pressures[0]} needs a glass: section (the panes it breaks)")
+        for key in ("window.frequency_factor",):
+            if key in present:
+                raise ScenarioError(f"{source}: {key} scales the panes' plate frequency: it needs glass:")
+        if "campaigns" in config:
+            raise ScenarioError(f"{source}: campaigns: need a glass: section and an overpressure")
+        return ()
+    if spectrum:
+        raise ScenarioError(f"{source}: glass: is for population mode (each sample one boom on one pane); "
+                            f"spectrum mode (nu_grid) has no windows to break")
+    if not pressures and "flight" not in config:
+        raise ScenarioError(f"{source}: glass: needs boom.overpressure_pa or boom.overpressure_psf, or a flight:")
+    if "window.frequency_hz" in present and "window.frequency_factor" in present:
+        raise ScenarioError(f"{source}: window.frequency_factor scales the panes' plate frequency; with "
+                            f"window.frequency_hz given it has no effect: give one of the two")
+    check_unique_names([p["name"] for p in glass_section["panes"]], "glass.panes", "pane classes", source)
+    for k, spec in enumerate(glass_section["panes"]):
+        long_side, short_side = max(spec["width_m"], spec["height_m"]), min(spec["width_m"], spec["height_m"])
+        if long_side > MAX_PANE_ASPECT * short_side:
+            raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {spec['width_m']:g} m x "
+                                f"{spec['height_m']:g} m: the long side may be at most {MAX_PANE_ASPECT:g} times the "
+                                f"short one (the plate solve's grid grows with the ratio: a minute at 10 on 2 cores)")
+    total = math.fsum(p["share"] for p in glass_section["panes"])
+    if abs(total - 1.0) > 1e-9:
+        raise ScenarioError(f"{source}: glass.panes: the shares sum to {total!r}; they must sum to 1 (within 1e-9)")
+    panes = []
+    for k, spec in enumerate(glass_section["panes"]):
+        try:
+            panes.append(pane_class(spec, dynamic_stress=glass_section.get("dynamic_stress", True)))
+        except (ValueError, ArithmeticError) as exc:
+            raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {exc}") from None
+    config["glass"] = {"load_duration": "positive_phase", "dynamic_stress": True, **glass_section}
+    config["analysis"] = {**{k: copy.deepcopy(v) for k, v in BREAKAGE_ANALYSIS.items()}, **config["analysis"]}
+    analysis = config["analysis"]
+    analysis["fragility"] = {**BREAKAGE_ANALYSIS["fragility"], **analysis["fragility"]}
+    analysis["campaign_design"] = {**BREAKAGE_ANALYSIS["campaign_design"], **analysis["campaign_design"]}
+    fragility = analysis["fragility"]
+    if not fragility["stop_psf"] > fragility["start_psf"]:
+        raise ScenarioError(f"{source}: analysis.fragility.stop_psf must be greater than start_psf")
+    edges = analysis["overpressure_bands_psf"]
+    if any(b <= a for a, b in zip(edges, edges[1:])):
+        raise ScenarioError(f"{source}: analysis.overpressure_bands_psf must be strictly increasing")
+    design = analysis["campaign_design"]
+    if config.get("design") == "sobol":
+        for key in ("panes", "booms"):
+            if design[key] & (design[key] - 1):
+                raise ScenarioError(f"{source}: analysis.campaign_design.{key} = {design[key]} must be a power of two "
+                                    f"for design: sobol")
+    check_unique_names([c["name"] for c in config.get("campaigns", [])], "campaigns", "campaigns", source)
+    for c, campaign in enumerate(config.get("campaigns", [])):
+        check_unique_names([region["name"] for region in campaign["regions"]], f"campaigns.{c}.regions",
+                            "regions of a campaign", source)
+        for r, region in enumerate(campaign["regions"]):
+            if "facade_factor" in region:
+                try:
+                    parse_parameter("region.facade_factor", region["facade_factor"])
+                except ScenarioError as exc:
+                    raise ScenarioError(f"{source}: campaigns.{c}.regions.{r}.{str(exc).removeprefix('region.')}") \
+                        from None
+            base = config.get("boom", {}).get(pressures[0].split(".")[1]) if pressures else None
+            spread = [isinstance(spec, dict) and "dist" in spec for spec in
+                      (next((phase[key] for key in ("overpressure_pa", "overpressure_psf") if key in phase), base)
+                       for phase in region["phases"])]
+            if any(spread) != all(spread):
+                raise ScenarioError(f"{source}: campaigns.{c}.regions.{r}.phases: give every phase a distributed "
+                                    f"overpressure or none (a mix of fixed and distributed phases is not integrated)")
+            for k, phase in enumerate(region["phases"]):
+                where = f"campaigns.{c}.regions.{r}.phases.{k}"
+                given = [key for key in ("overpressure_scale", "overpressure_pa", "overpressure_psf") if key in phase]
+                if len(given) > 1:
+                    raise ScenarioError(f"{source}: {where}: give one of overpressure_scale, overpressure_pa, "
+                                        f"overpressure_psf (got {', '.join(given)})")
+                try:
+                    for key in ("overpressure_pa", "overpressure_psf"):
+                        if key in phase:
+                            check_overpressure_median(parse_parameter(f"boom.{key}", phase[key]))
+                    if "overpressure_scale" in phase and pressures:
+                        check_overpressure_median(parse_parameter(pressures[0], config["boom"][pressures[0].split(".")[1]]),
+                                                   phase["overpressure_scale"])
+                except ScenarioError as exc:
+                    raise ScenarioError(f"{source}: {where}: {exc}") from None
+    return tuple(panes)
+
+
+#: The medians an overpressure may have, psf (as the fragility grid's overpressures): the risk tables
+#: of breakage are tabulated in ln p from the grid to the median at steps of 0.05, so a median of
+#: 1e-300 Pa would ask for some 14,000 rows a class (and hours); a boom beyond 1e5 psf (48 bar) is none.
+OVERPRESSURE_MEDIAN_PSF = (1e-4, 1e5)
+
+
+def check_overpressure_median(parameter, scale=1.0):
+    """Refuse an overpressure (times ``scale``, a campaign phase's) whose median is not in
+    :data:`OVERPRESSURE_MEDIAN_PSF`.
+
+    Every breakage estimate integrates the overpressure out in ln p about its median (the nominal
+    fragility curves scale its law by the median, the campaigns read it in ln p), so a zero median
+    has no scale to work in; and a boom of 0 Pa breaks no pane (P_b = 0, nothing to estimate).
+    """
+    from boomrisk.physics.glass import PSF
+
+    median = float(parameter.ppf(np.array([0.5]))[0])
+    in_pa = parameter.field.endswith("_pa")
+    psf = median * scale / PSF if in_pa else median * scale
+    low, high = OVERPRESSURE_MEDIAN_PSF
+    if not low <= psf <= high:
+        edges = f"[{low * PSF:.4g}, {high * PSF:.4g}] Pa" if in_pa else f"[{low:g}, {high:g}] psf"
+        what = (f"{parameter.field}.value = {short_number(median)}" if not parameter.sampled else
+                f"{parameter.field}: {parameter.spec['dist']} has median {median:g}")
+        if scale != 1.0:
+            what = f"overpressure_scale = {short_number(scale)} times {what}"
+        raise ScenarioError(f"{what}; the overpressure's median must lie in {edges} (breakage is integrated in "
+                            f"ln p about it; a boom of 0 breaks no pane)")
+
+
+def check_nu_range(parameters, panes, source, durations=None, duration_name="boom.positive_duration_s",
+                    advice="on either"):
+    """nu = f_n sqrt(1 - delta^2) tau' over the values the design can draw stays inside the solver's range.
+
+    ``durations``: the least and greatest tau' (s), when they are not boom.positive_duration_s's (a flight).
+    """
+    low, high = PARAMETER_RANGES["nu"][:2]
+    if "window.frequency_hz" in parameters:
+        f_lo, f_hi = parameters["window.frequency_hz"].attainable()
+    else:
+        k_lo, k_hi = parameters["window.frequency_factor"].attainable()
+        f_lo, f_hi = min(p.frequency_hz for p in panes) * k_lo, max(p.frequency_hz for p in panes) * k_hi
+    t_lo, t_hi = durations or parameters["boom.positive_duration_s"].attainable()
+    d_hi = parameters["window.damping"].attainable()[1]
+    nu_hi, nu_lo = f_hi * t_hi, f_lo * np.sqrt(1.0 - d_hi**2) * t_lo
+    if not nu_hi <= high or not nu_lo > low:
+        raise ScenarioError(
+            f"{source}: the window frequency x {duration_name} reaches nu = "
+            f"{nu_hi if not nu_hi <= high else nu_lo:g}, outside the solver's range (0, {high:g}]; "
+            f"add or narrow 'bounds' {advice}")
