@@ -31,7 +31,7 @@ def main():
     from boomrisk.study.scenario import validate_config
 
     settings = [(256, 400), (cpp.COMMON_PANES, cpp.COMMON_DRAWS)]
-    stream = cpp.PANE_STREAM
+    key = cpp.CAMPAIGN_PREDICTION_KEY
     lines = ["# The campaign prediction interval against its draws and panes", "",
              "The prediction interval of each shipped campaign's realised count at two settings of (panes, draws of "
              f"the booms' common parts), each for {SEEDS} seeds of the draws; the spread between seeds is the "
@@ -56,13 +56,13 @@ def main():
                 cpp.COMMON_PANES, cpp.COMMON_DRAWS = panes, draws
                 intervals, times = [], []
                 for seed in range(SEEDS):
-                    cpp.PANE_STREAM = stream + 100 * seed  # another stream for the draws; the design is made
+                    cpp.CAMPAIGN_PREDICTION_KEY = (*key, seed)  # another key for the draws; the design is made
                     start = time.perf_counter()
                     low, high, _, _ = cpp.prediction_interval(scenario, design, campaign, per_pane, boots,
                                                               scenario.analysis["confidence"], steps)
                     times.append(time.perf_counter() - start)
                     intervals.append(f"[{low}, {high}]")
-                cpp.PANE_STREAM = stream
+                cpp.CAMPAIGN_PREDICTION_KEY = key
                 lines.append(f"| {campaign['name']} | {panes} | {draws} | {', '.join(intervals)} | "
                              f"{sorted(times)[len(times) // 2]:.1f} |")
                 print(lines[-1], flush=True)

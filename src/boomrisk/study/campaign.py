@@ -48,8 +48,9 @@ import math
 import numpy as np
 import pandas as pd
 
+from boomrisk.study.streams import CAMPAIGN_BOOTSTRAP_KEY
 from boomrisk.study.scenario import Scenario, validate_config
-from boomrisk.study.campaign_design import (MAX_PANES, PANE_STREAM, NestedDesign, first_panes, mean_by_class,
+from boomrisk.study.campaign_design import (MAX_PANES, NestedDesign, first_panes, mean_by_class,
                                             nested_design)
 from boomrisk.study.campaign_integral import (LOWER_BOUND, SMOOTH, campaign_probabilities, counts_of,
                                               pane_campaign_probability, rule_step)
@@ -150,7 +151,7 @@ def _campaign_summary(scenario, design, campaign, confidence, resample, predicti
 
 def _resample(scenario, m):
     n_boot = scenario.analysis["campaign_design"]["bootstrap"]
-    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 99)))
+    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=CAMPAIGN_BOOTSTRAP_KEY))
     return rng.integers(0, m, size=(n_boot, m))
 
 

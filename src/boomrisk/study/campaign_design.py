@@ -11,12 +11,11 @@ import numpy as np
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, parse_parameter
 from boomrisk.study.sampling import COLUMNS, unit_design
 from boomrisk.study.scenario import Scenario
+from boomrisk.study.streams import CAMPAIGN_BOOMS, CAMPAIGN_PANES
 
-__all__ = ["NestedDesign", "nested_design", "MAX_PANES", "PANE_STREAM", "BOOM_STREAM"]
+__all__ = ["NestedDesign", "nested_design", "MAX_PANES"]
 
 
-#: Seed streams of the nested design's two levels (the study uses 0, its breakage design 1).
-PANE_STREAM, BOOM_STREAM = 2, 3
 
 #: The campaign design's panes double until the expected count reaches analysis.target_relative_error, up to this.
 MAX_PANES = 16384
@@ -55,12 +54,12 @@ def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
     params = scenario.parameters
     pane_fields = [f for f in _PANE_FIELDS if f in params]
     facades = [f"facade:{c}:{r}" for (c, r), p in facade_parameters(scenario).items() if p.sampled]
-    pane_u = _level(scenario, pane_fields, [], m, PANE_STREAM,
+    pane_u = _level(scenario, pane_fields, [], m, CAMPAIGN_PANES,
                     (["pane_class", "weakened"] if len(scenario.panes) > 1 else ["weakened"]) + facades)
     boom_fields = [f for f in params if f not in _PANE_FIELDS and f not in BREAKAGE_FIELDS]
     presence = [f for f in boom_fields if f in OPTIONAL_EFFECTS and params[f].probability < 1]
     pressure, _ = scenario.overpressure
-    boom_u = _level(scenario, boom_fields + [pressure.field], presence, m * b, BOOM_STREAM, [])
+    boom_u = _level(scenario, boom_fields + [pressure.field], presence, m * b, CAMPAIGN_BOOMS, [])
     out = NestedDesign()
     for field in pane_fields:
         p = params[field]

@@ -11,7 +11,8 @@ import numpy as np
 from scipy import special
 
 from boomrisk.study.parameter import parse_parameter
-from boomrisk.study.campaign_design import PANE_STREAM, NestedDesign, first_panes, mean_by_class
+from boomrisk.study.campaign_design import NestedDesign, first_panes, mean_by_class
+from boomrisk.study.streams import CAMPAIGN_PREDICTION_KEY
 from boomrisk.study.campaign_integral import DEFAULT_STEP, campaign_probabilities, phase_parameter, pressure_table
 
 __all__ = ["prediction_interval", "binomial_counts", "COMMON_VARIANCE_SHARE", "BINOMIAL_MAX_PANES"]
@@ -132,7 +133,7 @@ def prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_
     from the booms' common draws (:func:`common_probabilities`). Returns (low, high, method, the common
     share applied: 0 where no phase splits)."""
     share = campaign.get("common_variance_share", COMMON_VARIANCE_SHARE)
-    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(PANE_STREAM, 98)))
+    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=CAMPAIGN_PREDICTION_KEY))
     total = np.zeros((COMMON_DRAWS, PREDICTION_BINOMIALS))
     common_used = approximated = False
     for region, per_pane, boot, step in zip(campaign["regions"], per_pane_by_region, boot_by_region, steps):

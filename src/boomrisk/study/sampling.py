@@ -31,14 +31,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from boomrisk.study import streams
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
 from boomrisk.study.scenario import Scenario
+from boomrisk.study.streams import design_key
 
 __all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
-           "apply_flight", "BREAKAGE_STREAM", "FLIGHT_COLUMNS"]
-
-#: Stream of the breakage design: its seed tags are those of the first design behind this prefix.
-BREAKAGE_STREAM = 1
+           "apply_flight", "FLIGHT_COLUMNS"]
 
 #: Samples per random block: the unit of the random streams.
 BLOCK = 8192
@@ -91,15 +90,10 @@ def breakage_dimensions(scenario: Scenario) -> list[str]:
     return dims + ["broken"]
 
 
-def _key(stream, *tags):
-    """A spawn key: the first design's tags as they always were, later streams behind a prefix."""
-    return tags if stream == 0 else (stream, *tags)
-
-
 def _block_uniforms(seed, tag, lo, hi, d, stream=0):
     out = np.empty((hi - lo, d))
     for block in range(lo // BLOCK, (hi - 1) // BLOCK + 1):
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, tag, block)))
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, tag, block)))
         values = rng.random((BLOCK, d))
         start, stop = max(lo, block * BLOCK), min(hi, (block + 1) * BLOCK)
         out[start - lo : stop - lo] = values[start - block * BLOCK : stop - block * BLOCK]
@@ -129,7 +123,7 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
         The rows wanted.
     stream : int
         0 for the study's design; another number for an independent design of the same kind
-        over the same sample ids (the breakage design is :data:`BREAKAGE_STREAM`).
+        over the same sample ids (the breakage design is :data:`boomrisk.study.streams.BREAKAGE`; every key: :mod:`boomrisk.study.streams`).
     replicates : int
         R, a divisor of n.
     """
@@ -148,10 +142,10 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
         jitter = _block_uniforms(seed, 2, lo, hi, d, stream)
         u = np.empty((hi - lo, d))
         for j in range(d):
-            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 1, j))).permutation(n)
+            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, 1, j))).permutation(n)
             u[:, j] = (perm[lo:hi] + jitter[:, j]) / n
     elif design == "sobol":
-        u = _sobol_rows(d, _key(stream, 3), seed, lo, hi)
+        u = _sobol_rows(d, design_key(stream, 3), seed, lo, hi)
     else:
         raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
     return np.clip(u, _EPS, 1.0 - _EPS)
@@ -165,10 +159,10 @@ def _replicate_design(design, seed, m, d, k, lo, hi, offset, stream):
         jitter = _block_uniforms(seed, 2, offset + lo, offset + hi, d, stream)
         u = np.empty((hi - lo, d))
         for j in range(d):
-            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=_key(stream, 5, k, j))).permutation(m)
+            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, 5, k, j))).permutation(m)
             u[:, j] = (perm[lo:hi] + jitter[:, j]) / m
     elif design == "sobol":
-        u = _sobol_rows(d, _key(stream, 4, k), seed, lo, hi)
+        u = _sobol_rows(d, design_key(stream, 4, k), seed, lo, hi)
     else:
         raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
     return np.clip(u, _EPS, 1.0 - _EPS)
@@ -229,7 +223,7 @@ def sample_breakage(scenario: Scenario, lo: int, hi: int, nominal_pa=None) -> di
     With a flight the overpressure is ``nominal_pa`` (the flight's, per sample) times the sampled scatter.
     """
     dims = breakage_dimensions(scenario)
-    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE_STREAM,
+    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, streams.BREAKAGE,
                     scenario.replicates)
     column = {name: u[:, k] for k, name in enumerate(dims)}
     pressure, to_pa = scenario.overpressure

@@ -42,13 +42,14 @@ import pandas as pd
 from boomrisk.study.sampling import COLUMNS, unit_design
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
 from boomrisk.study.scenario import Scenario
+from boomrisk.study.streams import SENSITIVITY, SENSITIVITY_BOOTSTRAP_KEY
 
 __all__ = ["STREAM", "MIN_EVENTS", "sensitivity_inputs", "saltelli_rows", "sample_rows", "inputs_from_uniforms",
            "sobol_table",
            "bootstrap_indices", "ishigami"]
 
-#: The design stream of the Saltelli design (independent of the study's and breakage's).
-STREAM = 8
+#: The design stream of the Saltelli design (independent of the study's and breakage's: :mod:`boomrisk.study.streams`).
+STREAM = SENSITIVITY
 #: Fewest events of an indicator output (exceedance) for its indices to be reported.
 MIN_EVENTS = 500
 #: p_break's indices are flagged noisy when its effective sample size in A and B is below this.
@@ -168,7 +169,7 @@ def bootstrap_indices(f_a, f_b, f_ab, resamples, confidence, seed, batch=25):
     Returns (first_low, first_high, total_low, total_high), each (d,), and the bootstrap
     standard errors (first_se, total_se). Memory: d x batch x n values at a time.
     """
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(STREAM, 1)))
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=SENSITIVITY_BOOTSTRAP_KEY))
     n = f_a.size
     first, total = [], []
     for start in range(0, resamples, batch):

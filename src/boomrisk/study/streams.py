@@ -1,0 +1,72 @@
+"""Every seed stream of a study, in one registry: the numpy ``SeedSequence`` spawn keys drawn under the
+scenario's seed, so that no two draws of one study share a key (two equal keys give the same random numbers).
+
+A design stream (:func:`boomrisk.study.sampling.unit_design`) keys its draws by a tag and one or two numbers (a
+block of sample ids, a column, a replicate); the study's own design writes them bare, as it always has, and
+every other design stream behind its stream number. The other draws have fixed keys. :func:`key_patterns`
+lists the keys a scenario of each design can use, as patterns, for the test that no two of them can be equal.
+
+References
+----------
+.. [1] numpy, "Parallel random number generation" (SeedSequence spawning).
+"""
+
+from __future__ import annotations
+
+__all__ = ["STUDY", "BREAKAGE", "CAMPAIGN_PANES", "CAMPAIGN_BOOMS", "SENSITIVITY", "CAMPAIGN_RESAMPLING",
+           "DESIGN_TAGS", "design_key", "CAMPAIGN_BOOTSTRAP_KEY", "CAMPAIGN_PREDICTION_KEY", "SENSITIVITY_BOOTSTRAP_KEY",
+           "key_patterns"]
+
+#: The design streams: the study's design, the breakage design over the same sample ids, and the campaign's
+#: nested design (its panes, its booms).
+STUDY, BREAKAGE, CAMPAIGN_PANES, CAMPAIGN_BOOMS = 0, 1, 2, 3
+#: The Saltelli design of the sensitivity step and its bootstrap.
+SENSITIVITY = 8
+#: The campaign's resampling: the bootstrap over the nested design's panes and the prediction interval's draws.
+CAMPAIGN_RESAMPLING = 9
+
+#: A design stream's tags: tag -> (what it keys, how many numbers follow it in the key).
+DESIGN_TAGS = {
+    0: ("uniforms of a random block (its block number)", 1),
+    1: ("a Latin hypercube column's permutation (the column)", 1),
+    2: ("a Latin hypercube block's jitter (its block number)", 1),
+    3: ("a Sobol design's scramble", 0),
+    4: ("a replicate's Sobol scramble (the replicate)", 1),
+    5: ("a replicate's Latin hypercube permutation (the replicate, the column)", 2),
+}
+#: The tags each design draws with, with one replicate and with several.
+DESIGN_TAGS_USED = {"random": {1: (0,), 2: (0,)}, "lhs": {1: (1, 2), 2: (2, 5)}, "sobol": {1: (3,), 2: (4,)}}
+
+SENSITIVITY_BOOTSTRAP_KEY = (SENSITIVITY, 1)
+CAMPAIGN_BOOTSTRAP_KEY = (CAMPAIGN_RESAMPLING, 0)
+CAMPAIGN_PREDICTION_KEY = (CAMPAIGN_RESAMPLING, 1)
+
+
+def design_key(stream: int, tag: int, *numbers: int) -> tuple:
+    """The spawn key of a design stream's draw: ``(tag, *numbers)`` for the study's design, else
+    ``(stream, tag, *numbers)``."""
+    if tag not in DESIGN_TAGS or len(numbers) != DESIGN_TAGS[tag][1]:
+        raise ValueError(f"tag {tag} with {len(numbers)} numbers is not a design stream's key")
+    return (tag, *numbers) if stream == STUDY else (stream, tag, *numbers)
+
+
+def key_patterns(design: str) -> list[tuple[str, tuple, int]]:
+    """The keys a scenario of ``design`` can draw with, as (what, fixed leading entries, free numbers after them):
+    the study's and the breakage design's (with one replicate or several), the nested design's two levels
+    (one replicate), the sensitivity step's Sobol design (one replicate) and the fixed keys."""
+    patterns = []
+
+    def add(name, stream, tags):
+        for tag in tags:
+            fixed = (tag,) if stream == STUDY else (stream, tag)
+            patterns.append((f"{name}: {DESIGN_TAGS[tag][0]}", fixed, DESIGN_TAGS[tag][1]))
+
+    for name, stream in (("study design", STUDY), ("breakage design", BREAKAGE)):
+        add(name, stream, sorted(set(DESIGN_TAGS_USED[design][1]) | set(DESIGN_TAGS_USED[design][2])))
+    for name, stream in (("campaign panes", CAMPAIGN_PANES), ("campaign booms", CAMPAIGN_BOOMS)):
+        add(name, stream, DESIGN_TAGS_USED[design][1])
+    add("sensitivity design", SENSITIVITY, DESIGN_TAGS_USED["sobol"][1])
+    patterns += [("sensitivity bootstrap", SENSITIVITY_BOOTSTRAP_KEY, 0),
+                 ("campaign bootstrap over panes", CAMPAIGN_BOOTSTRAP_KEY, 0),
+                 ("campaign prediction draws", CAMPAIGN_PREDICTION_KEY, 0)]
+    return patterns
