@@ -26,7 +26,7 @@ $(STAMP): pyproject.toml constraints.txt
 	$(BIN)/python -m boomrisk._warmup
 	touch $(STAMP)
 
-# The test tools (pytest, pytest-xdist, snakefmt, SALib), once.
+# The test tools (pytest, pytest-xdist, snakefmt, SALib, ruff), once.
 $(VENV)/.installed-test: $(STAMP)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test]"
 	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' tests $(PURELIB) > /dev/null
@@ -51,9 +51,10 @@ run: install
 run-all:
 	$(MAKE) run CONFIG=config/all.yaml
 
-# The suite on both cores (pytest-xdist); the slow statistical checks (marked slow) are left to `make test-slow`,
-# which CI runs too.
+# The linter (ruff, configured in pyproject.toml), then the suite on both cores (pytest-xdist); the slow
+# statistical checks (marked slow) are left to `make test-slow`, which CI runs too.
 test: $(VENV)/.installed-test
+	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -n $(CORES) -m "not slow"
 
 test-slow: $(VENV)/.installed-test

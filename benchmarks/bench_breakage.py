@@ -16,9 +16,7 @@ Usage: python benchmarks/bench_breakage.py [--skip-10m]
 from __future__ import annotations
 
 import argparse
-import copy
 import os
-import resource
 import shutil
 import statistics
 import subprocess

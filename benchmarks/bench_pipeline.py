@@ -171,7 +171,7 @@ def _table(before: dict, after: dict) -> str:
 
     names = [("sample", "sample"), ("solve", "solve"), ("simulate", "simulate (sample + solve, one job)"),
              ("aggregate", "aggregate"), ("plot", "plot")]
-    rows.append(f"| stage | before | after |")
+    rows.append("| stage | before | after |")
     rows.append("|---|---:|---:|")
     for key, label in names:
         b = before["stages"].get(key)

@@ -49,7 +49,6 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from boomrisk.study.fragility import fragility_table  # noqa: E402
-from boomrisk.physics.glass import PSF  # noqa: E402
 from boomrisk.study.sampling import sample_shard  # noqa: E402
 from boomrisk.study.scenario import validate_config  # noqa: E402
 from boomrisk.study.sensitivity import inputs_from_uniforms, sensitivity_inputs  # noqa: E402

@@ -25,15 +25,15 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy import special
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 sys.path.insert(0, str(REPO / "tests"))
 
+from test_precision import _all_lognormal  # noqa: E402  (the tests' own estimator-level case)
+
 from boomrisk.study.precision import replicate_interval, replicate_means  # noqa: E402
 from boomrisk.study.sampling import unit_design  # noqa: E402
-from test_precision import _all_lognormal  # noqa: E402  (the tests' own estimator-level case)
 
 
 def irwin_hall_tail(c, d=10):

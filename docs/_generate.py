@@ -83,15 +83,16 @@ def validation_records(root: Path) -> str:
         checks = pd.read_csv(checks_file)
         origin = "`results/paper/checks.csv` (the last `make run`)"
     else:
-        from boomrisk.report.paper import reproduce
         import tempfile
+
+        from boomrisk.report.paper import reproduce
 
         with tempfile.TemporaryDirectory() as folder:
             checks = reproduce(folder, quick=True)
         origin = "the quick reproduction (`boomrisk paper --quick`), computed by this build: no `make run` results"
     keep = [c for c in ("check", "paper", "ours", "tolerance", "agrees", "source") if c in checks.columns]
     lines = ["# Validation records (generated)", "",
-             f"## The paper's checks", "", f"From {origin}: every number the paper states, against ours.", "",
+             "## The paper's checks", "", f"From {origin}: every number the paper states, against ours.", "",
              _markdown_table(checks[keep] if keep else checks), ""]
     for record in sorted((root / "benchmarks/records").glob("*.json")):
         data = json.loads(record.read_text())

@@ -5,7 +5,6 @@ repository. Warnings are errors (make docs passes -W). numpydoc validation scope
 object without a docstring) on the objects the API reference lists.
 """
 
-import json
 import os
 import sys
 from pathlib import Path
@@ -15,8 +14,9 @@ sys.path.insert(0, str(ROOT / "src"))
 sys.path.insert(0, str(Path(__file__).parent))
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-import boomrisk  # noqa: E402
 from _generate import generate_pages  # noqa: E402
+
+import boomrisk  # noqa: E402
 
 project = "boomrisk"
 author = "the boomrisk developers"

@@ -19,13 +19,12 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
+from conftest import REPO, write_yaml
 
 import boomrisk as br
 from boomrisk.cli import main
 from boomrisk.study.scenario import load_scenario, validate_config
 from boomrisk.study.shards import simulate_shard, write_design
-
-from conftest import REPO, write_yaml
 
 # --------------------------------------------------------------------------------------- API
 

@@ -11,17 +11,16 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import write_yaml
 from scipy import special, stats
 
-from boomrisk.physics import glass
-from boomrisk.study.breakage_summary import breakage_aggregates
-from boomrisk.physics.breakage import pane_class
-from boomrisk.study.campaign import campaign_curve, campaign_table, nested_design, pane_campaign_probability
 from boomrisk.cli import main
+from boomrisk.physics import glass
+from boomrisk.physics.breakage import pane_class
+from boomrisk.study.breakage_summary import breakage_aggregates
+from boomrisk.study.campaign import campaign_curve, campaign_table, nested_design, pane_campaign_probability
 from boomrisk.study.scenario import ScenarioError, validate_config
 from boomrisk.study.shards import simulate_shard
-
-from conftest import write_yaml
 
 PANE = {"name": "p", "share": 1.0, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3, "type": "annealed",
         "strength": {"model": "weibull", "load_resistance_pa": 2000.0, "shape": 7.0}}

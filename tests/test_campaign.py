@@ -14,16 +14,14 @@ import math
 
 import numpy as np
 import pytest
+from conftest import write_yaml
 from scipy import integrate, special, stats
 
 from boomrisk import dmf
 from boomrisk.physics.glass import PSF
 from boomrisk.study import campaign as cp
 from boomrisk.study import campaign_prediction as cpp
-from boomrisk.study.scenario import ScenarioError, validate_config
-
-from conftest import write_yaml
-
+from boomrisk.study.scenario import validate_config
 
 BOOM = {"s": {"dist": "uniform", "loc": 1.6, "scale": 0.6}, "r": {"dist": "uniform", "loc": 0.0, "scale": 0.1},
         "u": {"dist": "uniform", "loc": 0.05, "scale": 0.15, "probability": 0.3}, "h": {"value": 0.5},

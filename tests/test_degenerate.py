@@ -11,8 +11,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from boomrisk.layout import BREAKAGE_FIGURES, BREAKAGE_TABLES, FIGURES, TABLES
 from boomrisk.api import Study
+from boomrisk.layout import BREAKAGE_FIGURES, BREAKAGE_TABLES, FIGURES, TABLES
 
 ENVELOPE = "config/envelopes/crocker_hudson_1969_fig20.csv"
 SMALL_PANE = {"name": "small-3mm", "share": 1.0, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3,

@@ -5,8 +5,17 @@ import pytest
 from numpy.testing import assert_allclose
 
 import boomrisk as br
-from boomrisk.physics.envelope import (FIG20, EnvelopeError, fig20_path, computed_envelope, fig20_header, fig20_single_effect_curves,
-                               load_envelope, reconstruct_fig20, write_envelope)
+from boomrisk.physics.envelope import (
+    FIG20,
+    EnvelopeError,
+    computed_envelope,
+    fig20_header,
+    fig20_path,
+    fig20_single_effect_curves,
+    load_envelope,
+    reconstruct_fig20,
+    write_envelope,
+)
 from boomrisk.report.paper import checks_table, reproduce
 
 FIG20_FILE = "config/envelopes/crocker_hudson_1969_fig20.csv"

@@ -6,9 +6,18 @@ import numpy as np
 import pytest
 
 from boomrisk.physics import atmosphere
-from boomrisk.physics.flight import (AIRCRAFT_CLASSES, WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths, chart,
-                             duration_factor, effective_mach, positive_phase_duration, pressure_factor, shape_factor)
-
+from boomrisk.physics.flight import (
+    AIRCRAFT_CLASSES,
+    WEIGHT_KG_TO_N,
+    carlson_boom,
+    carpet_half_widths,
+    chart,
+    duration_factor,
+    effective_mach,
+    positive_phase_duration,
+    pressure_factor,
+    shape_factor,
+)
 
 # ----------------------------------------------------------------------------- atmosphere
 
@@ -278,8 +287,9 @@ def test_carpet_offsets_stay_on_the_charted_carpet(example_config, tmp_path):
     ({"flight": {"beyond_chart": "keep"}}, "flight.beyond_chart = 'keep'"),
 ])
 def test_bad_flights_in_a_scenario(example_config, tmp_path, capsys, change, message):
-    from boomrisk.cli import main
     from conftest import write_yaml
+
+    from boomrisk.cli import main
 
     config = _flight_config(example_config)
     for section, values in change.items():

@@ -174,8 +174,9 @@ def test_plate_tables_from_the_disk_cache_are_the_solved_ones(tmp_path, monkeypa
 def test_a_pane_the_plate_solve_cannot_cover_is_refused(tmp_path, capsys, example_config):
     import copy
 
-    from boomrisk.cli import main
     from conftest import write_yaml
+
+    from boomrisk.cli import main
 
     config = copy.deepcopy(example_config)
     config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}

@@ -7,14 +7,21 @@ import numpy as np
 import pytest
 from scipy import special, stats
 
-from boomrisk.study._binning import fragility_moments, fragility_terms
 from boomrisk.physics.breakage import pane_class
-from boomrisk.study.fragility import estimate_from_replicates
-from boomrisk.study.precision import (importance_sampling_estimate, lognormal_proposal, proposal_draws, replicate_interval,
-                                replicate_means, rqmc_proportion, with_target)
 from boomrisk.physics.quadrature import integrated_break_probability, strength_integral
-from boomrisk.study.sampling import unit_design
+from boomrisk.study._binning import fragility_moments, fragility_terms
+from boomrisk.study.fragility import estimate_from_replicates
 from boomrisk.study.parameter import parse_parameter
+from boomrisk.study.precision import (
+    importance_sampling_estimate,
+    lognormal_proposal,
+    proposal_draws,
+    replicate_interval,
+    replicate_means,
+    rqmc_proportion,
+    with_target,
+)
+from boomrisk.study.sampling import unit_design
 from boomrisk.study.scenario import validate_config
 
 # sigma_D 0.1: the upper tail of the default study's DMF (its 99.9th percentile is 1.53 times its median, a

@@ -14,14 +14,13 @@ Tolerances:
 
 import numpy as np
 import pytest
+import reference
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import boomrisk as br
 from boomrisk.physics.signatures import n_wave
-
-import reference
 
 CLOSED = 1e-11
 

@@ -1,8 +1,8 @@
 """Designs: marginals against their distributions (KS), stratification, shard invariance."""
 
 import numpy as np
-import pytest
 import pandas as pd
+import pytest
 from scipy import stats
 from scipy.stats import qmc
 

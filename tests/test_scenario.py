@@ -1,11 +1,10 @@
 """Scenario validation: every invalid scenario is refused with a message naming the field."""
 
 import pytest
+from conftest import EXAMPLE, write_yaml
 
 from boomrisk.cli import main
 from boomrisk.study.scenario import ScenarioError, load_scenario, validate_config
-
-from conftest import EXAMPLE, write_yaml
 
 
 def test_the_example_validates_as_written():

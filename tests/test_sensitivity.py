@@ -8,8 +8,17 @@ import pytest
 
 from boomrisk.study.sampling import unit_design
 from boomrisk.study.scenario import validate_config
-from boomrisk.study.sensitivity import (STREAM, bootstrap_indices, ishigami, ishigami_indices, sample_rows, saltelli_rows,
-                                  sensitivity_inputs, sobol_table, solve_rows)
+from boomrisk.study.sensitivity import (
+    STREAM,
+    bootstrap_indices,
+    ishigami,
+    ishigami_indices,
+    saltelli_rows,
+    sample_rows,
+    sensitivity_inputs,
+    sobol_table,
+    solve_rows,
+)
 
 ANALYSIS = {"confidence": 0.95, "sensitivity": {"n": 2**14, "bootstrap": 100}}
 

@@ -10,11 +10,10 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
+from conftest import REPO, write_yaml
 
 from boomrisk.io import read_parquet_metadata
 from boomrisk.layout import FIGURES, TABLES
-
-from conftest import REPO, write_yaml
 
 BIN = Path(sys.executable).parent
 

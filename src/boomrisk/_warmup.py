@@ -105,9 +105,9 @@ def _campaign_kernel(config):
     of four panes and four booms (DMF 1.5, no solver call: this runs before the solver's kernels are cached)."""
     import numpy as np
 
+    from boomrisk.api import Study
     from boomrisk.study import campaign
     from boomrisk.study.campaign_integral import counts_of
-    from boomrisk.api import Study
 
     scenario = Study.from_dict(config, source=f"<{config['name']}>").scenario
     m, b = 4, 4
@@ -128,8 +128,8 @@ GROUPS = ((None, "warmup-envelope", "warmup-flight"), ("campaign", "warmup-break
 
 def _run_group(names) -> list[tuple[str, float]]:
     """Run one group of :data:`GROUPS` in this process; (name, seconds) of each step."""
-    from boomrisk.physics.envelope import fig20_path
     from boomrisk.api import Study
+    from boomrisk.physics.envelope import fig20_path
 
     configs = {c["name"]: c for c in warmup_scenarios(str(fig20_path()))}
     done = []

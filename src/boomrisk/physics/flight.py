@@ -333,7 +333,7 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
     _check("length_m", length_m, 0.0)
     _check("weight_n", weight_n, 0.0)
     _check("reflection_factor", reflection_factor, 0.0)
-    m, h_v, h_g, l, w, y, g_deg, k_r = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
+    m, h_v, h_g, length, w, y, g_deg, k_r = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (
         mach, altitude_m, ground_m, length_m, weight_n, lateral_offset_m, flight_path_deg, reflection_factor)))
     h = h_v - h_g
     if np.any(~(h > 0)):
@@ -350,7 +350,7 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
     theta = np.arctan2(np.abs(y), h)
     m_e = effective_mach(m, theta, gamma)
     beta2 = m * m - 1.0
-    lift = np.sqrt(beta2) * w * np.cos(gamma) * np.cos(theta) / (1.4 * p_v * m * m * l * l)
+    lift = np.sqrt(beta2) * w * np.cos(gamma) * np.cos(theta) / (1.4 * p_v * m * m * length * length)
     flags = np.zeros(m.shape, dtype=np.int64)
     if shape is None:
         k_s, lift_outside = shape_factor(lift, aircraft_class)
@@ -372,7 +372,7 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
     if np.any(~np.isfinite(h_e)):
         raise ValueError("flight_path_deg: a climbing or descending flight needs K_d, charted for vehicle altitudes "
                          "up to 28.75 km and M_e >= 1.2 only")
-    scale = l**0.75 * k_s
+    scale = length**0.75 * k_s
     dp = k_p * k_r * np.sqrt(p_v * p_g) * beta2**0.125 * h_e**-0.75 * scale
     dt = k_t * (DURATION_CONSTANT / a_v) * m * beta2**-0.375 * h_e**0.25 * scale
     return CarlsonBoom(overpressure_pa=np.where(heard, dp, 0.0), duration_s=dt, positive_duration_s=dt / 2.0,

@@ -19,8 +19,8 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
-from boomrisk.physics.envelope import FIG20, computed_envelope, fig20_path, fig20_single_effect_curves, load_envelope
 from boomrisk.io import write_table
+from boomrisk.physics.envelope import FIG20, computed_envelope, fig20_path, fig20_single_effect_curves, load_envelope
 from boomrisk.physics.response import dmf, dmf_signature, response_history
 from boomrisk.physics.signatures import n_wave, sine_pulse
 
@@ -343,7 +343,6 @@ def check_bound(computed: pd.DataFrame, shipped: pd.DataFrame) -> float:
 
 def write_shipped_bound(computed: pd.DataFrame) -> Path:
     """Write ``computed`` as the package's shipped bound with its record (hash of code and search, versions)."""
-    import json
 
     import numpy
     import scipy

@@ -477,9 +477,9 @@ def plot_comparison(summaries, path):
 
 def plot_flight(scenario, figures_dir):
     """The carpet figure of a study that starts from a flight: its nominal flight from the track to the cutoff."""
-    from boomrisk.study.flight_report import flight_carpet
-
     import json
+
+    from boomrisk.study.flight_report import flight_carpet
 
     table, valid, cutoff = flight_carpet(scenario)
     cls = scenario.aircraft_class or "user shape factor"

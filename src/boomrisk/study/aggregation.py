@@ -14,9 +14,19 @@ from scipy import stats
 
 from boomrisk.layout import BREAKAGE_TABLES, TABLES
 from boomrisk.study.breakage_summary import breakage_tables
-from boomrisk.study.exceedance import (DENSITY_BINS, QUANTILES, RANK_ROWS, by_bins, convergence, dmf_density,
-                                       drivers, exceedance_curve, exceedance_groups, no_varying_input,
-                                       quantile_curves)
+from boomrisk.study.exceedance import (
+    DENSITY_BINS,
+    QUANTILES,
+    RANK_ROWS,
+    by_bins,
+    convergence,
+    dmf_density,
+    drivers,
+    exceedance_curve,
+    exceedance_groups,
+    no_varying_input,
+    quantile_curves,
+)
 from boomrisk.study.flight_report import NO_BOOM_HEARD, flight_study_entries
 from boomrisk.study.precision import proportion_table
 from boomrisk.study.sampling import COLUMNS, design_dimensions

@@ -48,13 +48,18 @@ import math
 import numpy as np
 import pandas as pd
 
-from boomrisk.study.streams import CAMPAIGN_BOOTSTRAP_KEY
-from boomrisk.study.scenario import Scenario, validate_config
-from boomrisk.study.campaign_design import (MAX_PANES, NestedDesign, first_panes, mean_by_class,
-                                            nested_design)
-from boomrisk.study.campaign_integral import (LOWER_BOUND, SMOOTH, campaign_probabilities, counts_of,
-                                              pane_campaign_probability, rule_step)
+from boomrisk.study.campaign_design import MAX_PANES, NestedDesign, first_panes, mean_by_class, nested_design
+from boomrisk.study.campaign_integral import (
+    LOWER_BOUND,
+    SMOOTH,
+    campaign_probabilities,
+    counts_of,
+    pane_campaign_probability,
+    rule_step,
+)
 from boomrisk.study.campaign_prediction import prediction_interval
+from boomrisk.study.scenario import Scenario, validate_config
+from boomrisk.study.streams import CAMPAIGN_BOOTSTRAP_KEY
 
 __all__ = ["NestedDesign", "nested_design", "pane_campaign_probability", "campaign_probabilities", "campaign_table",
            "grown_design", "campaign_curve", "one_at_a_time", "write_campaigns", "MAX_PANES"]

@@ -5,7 +5,6 @@ factor are not redrawn between booms)."""
 
 from __future__ import annotations
 
-
 import numpy as np
 
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, parse_parameter

@@ -10,8 +10,8 @@ import math
 import numpy as np
 from scipy import special
 
-from boomrisk.study.parameter import parse_parameter
 from boomrisk.study.campaign_design import facade_parameters, pane_durations
+from boomrisk.study.parameter import parse_parameter
 
 __all__ = ["campaign_probabilities", "pane_campaign_probability", "rule_step", "counts_of", "phase_parameter"]
 
@@ -126,7 +126,8 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
     vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
     lower bound (module docstring).
     """
-    from boomrisk.study._campaign_kernel import campaign_probabilities as kernel, sparse_counts, term_set_phases
+    from boomrisk.study._campaign_kernel import campaign_probabilities as kernel
+    from boomrisk.study._campaign_kernel import sparse_counts, term_set_phases
 
     counts = np.atleast_2d(np.asarray(counts, dtype=float))
     nz_start, nz_phase, nz_count = sparse_counts(counts)

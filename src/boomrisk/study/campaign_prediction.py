@@ -10,10 +10,10 @@ import math
 import numpy as np
 from scipy import special
 
-from boomrisk.study.parameter import parse_parameter
 from boomrisk.study.campaign_design import NestedDesign, first_panes, mean_by_class
-from boomrisk.study.streams import CAMPAIGN_PREDICTION_KEY
 from boomrisk.study.campaign_integral import DEFAULT_STEP, campaign_probabilities, phase_parameter, pressure_table
+from boomrisk.study.parameter import parse_parameter
+from boomrisk.study.streams import CAMPAIGN_PREDICTION_KEY
 
 __all__ = ["prediction_interval", "binomial_counts", "COMMON_VARIANCE_SHARE", "BINOMIAL_MAX_PANES"]
 

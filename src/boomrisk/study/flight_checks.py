@@ -135,8 +135,14 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
     offset's reach, or the on-track climb's factor), so the bound holds for every sample.
     """
     from boomrisk.physics import atmosphere
-    from boomrisk.physics.flight import (DURATION_CONSTANT, LIFT_RANGE, MIN_EFFECTIVE_MACH, chart,
-                                         positive_phase_duration, shape_factor)
+    from boomrisk.physics.flight import (
+        DURATION_CONSTANT,
+        LIFT_RANGE,
+        MIN_EFFECTIVE_MACH,
+        chart,
+        positive_phase_duration,
+        shape_factor,
+    )
 
     def span(field):
         return np.array(parameters[field].attainable(), dtype=float)

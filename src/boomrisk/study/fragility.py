@@ -30,7 +30,6 @@ import numpy as np
 import pandas as pd
 from scipy import special
 
-from boomrisk.physics.breakage import PaneClass
 from boomrisk.physics.glass import PSF
 
 __all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates", "fragility_grid", "fragility_table",

@@ -20,13 +20,30 @@ import numpy as np
 import yaml
 
 from boomrisk.physics.envelope import EnvelopeError, load_envelope
-from boomrisk.study.checks import (DESIGN_VERSION, check_breakage, check_name, check_nu_range,
-                                   check_overpressure_median, check_replicates)
+from boomrisk.study.checks import (
+    DESIGN_VERSION,
+    check_breakage,
+    check_name,
+    check_nu_range,
+    check_overpressure_median,
+    check_replicates,
+)
 from boomrisk.study.flight_checks import check_flight, check_flight_ranges, flight_name
-from boomrisk.study.parameter import (DEFAULTS, PARAMETER_DOMAINS,
-                                      POPULATION_ONLY, Parameter, ScenarioError, parse_parameter)
-from boomrisk.study.schema import (LONGEST_INTEGER_BITS, OversizedInteger, StrictValidator, scenario_schema,
-                                   schema_message)
+from boomrisk.study.parameter import (
+    DEFAULTS,
+    PARAMETER_DOMAINS,
+    POPULATION_ONLY,
+    Parameter,
+    ScenarioError,
+    parse_parameter,
+)
+from boomrisk.study.schema import (
+    LONGEST_INTEGER_BITS,
+    OversizedInteger,
+    StrictValidator,
+    scenario_schema,
+    schema_message,
+)
 from boomrisk.study.yaml_loader import ScenarioLoader
 
 # ScenarioError (boomrisk.study.parameter's) is the error every check of a scenario raises: it is caught from here.

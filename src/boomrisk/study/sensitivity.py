@@ -39,8 +39,8 @@ import math
 import numpy as np
 import pandas as pd
 
-from boomrisk.study.sampling import COLUMNS, unit_design
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
+from boomrisk.study.sampling import COLUMNS, unit_design
 from boomrisk.study.scenario import Scenario
 from boomrisk.study.streams import SENSITIVITY, SENSITIVITY_BOOTSTRAP_KEY
 
