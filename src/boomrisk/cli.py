@@ -24,9 +24,6 @@ from boomrisk.constants import GROUND_REFLECTION_FACTOR
 
 __all__ = ["main"]
 
-#: Default value of each signature/window column of ``boomrisk dmf`` (``nu`` has none).
-COLUMN_DEFAULTS = PARAMETER_DEFAULTS
-
 
 class CommandError(Exception):
     """Bad input to a command: reported on one line, exit status 2."""
@@ -60,7 +57,7 @@ def dmf_table(table) -> dict:
     """The columns of a :class:`boomrisk.io.NumericTable` with ``dmf_forced, dmf_free, dmf`` appended.
 
     Columns may be any of ``s, r, u, h, delay, amp, damping, nu``; ``nu`` is
-    required, the others default to :data:`COLUMN_DEFAULTS`; an empty ``delay``
+    required, the others default to :data:`boomrisk._validation.PARAMETER_DEFAULTS`; an empty ``delay``
     means no second wave. A value outside its range is refused naming its row.
     """
     columns = table.columns
@@ -81,7 +78,7 @@ def dmf_table(table) -> dict:
     with _progress(n, "case", "dmf") as bar:
         for lo in range(0, n, CHUNK):
             hi = min(n, lo + CHUNK)
-            kwargs = {name: columns[name][lo:hi] for name in COLUMN_DEFAULTS if name in columns}
+            kwargs = {name: columns[name][lo:hi] for name in PARAMETER_DEFAULTS if name in columns}
             result = dmf(columns["nu"][lo:hi], **kwargs)
             out["dmf_forced"][lo:hi], out["dmf_free"][lo:hi], out["dmf"][lo:hi] = result.forced, result.free, result.total
             bar.update(hi - lo)
@@ -102,7 +99,7 @@ def _cmd_dmf(args):
 
 
 def _signature_args(parser):
-    for name, default in COLUMN_DEFAULTS.items():
+    for name, default in PARAMETER_DEFAULTS.items():
         low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
         left = "(" if low_open else "["
         right = ")" if high_open or high == np.inf else "]"
@@ -123,7 +120,7 @@ def _cmd_spectrum(args):
     if not (0 < args.nu_min < args.nu_max <= PARAMETER_RANGES["nu"][1]):
         raise CommandError(f"need 0 < --nu-min < --nu-max <= {PARAMETER_RANGES['nu'][1]:g} "
                            f"(got {args.nu_min:g}, {args.nu_max:g})")
-    params = {name: getattr(args, name) for name in COLUMN_DEFAULTS}
+    params = {name: getattr(args, name) for name in PARAMETER_DEFAULTS}
     for name, value in params.items():
         try:
             check_parameter(name, value)

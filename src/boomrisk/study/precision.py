@@ -11,10 +11,11 @@ Every estimate also carries its relative half-width; with a target relative erro
 number of samples that would reach it is n (h / e)^2, the Monte Carlo rate n^(-1/2): exact in
 the limit for independent samples and conservative for QMC, whose error falls faster.
 
-Importance sampling (:func:`importance_sampling_estimate`, :func:`lognormal_proposal`) is the
-estimator for a scatter factor that cannot be integrated out by quadrature (an overpressure
-that depends on other inputs, as in a flight study); it records the proposal, the weights'
-mean and the effective sample size.
+Importance sampling (:func:`importance_sampling_estimate`, :func:`lognormal_proposal`,
+:func:`proposal_draws`) is a tested utility that no step of the workflow calls: a flight study
+integrates its overpressure scatter out by quadrature (:mod:`boomrisk.study.breakage_summary`). It
+is the estimator for a scatter that quadrature cannot integrate out, and records the proposal, the
+weights' mean and the effective sample size.
 
 References
 ----------

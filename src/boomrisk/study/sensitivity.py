@@ -286,8 +286,6 @@ def ishigami_indices(a=7.0, b=0.1):
 #: The entries of the sensitivity step's JSON that go into the study's summary.json.
 SUMMARY_KEYS = ("sensitivity_top", "sensitivity")
 
-#: The outputs each row of the design keeps.
-OUTPUTS = ("dmf", "dmf / envelope", "exceeds", "log p_break", "p_break")
 
 
 def sensitivity_shards(scenario: Scenario) -> int:
