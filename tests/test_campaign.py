@@ -18,7 +18,7 @@ from conftest import write_yaml
 from scipy import integrate, special, stats
 
 from boomrisk import dmf
-from boomrisk.physics.glass import PSF
+from boomrisk.constants import PSF_PA
 from boomrisk.study import campaign as cp
 from boomrisk.study import campaign_prediction as cpp
 from boomrisk.study.scenario import validate_config
@@ -60,7 +60,7 @@ def test_closed_form_when_only_the_overpressure_varies(example_config):
     design = cp.nested_design(scenario)
     pane = scenario.panes[0]
     load_per_pa = design["dmf"][0, 0] * (0.1 / pane.reference_s) ** (1 / pane.duration_exponent)
-    mu, sigma = math.log(1.5 * PSF), 0.3
+    mu, sigma = math.log(1.5 * PSF_PA), 0.3
     campaign, region = scenario.config["campaigns"][0], scenario.config["campaigns"][0]["regions"][0]
     for n in (1, 7, 730, 5000):
         def integrand(t):  # E = e^t
@@ -83,7 +83,7 @@ def _brute_force(scenario, design, n_booms, seed):
     r = draw("boom.r", (m, n_booms))
     u = np.where(rng.random((m, n_booms)) < params["boom.u"].probability, draw("boom.u", (m, n_booms)), 0.0)
     tau = draw("boom.positive_duration_s", (m, n_booms))
-    p = stats.lognorm(0.3, scale=1.5 * PSF).ppf(rng.random((m, n_booms)))
+    p = stats.lognorm(0.3, scale=1.5 * PSF_PA).ppf(rng.random((m, n_booms)))
     nu = (design["frequency_hz"] * np.sqrt(1 - design["damping"] ** 2))[:, None] * tau
     total = dmf(nu, s=s, r=r, u=u, h=0.5, damping=np.broadcast_to(design["damping"][:, None], nu.shape)).total
     law = scenario.panes[0].law
@@ -183,7 +183,7 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
         nu = (design["frequency_hz"] * np.sqrt(1 - design["damping"] ** 2))[:, None] * tau
         total = dmf(nu, s=draw("boom.s"), r=draw("boom.r"), u=u, h=0.5,
                     damping=np.broadcast_to(design["damping"][:, None], nu.shape)).total
-        p = 1.5 * PSF * np.exp(common[None, :] + sigma_l * rng.standard_normal((m, n_booms)))
+        p = 1.5 * PSF_PA * np.exp(common[None, :] + sigma_l * rng.standard_normal((m, n_booms)))
         top = law.log_risk(p * total, tau).max(axis=1)
         brute[d] = np.mean((1 - weak_share) * -np.expm1(-np.exp(top))
                            + weak_share * -np.expm1(-np.exp(top - law.exponent * math.log(c))))

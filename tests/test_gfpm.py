@@ -12,6 +12,7 @@ import math
 import numpy as np
 import pytest
 
+from boomrisk.constants import PSF_PA
 from boomrisk.physics import glass
 
 K, M = 2.86e-53, 7.0
@@ -144,7 +145,7 @@ def test_overpressure_integrated_out_against_quad():
     law = glass.gfpm_law(width_m=2.4, height_m=1.5, thickness_mm=6)
     sigma, median = 0.3, 1.5
     parameter = parse_parameter("boom.overpressure_psf", {"dist": "lognorm", "s": sigma, "scale": median})
-    table = risk_integral(law, parameter, glass.PSF, (math.log(20.0), math.log(5000.0)), (-6.0, 6.0))
+    table = risk_integral(law, parameter, PSF_PA, (math.log(20.0), math.log(5000.0)), (-6.0, 6.0))
     assert table.error < 5e-3
     for load, v in ((40.0, -3.0), (150.0, -1.7), (600.0, -1.0), (1500.0, 0.5), (3000.0, 4.0)):
         s = math.log(load)

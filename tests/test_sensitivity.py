@@ -9,7 +9,6 @@ import pytest
 from boomrisk.study.sampling import unit_design
 from boomrisk.study.scenario import validate_config
 from boomrisk.study.sensitivity import (
-    STREAM,
     bootstrap_indices,
     ishigami,
     ishigami_indices,
@@ -19,12 +18,13 @@ from boomrisk.study.sensitivity import (
     sobol_table,
     solve_rows,
 )
+from boomrisk.study.streams import SENSITIVITY
 
 ANALYSIS = {"confidence": 0.95, "sensitivity": {"n": 2**14, "bootstrap": 100}}
 
 
 def _ishigami_sample(n=2**14, seed=1):
-    base = unit_design("sobol", seed, n, 6, 0, n, STREAM)
+    base = unit_design("sobol", seed, n, 6, 0, n, SENSITIVITY)
     a, b = (base[:, :3] * 2 - 1) * math.pi, (base[:, 3:] * 2 - 1) * math.pi
     ab = np.stack([np.where(np.arange(3) == i, b, a) for i in range(3)])
     return ishigami(a), ishigami(b), ishigami(ab)
@@ -129,7 +129,7 @@ def test_one_input_indices_are_one_by_definition():
     from boomrisk.study.sensitivity import SINGLE_INPUT_METHOD, _saltelli
 
     n = 2**10
-    base = unit_design("sobol", 2, n, 2, 0, n, STREAM)
+    base = unit_design("sobol", 2, n, 2, 0, n, SENSITIVITY)
     f_a, f_b = np.exp(3.0 * base[:, 0]), np.exp(3.0 * base[:, 1])
     f_ab = f_b[None, :]
     table, notes = sobol_table({"y": np.concatenate([f_a, f_b, f_ab.ravel()])}, ["x"], n, ANALYSIS, seed=1)

@@ -176,7 +176,6 @@ def _cmd_validate(args):
 
 
 def _cmd_simulate(args):
-
     from boomrisk.study.scenario import load_scenario
     from boomrisk.study.shards import simulate_shard
 

@@ -25,13 +25,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import special
 
-from boomrisk.constants import GLASS_DENSITY, GLASS_POISSON, GLASS_YOUNG_MODULUS, PSF_PA
+from boomrisk.constants import GLASS_DENSITY, GLASS_POISSON, GLASS_YOUNG_MODULUS
 
 __all__ = [
-    "PSF",
-    "YOUNG_MODULUS",
-    "POISSON",
-    "DENSITY",
     "MINIMUM_THICKNESS_MM",
     "GLASS_TYPES",
     "BREAKS_AT_LOAD_RESISTANCE",
@@ -49,12 +45,6 @@ __all__ = [
     "gfpm_probability",
     "gfpm_load_resistance",
 ]
-
-#: One pound per square foot in Pa (:data:`boomrisk.constants.PSF_PA`, breakage.md 1), by its short name here.
-PSF = PSF_PA
-
-#: Glass constants of the plate formula (literature.md 3.1; breakage.md 2.1): Pa, -, kg/m^3.
-YOUNG_MODULUS, POISSON, DENSITY = GLASS_YOUNG_MODULUS, GLASS_POISSON, GLASS_DENSITY  # (boomrisk.constants')
 
 #: ASTM E1300 nominal -> minimum thickness, mm (breakage.md 2.1) [stated].
 MINIMUM_THICKNESS_MM = {2.5: 2.16, 2.7: 2.59, 3.0: 2.92, 4.0: 3.78, 5.0: 4.57, 6.0: 5.56, 8.0: 7.42, 10.0: 9.02,
@@ -88,7 +78,7 @@ def minimum_thickness(nominal_mm) -> float:
                          f"({', '.join(f'{k:g}' for k in MINIMUM_THICKNESS_MM)} mm)") from None
 
 
-def plate_frequency(width_m, height_m, thickness_m, young=YOUNG_MODULUS, poisson=POISSON, density=DENSITY):
+def plate_frequency(width_m, height_m, thickness_m, young=GLASS_YOUNG_MODULUS, poisson=GLASS_POISSON, density=GLASS_DENSITY):
     """Fundamental frequency f11 (Hz) of a simply supported rectangular plate (literature.md 3.1).
 
     f11 = (pi / 2) (1/a^2 + 1/b^2) sqrt(D / (rho h)), D = E h^3 / (12 (1 - nu^2)).
@@ -105,7 +95,7 @@ def plate_frequency(width_m, height_m, thickness_m, young=YOUNG_MODULUS, poisson
     return 0.5 * np.pi * (1.0 / a**2 + 1.0 / b**2) * np.sqrt(rigidity / (density * h))
 
 
-def plate_stress_coefficient(aspect, poisson=POISSON, terms=101) -> float:
+def plate_stress_coefficient(aspect, poisson=GLASS_POISSON, terms=101) -> float:
     """beta_p of sigma_max = beta_p q b^2 / h^2 at the centre of a simply supported plate, a/b = ``aspect`` >= 1.
 
     Navier's double sine series (breakage.md 2.4; Timoshenko & Woinowsky-Krieger section 30)
@@ -128,7 +118,7 @@ def plate_stress_coefficient(aspect, poisson=POISSON, terms=101) -> float:
     return 6.0 * max(moment_x, moment_y)
 
 
-def plate_load_resistance(width_m, height_m, thickness_m, glass_type="annealed", poisson=POISSON) -> float:
+def plate_load_resistance(width_m, height_m, thickness_m, glass_type="annealed", poisson=GLASS_POISSON) -> float:
     """A 3-s load resistance (Pa) from small-deflection plate stress: LR = sigma_3s h^2 / (beta_p b^2).
 
     sigma_3s is the NCSEA surface stress at 3 s for 8 breaks in 1000 of the glass type

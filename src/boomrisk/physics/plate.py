@@ -101,8 +101,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import linalg as sparse_linalg
 
-from boomrisk.constants import GLASS_POISSON as POISSON
-from boomrisk.constants import GLASS_YOUNG_MODULUS as YOUNG_MODULUS
+from boomrisk.constants import GLASS_POISSON, GLASS_YOUNG_MODULUS
 
 __all__ = [
     "PlateSolveError",
@@ -307,7 +306,7 @@ def _linear_coefficients(a, b, h, exponents, poisson, terms=_NAVIER_TERMS, panel
     return _face_sums(faces, 4.0 * np.outer(wx, wy), exponents)
 
 
-def linear_risk_coefficient(width_m, height_m, thickness_m, exponent, *, young=YOUNG_MODULUS, poisson=POISSON) -> float:
+def linear_risk_coefficient(width_m, height_m, thickness_m, exponent, *, young=GLASS_YOUNG_MODULUS, poisson=GLASS_POISSON) -> float:
     """c_m of the small-deflection risk integral I_m,lin(q) = c_m q^m, from Navier's double sine series.
 
     The bending moments M_x = -D (w_xx + nu w_yy), M_y = -D (w_yy + nu w_xx) and the twisting moment
@@ -603,7 +602,7 @@ def _check_solver(tolerance, max_iter, max_deflection):
 
 def risk_integral(width_m, height_m, thickness_m, pressure_pa, *, exponents=DEFAULT_EXPONENTS, grid=DEFAULT_GRID,
                   tolerance=DEFAULT_TOLERANCE, max_iter=DEFAULT_MAX_ITER, max_deflection=MAX_DEFLECTION,
-                  young=YOUNG_MODULUS, poisson=POISSON, full_output=False):
+                  young=GLASS_YOUNG_MODULUS, poisson=GLASS_POISSON, full_output=False):
     """The large-deflection risk integral I_m(q) on the finite-difference grid, for increasing pressures.
 
     I_m(q) = sum over both faces of the integral of (max(sigma_1, 0)^m + max(sigma_2, 0)^m) dA, from
@@ -748,7 +747,7 @@ def _readonly(x):
 
 def risk_table(width_m, height_m, thickness_m, *, exponents=DEFAULT_EXPONENTS, top_pa=None, grid=DEFAULT_GRID,
                tolerance=DEFAULT_TOLERANCE, log_step=DEFAULT_LOG_STEP, max_iter=DEFAULT_MAX_ITER,
-               young=YOUNG_MODULUS, poisson=POISSON) -> RiskTable:
+               young=GLASS_YOUNG_MODULUS, poisson=GLASS_POISSON) -> RiskTable:
     """The table of ln(I_m(q) / I_m,lin(q)) of a pane, uniform in ln q, for the GFPM risk integral.
 
     The loads run from q_0, where the linear centre deflection w_c,lin = alpha q b^4 / D (alpha
@@ -862,7 +861,7 @@ def _crossing(log_q, log_ratio7, c7, log_threshold):
 # --- the first mode against the static shape ---------------------------------------------------------------
 
 
-def modal_stress_factor(width_m, height_m, exponent=7.0, *, poisson=POISSON) -> tuple[float, float, float]:
+def modal_stress_factor(width_m, height_m, exponent=7.0, *, poisson=GLASS_POISSON) -> tuple[float, float, float]:
     """Small-deflection stress of the first mode shape against the static (Navier) shape.
 
     The first mode w = W sin(pi x / a) sin(pi y / b) and the static shape under uniform pressure
@@ -903,7 +902,7 @@ def modal_stress_factor(width_m, height_m, exponent=7.0, *, poisson=POISSON) -> 
     .. [2] W. L. Beason and J. R. Morgan, "Glass failure prediction model", J. Struct. Eng. 110(2), 1984.
     """
     a, b = _sides(width_m, height_m)
-    _, nu = _material(YOUNG_MODULUS, poisson)
+    _, nu = _material(GLASS_YOUNG_MODULUS, poisson)
     m = _exponent(exponent)
     x, wx = _gauss_rule(0.5 * a)
     y, wy = _gauss_rule(0.5 * b)

@@ -33,9 +33,9 @@ LOWER_BOUND = ("lower bound: a fixed overpressure leaves the booms' empirical ri
 
 def phase_parameter(scenario, phase):
     """(Parameter, factor to Pa, ln of the scale) of a phase's overpressure."""
-    from boomrisk.physics.glass import PSF
+    from boomrisk.constants import PSF_PA
 
-    for key, factor in (("overpressure_pa", 1.0), ("overpressure_psf", PSF)):
+    for key, factor in (("overpressure_pa", 1.0), ("overpressure_psf", PSF_PA)):
         if key in phase:
             return parse_parameter(f"boom.{key}", phase[key]), factor, 0.0
     base, to_pa = scenario.overpressure

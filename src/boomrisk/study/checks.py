@@ -204,14 +204,14 @@ def check_overpressure_median(parameter, scale=1.0):
     fragility curves scale its law by the median, the campaigns read it in ln p), so a zero median
     has no scale to work in; and a boom of 0 Pa breaks no pane (P_b = 0, nothing to estimate).
     """
-    from boomrisk.physics.glass import PSF
+    from boomrisk.constants import PSF_PA
 
     median = float(parameter.ppf(np.array([0.5]))[0])
     in_pa = parameter.field.endswith("_pa")
-    psf = median * scale / PSF if in_pa else median * scale
+    psf = median * scale / PSF_PA if in_pa else median * scale
     low, high = OVERPRESSURE_MEDIAN_PSF
     if not low <= psf <= high:
-        edges = f"[{low * PSF:.4g}, {high * PSF:.4g}] Pa" if in_pa else f"[{low:g}, {high:g}] psf"
+        edges = f"[{low * PSF_PA:.4g}, {high * PSF_PA:.4g}] Pa" if in_pa else f"[{low:g}, {high:g}] psf"
         what = (f"{parameter.field}.value = {short_number(median)}" if not parameter.sampled else
                 f"{parameter.field}: {parameter.spec['dist']} has median {median:g}")
         if scale != 1.0:

@@ -196,7 +196,7 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
     # With breakage the overpressure is integrated in ln p about its median, the median heard boom's
     # times the scatter's (see check_overpressure_median): dp = K_p K_R sqrt(p_v p_g) (M^2 - 1)^(1/8)
     # h_e^(-3/4) l^(3/4) K_S, bounded factor by factor as tau' (the pressures fall with altitude).
-    from boomrisk.physics.glass import PSF
+    from boomrisk.constants import PSF_PA
 
     kp = chart("kp").values
     p_v = atmosphere.pressure(np.array([z_lo, z_hi]))
@@ -210,7 +210,7 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
                  * length[1]**0.75 * np.max(k_s))
     median = float(parameters["flight.overpressure_scatter"].ppf(np.array([0.5]))[0])
     low, high = OVERPRESSURE_MEDIAN_PSF
-    reach = [v for v in (median * dp_lo / PSF, median * dp_hi / PSF) if not low <= v <= high]
+    reach = [v for v in (median * dp_lo / PSF_PA, median * dp_hi / PSF_PA) if not low <= v <= high]
     if reach:
         raise ScenarioError(
             f"{source}: the flight's median overpressure can reach {reach[0]:.3g} psf (its nominal boom, bounded over "

@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 from scipy import special
 
-from boomrisk.physics.glass import PSF
+from boomrisk.constants import PSF_PA
 
 __all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates", "fragility_grid", "fragility_table",
            "breakage_table", "coverage_note", "MEAN_METHOD"]
@@ -155,7 +155,7 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
     pressure, to_pa = overpressure
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
-    grid_psf = fragility_grid(analysis, median_pa / PSF)
+    grid_psf = fragility_grid(analysis, median_pa / PSF_PA)
     group = data["pane_class"]
     classes = [(p.model == "weibull", p.shape) for p in panes]
     gfpm = [k for k, p in enumerate(panes) if p.model == "gfpm"]
@@ -166,8 +166,8 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     tables = [integrals.get(c) for c in classes]
     scale = data.get("pressure_scale")  # a flight: each sample's nominal overpressure over their median
     loaded = median_pa > 0  # (a constant overpressure of 0: no load, no break)
-    risk = _GfpmSamples(data, panes, gfpm, scale, share, factor, pressure, to_pa, grid_psf * PSF,
-                        median_pa if loaded else grid_psf[0] * PSF, replicates)
+    risk = _GfpmSamples(data, panes, gfpm, scale, share, factor, pressure, to_pa, grid_psf * PSF_PA,
+                        median_pa if loaded else grid_psf[0] * PSF_PA, replicates)
     quadrature_error = max([t.error for t in tables if t is not None] + risk.errors)
     user = len(gfpm) < len(panes)
     if user:
@@ -180,12 +180,12 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     for curve in ("fixed", "nominal"):
         for x in grid_psf:
             if user:  # the compiled pass over the user models' classes
-                moments = fragility_moments(terms if curve == "nominal" else fixed_terms, group, classes, x * PSF,
+                moments = fragility_moments(terms if curve == "nominal" else fixed_terms, group, classes, x * PSF_PA,
                                             share, factor, user_tables if curve == "nominal" else None, replicates)
             else:
                 moments = np.zeros((replicates, len(panes), 3))
             for k in gfpm:
-                moments[:, k] = risk.moments(k, x * PSF, curve == "nominal", replicates)
+                moments[:, k] = risk.moments(k, x * PSF_PA, curve == "nominal", replicates)
             cells = [("all", moments.reshape(replicates, -1, 3))] + [(p.name, moments[:, k]) for k, p in
                                                                     enumerate(panes)]
             for name, m in cells:
@@ -199,7 +199,7 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
                                     ci_high=min(1.0, estimate["ci_high"] + bound),
                                     relative_half_width=estimate["relative_half_width"] + quadrature_error)
                 rows.append({"curve": curve, "pane_class": name, "overpressure_psf": float(x),
-                             "overpressure_pa": float(x * PSF), **estimate,
+                             "overpressure_pa": float(x * PSF_PA), **estimate,
                              "quadrature_error": quadrature_error if curve == "nominal" else 0.0})
     if not per_sample:
         return pd.DataFrame(rows)
@@ -331,9 +331,9 @@ def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.D
         yield "effect group", "peaked", peaked & ~repeated
         yield "effect group", "repeated", ~peaked & repeated
         yield "effect group", "peaked and repeated", peaked & repeated
-        edges = np.asarray(analysis["overpressure_bands_psf"]) * PSF
+        edges = np.asarray(analysis["overpressure_bands_psf"]) * PSF_PA
         for a, b in zip(edges[:-1], edges[1:]):
-            label = f"{a / PSF:g} <= p < {'inf' if b >= 1e8 * PSF else f'{b / PSF:g}'} psf"
+            label = f"{a / PSF_PA:g} <= p < {'inf' if b >= 1e8 * PSF_PA else f'{b / PSF_PA:g}'} psf"
             yield "overpressure band", label, (data["overpressure_pa"] >= a) & (data["overpressure_pa"] < b)
 
     rows = []

@@ -40,8 +40,8 @@ import numpy as np
 import pandas as pd
 from scipy import special, stats
 
-__all__ = ["binomial_interval", "proportion_table", "replicate_means", "replicate_interval", "rqmc_proportion", "with_target", "importance_sampling_estimate",
-           "lognormal_proposal", "t_method"]
+__all__ = ["binomial_interval", "proportion_table", "replicate_means", "replicate_interval", "rqmc_proportion",
+           "with_target", "importance_sampling_estimate", "lognormal_proposal", "t_method"]
 
 
 def t_method(replicates: int) -> str:

@@ -31,10 +31,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from boomrisk.study import streams
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
 from boomrisk.study.scenario import Scenario
-from boomrisk.study.streams import design_key
+from boomrisk.study.streams import (
+    BREAKAGE,
+    LHS_JITTER,
+    LHS_PERMUTATION,
+    RANDOM_BLOCK,
+    REPLICATE_LHS_PERMUTATION,
+    REPLICATE_SOBOL_SCRAMBLE,
+    SOBOL_SCRAMBLE,
+    STUDY,
+    design_key,
+)
 
 __all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
            "apply_flight", "FLIGHT_COLUMNS"]
@@ -90,7 +99,7 @@ def breakage_dimensions(scenario: Scenario) -> list[str]:
     return dims + ["broken"]
 
 
-def _block_uniforms(seed, tag, lo, hi, d, stream=0):
+def _block_uniforms(seed, tag, lo, hi, d, stream=STUDY):
     out = np.empty((hi - lo, d))
     for block in range(lo // BLOCK, (hi - 1) // BLOCK + 1):
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, tag, block)))
@@ -100,7 +109,7 @@ def _block_uniforms(seed, tag, lo, hi, d, stream=0):
     return out
 
 
-def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream: int = 0,
+def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream: int = STUDY,
                 replicates: int = 1) -> np.ndarray:
     """Rows [lo, hi) of an n-point design in [0, 1)^d, made of ``replicates`` independent designs.
 
@@ -137,15 +146,15 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
             parts.append(_replicate_design(design, seed, m, d, k, a - k * m, b - k * m, k * m, stream))
         return np.concatenate(parts)
     if design == "random":
-        u = _block_uniforms(seed, 0, lo, hi, d, stream)
+        u = _block_uniforms(seed, RANDOM_BLOCK, lo, hi, d, stream)
     elif design == "lhs":
-        jitter = _block_uniforms(seed, 2, lo, hi, d, stream)
+        jitter = _block_uniforms(seed, LHS_JITTER, lo, hi, d, stream)
         u = np.empty((hi - lo, d))
         for j in range(d):
-            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, 1, j))).permutation(n)
+            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, LHS_PERMUTATION, j))).permutation(n)
             u[:, j] = (perm[lo:hi] + jitter[:, j]) / n
     elif design == "sobol":
-        u = _sobol_rows(d, design_key(stream, 3), seed, lo, hi)
+        u = _sobol_rows(d, design_key(stream, SOBOL_SCRAMBLE), seed, lo, hi)
     else:
         raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
     return np.clip(u, _EPS, 1.0 - _EPS)
@@ -154,15 +163,15 @@ def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream
 def _replicate_design(design, seed, m, d, k, lo, hi, offset, stream):
     """Rows [lo, hi) of replicate k (an m-point design) whose row 0 is sample id ``offset``."""
     if design == "random":
-        u = _block_uniforms(seed, 0, offset + lo, offset + hi, d, stream)
+        u = _block_uniforms(seed, RANDOM_BLOCK, offset + lo, offset + hi, d, stream)
     elif design == "lhs":
-        jitter = _block_uniforms(seed, 2, offset + lo, offset + hi, d, stream)
+        jitter = _block_uniforms(seed, LHS_JITTER, offset + lo, offset + hi, d, stream)
         u = np.empty((hi - lo, d))
         for j in range(d):
-            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, 5, k, j))).permutation(m)
+            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, REPLICATE_LHS_PERMUTATION, k, j))).permutation(m)
             u[:, j] = (perm[lo:hi] + jitter[:, j]) / m
     elif design == "sobol":
-        u = _sobol_rows(d, design_key(stream, 4, k), seed, lo, hi)
+        u = _sobol_rows(d, design_key(stream, REPLICATE_SOBOL_SCRAMBLE, k), seed, lo, hi)
     else:
         raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
     return np.clip(u, _EPS, 1.0 - _EPS)
@@ -223,7 +232,7 @@ def sample_breakage(scenario: Scenario, lo: int, hi: int, nominal_pa=None) -> di
     With a flight the overpressure is ``nominal_pa`` (the flight's, per sample) times the sampled scatter.
     """
     dims = breakage_dimensions(scenario)
-    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, streams.BREAKAGE,
+    u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE,
                     scenario.replicates)
     column = {name: u[:, k] for k, name in enumerate(dims)}
     pressure, to_pa = scenario.overpressure

@@ -91,13 +91,13 @@ class Scenario:
     def overpressure(self):
         """The overpressure :class:`Parameter` and its factor to Pa (1, or 47.880 for psf); with a flight,
         the overpressure scatter (a factor on each sample's nominal overpressure) and None."""
-        from boomrisk.physics.glass import PSF
+        from boomrisk.constants import PSF_PA
 
         if self.flight:
             return self.parameters["flight.overpressure_scatter"], None
         if "boom.overpressure_pa" in self.parameters:
             return self.parameters["boom.overpressure_pa"], 1.0
-        return self.parameters["boom.overpressure_psf"], PSF
+        return self.parameters["boom.overpressure_psf"], PSF_PA
 
     @property
     def weakened(self) -> dict:

@@ -1,7 +1,7 @@
 """Variance-based (Sobol) sensitivity of DMF, DMF over the envelope and breakage to the scenario's inputs.
 
 Design (Saltelli [1]): two independent n-point designs A and B over the d inputs (one
-scrambled Sobol design of 2d dimensions, stream :data:`STREAM`), and for each input i the
+scrambled Sobol design of 2d dimensions, stream :data:`boomrisk.study.streams.SENSITIVITY`), and for each input i the
 design AB_i, A with column i taken from B. Its n (d + 2) rows are, in order, A, B, AB_0, ...,
 AB_{d-1}; they are solved by the same code as a study's shards (:func:`solve_rows`) and written in
 shards of the same size cap. First-order and total indices come from
@@ -44,12 +44,10 @@ from boomrisk.study.sampling import COLUMNS, unit_design
 from boomrisk.study.scenario import Scenario
 from boomrisk.study.streams import SENSITIVITY, SENSITIVITY_BOOTSTRAP_KEY
 
-__all__ = ["STREAM", "MIN_EVENTS", "sensitivity_inputs", "saltelli_rows", "sample_rows", "inputs_from_uniforms",
+__all__ = ["MIN_EVENTS", "sensitivity_inputs", "saltelli_rows", "sample_rows", "inputs_from_uniforms",
            "sobol_table",
            "bootstrap_indices", "ishigami"]
 
-#: The design stream of the Saltelli design (independent of the study's and breakage's: :mod:`boomrisk.study.streams`).
-STREAM = SENSITIVITY
 #: Fewest events of an indicator output (exceedance) for its indices to be reported.
 MIN_EVENTS = 500
 #: p_break's indices are flagged noisy when its effective sample size in A and B is below this.
@@ -74,7 +72,7 @@ def _unit_rows(scenario, lo, hi):
     """Rows [lo, hi) of the design's uniforms (A, B, AB_0, ... in order), d columns."""
     n = scenario.analysis["sensitivity"]["n"]
     d = len(sensitivity_inputs(scenario))
-    base = unit_design("sobol", scenario.seed, n, 2 * d, 0, n, STREAM)
+    base = unit_design("sobol", scenario.seed, n, 2 * d, 0, n, SENSITIVITY)
     a, b = base[:, :d], base[:, d:]
     out = np.empty((hi - lo, d))
     for block in range(lo // n, (hi - 1) // n + 1):
@@ -285,7 +283,6 @@ def ishigami_indices(a=7.0, b=0.1):
 
 #: The entries of the sensitivity step's JSON that go into the study's summary.json.
 SUMMARY_KEYS = ("sensitivity_top", "sensitivity")
-
 
 
 def sensitivity_shards(scenario: Scenario) -> int:

@@ -14,7 +14,7 @@ References
 from __future__ import annotations
 
 __all__ = ["STUDY", "BREAKAGE", "CAMPAIGN_PANES", "CAMPAIGN_BOOMS", "SENSITIVITY", "CAMPAIGN_RESAMPLING",
-           "DESIGN_TAGS", "design_key", "CAMPAIGN_BOOTSTRAP_KEY", "CAMPAIGN_PREDICTION_KEY", "SENSITIVITY_BOOTSTRAP_KEY",
+           "DESIGN_TAGS", "DESIGN_TAGS_USED", "design_key", "CAMPAIGN_BOOTSTRAP_KEY", "CAMPAIGN_PREDICTION_KEY", "SENSITIVITY_BOOTSTRAP_KEY",
            "key_patterns"]
 
 #: The design streams: the study's design, the breakage design over the same sample ids, and the campaign's
@@ -25,17 +25,23 @@ SENSITIVITY = 8
 #: The campaign's resampling: the bootstrap over the nested design's panes and the prediction interval's draws.
 CAMPAIGN_RESAMPLING = 9
 
-#: A design stream's tags: tag -> (what it keys, how many numbers follow it in the key).
+#: A design stream's tags (:func:`boomrisk.study.sampling.unit_design` keys its draws with these names).
+RANDOM_BLOCK, LHS_PERMUTATION, LHS_JITTER, SOBOL_SCRAMBLE, REPLICATE_SOBOL_SCRAMBLE, REPLICATE_LHS_PERMUTATION = range(6)
+#: Each tag: (what it keys, how many numbers follow it in the key).
 DESIGN_TAGS = {
-    0: ("uniforms of a random block (its block number)", 1),
-    1: ("a Latin hypercube column's permutation (the column)", 1),
-    2: ("a Latin hypercube block's jitter (its block number)", 1),
-    3: ("a Sobol design's scramble", 0),
-    4: ("a replicate's Sobol scramble (the replicate)", 1),
-    5: ("a replicate's Latin hypercube permutation (the replicate, the column)", 2),
+    RANDOM_BLOCK: ("uniforms of a random block (its block number)", 1),
+    LHS_PERMUTATION: ("a Latin hypercube column's permutation (the column)", 1),
+    LHS_JITTER: ("a Latin hypercube block's jitter (its block number)", 1),
+    SOBOL_SCRAMBLE: ("a Sobol design's scramble", 0),
+    REPLICATE_SOBOL_SCRAMBLE: ("a replicate's Sobol scramble (the replicate)", 1),
+    REPLICATE_LHS_PERMUTATION: ("a replicate's Latin hypercube permutation (the replicate, the column)", 2),
 }
 #: The tags each design draws with, with one replicate and with several.
-DESIGN_TAGS_USED = {"random": {1: (0,), 2: (0,)}, "lhs": {1: (1, 2), 2: (2, 5)}, "sobol": {1: (3,), 2: (4,)}}
+DESIGN_TAGS_USED = {
+    "random": {1: (RANDOM_BLOCK,), 2: (RANDOM_BLOCK,)},
+    "lhs": {1: (LHS_PERMUTATION, LHS_JITTER), 2: (LHS_JITTER, REPLICATE_LHS_PERMUTATION)},
+    "sobol": {1: (SOBOL_SCRAMBLE,), 2: (REPLICATE_SOBOL_SCRAMBLE,)},
+}
 
 SENSITIVITY_BOOTSTRAP_KEY = (SENSITIVITY, 1)
 CAMPAIGN_BOOTSTRAP_KEY = (CAMPAIGN_RESAMPLING, 0)

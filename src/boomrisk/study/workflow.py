@@ -34,6 +34,7 @@ from boomrisk.layout import (
 __all__ = ["WorkflowInputError", "read_scenarios", "shard_damage", "repair_shards",
            "stale_outputs", "remove_stale_outputs", "orphan_outputs", "remove_orphan_outputs"]
 
+
 class WorkflowInputError(ValueError):
     """A configuration the workflow refuses; the message is one line naming the file(s)."""
 
