@@ -60,8 +60,8 @@ def discontinuous_coverage(seeds, threshold=7.8, per_replicate=2**14, replicates
         u = unit_design("sobol", 200_000 + seed, n, 10, 0, n, replicates=replicates)
         events = u.sum(axis=1) > threshold
         est = replicate_interval(*replicate_means(events, replicates))
-        covered += est["ci_low"] <= exact <= est["ci_high"]
-        relative.append(est["relative_half_width"])
+        covered += est.ci_low <= exact <= est.ci_high
+        relative.append(est.relative_half_width)
     return exact, covered / seeds, float(np.median(relative))
 
 

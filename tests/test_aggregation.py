@@ -12,7 +12,7 @@ ANALYSIS = {"confidence": 0.95, "interval": "wilson"}
 
 def coverage(n, method):
     k = np.arange(n + 1)
-    low, high = binomial_interval(k, np.full(n + 1, n), 0.95, method)
+    low, high = binomial_interval(k, np.full(n + 1, n), confidence=0.95, method=method)
     ps = np.linspace(0.001, 0.999, 999)
     return np.array([stats.binom.pmf(k, n, p)[(low <= p) & (p <= high)].sum() for p in ps])
 
@@ -33,13 +33,13 @@ def test_wilson_covers_nominal_on_average(n):
 @pytest.mark.parametrize("method,scipy_name", [("wilson", "wilson"), ("clopper-pearson", "exact")])
 def test_intervals_match_scipy(k, n, method, scipy_name):
     expected = stats.binomtest(k, n).proportion_ci(0.95, method=scipy_name)
-    low, high = binomial_interval(k, n, 0.95, method)
+    low, high = binomial_interval(k, n, confidence=0.95, method=method)
     assert low == pytest.approx(expected.low, abs=1e-12)
     assert high == pytest.approx(expected.high, rel=1e-9)
 
 
 def test_zero_exceedances_give_a_finite_upper_bound():
-    low, high = binomial_interval(0, 3000, 0.95, "clopper-pearson")
+    low, high = binomial_interval(0, 3000, confidence=0.95, method="clopper-pearson")
     assert low == 0.0 and high == pytest.approx(1 - 0.025 ** (1 / 3000))  # about 3.7 / n
     low, high = binomial_interval(0, 3000)
     assert low == 0.0 and 0 < high < 2e-3

@@ -1,6 +1,7 @@
 """Precision: replicate intervals, the overpressure quadrature, importance sampling, against closed forms."""
 
 import copy
+import dataclasses
 import math
 
 import numpy as np
@@ -13,6 +14,10 @@ from boomrisk.study._binning import fragility_moments, fragility_terms
 from boomrisk.study.fragility import estimate_from_replicates
 from boomrisk.study.parameter import parse_parameter
 from boomrisk.study.precision import (
+    Estimate,
+    Interval,
+    binomial_estimate,
+    binomial_interval,
     importance_sampling_estimate,
     lognormal_proposal,
     proposal_draws,
@@ -53,9 +58,9 @@ def _all_lognormal(p_target, seed, n=2**16, replicates=16, table=None, design="s
     pressure = parse_parameter("boom.overpressure_pa", {"dist": "lognorm", "s": SIGMA_P, "scale": MEDIAN_P})
     table = table or strength_integral(False, SIGMA_R, pressure)
     moments = fragility_moments(terms, group, [(False, SIGMA_R)], MEDIAN_P, 0.0, 1.0, [table], replicates)
-    estimate = estimate_from_replicates(moments[:, 0], 0.95, 100.0, replicates)
-    bound = estimate["p"] * table.error  # the quadrature's bound, as the fragility table adds it
-    return estimate["p"], estimate["ci_low"] - bound, estimate["ci_high"] + bound, table
+    estimate = estimate_from_replicates(moments[:, 0], confidence=0.95, min_effective=100.0, replicates=replicates)
+    bound = estimate.p * table.error  # the quadrature's bound, as the fragility table adds it
+    return estimate.p, estimate.ci_low - bound, estimate.ci_high + bound, table
 
 
 @pytest.mark.parametrize("p_target", [1e-4, 1e-7, 1e-10])
@@ -143,25 +148,63 @@ def test_replicate_interval_and_fallbacks():
     est = replicate_interval(*replicate_means(x, 16))
     means = x.reshape(16, -1).mean(axis=1)
     half = stats.t.ppf(0.975, 15) * means.std(ddof=1) / 4
-    assert est["p"] == pytest.approx(x.mean()) and est["ci_high"] - est["p"] == pytest.approx(half)
-    assert est["replicates"] == 16 and "Student-t over 16" in est["method"]
+    assert est.p == pytest.approx(x.mean()) and est.ci_high - est.p == pytest.approx(half)
+    assert est.half_width == pytest.approx(half) and est.relative_half_width == pytest.approx(half / x.mean())
+    assert est.replicates == 16 and "Student-t over 16" in est.method
     # fewer events than replicates: the binomial interval
     events = np.zeros(1600, dtype=bool)
     events[[3, 500]] = True
-    fallback = rqmc_proportion(events, 16, 0.95, 0.0001, 0.004)
-    assert fallback["ci_low"] == 0.0001 and "fewer events" in fallback["method"]
+    fallback = rqmc_proportion(events, 16, confidence=0.95, wilson_low=0.0001, wilson_high=0.004)
+    assert fallback.ci_low == 0.0001 and "fewer events" in fallback.method
+    assert (fallback.k, fallback.n) == (2, 1600) and fallback.relative_half_width == pytest.approx(
+        (0.004 - 0.0001) / 2 / (2 / 1600))
     # the t interval is truncated at 0 and at 1
     events[::7] = True
-    rq = rqmc_proportion(events, 16, 0.95, 0.0, 1.0)
-    assert 0.0 <= rq["ci_low"] <= rq["p"] <= rq["ci_high"] <= 1.0
+    rq = rqmc_proportion(events, 16, confidence=0.95, wilson_low=0.0, wilson_high=1.0)
+    assert 0.0 <= rq.ci_low <= rq.p <= rq.ci_high <= 1.0 and rq.k == events.sum() and rq.n == 1600
+
+
+def _estimate(p, relative_half_width, **fields):
+    return Estimate(value=p, ci_low=0.0, ci_high=1.0, method="m", half_width=relative_half_width * p, **fields)
 
 
 def test_target_and_samples_needed():
-    est = with_target({"p": 1e-3, "relative_half_width": 0.2}, 10_000, 0.1, "sobol")
-    assert not est["target_met"] and est["samples_needed"] == 40_000 and "conservative for QMC" in (
-        est["samples_needed_note"])
-    assert with_target({"p": 1e-3, "relative_half_width": 0.05}, 10_000, 0.1, "random")["target_met"]
-    assert with_target({"p": 1.0}, 10, None, "random") == {"p": 1.0}
+    est = with_target(_estimate(1e-3, 0.2), 10_000, 0.1, "sobol")
+    # ceil(n (h / e)^2) = 10,000 x (0.2 / 0.1)^2, written out
+    assert not est.target_met and est.samples_needed == 40_000 and "conservative for QMC" in est.samples_needed_note
+    assert _estimate(1e-3, 0.05).with_target(0.1, n=10_000, design="random").target_met
+    assert "samples_needed" not in _estimate(1e-3, 0.05).with_target(0.1, n=10_000, design="random").to_dict()
+    assert _estimate(1.0, 0.1).with_target(None, n=10, design="random") == _estimate(1.0, 0.1)
+    # an infinite half-width cannot be met by any number of samples
+    assert _estimate(0.0, 0.0).replace(half_width=math.inf).with_target(0.1, n=10, design="lhs").samples_needed is None
+
+
+def test_estimate_fields_round_trip_and_the_relative_half_width_is_derived():
+    second = Interval("prediction", 3, 12, "binomial counts")
+    est = Estimate(value=6.0, ci_low=5.5, ci_high=6.5, half_width=0.5, method="bootstrap", n=100, k=None,
+                   second=second, details={"flagged": False})
+    assert est.relative_half_width == 0.5 / 6.0 and est.p == 6.0
+    entry = est.to_dict(value_key="expected_broken", method_key="interval")
+    assert entry == {"expected_broken": 6.0, "ci_low": 5.5, "ci_high": 6.5, "n": 100,
+                     "relative_half_width": 0.5 / 6.0, "flagged": False, "interval": "bootstrap",
+                     "prediction_low": 3, "prediction_high": 12, "prediction": "binomial counts"}
+    back = Estimate.from_dict(est.to_dict())
+    assert (back.value, back.ci_low, back.ci_high, back.n, back.details) == (6.0, 5.5, 6.5, 100, {"flagged": False})
+    assert Estimate.from_dict(entry, value_key="expected_broken", method_key="interval").second == second
+    assert back.relative_half_width == pytest.approx(est.relative_half_width, rel=1e-15)
+    # a zero estimate has an infinite relative half-width; no estimate (no samples), NaN
+    assert _estimate(0.0, 0.0).relative_half_width == math.inf
+    assert math.isnan(Estimate(value=math.nan, ci_low=math.nan, ci_high=math.nan, half_width=math.nan,
+                               method="m").relative_half_width)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        est.value = 1.0
+
+
+def test_binomial_estimate_is_k_over_n_with_the_named_interval():
+    est = binomial_estimate(3, 1000, confidence=0.95, interval="clopper-pearson")
+    low, high = binomial_interval(3, 1000, confidence=0.95, method="clopper-pearson")
+    assert (est.p, est.k, est.n, est.ci_low, est.ci_high) == (0.003, 3, 1000, low, high)
+    assert est.relative_half_width == pytest.approx((high - low) / 2 / 0.003) and "clopper-pearson" in est.method
 
 
 def test_importance_sampling_weights_average_to_one_and_estimate_a_tail():
@@ -172,9 +215,9 @@ def test_importance_sampling_weights_average_to_one_and_estimate_a_tail():
     x, log_w = proposal_draws(proposal, u)
     est = importance_sampling_estimate(x > 3.0, log_w, proposal=proposal)
     exact = special.ndtr(-math.log(3.0) / sigma)
-    assert est["ci_low"] <= exact <= est["ci_high"] and est["relative_half_width"] < 0.05
-    assert abs(est["weights_mean"] - 1.0) < 4 * est["weights_mean_se"]
-    assert 0 < est["effective_n"] < n and est["proposal"] == proposal
+    assert est.ci_low <= exact <= est.ci_high and est.relative_half_width < 0.05
+    assert abs(est.details["weights_mean"] - 1.0) < 4 * est.details["weights_mean_se"]
+    assert 0 < est.effective_n < n and est.details["proposal"] == proposal
 
 
 def test_summaries_are_strict_json(tmp_path):
@@ -210,25 +253,25 @@ def test_mean_intervals_stay_in_the_unit_interval_brute_force(replicates):
         a, b = (50.0, 0.05) if trial % 2 else (0.05, 50.0)  # Beta: mass piled at 1, or at 0
         values = rng.beta(a, b, size=replicates * 16)
         truth = a / (a + b)
-        est = mean_estimate(values, 0.95, 100, replicates)
+        est = mean_estimate(values, confidence=0.95, min_effective=100, replicates=replicates)
         p, half = _untruncated_interval(values, replicates)
         outside += (p + half > 1) or (p - half < 0)
-        assert 0.0 <= est["ci_low"] <= est["p"] <= est["ci_high"] <= 1.0, (trial, est)
-        assert "truncated to [0, 1]" in est["method"]
-        covered += est["ci_low"] <= truth <= est["ci_high"]
+        assert 0.0 <= est.ci_low <= est.p <= est.ci_high <= 1.0, (trial, est)
+        assert "truncated to [0, 1]" in est.method
+        covered += est.ci_low <= truth <= est.ci_high
         covered_before += p - half <= truth <= p + half
     assert outside > 0 and covered == covered_before  # (the brute force met untruncated limits outside [0, 1])
 
 
 def test_replicate_and_importance_sampling_intervals_are_truncated_at_one():
     est = replicate_interval(np.array([15.9, 16.0, 15.7, 16.0]), np.full(4, 16.0))
-    assert est["p"] < 1.0 < est["p"] + est["relative_half_width"] * est["p"] and est["ci_high"] == 1.0
-    assert "truncated to [0, 1]" in est["method"]
-    assert replicate_interval(np.array([16.0]), np.array([16.0]))["ci_high"] == 1.0  # one replicate: [0, 1]
+    assert est.p < 1.0 < est.p + est.half_width and est.ci_high == 1.0
+    assert "truncated to [0, 1]" in est.method
+    assert replicate_interval(np.array([16.0]), np.array([16.0])).ci_high == 1.0  # one replicate: [0, 1]
     values = np.r_[np.ones(9), 0.2]
     est = importance_sampling_estimate(values, np.zeros(10))
-    assert est["ci_high"] == 1.0 and "truncated to [0, 1]" in est["method"]
-    assert importance_sampling_estimate(values, np.zeros(10), upper=None)["ci_high"] > 1.0  # other values: at 0 only
+    assert est.ci_high == 1.0 and "truncated to [0, 1]" in est.method
+    assert importance_sampling_estimate(values, np.zeros(10), upper=None).ci_high > 1.0  # other values: at 0 only
 
 
 def test_fragility_intervals_stay_below_one(example_config, tmp_path):

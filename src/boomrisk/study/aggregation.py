@@ -6,8 +6,6 @@ summary.json.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pandas as pd
 from scipy import stats
@@ -144,17 +142,15 @@ def aggregate_checked(scenario: Scenario, shard_paths) -> dict:
         )
     last = out["convergence"].iloc[-1]
 
-    from boomrisk.study.precision import rqmc_proportion, with_target
+    from boomrisk.study.precision import Estimate, rqmc_proportion
 
     target = analysis.get("target_relative_error")
 
     def estimate(row):
-        p = float(row["p"])
-        half = (float(row["ci_high"]) - float(row["ci_low"])) / 2
-        return with_target({"k": int(row["k"]), "n": int(row["n"]), **{k: float(row[k]) for k in ("p", "ci_low", "ci_high")},
-                            "relative_half_width": half / p if p > 0 else math.inf,
-                            "method": f"{analysis['interval']} interval on the count"},
-                           int(row["n"]), target, scenario.design)
+        low, high = float(row["ci_low"]), float(row["ci_high"])
+        return Estimate(value=float(row["p"]), ci_low=low, ci_high=high, half_width=(high - low) / 2, k=int(row["k"]),
+                        n=int(row["n"]), method=f"{analysis['interval']} interval on the count"
+                        ).with_target(target, n=int(row["n"]), design=scenario.design).to_dict()
 
     def level(x):
         return estimate(curve[(curve["quantity"] == "dmf") & np.isclose(curve["x"], x)].iloc[0])
@@ -167,9 +163,9 @@ def aggregate_checked(scenario: Scenario, shard_paths) -> dict:
         "samples": scenario.samples,
         "rows": int(n_rows),
         "p_exceed": estimate(overall),
-        "p_exceed_rqmc": with_target(rqmc_proportion(exceeds, scenario.replicates, analysis["confidence"],
-                                                     float(overall["ci_low"]), float(overall["ci_high"])),
-                                     exceeds.size, target, scenario.design),
+        "p_exceed_rqmc": rqmc_proportion(exceeds, scenario.replicates, confidence=analysis["confidence"],
+                                         wilson_low=float(overall["ci_low"]), wilson_high=float(overall["ci_high"])
+                                         ).with_target(target, n=exceeds.size, design=scenario.design).to_dict(),
         "replicates": scenario.replicates,
         "design_version": scenario.design_version,
         "interval": {"method": analysis["interval"], "confidence": analysis["confidence"]},

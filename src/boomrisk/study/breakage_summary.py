@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from boomrisk.study.precision import binomial_interval
+from boomrisk.study.precision import Estimate, binomial_estimate
 from boomrisk.study.sampling import COLUMNS, design_dimensions
 from boomrisk.study.scenario import Scenario
 from boomrisk.study.shards import check_shards, read_columns
@@ -24,10 +24,10 @@ def breakage_aggregates(scenario: Scenario, shard_paths):
 def breakage_tables(scenario: Scenario, paths):
     """:func:`breakage_aggregates` of shards already checked, in sample order."""
     from boomrisk.study.fragility import breakage_table, coverage_note, failure_shift, fragility_table, mean_estimate
-    from boomrisk.study.precision import with_target
 
     analysis = scenario.analysis
     replicates, target = scenario.replicates, analysis.get("target_relative_error")
+    options = {"confidence": analysis["confidence"], "min_effective": analysis["min_effective_samples"]}
     categories = {"pane_class": [p.name for p in scenario.panes]}
     # Two passes over the columns, so that at most five whole columns are held at once (1 GB at 10M rows).
     data = read_columns(paths, ["dmf", "load_duration_s", "pane_class"], categories=categories)
@@ -48,35 +48,31 @@ def breakage_tables(scenario: Scenario, paths):
     coverage = coverage_note(scenario.design, replicates)
     nominal = fragility[(fragility["curve"] == "nominal") & (fragility["pane_class"] == "all")]
     at_median = nominal.iloc[int(np.argmin(np.abs(nominal["overpressure_pa"] - median_pa)))]
-    integrated = {key: _plain(at_median[key]) for key in ("p", "ci_low", "ci_high", "n", "relative_half_width",
-                                                          "effective_n", "flagged", "method")}
-    integrated["quadrature_error"] = float(at_median["quadrature_error"])
+    integrated = Estimate.from_dict({key: _plain(at_median[key]) for key in (
+        "p", "ci_low", "ci_high", "n", "relative_half_width", "effective_n", "flagged", "method", "quadrature_error")})
     no_load = median_pa <= 0 and not pressure.sampled  # a constant overpressure of 0: P_b is 0, not a grid point's
     if no_load:
-        integrated.update(p=0.0, ci_low=0.0, ci_high=0.0, relative_half_width=math.inf, effective_n=0.0,
-                          flagged=False, quadrature_error=0.0,
-                          method="exact: the overpressure is a constant 0 (no load, no break)")
-    integrated = with_target({**integrated, "coverage": coverage}, n, target, scenario.design)
+        integrated = integrated.replace(value=0.0, ci_low=0.0, ci_high=0.0, half_width=math.inf, effective_n=0.0,
+                                        details={"flagged": False, "quadrature_error": 0.0},
+                                        method="exact: the overpressure is a constant 0 (no load, no break)")
+    integrated = integrated.replace(coverage=coverage).with_target(target, n=n, design=scenario.design)
     per_boom_heard = None
     if heard is not None:
-        per_boom_heard = mean_estimate(integrated_weights, analysis["confidence"], analysis["min_effective_samples"],
-                                       replicates, heard)
-        per_boom_heard["method"] += ", overpressure scatter integrated out by quadrature; samples with a boom only"
-        per_boom_heard = with_target({**per_boom_heard, "heard_share": float(heard.mean())}, n, target,
-                                     scenario.design)
+        per_boom_heard = mean_estimate(integrated_weights, replicates=replicates, mask=heard, **options)
+        per_boom_heard = per_boom_heard.replace(
+            method=per_boom_heard.method + ", overpressure scatter integrated out by quadrature; samples with a boom "
+                                           "only", details={"heard_share": float(heard.mean())}
+        ).with_target(target, n=n, design=scenario.design)
     no_boom_heard = heard is not None and not heard.any()
     del heard
     data = read_columns(paths, ["p_break", "broken", "overpressure_pa", "pane_class", "nu", "peaked", "repeated"],
                         categories=categories)
-    conditional = mean_estimate(data["p_break"], analysis["confidence"], analysis["min_effective_samples"],
-                                replicates)
-    conditional = with_target({**conditional, "coverage": coverage}, n, target, scenario.design)
+    conditional = mean_estimate(data["p_break"], replicates=replicates, **options)
+    conditional = conditional.replace(coverage=coverage).with_target(target, n=n, design=scenario.design)
     k = int(np.count_nonzero(data["broken"]))
-    low, high = binomial_interval(k, n, analysis["confidence"], analysis["interval"])
-    plain = with_target({"p": k / n, "ci_low": float(low), "ci_high": float(high), "k": k, "n": n,
-                         "relative_half_width": (float(high) - float(low)) / 2 / (k / n) if k else math.inf,
-                         "method": f"{analysis['interval']} interval on the count of broken panes"},
-                        n, target, scenario.design)
+    plain = binomial_estimate(k, n, confidence=analysis["confidence"], interval=analysis["interval"],
+                              method=f"{analysis['interval']} interval on the count of broken panes"
+                              ).with_target(target, n=n, design=scenario.design)
     if target is not None:
         half = fragility["relative_half_width"].to_numpy()
         fragility["target_met"] = half <= target
@@ -99,9 +95,10 @@ def breakage_tables(scenario: Scenario, paths):
         out = {}
         for x in analysis["fragility"]["at_psf"]:
             row = rows.iloc[int(np.argmin(np.abs(rows["overpressure_psf"] - x)))]
-            out[f"{x:g}"] = with_target({key: _plain(row[key]) for key in ("p", "ci_low", "ci_high",
-                                                                             "relative_half_width", "effective_n",
-                                                                             "method")}, n, target, scenario.design)
+            point = Estimate.from_dict({key: _plain(row[key]) for key in ("p", "ci_low", "ci_high",
+                                                                          "relative_half_width", "effective_n",
+                                                                          "method")})
+            out[f"{x:g}"] = point.with_target(target, n=n, design=scenario.design).to_dict()
         return out
 
     warnings, notes = [], {}
@@ -119,18 +116,18 @@ def breakage_tables(scenario: Scenario, paths):
         if tables["failure_shift"].empty:
             notes["failure_shift"] = ("empty: no input varies across the samples, so no input shifts given a "
                                       "break")
-        if conditional["flagged"] and not integrated["flagged"]:
+        if conditional.details["flagged"] and not integrated.details["flagged"]:
             warnings.append(f"P_b from the sampled overpressure (p_break_sampled) rests on "
-                            f"{conditional['effective_n']:.0f} effective samples "
-                            f"({conditional['effective_n'] / replicates:.0f} per replicate): its interval may "
+                            f"{conditional.effective_n:.0f} effective samples "
+                            f"({conditional.effective_n / replicates:.0f} per replicate): its interval may "
                             f"undercover; read p_break, with the overpressure integrated out")
         if target is not None:
             missed = fragility[fragility["relative_half_width"] > target]
             if len(missed):
                 warnings.append(f"{len(missed)} of {len(fragility)} fragility points miss the target relative "
                                 f"error {target:g} (target_met false in tables/fragility.parquet)")
-        if integrated["flagged"]:
-            warnings.append(_effective_n_warning(integrated["effective_n"], replicates,
+        if integrated.details["flagged"]:
+            warnings.append(_effective_n_warning(integrated.effective_n, replicates,
                                                  analysis["min_effective_samples"]))
     panes = [{"name": p.name, "share": p.share, "type": p.glass_type, "width_m": p.width_m, "height_m": p.height_m,
               "thickness_mm": p.thickness_mm, "min_thickness_mm": p.min_thickness_m * 1e3,
@@ -142,17 +139,17 @@ def breakage_tables(scenario: Scenario, paths):
               **({"note": "plate preset: a lower bound on strength (small-deflection stress; conservative)"}
                  if p.from_plate else {})} for p in scenario.panes]
     if per_boom_heard is not None:
-        integrated["per"] = "flight-pane pair (no boom heard: no break)"
+        integrated = integrated.replace(details={"per": "flight-pane pair (no boom heard: no break)"})
     if weak_share is not None:
-        integrated["weakened_share_of_p_break"] = weak_share
-        integrated["note"] = (f"{100 * weak_share:.0f}% of P_b comes from the weakened share "
-                              f"({100 * weakened['share']:g}% of panes at strength factor "
-                              f"{weakened['strength_factor']:g}, an assumption)")
+        integrated = integrated.replace(details={
+            "weakened_share_of_p_break": weak_share,
+            "note": (f"{100 * weak_share:.0f}% of P_b comes from the weakened share ({100 * weakened['share']:g}% of "
+                     f"panes at strength factor {weakened['strength_factor']:g}, an assumption)")})
     entries = {
-        "p_break": integrated,
-        **({"p_break_per_boom_heard": per_boom_heard} if per_boom_heard is not None else {}),
-        "p_break_sampled": conditional,
-        "p_break_plain": plain,
+        "p_break": integrated.to_dict(),
+        **({"p_break_per_boom_heard": per_boom_heard.to_dict()} if per_boom_heard is not None else {}),
+        "p_break_sampled": conditional.to_dict(),
+        "p_break_plain": plain.to_dict(),
         "fragility_fixed": curve_points("fixed"),
         "fragility_nominal": curve_points("nominal"),
         "overpressure_median_pa": math.nan if no_boom_heard else median_pa,  # (of the booms heard; none: null)

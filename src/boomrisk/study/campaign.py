@@ -58,6 +58,7 @@ from boomrisk.study.campaign_integral import (
     rule_step,
 )
 from boomrisk.study.campaign_prediction import prediction_interval
+from boomrisk.study.precision import Estimate, Interval
 from boomrisk.study.scenario import Scenario, validate_config
 from boomrisk.study.streams import CAMPAIGN_BOOTSTRAP_KEY
 
@@ -143,15 +144,14 @@ def _campaign_summary(scenario, design, campaign, confidence, resample, predicti
     low, high = max(0.0, low - rule_error * expected_total), min(panes, high + rule_error * expected_total)
     pred = (prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_region, confidence, steps)
             if prediction else (None, None, "not computed", None))
-    summary = {"expected_broken": expected_total, "ci_low": float(low), "ci_high": float(high),
-               "interval": BOOTSTRAP_METHOD + ", widened by the rule's measured error (within 0 and the panes)",
-               "relative_half_width": float((high - low) / 2 / expected_total) if expected_total > 0 else math.inf,
-               "quadrature_error": rule_error, "rule_step": min(steps),
-               "prediction_low": pred[0], "prediction_high": pred[1], "prediction": pred[2],
-               "common_variance_share": pred[3],
-               "estimate": SMOOTH if smooth_all else LOWER_BOUND, "panes_in_design": int(classes.size),
-               "observed": campaign.get("observed", {})}
-    return rows, summary
+    estimate = Estimate(
+        value=expected_total, ci_low=float(low), ci_high=float(high), half_width=float((high - low) / 2),
+        method=BOOTSTRAP_METHOD + ", widened by the rule's measured error (within 0 and the panes)",
+        second=Interval("prediction", pred[0], pred[1], pred[2]),
+        details={"quadrature_error": rule_error, "rule_step": min(steps), "common_variance_share": pred[3],
+                 "estimate": SMOOTH if smooth_all else LOWER_BOUND, "panes_in_design": int(classes.size),
+                 "observed": campaign.get("observed", {})})
+    return rows, estimate.to_dict(value_key="expected_broken", method_key="interval")
 
 
 def _resample(scenario, m):

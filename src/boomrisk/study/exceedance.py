@@ -109,10 +109,10 @@ def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
                     high.append(table["ci_high"].iloc[j])
                     method.append(f"{analysis['interval']} (fewer events than replicates)")
                     continue
-                interval = replicate_interval(k_r[:, j], n_r[:, j], analysis["confidence"])
-                low.append(interval["ci_low"])
-                high.append(min(1.0, interval["ci_high"]))
-                method.append(interval["method"])
+                interval = replicate_interval(k_r[:, j], n_r[:, j], confidence=analysis["confidence"])
+                low.append(interval.ci_low)
+                high.append(interval.ci_high)
+                method.append(interval.method)
             table["ci_low_rqmc"], table["ci_high_rqmc"], table["method_rqmc"] = low, high, method
     table = pd.concat(tables, ignore_index=True)
     return table[["grouping"] + [c for c in table.columns if c != "grouping"]]

@@ -31,6 +31,7 @@ import pandas as pd
 from scipy import special
 
 from boomrisk.constants import PSF_PA
+from boomrisk.study.precision import Estimate
 
 __all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates", "fragility_grid", "fragility_table",
            "breakage_table", "coverage_note", "MEAN_METHOD"]
@@ -56,45 +57,57 @@ def _z(confidence):
     return float(special.ndtri(0.5 + confidence / 2.0))
 
 
-def estimate_from_moments(n, mean, m2, confidence=0.95, min_effective=100.0) -> dict:
+def estimate_from_moments(n, mean, m2, *, confidence=0.95, min_effective=100.0) -> Estimate:
     """:func:`mean_estimate` from the count, mean and sum of squared deviations of the values."""
     n = int(n)
     if n == 0:
-        return {"p": math.nan, "ci_low": math.nan, "ci_high": math.nan, "n": 0, "relative_half_width": math.nan,
-                "effective_n": 0.0, "flagged": True, "method": MEAN_METHOD}
+        return Estimate(value=math.nan, ci_low=math.nan, ci_high=math.nan, half_width=math.nan, n=0,
+                        effective_n=0.0, details={"flagged": True}, method=MEAN_METHOD)
     sd = math.sqrt(m2 / (n - 1)) if n > 1 else math.inf
     half = _z(confidence) * sd / math.sqrt(n)
     squares = m2 + n * mean * mean
     effective = (n * mean) ** 2 / squares if squares > 0 else 0.0
-    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": min(1.0, mean + half), "n": n,
-            "relative_half_width": half / mean if mean > 0 else math.inf, "effective_n": effective,
-            "flagged": bool(effective < min_effective), "method": MEAN_METHOD}
+    return Estimate(value=mean, ci_low=max(0.0, mean - half), ci_high=min(1.0, mean + half), half_width=half, n=n,
+                    effective_n=effective, details={"flagged": bool(effective < min_effective)}, method=MEAN_METHOD)
 
 
-def mean_estimate(values, confidence=0.95, min_effective=100.0, replicates=1, mask=None) -> dict:
+def mean_estimate(values, *, confidence=0.95, min_effective=100.0, replicates=1, mask=None) -> Estimate:
     """Mean of probabilities with its interval, relative half-width and effective sample size.
 
-    With ``replicates`` R > 1 (``values`` in sample order, n / R per replicate) the interval is
-    the Student-t one over the replicate means (:func:`boomrisk.study.precision.replicate_interval`),
-    otherwise the normal one on the mean. ``mask`` keeps a subset of the rows.
+    Parameters
+    ----------
+    values : array_like
+        Per-sample probabilities (P(break | sample), 0/1 events), in sample order.
+    confidence : float
+        Coverage of the interval, in (0, 1).
+    min_effective : float
+        Below this effective sample size (with replicates: per replicate) the estimate is flagged.
+    replicates : int
+        R > 1: ``values`` hold n / R samples per replicate, and the interval is the Student-t one
+        over the replicate means (:func:`boomrisk.study.precision.replicate_interval`); otherwise
+        the normal one on the mean.
+    mask : array_like of bool, optional
+        Keeps a subset of the rows.
 
-    Returns ``{p, ci_low, ci_high, n, relative_half_width, effective_n, flagged, method}``
-    (and ``replicates``); the limits are truncated to [0, 1] (a mean of probabilities; the method
-    says so). ``flagged``: effective_n below
-    ``min_effective`` (with replicates: per replicate).
+    Returns
+    -------
+    Estimate
+        With ``n``, ``effective_n`` (sum p)^2 / sum p^2, ``replicates`` when R > 1, and
+        ``details["flagged"]``; the limits truncated to [0, 1] (a mean of probabilities; the
+        method says so).
     """
     from boomrisk.study.precision import replicate_interval, replicate_means
 
     values = np.asarray(values, dtype=float)
     part = values if mask is None else values[mask]
     if part.size == 0:
-        return estimate_from_moments(0, 0.0, 0.0, confidence, min_effective)
+        return estimate_from_moments(0, 0.0, 0.0, confidence=confidence, min_effective=min_effective)
     mean = float(np.mean(part))
     m2 = float(np.sum((part - mean) ** 2))
-    estimate = estimate_from_moments(part.size, mean, m2, confidence, min_effective)
+    estimate = estimate_from_moments(part.size, mean, m2, confidence=confidence, min_effective=min_effective)
     if replicates > 1:
-        interval = replicate_interval(*replicate_means(values, replicates, mask), confidence)
-        _replicate_update(estimate, interval, replicates, min_effective)
+        interval = replicate_interval(*replicate_means(values, replicates, mask), confidence=confidence)
+        estimate = _with_replicate_interval(estimate, interval, replicates, min_effective)
     return estimate
 
 
@@ -106,7 +119,7 @@ def fragility_grid(analysis, median_psf) -> np.ndarray:
     return np.unique(np.concatenate([points, grid["at_psf"], [median_psf] if median_psf > 0 else []]))
 
 
-def estimate_from_replicates(moments, confidence=0.95, min_effective=100.0, replicates=1) -> dict:
+def estimate_from_replicates(moments, *, confidence=0.95, min_effective=100.0, replicates=1) -> Estimate:
     """:func:`estimate_from_moments` of the pooled moments, with the replicate t-interval when R > 1.
 
     ``moments``: (R, 3) array of (count, mean, sum of squared deviations) per replicate.
@@ -114,19 +127,19 @@ def estimate_from_replicates(moments, confidence=0.95, min_effective=100.0, repl
     from boomrisk.study.precision import replicate_interval
 
     moments = np.asarray(moments, dtype=float).reshape(-1, 3)
-    estimate = estimate_from_moments(*_merged(moments), confidence, min_effective)
-    if replicates > 1 and estimate["n"] > 0:
-        interval = replicate_interval(moments[:, 0] * moments[:, 1], moments[:, 0], confidence)
-        _replicate_update(estimate, interval, replicates, min_effective)
+    estimate = estimate_from_moments(*_merged(moments), confidence=confidence, min_effective=min_effective)
+    if replicates > 1 and estimate.n > 0:
+        interval = replicate_interval(moments[:, 0] * moments[:, 1], moments[:, 0], confidence=confidence)
+        estimate = _with_replicate_interval(estimate, interval, replicates, min_effective)
     return estimate
 
 
-def _replicate_update(estimate, interval, replicates, min_effective):
+def _with_replicate_interval(estimate, interval, replicates, min_effective):
     """Take the replicate interval; flag a mean carried by fewer than ``min_effective`` samples per replicate
     (each replicate mean must itself be near-normal for the t-interval to hold)."""
-    estimate.update({k: interval[k] for k in ("ci_low", "ci_high", "relative_half_width", "replicates", "method")})
-    estimate["method"] += ", conditional Monte Carlo"
-    estimate["flagged"] = bool(estimate["effective_n"] / replicates < min_effective)
+    return estimate.replace(ci_low=interval.ci_low, ci_high=interval.ci_high, half_width=interval.half_width,
+                            replicates=interval.replicates, method=interval.method + ", conditional Monte Carlo",
+                            details={"flagged": bool(estimate.effective_n / replicates < min_effective)})
 
 
 def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1, per_sample=False):
@@ -191,15 +204,16 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
             for name, m in cells:
                 if m.ndim == 3:  # the mix: each replicate's classes merged
                     m = np.array([_merged(r) for r in m])
-                estimate = estimate_from_replicates(m, confidence, min_effective, replicates)
+                estimate = estimate_from_replicates(m, confidence=confidence, min_effective=min_effective,
+                                                    replicates=replicates)
                 if curve == "nominal":  # the interval also holds the quadrature's error bound
-                    estimate["method"] += ", overpressure integrated out by quadrature"
-                    bound = estimate["p"] * quadrature_error
-                    estimate.update(ci_low=max(0.0, estimate["ci_low"] - bound),
-                                    ci_high=min(1.0, estimate["ci_high"] + bound),
-                                    relative_half_width=estimate["relative_half_width"] + quadrature_error)
+                    bound = estimate.value * quadrature_error
+                    estimate = estimate.replace(method=estimate.method + ", overpressure integrated out by quadrature",
+                                                ci_low=max(0.0, estimate.ci_low - bound),
+                                                ci_high=min(1.0, estimate.ci_high + bound),
+                                                half_width=estimate.half_width + bound)
                 rows.append({"curve": curve, "pane_class": name, "overpressure_psf": float(x),
-                             "overpressure_pa": float(x * PSF_PA), **estimate,
+                             "overpressure_pa": float(x * PSF_PA), **estimate.to_dict(),
                              "quadrature_error": quadrature_error if curve == "nominal" else 0.0})
     if not per_sample:
         return pd.DataFrame(rows)
@@ -342,8 +356,8 @@ def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.D
             continue
         p = sampled if grouping == "overpressure band" else integrated
         total = float(np.sum(p))
-        est = mean_estimate(p, confidence, min_effective, replicates, mask)
-        rows.append({"grouping": grouping, "label": label, **est,
+        est = mean_estimate(p, confidence=confidence, min_effective=min_effective, replicates=replicates, mask=mask)
+        rows.append({"grouping": grouping, "label": label, **est.to_dict(),
                      "share_of_p_break": float(np.sum(p[mask])) / total if total > 0 else math.nan,
                      "k_broken": int(np.count_nonzero(data["broken"][mask])),
                      "sampled_share": float(mask.mean()),

@@ -34,14 +34,186 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy import special, stats
+from scipy import special
 
-__all__ = ["binomial_interval", "proportion_table", "replicate_means", "replicate_interval", "rqmc_proportion",
-           "with_target", "importance_sampling_estimate", "lognormal_proposal", "t_method"]
+__all__ = ["Estimate", "Interval", "binomial_interval", "proportion_table", "replicate_means", "replicate_interval",
+           "rqmc_proportion", "binomial_estimate", "with_target", "importance_sampling_estimate", "lognormal_proposal",
+           "t_method"]
+
+
+#: The kinds of second interval an estimate may carry (:class:`Interval`).
+SECOND_INTERVALS = ("prediction", "credible")
+
+
+@dataclasses.dataclass(frozen=True)
+class Interval:
+    """A second named interval of an estimate, beside its Monte Carlo one.
+
+    Attributes
+    ----------
+    kind : str
+        What it is an interval of, and the prefix of its keys in the JSON files: ``"prediction"``
+        (the realised count of a campaign, given the booms) or ``"credible"`` (a calibrated
+        posterior).
+    low, high : float or None
+        Its limits (None: not computed, and ``method`` says why).
+    method : str
+        How it was made, said beside it.
+    """
+
+    kind: str
+    low: float | None
+    high: float | None
+    method: str
+
+    def to_dict(self) -> dict:
+        """``{<kind>_low, <kind>_high, <kind>: method}``, the keys of ``campaign.json``."""
+        return {f"{self.kind}_low": self.low, f"{self.kind}_high": self.high, self.kind: self.method}
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Estimate:
+    """An estimated probability (or expected count) with its interval and the interval's method.
+
+    The result object of every estimator of this module and of :mod:`boomrisk.study.fragility`
+    (in the manner of scipy's ``BinomTestResult`` and ``ConfidenceInterval``): what is estimated,
+    how precisely, by which method, from how many samples, and how the precision compares with a
+    target. :meth:`to_dict` gives the entry of ``summary.json`` and ``campaign.json``.
+
+    Attributes
+    ----------
+    value : float
+        The estimate: a probability (also ``p``) or an expected count.
+    ci_low, ci_high : float
+        The Monte Carlo interval (limits truncated to the quantity's range; ``method`` says so).
+    method : str
+        The interval's method, said beside it.
+    half_width : float
+        Half the width of the interval before truncation (inf: no interval; NaN: no estimate).
+    n, k : int or None
+        Samples, and events among them for a count.
+    effective_n : float or None
+        The effective sample size of a weighted or conditional mean, (sum w)^2 / sum w^2.
+    replicates : int or None
+        Independent replicates behind a Student-t interval.
+    coverage : str or None
+        What the interval's coverage is for the study's design.
+    second : Interval or None
+        A second named interval (a campaign's prediction interval, a credible interval).
+    target_relative_error : float or None
+        The target set by :meth:`with_target`; then ``target_met`` and, when it is not met,
+        ``samples_needed`` (None when the half-width is infinite) with its note.
+    details : mapping
+        Other named facts of the estimator, written beside the fields (``flagged``,
+        ``quadrature_error``, ``weights_mean`` ...).
+    """
+
+    value: float
+    ci_low: float
+    ci_high: float
+    method: str
+    half_width: float
+    n: int | None = None
+    k: int | None = None
+    effective_n: float | None = None
+    replicates: int | None = None
+    coverage: str | None = None
+    second: Interval | None = None
+    target_relative_error: float | None = None
+    target_met: bool | None = None
+    samples_needed: int | None = None
+    samples_needed_note: str | None = None
+    details: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+
+    @classmethod
+    def from_dict(cls, entry: Mapping, *, value_key: str = "p", method_key: str = "method") -> Estimate:
+        """The estimate an entry of :meth:`to_dict` (or a row of a table built from them) describes.
+
+        The half-width is read back as ``relative_half_width * value`` (so that the relative one
+        may differ from the entry's in its last bit).
+        """
+        fields = {f.name for f in dataclasses.fields(cls)} - {"value", "method", "half_width", "details", "second"}
+        value, relative = float(entry[value_key]), float(entry.get("relative_half_width", math.nan))
+        half = relative * value if value > 0 and math.isfinite(relative) else relative
+        known = {name: entry[name] for name in fields if name in entry}
+        taken = {value_key, method_key, "relative_half_width", *fields}
+        second = None
+        for kind in SECOND_INTERVALS:
+            if kind in entry:
+                second = Interval(kind, entry.get(f"{kind}_low"), entry.get(f"{kind}_high"), entry[kind])
+                taken |= {kind, f"{kind}_low", f"{kind}_high"}
+        details = {key: v for key, v in entry.items() if key not in taken}
+        return cls(value=value, method=entry[method_key], half_width=half, second=second, details=details, **known)
+
+    @property
+    def p(self) -> float:
+        """The estimate, when it is a probability."""
+        return self.value
+
+    @property
+    def relative_half_width(self) -> float:
+        """``half_width / value``: inf when the value is 0 or there is no interval, NaN with no estimate."""
+        if math.isnan(self.value) or math.isnan(self.half_width):
+            return math.nan
+        return self.half_width / self.value if self.value > 0 else math.inf
+
+    def replace(self, **changes) -> Estimate:
+        """A copy with ``changes`` (fields; ``details`` merged with the given ones)."""
+        if "details" in changes:
+            changes["details"] = {**self.details, **changes["details"]}
+        return dataclasses.replace(self, **changes)
+
+    def with_target(self, target: float | None, *, n: int, design: str) -> Estimate:
+        """The estimate with ``target_met`` and ``samples_needed`` for a target relative error (None: unchanged).
+
+        samples_needed = ceil(n (h / target)^2) for relative half-width h and ``n`` samples, the
+        Monte Carlo rate n^(-1/2); for lhs and sobol designs it is conservative (their error falls
+        faster), and the note says so.
+        """
+        if target is None:
+            return self
+        h = self.relative_half_width
+        met = bool(h <= target)
+        needed, note = None, None
+        if not met:
+            needed = int(math.ceil(n * (h / target) ** 2)) if math.isfinite(h) else None
+            note = "at the Monte Carlo rate n^-1/2" + ("; conservative for QMC" if design != "random" else "")
+        return dataclasses.replace(self, target_relative_error=float(target), target_met=met,
+                                   samples_needed=needed, samples_needed_note=note)
+
+    def to_dict(self, *, value_key: str = "p", method_key: str = "method") -> dict:
+        """The entry of the JSON files: the fields that are set, ``relative_half_width``, and the details.
+
+        ``value_key`` and ``method_key`` name the value and the method (a campaign writes
+        ``expected_broken`` and ``interval``).
+        """
+        out = {value_key: self.value, "ci_low": self.ci_low, "ci_high": self.ci_high}
+        # (the order of the columns of the tables built from these entries: fragility, breakage)
+        for name in ("n", "k"):
+            if getattr(self, name) is not None:
+                out[name] = getattr(self, name)
+        out["relative_half_width"] = self.relative_half_width
+        if self.effective_n is not None:
+            out["effective_n"] = self.effective_n
+        out.update(self.details)
+        out[method_key] = self.method
+        for name in ("replicates", "coverage"):
+            if getattr(self, name) is not None:
+                out[name] = getattr(self, name)
+        if self.second is not None:
+            out.update(self.second.to_dict())
+        if self.target_relative_error is not None:
+            out.update(target_relative_error=self.target_relative_error, target_met=self.target_met)
+            if not self.target_met:
+                out.update(samples_needed=self.samples_needed, samples_needed_note=self.samples_needed_note)
+        return out
 
 
 def t_method(replicates: int) -> str:
@@ -64,7 +236,7 @@ def replicate_means(values, replicates: int, mask=None):
     return sums, counts
 
 
-def replicate_interval(sums, counts, confidence=0.95) -> dict:
+def replicate_interval(sums, counts, *, confidence=0.95) -> Estimate:
     """Point estimate (pooled mean) and Student-t interval over the replicate means of probabilities.
 
     Parameters
@@ -73,16 +245,19 @@ def replicate_interval(sums, counts, confidence=0.95) -> dict:
         Per replicate, the sum and the count of the values (count 0: the replicate is left out).
         The values are probabilities (0/1 events or P(break | sample)), so their mean is in [0, 1].
     confidence : float
+        Coverage of the interval, in (0, 1).
 
     Returns
     -------
-    dict
-        ``p`` (the pooled mean: sum of sums over sum of counts; the mean of the replicate means
-        when they have equal counts), ``ci_low`` and ``ci_high`` (p -+ t se, truncated to [0, 1]:
-        the truncated interval covers whenever the untruncated one does, and the method says so),
-        ``relative_half_width`` (of the untruncated interval), ``replicates`` (those with a count)
-        and ``method``. Fewer than two replicates: the interval [0, 1].
+    Estimate
+        ``value`` the pooled mean (sum of sums over sum of counts; the mean of the replicate means
+        when they have equal counts), ``ci_low`` and ``ci_high`` p -+ t se truncated to [0, 1] (the
+        truncated interval covers whenever the untruncated one does, and the method says so),
+        ``half_width`` t se, ``replicates`` those with a count. Fewer than two replicates: the
+        interval [0, 1] and an infinite half-width.
     """
+    from scipy import stats
+
     sums, counts = np.asarray(sums, dtype=float), np.asarray(counts, dtype=float)
     keep = counts > 0
     means = sums[keep] / counts[keep]
@@ -92,11 +267,22 @@ def replicate_interval(sums, counts, confidence=0.95) -> dict:
         half = math.inf
     else:
         half = float(stats.t.ppf(0.5 + confidence / 2.0, r - 1) * np.std(means, ddof=1) / math.sqrt(r))
-    return {"p": p, "ci_low": max(0.0, p - half), "ci_high": min(1.0, p + half),
-            "relative_half_width": half / p if p > 0 else math.inf, "replicates": r, "method": t_method(r)}
+    return Estimate(value=p, ci_low=max(0.0, p - half), ci_high=min(1.0, p + half), method=t_method(r),
+                    half_width=half, replicates=r)
 
 
-def rqmc_proportion(events, replicates: int, confidence, wilson_low, wilson_high) -> dict:
+def binomial_estimate(k: int, n: int, *, confidence=0.95, interval="wilson", method=None) -> Estimate:
+    """k / n with its binomial interval (:func:`binomial_interval`); the half-width is half the interval's width.
+
+    ``method``: the text said beside it (default: the interval's name, "on the count").
+    """
+    low, high = binomial_interval(k, n, confidence=confidence, method=interval)
+    low, high = float(low), float(high)
+    return Estimate(value=k / n, ci_low=low, ci_high=high, half_width=(high - low) / 2, k=int(k), n=int(n),
+                    method=method or f"{interval} interval on the count")
+
+
+def rqmc_proportion(events, replicates: int, *, confidence, wilson_low, wilson_high) -> Estimate:
     """P(event) with the replicate t-interval, or the binomial one when there are fewer events than replicates.
 
     ``wilson_low``, ``wilson_high``: the study's binomial interval on the same count, the fallback
@@ -104,32 +290,17 @@ def rqmc_proportion(events, replicates: int, confidence, wilson_low, wilson_high
     """
     events = np.asarray(events)
     k = int(np.count_nonzero(events))
+    n = int(events.size)
     if k < replicates or replicates < 2:
-        n = events.size
-        half = (wilson_high - wilson_low) / 2.0
-        return {"p": k / n, "k": k, "n": n, "ci_low": float(wilson_low), "ci_high": float(wilson_high),
-                "relative_half_width": half / (k / n) if k else math.inf, "replicates": replicates,
-                "method": f"binomial interval (fewer events, {k}, than replicates, {replicates})"}
-    interval = replicate_interval(*replicate_means(events, replicates), confidence)
-    return {**interval, "k": k, "n": int(events.size), "ci_high": min(1.0, interval["ci_high"])}
+        return Estimate(value=k / n, k=k, n=n, ci_low=float(wilson_low), ci_high=float(wilson_high),
+                        half_width=(wilson_high - wilson_low) / 2.0, replicates=replicates,
+                        method=f"binomial interval (fewer events, {k}, than replicates, {replicates})")
+    return replicate_interval(*replicate_means(events, replicates), confidence=confidence).replace(k=k, n=n)
 
 
-def with_target(estimate: dict, n: int, target, design: str) -> dict:
-    """``estimate`` with ``target_met`` and ``samples_needed`` for a target relative error (None: unchanged).
-
-    samples_needed = ceil(n (h / target)^2), the Monte Carlo rate n^(-1/2); for lhs and sobol
-    designs it is conservative (their error falls faster), and the estimate says so.
-    """
-    if target is None:
-        return estimate
-    h = estimate.get("relative_half_width", math.inf)
-    met = bool(h <= target)
-    out = {**estimate, "target_relative_error": float(target), "target_met": met}
-    if not met:
-        out["samples_needed"] = int(math.ceil(n * (h / target) ** 2)) if math.isfinite(h) else None
-        out["samples_needed_note"] = ("at the Monte Carlo rate n^-1/2" +
-                                      ("; conservative for QMC" if design != "random" else ""))
-    return out
+def with_target(estimate: Estimate, n: int, target, design: str) -> Estimate:
+    """:meth:`Estimate.with_target`, as a function."""
+    return estimate.with_target(target, n=n, design=design)
 
 
 def lognormal_proposal(sigma_ln: float, shift: float) -> dict:
@@ -151,13 +322,13 @@ def proposal_draws(proposal: dict, uniforms):
     return np.exp(log_x), log_w
 
 
-def importance_sampling_estimate(values, log_weights, confidence=0.95, proposal=None, upper=1.0) -> dict:
+def importance_sampling_estimate(values, log_weights, *, confidence=0.95, proposal=None, upper=1.0) -> Estimate:
     """Mean of ``values`` under the nominal law from draws of a proposal, with likelihood-ratio weights.
 
     The unbiased estimate mean(w f) with its normal interval, truncated to [0, ``upper``] (the
     values are probabilities, whose mean cannot pass 1; ``upper=None`` for other values); the
     weights' mean (1 within its error when the proposal is right) and the effective sample size
-    (sum w)^2 / sum w^2 (Owen [3]).
+    (sum w)^2 / sum w^2 (Owen [3]), with the proposal, in ``details``.
     """
     w = np.exp(np.asarray(log_weights, dtype=float))
     f = np.asarray(values, dtype=float)
@@ -165,14 +336,13 @@ def importance_sampling_estimate(values, log_weights, confidence=0.95, proposal=
     n = terms.size
     mean = float(terms.mean())
     half = float(special.ndtri(0.5 + confidence / 2.0) * terms.std(ddof=1) / math.sqrt(n))
-    w_mean = float(w.mean())
     high = mean + half if upper is None else min(float(upper), mean + half)
-    return {"p": mean, "ci_low": max(0.0, mean - half), "ci_high": high,
-            "relative_half_width": half / mean if mean > 0 else math.inf,
-            "weights_mean": w_mean, "weights_mean_se": float(w.std(ddof=1) / math.sqrt(n)),
-            "effective_n": float(w.sum() ** 2 / np.sum(w * w)), "n": n, "proposal": proposal,
-            "method": ("importance sampling, likelihood-ratio weights, normal interval on the weighted mean, "
-                       + ("truncated at 0" if upper is None else f"truncated to [0, {float(upper):g}]"))}
+    return Estimate(value=mean, ci_low=max(0.0, mean - half), ci_high=high, half_width=half, n=n,
+                    effective_n=float(w.sum() ** 2 / np.sum(w * w)),
+                    details={"weights_mean": float(w.mean()), "weights_mean_se": float(w.std(ddof=1) / math.sqrt(n)),
+                             "proposal": proposal},
+                    method=("importance sampling, likelihood-ratio weights, normal interval on the weighted mean, "
+                            + ("truncated at 0" if upper is None else f"truncated to [0, {float(upper):g}]")))
 
 
 def precision_rows(summary: dict):
@@ -198,7 +368,7 @@ def precision_rows(summary: dict):
     return pd.DataFrame(rows)
 
 
-def binomial_interval(k, n, confidence=0.95, method="wilson"):
+def binomial_interval(k, n, *, confidence=0.95, method="wilson"):
     """Two-sided interval for a binomial proportion k / n.
 
     Parameters
@@ -215,6 +385,8 @@ def binomial_interval(k, n, confidence=0.95, method="wilson"):
         At k = 0 the lower limit is 0 and the upper limit is about z^2 / n
         (Wilson) or 1 - (alpha/2)^(1/n) (Clopper-Pearson).
     """
+    from scipy import stats
+
     k = np.asarray(k, dtype=float)
     n = np.asarray(n, dtype=float)
     if np.any(n < 1) or np.any(k < 0) or np.any(k > n):
@@ -237,7 +409,7 @@ def proportion_table(labels, k, n, analysis) -> pd.DataFrame:
     k = np.asarray(k, dtype=np.int64)
     n = np.asarray(n, dtype=np.int64)
     keep = n > 0
-    low, high = binomial_interval(k[keep], n[keep], analysis["confidence"], analysis["interval"])
+    low, high = binomial_interval(k[keep], n[keep], confidence=analysis["confidence"], method=analysis["interval"])
     return pd.DataFrame({
         "label": np.asarray(labels, dtype=object)[keep],
         "n": n[keep],
