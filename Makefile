@@ -13,24 +13,35 @@ SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:Runtime
 
 install: $(STAMP)
 
-# The package and its pinned dependencies; their bytecode compiled on both cores, the libraries' own test suites
-# left out (pip would compile everything on one core; and where PYTHONDONTWRITEBYTECODE is set, as on some CI
-# machines, Python would otherwise compile every module again in every job: about 5 s a job); then every compiled
-# kernel compiled once into numba's cache (beside the sources, where every job finds it) by running tiny studies
-# in two processes, so that no job compiles. (Run side by side, the two steps took as long as one after the other.)
+# The package and its pinned dependencies, in one pip run: `make test` (or docs, bench) asks first for the test
+# tools too (a second pip run would resolve everything again: 13 s more from a fresh clone). Then their bytecode
+# compiled on both cores, the libraries' own test suites left out (pip would compile everything on one core;
+# and where PYTHONDONTWRITEBYTECODE is set, as on some CI machines, Python would otherwise compile every module
+# again in every job: about 5 s a job); then every compiled kernel compiled once into numba's cache (beside the
+# sources, where every job finds it) by running tiny studies in two processes, so that no job compiles. (Run
+# side by side, the compiling of bytecode and of kernels took as long as one after the other.)
+PIP := $(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt
 PURELIB = "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')"
-$(STAMP): pyproject.toml constraints.txt
+DEPS := $(VENV)/.deps
+
+$(DEPS): pyproject.toml constraints.txt
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e .
+	$(PIP) -e .
+	touch $@
+
+# The test tools (pytest, pytest-xdist, snakefmt, SALib, ruff); on a fresh clone with the package's own
+# dependencies in the same pip run (and $(DEPS) then marked done); after `make install`, alone, and compiled.
+$(VENV)/.installed-test: pyproject.toml constraints.txt
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(PIP) -e ".[test]"
+	if [ -f $(STAMP) ]; then $(BIN)/python -m compileall -q -j 0 -x '/tests?/' $(PURELIB) > /dev/null; fi
+	[ $(DEPS) -nt pyproject.toml ] && [ $(DEPS) -nt constraints.txt ] || touch $(DEPS)
+	touch $@
+
+$(STAMP): $(DEPS)
 	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' src $(PURELIB) > /dev/null
 	$(BIN)/python -m boomrisk._warmup
 	touch $(STAMP)
-
-# The test tools (pytest, pytest-xdist, snakefmt, SALib, ruff), once.
-$(VENV)/.installed-test: $(STAMP)
-	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test]"
-	$(BIN)/python -m compileall -q -j 0 -x '/tests?/' tests $(PURELIB) > /dev/null
-	touch $@
 
 # CONFIG: the workflow configuration (`make run-all`: config/all.yaml, every shipped scenario).
 # SCENARIO=path/to/file.yaml runs that scenario instead of those in the configuration, and
@@ -53,11 +64,11 @@ run-all:
 
 # The linter (ruff, configured in pyproject.toml), then the suite on both cores (pytest-xdist); the slow
 # statistical checks (marked slow) are left to `make test-slow`, which CI runs too.
-test: $(VENV)/.installed-test
+test: $(VENV)/.installed-test $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -n $(CORES) -m "not slow"
 
-test-slow: $(VENV)/.installed-test
+test-slow: $(VENV)/.installed-test $(STAMP)
 	$(BIN)/python -m pytest -n $(CORES) -m slow
 
 # The paper reproduction with its costly search done afresh and checked equal to the shipped result
@@ -70,7 +81,7 @@ paper-data: install
 	$(BIN)/python -c "from boomrisk.report.paper import compute_bound, write_shipped_bound as w; print(w(compute_bound()))"
 
 # The benchmarks also need the bench extra (OpenTURNS, the rare-event alternatives).
-bench: $(VENV)/.installed-test
+bench: $(VENV)/.installed-test $(STAMP)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test,bench]"
 	$(BIN)/python benchmarks/bench_solver.py
 	$(BIN)/python benchmarks/bench_pipeline.py
@@ -90,7 +101,7 @@ clean:
 
 # The documentation site: Sphinx (pydata theme, numpydoc, sphinx-gallery, executed examples), warnings as
 # errors, no network. Into docs/_build/html.
-docs: $(VENV)/.installed-test
+docs: $(VENV)/.installed-test $(STAMP)
 	$(BIN)/python -m pip install --disable-pip-version-check --quiet --no-compile -c constraints.txt -e ".[test,docs]"
 	$(BIN)/python -m sphinx -W --keep-going -b html -j 1 docs docs/_build/html
 	@echo "docs: docs/_build/html/index.html"
