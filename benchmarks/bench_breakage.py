@@ -40,9 +40,9 @@ def _scenario(file_name, **changes):
 
 
 def solve_step():
+    from boomrisk.study.model import solve_samples
     from boomrisk.study.sampling import sample_shard
     from boomrisk.study.scenario import validate_config
-    from boomrisk.study.shards import _solved_columns
 
     plain = validate_config(_scenario("sst-residential"))
     breakage = validate_config(_scenario("residential-breakage"))
@@ -58,12 +58,12 @@ def solve_step():
                  "with breakage (gfpm), equivalent duration": equivalent}
     designs = {name: sample_shard(sc, 0) for name, sc in scenarios.items()}
     for name in designs:  # warm the compiled kernels
-        _solved_columns(scenarios[name], {k: v[:1000] for k, v in designs[name].items()})
+        solve_samples(scenarios[name], {k: v[:1000] for k, v in designs[name].items()})
     times = {name: [] for name in designs}
     for _ in range(5):
         for name, design in designs.items():
             start = time.perf_counter()
-            _solved_columns(scenarios[name], dict(design))
+            solve_samples(scenarios[name], dict(design))
             times[name].append(time.perf_counter() - start)
     n = plain.samples
     base = statistics.median(times["without breakage"])

@@ -49,10 +49,10 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from boomrisk.study.fragility import fragility_table  # noqa: E402
+from boomrisk.study.model import solve_samples  # noqa: E402
 from boomrisk.study.sampling import sample_shard  # noqa: E402
 from boomrisk.study.scenario import validate_config  # noqa: E402
 from boomrisk.study.sensitivity import inputs_from_uniforms, sensitivity_inputs  # noqa: E402
-from boomrisk.study.shards import _solved_columns  # noqa: E402
 
 TARGET_COV = 0.1
 LEVELS = (1e-4, 1e-6, 1e-8)
@@ -84,7 +84,7 @@ def scenario_at(config, median_psf, samples, seed, design="sobol"):
 
 def boomrisk_estimate(scenario):
     """P_b and its claimed CoV from the study's estimator (the nominal fragility point at the median)."""
-    columns = _solved_columns(scenario, sample_shard(scenario, 0))
+    columns = solve_samples(scenario, sample_shard(scenario, 0))
     data = {"dmf": columns["dmf"], "load_duration_s": columns["load_duration_s"], "pane_class": columns["pane_class"]}
     table = fragility_table(data, scenario.panes, scenario.weakened, scenario.overpressure, scenario.analysis,
                             scenario.replicates)
@@ -127,7 +127,7 @@ def bench_crude(config, median, level, repeats):
     estimates = []
     for seed in range(repeats):
         scenario = scenario_at(config, median, n, 5000 + seed, design="random")
-        columns = _solved_columns(scenario, sample_shard(scenario, 0))
+        columns = solve_samples(scenario, sample_shard(scenario, 0))
         estimates.append(float(np.mean(columns["broken"])))
         del columns
     return {"calls": n, "p": statistics.mean(estimates), "claimed_cov": TARGET_COV,
@@ -150,7 +150,7 @@ class LimitState:
         u = np.clip(np.asarray(u, dtype=float), 2.0**-53, 1 - 2.0**-53)
         self.calls += u.shape[0]
         scenario = self.scenario
-        columns = _solved_columns(scenario, inputs_from_uniforms(scenario, u[:, :len(self.inputs)]))
+        columns = solve_samples(scenario, inputs_from_uniforms(scenario, u[:, :len(self.inputs)]))
         panes = scenario.panes
         k = columns["pane_class"].astype(np.int64)
         reference = np.array([p.reference_s for p in panes])[k]

@@ -8,7 +8,15 @@ from __future__ import annotations
 import numpy as np
 
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, parse_parameter
-from boomrisk.study.sampling import COLUMNS, unit_design
+from boomrisk.study.sampling import (
+    COLUMNS,
+    damped_frequency_hz,
+    pane_classes,
+    pane_frequency_hz,
+    parameter_values,
+    unit_design,
+    with_presence,
+)
 from boomrisk.study.scenario import Scenario
 from boomrisk.study.streams import CAMPAIGN_BOOMS, CAMPAIGN_PANES
 
@@ -61,25 +69,21 @@ def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
     boom_u = _level(scenario, boom_fields + [pressure.field], presence, m * b, CAMPAIGN_BOOMS, [])
     out = NestedDesign()
     for field in pane_fields:
-        p = params[field]
-        out[COLUMNS.get(field, field.split(".")[1])] = p.ppf(pane_u[field]) if p.sampled else p.ppf(np.empty(m))
-    shares = np.cumsum([p.share for p in scenario.panes])
-    out["pane_class"] = (np.minimum(np.searchsorted(shares / shares[-1], pane_u["pane_class"], side="right"),
-                                    len(scenario.panes) - 1) if "pane_class" in pane_u else np.zeros(m, dtype=int))
+        out[COLUMNS.get(field, field.split(".")[1])] = parameter_values(params[field], pane_u.get(field), m)
+    out["pane_class"] = pane_classes(scenario.panes, pane_u.get("pane_class"), m)
     out["weakened_uniform"] = pane_u["weakened"]
     for name in facades:
         out[name] = pane_u[name]  # a uniform: the factor is drawn from the scenario's law when used
     if "frequency_hz" not in out:
-        out["frequency_hz"] = np.array([p.frequency_hz for p in scenario.panes])[out["pane_class"]] * out[
-            "frequency_factor"]
+        out["frequency_hz"] = pane_frequency_hz(scenario.panes, out["pane_class"], out["frequency_factor"])
     for field in boom_fields:
         p = params[field]
-        values = p.ppf(boom_u[field]) if p.sampled else p.ppf(np.empty(m * b))
+        values = parameter_values(p, boom_u.get(field), m * b)
         if f"present:{field}" in boom_u:
-            values = np.where(boom_u[f"present:{field}"] < p.probability, values, OPTIONAL_EFFECTS[field])
+            values = with_presence(field, p, values, boom_u[f"present:{field}"])
         out[COLUMNS[field]] = values.reshape(m, b)
     out["pressure_uniform"] = boom_u[pressure.field].reshape(m, b) if pressure.sampled else None
-    nu = (out["frequency_hz"] * np.sqrt(1.0 - out["damping"] ** 2))[:, None] * out["positive_duration_s"]
+    nu = damped_frequency_hz(out["frequency_hz"], out["damping"])[:, None] * out["positive_duration_s"]
     result = dmf(nu, **{k: out[k] for k in ("s", "r", "u", "h", "delay", "amp")},
                  damping=np.broadcast_to(out["damping"][:, None], nu.shape))
     out["dmf"] = result.total
@@ -89,7 +93,7 @@ def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
 
 def pane_durations(scenario, design, pane):
     """Load durations (s) of the design's pane-boom pairs for a class's duration exponent (cached in ``design``)."""
-    from boomrisk.study.shards import load_durations
+    from boomrisk.study.model import load_durations
 
     setting = scenario.config["glass"]["load_duration"]
     key = ("duration", setting, pane.duration_exponent if setting == "equivalent" else None)

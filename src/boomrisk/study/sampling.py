@@ -46,7 +46,8 @@ from boomrisk.study.streams import (
 )
 
 __all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
-           "apply_flight", "FLIGHT_COLUMNS"]
+           "apply_flight", "FLIGHT_COLUMNS", "parameter_values", "with_presence", "pane_classes", "pane_frequency_hz",
+           "damped_frequency_hz", "add_effect_flags"]
 
 #: Samples per random block: the unit of the random streams.
 BLOCK = 8192
@@ -80,6 +81,46 @@ COLUMNS = {  # sample-table column of each scenario field
 
 #: Columns a flight adds to a sample table (besides its inputs).
 FLIGHT_COLUMNS = ("overpressure_nominal_pa", "boom_duration_s", "boom_heard", "boom_flags")
+
+
+# The one mapping from design uniforms to inputs, used by the study's design, the sensitivity design
+# (boomrisk.study.sensitivity) and the campaigns' nested design (boomrisk.study.campaign_design).
+
+def parameter_values(parameter, uniform, rows: int) -> np.ndarray:
+    """A parameter's values: F^-1(U) at its uniforms when sampled, else its constant ``rows`` times."""
+    return parameter.ppf(uniform) if parameter.sampled else parameter.ppf(np.empty(rows))
+
+
+def with_presence(field: str, parameter, values, present_uniform) -> np.ndarray:
+    """An optional effect's values where it is present (its uniform below ``probability``), its absent value
+    (:data:`boomrisk.study.parameter.OPTIONAL_EFFECTS`) elsewhere."""
+    return np.where(present_uniform < parameter.probability, values, OPTIONAL_EFFECTS[field])
+
+
+def pane_classes(panes, uniform, rows: int) -> np.ndarray:
+    """The pane class (index into ``panes``) of each sample from one uniform: the inverse CDF over the classes'
+    shares; class 0 everywhere when ``uniform`` is None (one class)."""
+    if uniform is None:
+        return np.zeros(rows, dtype=np.int64)
+    shares = np.cumsum([p.share for p in panes])
+    return np.minimum(np.searchsorted(shares / shares[-1], uniform, side="right"), len(panes) - 1)
+
+
+def pane_frequency_hz(panes, index, factor) -> np.ndarray:
+    """The window frequency from the pane: the class's plate frequency f11 (Hz) times the frequency factor."""
+    return np.array([p.frequency_hz for p in panes])[index] * factor
+
+
+def damped_frequency_hz(frequency_hz, damping) -> np.ndarray:
+    """f_d = f_n sqrt(1 - delta^2), Hz (spec section 3: nu = f_d tau')."""
+    return frequency_hz * np.sqrt(1.0 - damping ** 2)
+
+
+def add_effect_flags(table: dict) -> dict:
+    """``peaked`` (spikes present: u > 0 and h > 0) and ``repeated`` (a second wave: finite delay, amp > 0)."""
+    table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
+    table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
+    return table
 
 
 def design_dimensions(scenario: Scenario) -> list[str]:
@@ -236,28 +277,20 @@ def sample_breakage(scenario: Scenario, lo: int, hi: int, nominal_pa=None) -> di
                     scenario.replicates)
     column = {name: u[:, k] for k, name in enumerate(dims)}
     pressure, to_pa = scenario.overpressure
+    rows = hi - lo
     if scenario.flight:
-        scatter = _draw(pressure, column, hi - lo)
+        scatter = parameter_values(pressure, column.get(pressure.field), rows)
         out = {"overpressure_scatter": scatter, "overpressure_pa": scatter * nominal_pa}
     else:
-        out = {"overpressure_pa": _draw(pressure, column, hi - lo) * to_pa}
-    shares = np.cumsum([p.share for p in scenario.panes])
-    if "pane_class" in column:
-        index = np.minimum(np.searchsorted(shares / shares[-1], column["pane_class"], side="right"),
-                           len(scenario.panes) - 1)
-    else:
-        index = np.zeros(hi - lo, dtype=np.int64)
+        out = {"overpressure_pa": parameter_values(pressure, column.get(pressure.field), rows) * to_pa}
+    index = pane_classes(scenario.panes, column.get("pane_class"), rows)
     out["pane_class"] = index.astype(np.int16)
     if scenario.frequency_from_pane:
-        factor = _draw(scenario.parameters["window.frequency_factor"], column, hi - lo)
-        out["frequency_factor"] = factor
-        out["frequency_hz"] = np.array([p.frequency_hz for p in scenario.panes])[index] * factor
+        factor = scenario.parameters["window.frequency_factor"]
+        out["frequency_factor"] = parameter_values(factor, column.get(factor.field), rows)
+        out["frequency_hz"] = pane_frequency_hz(scenario.panes, index, out["frequency_factor"])
     out["broken_uniform"] = column["broken"]
     return out
-
-
-def _draw(parameter, column, n):
-    return parameter.ppf(column[parameter.field]) if parameter.sampled else parameter.ppf(np.empty(n))
 
 
 def sample_shard(scenario: Scenario, shard: int) -> dict:
@@ -279,18 +312,16 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
     for field, parameter in scenario.parameters.items():
         if field in BREAKAGE_FIELDS:
             continue
-        values = parameter.ppf(u[:, column_of[field]]) if parameter.sampled else parameter.ppf(np.empty(hi - lo))
+        values = parameter_values(parameter, u[:, column_of[field]] if parameter.sampled else None, hi - lo)
         presence = column_of.get(f"present:{field}")
         if presence is not None:
-            values = np.where(u[:, presence] < parameter.probability, values, OPTIONAL_EFFECTS[field])
+            values = with_presence(field, parameter, values, u[:, presence])
         table[COLUMNS[field]] = values.astype(float)
-    table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
-    table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
+    add_effect_flags(table)
     if scenario.flight:
         apply_flight(scenario, table)
     if scenario.breakage:
         table.update(sample_breakage(scenario, lo, hi, table.get("overpressure_nominal_pa")))
     if scenario.mode == "population":
-        f_damped = table["frequency_hz"] * np.sqrt(1.0 - table["damping"] ** 2)
-        table["nu"] = f_damped * table["positive_duration_s"]
+        table["nu"] = damped_frequency_hz(table["frequency_hz"], table["damping"]) * table["positive_duration_s"]
     return table

@@ -40,7 +40,15 @@ import numpy as np
 import pandas as pd
 
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
-from boomrisk.study.sampling import COLUMNS, unit_design
+from boomrisk.study.sampling import (
+    COLUMNS,
+    add_effect_flags,
+    damped_frequency_hz,
+    pane_classes,
+    pane_frequency_hz,
+    parameter_values,
+    unit_design,
+)
 from boomrisk.study.scenario import Scenario
 from boomrisk.study.streams import SENSITIVITY, SENSITIVITY_BOOTSTRAP_KEY
 
@@ -107,8 +115,7 @@ def inputs_from_uniforms(scenario: Scenario, u, first_row=0) -> dict:
         if field in BREAKAGE_FIELDS:
             continue
         table[COLUMNS[field]] = _value(field, parameter, column.get(field), rows)
-    table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
-    table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
+    add_effect_flags(table)
     if scenario.flight:
         from boomrisk.study.sampling import apply_flight
 
@@ -117,32 +124,26 @@ def inputs_from_uniforms(scenario: Scenario, u, first_row=0) -> dict:
         pressure, to_pa = scenario.overpressure
         scale = table["overpressure_nominal_pa"] if scenario.flight else to_pa
         table["overpressure_pa"] = _value(pressure.field, pressure, column.get(pressure.field), rows) * scale
-        shares = np.cumsum([p.share for p in scenario.panes])
-        if "pane_class" in column:
-            index = np.minimum(np.searchsorted(shares / shares[-1], column["pane_class"], side="right"),
-                               len(scenario.panes) - 1)
-        else:
-            index = np.zeros(rows, dtype=np.int64)
+        index = pane_classes(scenario.panes, column.get("pane_class"), rows)
         table["pane_class"] = index.astype(np.int16)
         if scenario.frequency_from_pane:
             factor = scenario.parameters["window.frequency_factor"]
             table["frequency_factor"] = _value(factor.field, factor, column.get(factor.field), rows)
-            table["frequency_hz"] = np.array([p.frequency_hz for p in scenario.panes])[index] * table["frequency_factor"]
+            table["frequency_hz"] = pane_frequency_hz(scenario.panes, index, table["frequency_factor"])
         table["broken_uniform"] = np.full(rows, np.nan)  # p_break is the output; nothing is drawn
-    f_damped = table["frequency_hz"] * np.sqrt(1.0 - table["damping"] ** 2)
-    table["nu"] = f_damped * table["positive_duration_s"]
+    table["nu"] = damped_frequency_hz(table["frequency_hz"], table["damping"]) * table["positive_duration_s"]
     return table
 
 
 def _value(field, parameter, uniform, rows):
     """An input's values: F^-1(U), or for an optional effect present with probability q, absent below 1 - q."""
     if uniform is None:
-        return parameter.ppf(np.empty(rows)).astype(float)
+        return parameter_values(parameter, None, rows).astype(float)
     q = parameter.probability
     if field in OPTIONAL_EFFECTS and q < 1:
         present = uniform >= 1.0 - q
         inner = np.clip((uniform - 1.0 + q) / q, 2.0**-53, 1.0 - 2.0**-53)
-        values = parameter.ppf(inner) if parameter.sampled else parameter.ppf(np.empty(rows))
+        values = parameter_values(parameter, inner, rows)
         return np.where(present, values, OPTIONAL_EFFECTS[field]).astype(float)
     return parameter.ppf(uniform).astype(float)
 
@@ -300,10 +301,10 @@ def shard_rows(scenario: Scenario, shard: int) -> tuple[int, int]:
 
 
 def solve_rows(scenario: Scenario, lo: int, hi: int) -> dict:
-    """The outputs of rows [lo, hi): solved by the study's own code (:func:`boomrisk.study.shards._solved_columns`)."""
-    from boomrisk.study.shards import _solved_columns
+    """The outputs of rows [lo, hi): solved by the study's own code (:func:`boomrisk.study.model.solve_samples`)."""
+    from boomrisk.study.model import solve_samples
 
-    columns = _solved_columns(scenario, sample_rows(scenario, lo, hi))
+    columns = solve_samples(scenario, sample_rows(scenario, lo, hi))
     out = {"row": columns["sample"], "dmf": columns["dmf"], "dmf / envelope": columns["dmf"] / columns["envelope"],
            "exceeds": columns["exceeds"].astype(float)}
     if scenario.breakage:

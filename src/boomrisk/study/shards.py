@@ -23,8 +23,8 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from boomrisk import __version__
-from boomrisk._validation import PARAMETER_DEFAULTS
 from boomrisk.io import InputError, read_parquet_metadata, write_parquet
+from boomrisk.study.model import solve_samples
 from boomrisk.study.scenario import Scenario
 
 __all__ = ["SCHEMA_VERSION", "ShardError", "design_schema", "result_schema", "provenance", "write_design",
@@ -38,9 +38,6 @@ SCHEMA_VERSION = 2
 FAULT_VARIABLE = "BOOMRISK_FAIL_SHARD"
 
 ROW_GROUP_ROWS = 1 << 20
-
-#: The signature and window columns :func:`boomrisk.dmf` takes besides nu.
-SOLVER_INPUTS = tuple(PARAMETER_DEFAULTS)
 
 _PARAMETERS = [
     ("s", "total to positive duration ratio [-]"),
@@ -194,64 +191,6 @@ def write_design(scenario: Scenario, shard: int, path) -> int:
     return table.num_rows
 
 
-def _solved_columns(scenario, design: dict, stages: dict | None = None) -> dict:
-    """The result columns of a design (spectrum mode: every sample at every grid nu)."""
-    import time
-
-    from boomrisk.physics.response import dmf
-
-    columns = dict(design)
-    if scenario.mode == "spectrum":
-        grid = scenario.nu_grid
-        columns = {k: np.repeat(v, grid.size) for k, v in columns.items()}
-        columns["nu"] = np.tile(grid, len(design["sample"]))
-    start = time.perf_counter()
-    result = dmf(columns["nu"], **{k: columns[k] for k in SOLVER_INPUTS})
-    if stages is not None:
-        stages["kernel"] = time.perf_counter() - start
-    columns["dmf_forced"] = result.forced
-    columns["dmf_free"] = result.free
-    columns["dmf"] = result.total
-    columns["envelope"] = scenario.envelope()(columns["nu"])
-    columns["exceeds"] = columns["dmf"] > columns["envelope"]
-    if scenario.flight:  # no boom, no response
-        columns["exceeds"] &= columns["boom_heard"]
-    if scenario.breakage:
-        columns.update(breakage_columns(scenario, columns))
-    return columns
-
-
-def load_durations(setting, columns: dict, exponent) -> np.ndarray:
-    """t of the strength's duration scaling per sample, s: tau' (``positive_phase``), a constant, or the
-    static-fatigue-equivalent duration of the exact response (``equivalent``:
-    :func:`boomrisk.physics.response.equivalent_duration` with the static-fatigue exponent n, per sample or one)."""
-    if setting == "positive_phase":
-        return np.asarray(columns["positive_duration_s"], dtype=float)
-    if setting != "equivalent":
-        return np.full(np.shape(columns["dmf"]), float(setting))
-    from boomrisk.physics.response import equivalent_duration
-
-    t_eq = equivalent_duration(columns["nu"], **{k: columns[k] for k in SOLVER_INPUTS}, exponent=exponent,
-                               dmf_total=columns["dmf"])
-    return t_eq * columns["positive_duration_s"] / (1.0 + columns["r"])
-
-
-def breakage_columns(scenario: Scenario, columns: dict) -> dict:
-    """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3)."""
-    from boomrisk.physics.breakage import sample_break_probability
-
-    load = columns["overpressure_pa"] * columns["dmf"]
-    exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
-    duration = load_durations(scenario.config["glass"]["load_duration"], columns, exponent)
-    weakened = scenario.weakened
-    log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], scenario.panes,
-                                                   weakened["share"], weakened["strength_factor"])
-    p_break = (1.0 - weakened["share"]) * normal + weakened["share"] * weak
-    return {"load_pa": load, "load_duration_s": duration, "p_break_normal": normal,
-            "p_break_weakened": weak, "p_break": p_break, "log_p_break": log_p,
-            "broken": columns["broken_uniform"] < p_break}
-
-
 def _write_result(scenario, shard, columns, path) -> int:
     table = _arrow_table(columns, result_schema(scenario.mode, scenario), scenario)
     if os.environ.get(FAULT_VARIABLE, "") == str(shard):
@@ -276,7 +215,7 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     if scenario.breakage:
         design["broken_uniform"] = sample_breakage(scenario, *scenario.shard_range(int(meta["shard"])))[
             "broken_uniform"]
-    return _write_result(scenario, int(meta["shard"]), _solved_columns(scenario, design), path)
+    return _write_result(scenario, int(meta["shard"]), solve_samples(scenario, design), path)
 
 
 def simulate_shard(scenario: Scenario, shard: int, path, stages: dict | None = None) -> int:
@@ -293,7 +232,7 @@ def simulate_shard(scenario: Scenario, shard: int, path, stages: dict | None = N
     t0 = time.perf_counter()
     design = sample_shard(scenario, shard)
     t1 = time.perf_counter()
-    columns = _solved_columns(scenario, design, stages)
+    columns = solve_samples(scenario, design, stages)
     t2 = time.perf_counter()
     rows = _write_result(scenario, shard, columns, path)
     t3 = time.perf_counter()

@@ -1,0 +1,102 @@
+"""One sample computed: from a design's inputs to its outputs (DMF, exceedance, load, P(break)).
+
+The one place the study turns inputs into outputs, whichever design the inputs come from: the study's
+shards (:mod:`boomrisk.study.shards`), the sensitivity design (:mod:`boomrisk.study.sensitivity`) and
+the campaigns' nested design (:mod:`boomrisk.study.campaign_design`, through
+:func:`load_durations`). The DMF is the exact solver's (spec section 4); the load, its duration and
+P(break) are those of the breakage guide (``docs/user-guide/breakage.md``).
+
+References
+----------
+.. [1] ``spec/model.md``, sections 3-5 (nu, the DMF, the envelope).
+.. [2] ``docs/user-guide/breakage.md`` (the load L = p DMF, its duration, P(break) of a pane class).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from boomrisk._validation import PARAMETER_DEFAULTS
+from boomrisk.study.scenario import Scenario
+
+__all__ = ["SOLVER_INPUTS", "solve_samples", "load_durations", "breakage_columns"]
+
+#: The signature and window columns :func:`boomrisk.dmf` takes besides nu.
+SOLVER_INPUTS = tuple(PARAMETER_DEFAULTS)
+
+
+def solve_samples(scenario: Scenario, design: dict, stages: dict | None = None) -> dict:
+    """Every sample of a design solved: the design's columns with the DMFs, the envelope, the exceedance and,
+    with breakage, :func:`breakage_columns` (spectrum mode: every sample at every grid nu).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+    design : dict of ndarray
+        The inputs by column (:func:`boomrisk.study.sampling.sample_shard`, or the sensitivity design's
+        :func:`boomrisk.study.sensitivity.sample_rows`).
+    stages : dict, optional
+        Receives ``kernel``, the wall seconds of the DMF solver alone.
+
+    Returns
+    -------
+    dict of ndarray
+        The design's columns, then ``dmf_forced``, ``dmf_free``, ``dmf`` (spec section 4),
+        ``envelope`` (the Figure 20 bound at each nu), ``exceeds`` (dmf > envelope, and a boom heard
+        for a flight), and the breakage columns.
+    """
+    import time
+
+    from boomrisk.physics.response import dmf
+
+    columns = dict(design)
+    if scenario.mode == "spectrum":
+        grid = scenario.nu_grid
+        columns = {k: np.repeat(v, grid.size) for k, v in columns.items()}
+        columns["nu"] = np.tile(grid, len(design["sample"]))
+    start = time.perf_counter()
+    result = dmf(columns["nu"], **{k: columns[k] for k in SOLVER_INPUTS})
+    if stages is not None:
+        stages["kernel"] = time.perf_counter() - start
+    columns["dmf_forced"] = result.forced
+    columns["dmf_free"] = result.free
+    columns["dmf"] = result.total
+    columns["envelope"] = scenario.envelope()(columns["nu"])
+    columns["exceeds"] = columns["dmf"] > columns["envelope"]
+    if scenario.flight:  # no boom, no response
+        columns["exceeds"] &= columns["boom_heard"]
+    if scenario.breakage:
+        columns.update(breakage_columns(scenario, columns))
+    return columns
+
+
+def load_durations(setting, columns: dict, exponent) -> np.ndarray:
+    """t of the strength's duration scaling per sample, s: tau' (``positive_phase``), a constant, or the
+    static-fatigue-equivalent duration of the exact response (``equivalent``:
+    :func:`boomrisk.physics.response.equivalent_duration` with the static-fatigue exponent n, per sample or one)."""
+    if setting == "positive_phase":
+        return np.asarray(columns["positive_duration_s"], dtype=float)
+    if setting != "equivalent":
+        return np.full(np.shape(columns["dmf"]), float(setting))
+    from boomrisk.physics.response import equivalent_duration
+
+    t_eq = equivalent_duration(columns["nu"], **{k: columns[k] for k in SOLVER_INPUTS}, exponent=exponent,
+                               dmf_total=columns["dmf"])
+    return t_eq * columns["positive_duration_s"] / (1.0 + columns["r"])
+
+
+def breakage_columns(scenario: Scenario, columns: dict) -> dict:
+    """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3)."""
+    from boomrisk.physics.breakage import sample_break_probability
+
+    load = columns["overpressure_pa"] * columns["dmf"]
+    exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
+    duration = load_durations(scenario.config["glass"]["load_duration"], columns, exponent)
+    weakened = scenario.weakened
+    log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], scenario.panes,
+                                                   weakened["share"], weakened["strength_factor"])
+    p_break = (1.0 - weakened["share"]) * normal + weakened["share"] * weak
+    return {"load_pa": load, "load_duration_s": duration, "p_break_normal": normal,
+            "p_break_weakened": weak, "p_break": p_break, "log_p_break": log_p,
+            "broken": columns["broken_uniform"] < p_break}
