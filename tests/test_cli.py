@@ -79,3 +79,57 @@ def test_console_entry_point_runs(tmp_path):
     )
     assert result.returncode == 2
     assert "--damping: damping = 2.0 is outside the allowed range [0, 0.99]" in result.stderr
+
+
+def test_the_library_computes_what_the_commands_print(tmp_path):
+    # Issue 19.5: the CLI parses, calls one library function and prints. The dmf table and the flights
+    # reader are the library's (boomrisk.physics.cases, boomrisk.io), and give what the commands write.
+    from boomrisk.io import InputError, read_flights, read_numeric_table
+    from boomrisk.physics.cases import CASE_COLUMNS, dmf_table
+    from boomrisk.physics.flight import AIRCRAFT_CLASSES, flight_carpet
+
+    src = tmp_path / "cases.csv"
+    combined_cases().to_csv(src, index=False)
+    done = []
+    columns = dmf_table(read_numeric_table(src, CASE_COLUMNS, nullable=("delay",)), progress=done.append)
+    assert main(["dmf", str(src), "-o", str(tmp_path / "out.csv")]) == 0
+    assert_allclose(columns["dmf"], pd.read_csv(tmp_path / "out.csv")["dmf"], rtol=1e-9) and sum(done) == 4
+    flights = tmp_path / "flights.csv"
+    flights.write_text("mach,altitude_m,length_m,weight_kg,class\n1.4,12000,17,15000,large-fighter\n")
+    (where, flight), = read_flights(flights, classes=AIRCRAFT_CLASSES)
+    assert where == f"{flights}, row 1 (line 2)" and flight["class"] == "large-fighter"
+    table, valid, cutoff = flight_carpet(flight, 11)
+    assert len(table) == 11 and 0 < valid < cutoff
+    flights.write_text("mach,altitude_m,length_m,weight_kg,weight_n,class\n1.4,12000,17,15000,1e5,large-fighter\n")
+    with pytest.raises(InputError, match="row 1 .line 2.: give weight_kg or weight_n .exactly one."):
+        read_flights(flights, classes=AIRCRAFT_CLASSES)
+
+
+def test_plot_needs_its_tables_except_for_a_flight(tmp_path, capsys, example_config):
+    from conftest import write_yaml
+
+    scenario = tmp_path / "s.yaml"
+    write_yaml(scenario, example_config)
+    assert main(["plot", str(scenario), "--figures", str(tmp_path / "f")]) == 2
+    assert capsys.readouterr().err.strip() == ("boomrisk: error: --tables is required (the study's tables folder), "
+                                               "except with --flight")
+    assert not (tmp_path / "f").exists()
+
+
+def test_validate_lists_the_outputs_the_study_writes(tmp_path, capsys, example_config):
+    # One answer to "what does this scenario produce" (boomrisk.layout.study_outputs): validate --outputs
+    # prints it, and a study run writes exactly those results (Study checks it; here, against the folder).
+    from conftest import write_yaml
+
+    from boomrisk import Study
+
+    config = {**example_config, "name": "outputs", "samples": 1024}
+    write_yaml(tmp_path / "s.yaml", config)
+    assert main(["validate", "--outputs", str(tmp_path / "s.yaml")]) == 0
+    listed = capsys.readouterr().out.split()
+    assert listed[0] == "results/outputs/summary.json" and "results/outputs/figures/exceedance_curve.png" in listed
+    Study.from_dict(config).run(folder=tmp_path / "results", progress=False)
+    written = {f"results/{p.relative_to(tmp_path / 'results').as_posix()}"
+               for p in (tmp_path / "results" / "outputs").rglob("*")
+               if p.is_file() and p.parent.name != "samples" and p.name != "scenario.json"}
+    assert written == set(listed)

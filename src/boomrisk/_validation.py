@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ParameterError", "check_range", "check_parameter", "describe_range", "PARAMETER_RANGES",
+__all__ = ["ParameterError", "check_range", "check_parameter", "describe_range", "outside_range", "PARAMETER_RANGES",
            "PARAMETER_DEFAULTS"]
 
 #: Defaults of the signature and window parameters of :func:`boomrisk.dmf` (delay NaN: no second wave).
@@ -38,6 +38,17 @@ def describe_range(name) -> str:
     """The allowed range of a parameter of :data:`PARAMETER_RANGES` as text, e.g. ``[0, 0.99]``."""
     low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
     return _interval(low, high, low_open, high_open) + (" or NaN" if allow_nan else "")
+
+
+def outside_range(name, values) -> np.ndarray:
+    """Mask of the values outside the range of parameter ``name`` of :data:`PARAMETER_RANGES` (NaN counts as
+    outside unless the parameter allows it): the rows a table reader names, where :func:`check_parameter`
+    raises on the first."""
+    low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
+    values = np.asarray(values, dtype=float)
+    with np.errstate(invalid="ignore"):
+        inside = (values > low if low_open else values >= low) & (values < high if high_open else values <= high)
+    return ~(inside | (np.isnan(values) if allow_nan else False))
 
 
 def check_parameter(name, values):

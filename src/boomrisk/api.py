@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from boomrisk.layout import BREAKAGE_TABLES, CAMPAIGN_TABLES, SENSITIVITY_TABLE, TABLES, shard_file
+from boomrisk.layout import SENSITIVITY_TABLE, shard_file, study_outputs
 from boomrisk.study.scenario import Scenario, load_scenario, validate_config
 
 __all__ = ["Study", "StudyResult"]
@@ -150,10 +150,13 @@ class Study:
         remove_stale_outputs(out, sc)  # what an earlier scenario of this name produced and this one does not
         bar.update()
         bar.close()
+        outputs = study_outputs(sc, figures=figures)
+        missing = [name for name in outputs if not (out / name).is_file()]
+        if missing:  # the steps above and study_outputs disagree: a defect, not bad input
+            raise RuntimeError(f"{sc.name}: the study did not write {', '.join(missing)}")
         summary = _read_json(out / "summary.json")
-        tables = {p.stem: pd.read_parquet(p) for p in sorted((out / "tables").glob("*.parquet"))
-                  if p.stem in TABLES + BREAKAGE_TABLES + CAMPAIGN_TABLES + (SENSITIVITY_TABLE,)}
-        pictures = {p.stem: p for p in sorted((out / "figures").glob("*.png"))}
+        tables = {Path(p).stem: pd.read_parquet(out / p) for p in outputs if p.startswith("tables/")}
+        pictures = {Path(p).stem: out / p for p in study_outputs(sc) if p.startswith("figures/") and (out / p).is_file()}
         return StudyResult(sc, out, summary, tables, pictures)
 
     def _figures(self, out, campaign, sensitivity):

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from boomrisk import __version__
-from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES, describe_range
+from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
 from boomrisk.constants import GROUND_REFLECTION_FACTOR
 
 __all__ = ["main"]
@@ -45,54 +45,16 @@ def _progress(total, unit, desc):
     return tqdm(total=total, unit=unit, desc=desc, disable=None, file=sys.stderr, leave=False, dynamic_ncols=True)
 
 
-def _outside(name, values):
-    """Mask of values outside the range of parameter ``name`` (NaN counts as outside unless allowed)."""
-    low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
-    with np.errstate(invalid="ignore"):
-        inside = (values > low if low_open else values >= low) & (values < high if high_open else values <= high)
-    return ~(inside | (np.isnan(values) if allow_nan else False))
-
-
-def dmf_table(table) -> dict:
-    """The columns of a :class:`boomrisk.io.NumericTable` with ``dmf_forced, dmf_free, dmf`` appended.
-
-    Columns may be any of ``s, r, u, h, delay, amp, damping, nu``; ``nu`` is
-    required, the others default to :data:`boomrisk._validation.PARAMETER_DEFAULTS`; an empty ``delay``
-    means no second wave. A value outside its range is refused naming its row.
-    """
-    columns = table.columns
-    if "nu" not in columns:
-        raise CommandError(f"{table.path}: column 'nu' is required (columns: {', '.join(columns) or 'none'})")
-    if len(table) == 0:
-        raise CommandError(f"{table.path}: no data rows")
-    for name, values in columns.items():
-        bad = _outside(name, values)
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise CommandError(f"{table.path}, {table.row_label(i)}, column {name!r}: {float(values[i])!r} is outside "
-                               f"the allowed range {describe_range(name)}")
-    from boomrisk.physics.response import CHUNK, dmf
-
-    n = len(table)
-    out = {name: np.empty(n) for name in ("dmf_forced", "dmf_free", "dmf")}
-    with _progress(n, "case", "dmf") as bar:
-        for lo in range(0, n, CHUNK):
-            hi = min(n, lo + CHUNK)
-            kwargs = {name: columns[name][lo:hi] for name in PARAMETER_DEFAULTS if name in columns}
-            result = dmf(columns["nu"][lo:hi], **kwargs)
-            out["dmf_forced"][lo:hi], out["dmf_free"][lo:hi], out["dmf"][lo:hi] = result.forced, result.free, result.total
-            bar.update(hi - lo)
-    return {**columns, **out}
-
-
 def _cmd_dmf(args):
     import pandas as pd
 
     from boomrisk.io import all_or_nothing, check_output_path, read_numeric_table, write_table
+    from boomrisk.physics.cases import CASE_COLUMNS, dmf_table
 
     check_output_path(args.output, args.input)
-    table = read_numeric_table(args.input, list(PARAMETER_RANGES), nullable=("delay",))
-    out = pd.DataFrame(dmf_table(table))
+    table = read_numeric_table(args.input, CASE_COLUMNS, nullable=("delay",))
+    with _progress(len(table), "case", "dmf") as bar:
+        out = pd.DataFrame(dmf_table(table, progress=bar.update))
     with all_or_nothing():
         write_table(out, args.output)
     print(f"wrote {len(out)} rows to {args.output}")
@@ -169,6 +131,11 @@ def _cmd_validate(args):
         sc = load_scenario(path)
         if args.name_only:
             print(sc.name)
+            continue
+        if args.outputs:
+            from boomrisk.layout import study_outputs
+
+            print("\n".join(f"results/{sc.name}/{output}" for output in study_outputs(sc)))
             continue
         rows = sc.samples * (sc.nu_grid.size if sc.mode == "spectrum" else 1)
         print(f"{path}: valid ({sc.name}, {sc.mode} mode, {sc.design} design, {sc.samples} samples, "
@@ -321,68 +288,24 @@ def _cmd_plot(args):
             raise CommandError(f"{args.scenario}: --flight: the scenario has no flight: section")
         plot_flight(scenario, args.figures)
         return
+    if args.tables is None:
+        raise CommandError("--tables is required (the study's tables folder), except with --flight")
     plot_study(scenario, args.tables, args.figures, breakage=args.breakage, precision=args.precision)
 
 
-#: What ``boomrisk compare`` reads from each summary.
-COMPARED = {"scenario": None, "mode": None, "design": None, "samples": None,
-            **{key: ("k", "n", "p", "ci_low", "ci_high") for key in ("p_exceed", "p_dmf_gt_2.0", "p_dmf_gt_2.5")}}
-
-
-def _read_summary(path) -> dict:
-    from boomrisk.io import read_json
-
-    summary = read_json(path, "summary")
-    if not isinstance(summary, dict):
-        raise CommandError(f"{path}: a study summary is a JSON object")
-    for key, fields in COMPARED.items():
-        if key not in summary:
-            raise CommandError(f"{path}: no field {key!r}; is it a boomrisk summary.json?")
-        for field in fields or ():
-            if not isinstance(summary[key], dict) or field not in summary[key]:
-                raise CommandError(f"{path}: no field {key}.{field}; is it a boomrisk summary.json?")
-    return summary
-
-
 def _cmd_compare(args):
-    import pandas as pd
-
-    from boomrisk.io import all_or_nothing, check_output_path, read_json, write_table
+    from boomrisk.io import all_or_nothing, check_output_path, write_table
     from boomrisk.report.plots import plot_comparison
+    from boomrisk.study.comparison import comparison_table, field_table, read_campaign_summary, read_summary
 
     check_output_path(args.table)
-    summaries = [_read_summary(path) for path in args.summaries]
-    campaigns = {}
-    for path in args.campaigns:
-        entries = read_json(path, "campaign summary")
-        try:
-            campaigns[entries["provenance"]["scenario_name"]] = entries["campaigns"]
-        except (KeyError, TypeError):
-            raise CommandError(f"{path}: not a campaign summary of boomrisk campaign (it needs the fields "
-                               f"provenance.scenario_name and campaigns)") from None
-    rows = []
-    for s in summaries:
-        row = {key: s[key] for key, fields in COMPARED.items() if fields is None}
-        for key, fields in COMPARED.items():
-            row.update({f"{key}_{k}": s[key][k] for k in fields or ()})
-        rows.append(row)
-    field = []
-    for s in summaries:
-        for name, c in campaigns.get(s["scenario"], {}).items():
-            for label, count in c.get("observed", {}).get("counts", {}).items():
-                field.append({"scenario": s["scenario"], "campaign": name, "expected_broken_panes": c["expected_broken"],
-                              "ci_low": c["ci_low"], "ci_high": c["ci_high"], "interval": c["interval"],
-                              "prediction_low": c["prediction_low"], "prediction_high": c["prediction_high"],
-                              "stated": label, "stated_count": count,
-                              "stated_over_model": count / c["expected_broken"] if c["expected_broken"] > 0 else None,
-                              "source": c["observed"].get("source", ""), "caveat": c["observed"].get("caveat", "")})
+    summaries = [read_summary(path) for path in args.summaries]
+    campaigns = dict(read_campaign_summary(path) for path in args.campaigns)
     with all_or_nothing():
-        write_table(pd.DataFrame(rows), args.table)
+        write_table(comparison_table(summaries), args.table)
         plot_comparison(summaries, args.figure)
         if args.field:
-            columns = ["scenario", "campaign", "expected_broken_panes", "ci_low", "ci_high", "interval", "prediction_low",
-                       "prediction_high", "stated", "stated_count", "stated_over_model", "source", "caveat"]
-            write_table(pd.DataFrame(field, columns=columns), args.field)
+            write_table(field_table(summaries, campaigns), args.field)
 
 
 def _cmd_envelope(args):
@@ -396,80 +319,6 @@ def _cmd_envelope(args):
         env = load_envelope(args.path)
         print(f"{args.path}: valid envelope, {env.nu.size} points, nu in [{env.nu[0]:g}, {env.nu[-1]:g}], "
               f"max {env.dmf.max():g} at nu = {env.nu[env.dmf.argmax()]:g}")
-
-
-#: Columns of a CSV of flights for ``boomrisk boom --flights`` (one of each pair; the rest optional).
-FLIGHT_COLUMNS = {"mach": True, "altitude_m": True, "length_m": True, "weight_kg": None, "weight_n": None,
-                  "class": None, "shape_factor": None, "ground_m": False, "reflection_factor": False,
-                  "flight_path_deg": False}
-
-
-def _flights_from_csv(path) -> list[tuple[str, dict]]:
-    """The flights of a CSV file, each checked field by field, with where each is ("file, row k (line L)").
-
-    Read by :func:`boomrisk.io.read_csv` (UTF-8, a byte-order mark allowed, any line ends);
-    values are stripped of surrounding spaces and numbers parsed as in every numeric table.
-    """
-    from boomrisk.io import InputError, parse_real, read_csv
-    from boomrisk.physics.flight import AIRCRAFT_CLASSES
-
-    table = read_csv(path, "flights file")
-    unknown = [name for name in table.names if name not in FLIGHT_COLUMNS]
-    if unknown:
-        raise InputError(f"{path}: unknown column {unknown[0]!r} (allowed: {', '.join(FLIGHT_COLUMNS)})")
-    missing = [name for name, required in FLIGHT_COLUMNS.items() if required and name not in table.names]
-    if missing:
-        raise InputError(f"{path}: column {missing[0]!r} is required (columns: {', '.join(table.names)})")
-    flights = []
-    for k, (line, fields) in enumerate(table.records(), start=1):
-        where = f"{path}, row {k} (line {line})"
-        flight = {}
-        for column, value in zip(table.names, fields):
-            value = value.strip()
-            if not value:
-                continue
-            if column == "class":
-                if value not in AIRCRAFT_CLASSES:
-                    raise InputError(f"{where}, column 'class': {value!r} is not one of {', '.join(AIRCRAFT_CLASSES)}")
-                flight[column] = value
-                continue
-            number = parse_real(value, column, where)
-            if not math.isfinite(number):
-                raise InputError(f"{where}, column {column!r}: {value!r}; a finite number is needed")
-            flight[column] = number
-        for column, required in FLIGHT_COLUMNS.items():
-            if required and column not in flight:
-                raise InputError(f"{where}, column {column!r}: empty; a number is needed")
-        for a, b in (("weight_kg", "weight_n"), ("class", "shape_factor")):
-            if (a in flight) == (b in flight):
-                raise InputError(f"{where}: give {a} or {b} (exactly one)")
-        flights.append((where, flight))
-    if not flights:
-        raise InputError(f"{path}: no flights (a header line and one row per flight are needed)")
-    return flights
-
-
-def _weight_n(flight) -> float:
-    """The flight's weight in N: ``weight_n``, or ``weight_kg`` converted, refused in the unit it was given in."""
-    from boomrisk.physics.flight import WEIGHT_KG_TO_N
-
-    if "weight_n" in flight:
-        return flight["weight_n"]  # carlson_boom checks it, as weight_n
-    kg = flight["weight_kg"]
-    largest = sys.float_info.max / WEIGHT_KG_TO_N
-    if not 0.0 < kg <= largest:
-        raise ValueError(f"weight_kg = {kg:g} is outside the allowed range (0, {largest:.3g}]")
-    return kg * WEIGHT_KG_TO_N
-
-
-def _carpet_rows(flight, points):
-    """One flight (a row of a flights file, or the flags) across its carpet: :func:`boomrisk.physics.flight.carpet`."""
-    from boomrisk.physics.flight import carpet
-
-    return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], _weight_n(flight),
-                  aircraft_class=flight.get("class"), shape=flight.get("shape_factor"),
-                  ground_m=flight.get("ground_m", 0.0), flight_path_deg=flight.get("flight_path_deg", 0.0),
-                  reflection_factor=flight.get("reflection_factor", GROUND_REFLECTION_FACTOR), points=points)
 
 
 #: Most lateral offsets of one flight's carpet: below a metre apart across any carpet (a half-width
@@ -507,7 +356,10 @@ def _cmd_boom(args):
         if given:
             raise CommandError(f"--flights: give the flights in the file or by flags, not both (also got "
                                f"--{given[0].replace('_', '-')})")
-        flights = _flights_from_csv(args.flights)
+        from boomrisk.io import read_flights
+        from boomrisk.physics.flight import AIRCRAFT_CLASSES
+
+        flights = read_flights(args.flights, classes=AIRCRAFT_CLASSES)
         if len(flights) * args.points > MAX_ROWS:
             raise CommandError(f"{args.flights}: {len(flights):,} flights of --points {args.points:,} make "
                                f"{len(flights) * args.points:,} rows, more than the {MAX_ROWS:,} allowed; use fewer "
@@ -527,10 +379,12 @@ def _cmd_boom(args):
                                           ("class", args.aircraft_class), ("shape_factor", args.shape_factor))
                        if v is not None})
         flights = [("", flight)]
+    from boomrisk.physics.flight import flight_carpet
+
     tables, edges, level = [], [], []
     for k, (where, flight) in enumerate(flights):
         try:
-            table, valid, cutoff = _carpet_rows(flight, args.points)
+            table, valid, cutoff = flight_carpet(flight, args.points)
         except ValueError as exc:
             raise CommandError(f"{where + ': ' if where else ''}{exc}") from None
         tables.append(table.assign(flight=k + 1) if args.flights else table)
@@ -613,6 +467,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("validate", help="validate scenario files (schema, physics, design, envelope)")
     p.add_argument("scenarios", nargs="+")
     p.add_argument("--name-only", action="store_true", help="print only each scenario's name")
+    p.add_argument("--outputs", action="store_true",
+                   help="print the results each scenario's study writes (results/<name>/...), one per line")
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("simulate", help="sample and solve one shard of a scenario (the workflow's shard job)")
@@ -680,7 +536,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--flight", action="store_true", help="the carpet figure of a flight's study only")
     p.add_argument("--precision", help="also write every probability of the summary with its interval and precision "
                                        "(CSV)")
-    p.add_argument("--tables", required=True)
+    p.add_argument("--tables", help="the study's tables folder (required, except with --flight)")
     p.add_argument("--figures", required=True)
     p.set_defaults(func=_cmd_plot)
 

@@ -42,8 +42,8 @@ import pyarrow.parquet as pq
 
 __all__ = ["InputError", "OutputError", "CsvTable", "NumericTable", "all_or_nothing", "atomic_path",
            "check_input_file", "check_output_file", "check_output_folder", "check_output_path", "numeric_columns",
-           "parse_real", "read_csv", "read_json", "read_numeric_csv", "read_numeric_table", "read_parquet_metadata",
-           "read_text", "write_json", "write_parquet", "write_table"]
+           "parse_real", "read_csv", "read_flights", "read_json", "read_numeric_csv", "read_numeric_table",
+           "read_parquet_metadata", "read_text", "write_json", "write_parquet", "write_table", "FLIGHT_FILE_COLUMNS"]
 
 TABLE_FORMATS = (".csv", ".parquet")
 
@@ -545,6 +545,74 @@ def parse_real(text: str, name: str, where: str) -> float | None:
     if not text.strip():
         return None
     return float(_parse_reals([text], name, lambda i: where)[0])
+
+
+#: Columns of a CSV of flights (``boomrisk boom --flights``): True required, None one of a pair, False optional.
+FLIGHT_FILE_COLUMNS = {"mach": True, "altitude_m": True, "length_m": True, "weight_kg": None, "weight_n": None,
+                  "class": None, "shape_factor": None, "ground_m": False, "reflection_factor": False,
+                  "flight_path_deg": False}
+#: The pairs of which a flight gives exactly one.
+FLIGHT_PAIRS = (("weight_kg", "weight_n"), ("class", "shape_factor"))
+
+
+def read_flights(path, *, classes) -> list[tuple[str, dict]]:
+    """The flights of a CSV file, each checked field by field, with where each is (``"file, row k (line L)"``).
+
+    Parameters
+    ----------
+    path : path-like
+        The CSV file: the columns :data:`FLIGHT_FILE_COLUMNS`, one row per flight. Read by
+        :func:`read_csv` (UTF-8, a byte-order mark allowed, any line ends); values are stripped of
+        surrounding spaces and numbers parsed as in every numeric table (:func:`parse_real`).
+    classes : collection of str
+        The names allowed in the ``class`` column (:data:`boomrisk.physics.flight.AIRCRAFT_CLASSES`).
+
+    Returns
+    -------
+    list of (str, dict)
+        Per flight, where it is and its given fields (numbers as float, ``class`` as text).
+
+    Raises
+    ------
+    InputError
+        Naming the file, row and column: an unknown or missing column, a value that is not a
+        finite number or an allowed class, both or neither of a pair of :data:`FLIGHT_PAIRS`, no
+        rows.
+    """
+    table = read_csv(path, "flights file")
+    unknown = [name for name in table.names if name not in FLIGHT_FILE_COLUMNS]
+    if unknown:
+        raise InputError(f"{path}: unknown column {unknown[0]!r} (allowed: {', '.join(FLIGHT_FILE_COLUMNS)})")
+    missing = [name for name, required in FLIGHT_FILE_COLUMNS.items() if required and name not in table.names]
+    if missing:
+        raise InputError(f"{path}: column {missing[0]!r} is required (columns: {', '.join(table.names)})")
+    flights = []
+    for k, (line, fields) in enumerate(table.records(), start=1):
+        where = f"{path}, row {k} (line {line})"
+        flight = {}
+        for column, value in zip(table.names, fields):
+            value = value.strip()
+            if not value:
+                continue
+            if column == "class":
+                if value not in classes:
+                    raise InputError(f"{where}, column 'class': {value!r} is not one of {', '.join(classes)}")
+                flight[column] = value
+                continue
+            number = parse_real(value, column, where)
+            if not math.isfinite(number):
+                raise InputError(f"{where}, column {column!r}: {value!r}; a finite number is needed")
+            flight[column] = number
+        for column, required in FLIGHT_FILE_COLUMNS.items():
+            if required and column not in flight:
+                raise InputError(f"{where}, column {column!r}: empty; a number is needed")
+        for a, b in FLIGHT_PAIRS:
+            if (a in flight) == (b in flight):
+                raise InputError(f"{where}: give {a} or {b} (exactly one)")
+        flights.append((where, flight))
+    if not flights:
+        raise InputError(f"{path}: no flights (a header line and one row per flight are needed)")
+    return flights
 
 
 #: Rows converted at a time by :func:`numeric_columns` (the text of a chunk is dropped once converted).

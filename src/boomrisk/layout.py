@@ -46,6 +46,28 @@ def study_tables(scenario) -> tuple:
             + ((SENSITIVITY_TABLE,) if "sensitivity" in scenario.analysis else ()))
 
 
+def study_outputs(scenario, *, figures=True) -> tuple:
+    """Every result a scenario's study writes in ``results/<name>/``, as paths relative to it.
+
+    The one answer to "what does this scenario produce", read by the workflow's targets, by
+    :class:`boomrisk.api.Study` (which checks it wrote them) and by ``boomrisk validate --outputs``:
+    ``summary.json``; ``campaign.json`` with campaigns; ``sensitivity.json`` with
+    ``analysis.sensitivity``; :func:`study_tables` under ``tables/``; and, with ``figures``,
+    ``precision.csv`` and :func:`study_figures` under ``figures/``. The samples' shards (the
+    steps' intermediate files) are not results.
+    """
+    out = ["summary.json"]
+    if scenario.config.get("campaigns"):
+        out.append("campaign.json")
+    if "sensitivity" in scenario.analysis:
+        out.append("sensitivity.json")
+    out += [f"tables/{name}.parquet" for name in study_tables(scenario)]
+    if figures:
+        out.append("precision.csv")
+        out += [f"figures/{name}.png" for name in study_figures(scenario)]
+    return tuple(out)
+
+
 def drawn_from(scenario) -> dict:
     """Each figure of a scenario, and ``precision.csv``, with the tables and summaries it is drawn from
     (paths relative to ``results/<name>/``): without one of them it is not a figure of the current results."""

@@ -19,7 +19,7 @@ from boomrisk.layout import (
     FIGURES,
     TABLES,
     shard_file,
-    study_figures,
+    study_outputs,
 )
 from boomrisk.study.schema import schema_path
 from boomrisk.study.workflow import (
@@ -167,14 +167,9 @@ def final_targets():
     targets = []
     for name in SCENARIOS:
         targets += study_shards(name) + study_sensitivity_shards(name)
-        targets.append(f"results/{name}/summary.json")
-        targets.append(f"results/{name}/precision.csv")
         targets += [
-            f"results/{name}/figures/{fig}.png"
-            for fig in study_figures(SCENARIOS[name][1])
+            f"results/{name}/{output}" for output in study_outputs(SCENARIOS[name][1])
         ]
-        if SCENARIOS[name][1].config.get("campaigns"):
-            targets.append(f"results/{name}/campaign.json")
     if len(SCENARIOS) > 1:
         targets.append("results/comparison/comparison.png")
     if config.get("paper", False):

@@ -57,5 +57,5 @@ rule plot_flight:
     params:
         figures=figures_folder,
     shell:
-        "boomrisk plot {input.scenario:q} --flight --tables unused "
+        "boomrisk plot {input.scenario:q} --flight "
         "--figures {params.figures:q} > {log:q} 2>&1"

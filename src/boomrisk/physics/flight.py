@@ -43,6 +43,7 @@ References
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -52,7 +53,7 @@ import numpy as np
 from boomrisk.constants import GROUND_REFLECTION_FACTOR, PSF_PA, STANDARD_GRAVITY
 from boomrisk.physics import atmosphere
 
-__all__ = ["AIRCRAFT_CLASSES", "CarlsonBoom", "carlson_boom", "carpet", "carpet_half_widths", "positive_phase_duration",
+__all__ = ["AIRCRAFT_CLASSES", "CarlsonBoom", "carlson_boom", "carpet", "flight_carpet", "weight_newtons", "carpet_half_widths", "positive_phase_duration",
            "shape_factor", "pressure_factor", "duration_factor", "distance_factor", "chart", "WEIGHT_KG_TO_N",
            "MIN_EFFECTIVE_MACH", "REFLECTION_FACTOR"]
 
@@ -416,3 +417,41 @@ def positive_phase_duration(total_duration_s, s, r):
     s = np.asarray(s, dtype=float)
     r = np.asarray(r, dtype=float)
     return (1.0 + r) * np.asarray(total_duration_s, dtype=float) / (s + 2.0 * r)
+
+
+def weight_newtons(flight: dict) -> float:
+    """A flight record's weight W in N: ``weight_n``, or ``weight_kg`` times :data:`WEIGHT_KG_TO_N`.
+
+    ``weight_kg`` is refused in its own unit when the product would overflow (``weight_n`` is
+    checked by :func:`carlson_boom`).
+    """
+    if "weight_n" in flight:
+        return flight["weight_n"]
+    kg = flight["weight_kg"]
+    largest = sys.float_info.max / WEIGHT_KG_TO_N
+    if not 0.0 < kg <= largest:
+        raise ValueError(f"weight_kg = {kg:g} is outside the allowed range (0, {largest:.3g}]")
+    return kg * WEIGHT_KG_TO_N
+
+
+def flight_carpet(flight: dict, points: int):
+    """:func:`carpet` of a flight record (a row of :func:`boomrisk.io.read_flights`, or ``boomrisk boom``'s flags).
+
+    Parameters
+    ----------
+    flight : dict
+        ``mach``, ``altitude_m`` [m], ``length_m`` [m], ``weight_kg`` [kg] or ``weight_n`` [N],
+        ``class`` or ``shape_factor``, and optionally ``ground_m`` [m], ``flight_path_deg`` [deg]
+        and ``reflection_factor`` (default :data:`REFLECTION_FACTOR`, [uncertain]).
+    points : int
+        Lateral offsets from the track to the cutoff edge.
+
+    Returns
+    -------
+    tuple
+        :func:`carpet`'s (table, chart-valid half-width [m], cutoff half-width [m]).
+    """
+    return carpet(flight["mach"], flight["altitude_m"], flight["length_m"], weight_newtons(flight),
+                  aircraft_class=flight.get("class"), shape=flight.get("shape_factor"),
+                  ground_m=flight.get("ground_m", 0.0), flight_path_deg=flight.get("flight_path_deg", 0.0),
+                  reflection_factor=flight.get("reflection_factor", REFLECTION_FACTOR), points=points)

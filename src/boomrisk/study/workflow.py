@@ -27,8 +27,7 @@ from boomrisk.layout import (
     ALL_TABLES,
     drawn_from,
     shard_file,
-    study_figures,
-    study_tables,
+    study_outputs,
 )
 
 __all__ = ["WorkflowInputError", "read_scenarios", "shard_damage", "repair_shards",
@@ -176,18 +175,15 @@ def stale_outputs(folder, scenario) -> list:
     The samples' shards are :func:`boomrisk.study.shards.remove_stale_shards`' (the aggregation's own input).
     """
     folder = Path(folder)
-    figures, tables = set(study_figures(scenario)), set(study_tables(scenario))
-    candidates = [folder / "figures" / f"{name}.png" for name in ALL_FIGURES if name not in figures]
-    candidates += [folder / "tables" / f"{name}.parquet" for name in ALL_TABLES if name not in tables]
-    if not scenario.config.get("campaigns"):
-        candidates.append(folder / "campaign.json")
+    produced = set(study_outputs(scenario))
+    owned = ([f"figures/{name}.png" for name in ALL_FIGURES] + [f"tables/{name}.parquet" for name in ALL_TABLES]
+             + ["campaign.json", "sensitivity.json"])
+    candidates = [folder / output for output in owned if output not in produced]
     keep = set()
     if "sensitivity" in scenario.analysis:
         from boomrisk.study.sensitivity import sensitivity_shards
 
         keep = {shard_file(k) for k in range(sensitivity_shards(scenario))}
-    else:
-        candidates.append(folder / "sensitivity.json")
     if (folder / "sensitivity").is_dir():
         candidates += [p for p in sorted((folder / "sensitivity").glob("shard-*.parquet")) if p.name not in keep]
     return [p for p in candidates if p.is_file() or p.is_symlink()]
