@@ -1,13 +1,13 @@
 # Every shipped scenario (`make run-all`): those of config/config.yaml and the boom-signature variants of the
-# default study (paths relative to the repository root).
+# envelope study (paths relative to the repository root). The first is the default study.
 scenarios:
-  - config/scenarios/sst-residential.yaml      # the default study (issue example, as written)
+  - config/scenarios/residential-breakage.yaml  # the default study: breakage per boom, fragility, campaign
+  - config/scenarios/sst-residential.yaml      # the envelope study (issue example, as written)
   - config/scenarios/fighter-short-boom.yaml   # a fighter's short boom (tau' ~ 0.05 s)
   - config/scenarios/peaked-booms.yaml         # reflection spikes on every boom
   - config/scenarios/repeated-booms.yaml       # a second wave on every boom
   - config/scenarios/treated-windows.yaml      # windows with added damping (0.05-0.10)
   - config/scenarios/spectrum-study.yaml       # spectrum mode: DMF curves over a grid of nu
-  - config/scenarios/residential-breakage.yaml  # breakage: P_b per boom, fragility, campaign
   - config/scenarios/okc-1964.yaml             # field comparison: Oklahoma City 1964
   - config/scenarios/uk-1967.yaml              # field comparison: UK 1967
   - config/scenarios/fighter-overflight-breakage.yaml  # a flight: Carlson boom over the carpet, breakage

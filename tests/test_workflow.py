@@ -101,6 +101,11 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config, monkeypatch):
     counts = pd.read_parquet(out / "tables" / "exceedance.parquet").iloc[0]
     total = sum(int(pd.read_parquet(p, columns=["exceeds"])["exceeds"].sum()) for p in (out / "samples").iterdir())
     assert counts["label"] == "all" and counts["k"] == total == summary["p_exceed"]["k"]
+    # The start-here table (the report's landing table) holds the summary's headline number.
+    from boomrisk.report.start_here import format_value
+
+    start = (wd / "results" / "start_here.html").read_text()
+    assert "tiny (default: start here)" in start and format_value(summary["p_exceed"]["p"]) in start
     # An interrupted run (one shard solved, nothing aggregated) resumes without recomputing it (asked for the
     # summary only: the figures are the plot job's, already run above).
     kept = out / "samples" / "shard-0000.parquet"

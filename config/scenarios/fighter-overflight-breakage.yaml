@@ -8,7 +8,7 @@
 #     spread evenly across the carpet]
 #   overpressure scatter about nominal: log-normal, median 1, sigma_ln 0.25 [uncertain; the default]
 #   duration scatter: log-normal, median 1, sigma_ln 0.05 [uncertain; the default]
-#   s, r, u, delay, amp, damping, frequency: as in the default study (sst-residential.yaml)
+#   s, r, u, delay, amp, damping, frequency: as in the envelope study (sst-residential.yaml)
 #   panes: the default breakage study's residential mix [uncertain: shares, sizes]
 name: fighter-overflight-breakage
 description: Fighter-class flight at M 1.4 over a residential area, boom from Carlson's method (illustrative aircraft)

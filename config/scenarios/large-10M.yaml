@@ -1,4 +1,4 @@
-# The default study at 10 million samples (random design), for the size test in the README:
+# The envelope study (sst-residential.yaml) at 10 million samples (random design), for the size test in the README:
 #   make run SCENARIO=config/scenarios/large-10M.yaml
 name: large-10M
 description: Default SST-type study with 10 million samples (random design)

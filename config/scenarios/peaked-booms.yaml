@@ -1,6 +1,6 @@
 # Every boom carries reflection spikes (C&H section 6, Figure 1c): u up to C&H's upper value 0.2.
 # The incidence of peaked booms is unknown (literature.md section 2, not found); this scenario
-# is the all-peaked bound. Other inputs as the default scenario.
+# is the all-peaked bound. Other inputs as the envelope study (sst-residential.yaml).
 name: peaked-booms
 description: SST-type boom, every boom peaked by reflection spikes (u in [0.05, 0.2], h = 0.5)
 samples: 131072

@@ -1,6 +1,6 @@
 # Spectrum mode: each sampled boom and window damping over a whole grid of nu, giving a
 # distribution of DMF curves to set against Figure 20 (its axis runs to f tau = 2.5; here 3).
-# Boom and damping distributions as the default scenario.
+# Boom and damping distributions as the envelope study (sst-residential.yaml).
 name: spectrum-study
 description: Distribution of DMF curves over nu in [0.02, 3] for default SST-type booms and windows
 samples: 4096

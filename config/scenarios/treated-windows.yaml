@@ -1,5 +1,5 @@
 # C&H p.467: raising window damping to 0.05-0.10 (lamination, damping tape) "would seem very
-# worthwhile" [stated]. Booms as in the default scenario; damping uniform over 0.05-0.10.
+# worthwhile" [stated]. Booms as in the envelope study (sst-residential.yaml); damping uniform over 0.05-0.10.
 name: treated-windows
 description: Default SST-type booms over windows with added damping (0.05-0.10)
 samples: 131072

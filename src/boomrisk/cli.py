@@ -293,6 +293,28 @@ def _cmd_plot(args):
     plot_study(scenario, args.tables, args.figures, breakage=args.breakage, precision=args.precision)
 
 
+def _cmd_summary(args):
+    from boomrisk.io import all_or_nothing, atomic_path
+    from boomrisk.report.start_here import start_here, start_here_html, start_here_markdown, start_here_text
+
+    folders = args.folders
+    given = bool(folders)
+    if not given:
+        folders = sorted(str(p.parent) for p in Path("results").glob("*/summary.json"))
+        if not folders:
+            raise CommandError("no study under results/ (no results/<name>/summary.json): run one first, or name "
+                               "the folders")
+    rows = start_here(folders)
+    if not given:
+        rows = [type(h)(**{**h.__dict__, "default": False}) for h in rows]
+    with all_or_nothing():
+        for path, text in ((args.html, start_here_html), (args.markdown, start_here_markdown)):
+            if path:
+                with atomic_path(path) as tmp:
+                    Path(tmp).write_text(text(rows))
+    print(start_here_text(rows), end="")
+
+
 def _cmd_compare(args):
     from boomrisk.io import all_or_nothing, check_output_path, write_table
     from boomrisk.report.plots import plot_comparison
@@ -540,6 +562,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--figures", required=True)
     p.set_defaults(func=_cmd_plot)
 
+    p = sub.add_parser("summary", help="the headline numbers of studies with their intervals (start here)")
+    p.add_argument("folders", nargs="*", help="study folders results/<name> (default: every one under results/); "
+                                              "the first given is marked the default study")
+    p.add_argument("--html", help="also write them as an HTML table (the report's landing table)")
+    p.add_argument("--markdown", help="also write them as a Markdown table")
+    p.set_defaults(func=_cmd_summary)
+
     p = sub.add_parser("compare", help="compare the summaries of several studies")
     p.add_argument("summaries", nargs="+")
     p.add_argument("--table", required=True)
@@ -612,6 +641,7 @@ OUTPUTS = {
     "sensitivity": (("table", "summary", "figure"), ()),
     "plot": (("precision",), ("figures",)),
     "compare": (("table", "figure", "field"), ()),
+    "summary": (("html", "markdown"), ()),
     "envelope": (("output",), ()),
     "boom": (("output", "plot"), ()),
     "paper": ((), ("out_dir",)),

@@ -77,3 +77,24 @@ rule compare:
     shell:
         "boomrisk compare {input.summaries:q} --table {output.table:q} --figure {output.figure:q} "
         "--field {output.field:q} --campaigns {input.campaigns:q} > {log:q} 2>&1"
+
+
+rule start_here:
+    """The answer first: every study's headline numbers with their intervals (the report's landing table)."""
+    input:
+        summaries=expand("results/{scenario}/summary.json", scenario=list(SCENARIOS)),
+        campaigns=campaign_summaries(),
+    output:
+        html=report(
+            "results/start_here.html",
+            caption="../report/start_here.rst",
+            category="Start here",
+        ),
+        markdown="results/start_here.md",
+    log:
+        "logs/start_here.log",
+    params:
+        folders=[f"results/{name}" for name in SCENARIOS],
+    shell:
+        "boomrisk summary {params.folders:q} --html {output.html:q} --markdown {output.markdown:q} "
+        "> {log:q} 2>&1"

@@ -170,6 +170,7 @@ def final_targets():
         targets += [
             f"results/{name}/{output}" for output in study_outputs(SCENARIOS[name][1])
         ]
+    targets.append("results/start_here.html")
     if len(SCENARIOS) > 1:
         targets.append("results/comparison/comparison.png")
     if config.get("paper", False):
