@@ -31,10 +31,9 @@ def breakage_config(example_config):
     config = copy.deepcopy(example_config)
     config.update(name="brk", samples=4096)
     config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
-    config["glass"] = {"panes": [PANE, {**PANE, "name": "q", "share": 0.0 + 0.4, "thickness_mm": 5,
-                                         "strength": {"model": "plate"}}],
+    config["glass"] = {"panes": [{**PANE, "share": 0.6}, {**PANE, "name": "q", "share": 0.4, "thickness_mm": 5,
+                                                          "strength": {"model": "plate"}}],
                        "weakened": {"share": 0.02, "strength_factor": 0.3}}
-    config["glass"]["panes"][0] = {**PANE, "share": 0.6}
     config["campaigns"] = [{"name": "c", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 10}]}]}]
     config["analysis"] = {"campaign_design": {"panes": 64, "booms": 32, "bootstrap": 50}}
     return config
@@ -178,8 +177,20 @@ def test_campaign_integral_has_its_closed_forms():
     assert np.all(values[2] <= 1 - (1 - per_boom) ** 25 + 1e-15)
 
 
+def _weibull_break(load_pa, duration_s, load_resistance_pa, beta=7.0, n=16.0, weak_share=0.02, factor=0.3):
+    """P(break) of a Weibull class, written out (breakage guide; ASTM E1300's 8/1000 at the load resistance
+    over 3 s): q0 = LR / (-ln 0.992)^(1/beta), L* = L (t / 3 s)^(1/n), F(L*) = 1 - exp(-(L* / q0)^beta), a share
+    of panes at strength factor c breaking at F(L* / c)."""
+    q0 = load_resistance_pa / (-math.log(1.0 - 0.008)) ** (1.0 / beta)
+    star = load_pa * (duration_s / 3.0) ** (1.0 / n)
+    strength = lambda x: -np.expm1(-((x / q0) ** beta))  # noqa: E731
+    return (1.0 - weak_share) * strength(star) + weak_share * strength(star / factor)
+
+
 def test_campaign_table_and_curve(breakage_config):
-    scenario = validate_config(breakage_config)
+    config = copy.deepcopy(breakage_config)  # two Weibull classes, so that the check below is a formula
+    config["glass"]["panes"][1]["strength"] = {"model": "weibull", "load_resistance_pa": 3000.0, "shape": 7.0}
+    scenario = validate_config(config)
     design = nested_design(scenario)
     table, summary = campaign_table(scenario, design)
     mix = table[table["pane_class"] == "all"].iloc[0]
@@ -188,20 +199,19 @@ def test_campaign_table_and_curve(breakage_config):
     assert c["ci_low"] <= c["expected_broken"] <= c["ci_high"] and c["prediction_low"] <= c["prediction_high"]
     curve = campaign_curve(scenario, design)
     assert np.all(np.diff(curve["expected_broken"]) >= 0) and curve["booms"].iloc[-1] == 10
-    one = copy.deepcopy(breakage_config)
+    one = copy.deepcopy(config)
     one["campaigns"][0]["regions"][0]["phases"] = [{"booms": 1}]
     one_table, _ = campaign_table(validate_config(one), design)
-    from boomrisk.physics.breakage import break_probability, normalised_load
-
-    # N = 1: the design's mean per-boom probability with the overpressure integrated out (Gauss-Hermite in ln p)
+    # N = 1: the mean over the design's pane-boom pairs of P(break) with the overpressure (log-normal, median
+    # 1.5 psf, log-sd 0.3) integrated out by Gauss-Hermite quadrature in ln p, weighted by the class shares
     z, w = np.polynomial.hermite_e.hermegauss(120)
     w = w / w.sum()
     p = 1.5 * 47.880 * np.exp(0.3 * z)
     expected = 0.0
-    for k, pane in enumerate(scenario.panes):
+    for k, (share, resistance) in enumerate([(0.6, 2000.0), (0.4, 3000.0)]):
         rows = design["pane_class"] == k
-        load = normalised_load(design["dmf"][rows][..., None] * p, design["positive_duration_s"][rows][..., None], pane)
-        expected += pane.share * (np.exp(break_probability(load, pane, 0.02, 0.3)[0]) @ w).mean()
+        load = design["dmf"][rows][..., None] * p
+        expected += share * (_weibull_break(load, design["positive_duration_s"][rows][..., None], resistance) @ w).mean()
     assert one_table[one_table["pane_class"] == "all"]["p_break_campaign"].iloc[0] == pytest.approx(expected,
                                                                                                     rel=1e-5)
 

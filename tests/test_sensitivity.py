@@ -118,8 +118,38 @@ def test_study_indices_have_sense(example_config):
     table, notes = sobol_table(out, inputs, 512, scenario.analysis, scenario.seed)
     row = lambda o, i: table[(table["output"] == o) & (table["input"] == i)].iloc[0]  # noqa: E731
     assert abs(row("dmf", "boom.overpressure_psf")["total_order"]) < 1e-12
-    assert row("log p_break", "boom.overpressure_psf")["total_order"] > 0.2
     assert "exceeds" in notes and "fewer than 500" in notes["exceeds"]
+
+
+def test_study_indices_of_log_p_break_equal_their_closed_form(example_config):
+    # Every DMF input constant, two Weibull classes of one shape beta and load resistances L_1, L_2 (equal
+    # shares), a constant load duration, a log-normal overpressure of log-sd sigma far below the panes'
+    # strength: P(break) = 1 - exp(-(p DMF / x_k)^beta) ~ (p DMF / x_k)^beta, with x_k proportional to L_k, so
+    # log p_break = beta ln p - beta ln x_K + const is additive in the two inputs, and
+    #   S_T(p) = S_1(p) = sigma^2 / (sigma^2 + Var(ln L_K)),  Var(ln L_K) = (ln(L_2 / L_1) / 2)^2,
+    # the pane class's the rest (written out here, not read from the package). Measured: 0.686 and 0.314 within 1e-3.
+    config = copy.deepcopy(example_config)
+    config.update(name="closed-form", samples=1024)
+    config["boom"] = {"s": 2.0, "r": 0.0, "positive_duration_s": 0.15,
+                      "overpressure_psf": {"dist": "lognorm", "s": 0.3, "scale": 0.5}}
+    config["window"] = {"damping": 0.02, "frequency_hz": 15.0}
+    pane = {"width_m": 1.2, "height_m": 0.9, "thickness_mm": 4, "type": "annealed", "share": 0.5}
+    config["glass"] = {"panes": [{**pane, "name": "a", "strength": {"model": "weibull", "load_resistance_pa": 2000}},
+                                 {**pane, "name": "b", "strength": {"model": "weibull", "load_resistance_pa": 3000}}],
+                       "load_duration": 60}
+    config["analysis"] = {"sensitivity": {"n": 4096, "bootstrap": 100}}
+    scenario = validate_config(config)
+    inputs = sensitivity_inputs(scenario)
+    assert inputs == ["boom.overpressure_psf", "pane_class"]
+    out = solve_rows(scenario, 0, saltelli_rows(scenario))
+    assert out["p_break"].max() < 1e-6  # far below the strength: the log of P is linear in ln p
+    table, _ = sobol_table({"log p_break": out["log p_break"]}, inputs, 4096, scenario.analysis, scenario.seed)
+    sigma2, var_class = 0.3**2, (math.log(3000 / 2000) / 2) ** 2
+    exact = {"boom.overpressure_psf": sigma2 / (sigma2 + var_class), "pane_class": var_class / (sigma2 + var_class)}
+    for name, value in exact.items():
+        r = table[table["input"] == name].iloc[0]
+        assert abs(r["total_order"] - value) < 0.01 and abs(r["first_order"] - value) < 0.01, (name, r, value)
+        assert r["total_low"] <= value <= r["total_high"], (name, r, value)
 
 
 def test_one_input_indices_are_one_by_definition():

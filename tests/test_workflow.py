@@ -213,26 +213,46 @@ def test_cluster_executor_runs_jobs_as_separate_processes(tmp_path, example_conf
     assert json.loads((wd / "results/tiny/summary.json").read_text())["samples"] == 2048
 
 
-@pytest.mark.slow
-def test_dot_test_config_runs_the_whole_workflow(tmp_path):
-    # The catalog's .test/ folder: two tiny scenarios (population and spectrum), the comparison,
-    # the quick paper reproduction and the report, in one Snakemake call. Run in a copy so that
-    # the checkout stays clean.
-    work = tmp_path / "repo"
+def one_dot_test_run(test):
+    """A test of the .test/ run: slow, and on one xdist worker (``--dist loadgroup``), so that the run is made once."""
+    return pytest.mark.slow(pytest.mark.xdist_group("dot-test")(test))
+
+
+@pytest.fixture(scope="module")
+def dot_test_run(tmp_path_factory):
+    """The catalog's .test/ folder run once, in a copy (the checkout stays clean): four tiny scenarios
+    (population, spectrum, breakage with sensitivity and a campaign, a flight), the comparison, the quick
+    paper reproduction and the report, in one Snakemake call. (folder of .test's copy, its results, stderr)."""
+    work = tmp_path_factory.mktemp("dot-test") / "repo"
     (work / "config").mkdir(parents=True)
     shutil.copytree(REPO / ".test", work / ".test")
     shutil.copytree(REPO / "config/envelopes", work / "config/envelopes")
     result = snakemake(work / ".test", "--report", "results/report.html", "--report-after-run")
-    out = work / ".test/results"
+    return work / ".test", work / ".test/results", result.stderr
+
+
+@one_dot_test_run
+def test_dot_test_writes_every_study_the_comparison_the_paper_and_the_report(dot_test_run):
+    _, out, stderr = dot_test_run
     for name in ("tiny", "tiny-spectrum", "tiny-breakage", "tiny-flight"):
         assert json.loads((out / name / "summary.json").read_text())["scenario"] == name
+    assert (out / "comparison/comparison.csv").is_file() and (out / "paper/checks.csv").is_file()
+    assert (out / "start_here.html").is_file()
+    assert (out / "report.html").stat().st_size > 100_000, stderr[-2000:]
+
+
+@one_dot_test_run
+def test_dot_test_flight_counts_booms_past_the_cutoff_as_none(dot_test_run):
     # A study that starts from a flight: its carpet figure, and booms past the cutoff count as no boom.
+    _, out, _ = dot_test_run
     flight = json.loads((out / "tiny-flight/summary.json").read_text())
     assert (out / "tiny-flight/figures/carpet.png").stat().st_size > 5000
     assert 0 < flight["flight"]["heard"] < 1024 and flight["p_break_per_boom_heard"]["p"] > flight["p_break"]["p"]
-    assert (out / "comparison/comparison.csv").is_file() and (out / "paper/checks.csv").is_file()
-    # The breakage study: its tables, figures, campaign, and a provenance hash that is the scenario's own
-    # (Snakemake's validation fills in no default of the nested campaign keys).
+
+
+@one_dot_test_run
+def test_dot_test_breakage_study_writes_its_tables_figures_and_sensitivity(dot_test_run):
+    _, out, _ = dot_test_run
     summary = json.loads((out / "tiny-breakage/summary.json").read_text())
     assert summary["p_break"]["n"] == 4096 and 0 < summary["p_break"]["p"] < 1e-3
     for name in ("breakage", "fragility", "failure_shift", "campaign", "campaign_curve", "one_at_a_time",
@@ -244,35 +264,43 @@ def test_dot_test_config_runs_the_whole_workflow(tmp_path):
     assert (out / "tiny-breakage/sensitivity/shard-0000.parquet").is_file()
     assert set(summary["sensitivity_top"]) >= {"dmf", "dmf / envelope", "log p_break"}
     assert summary["p_exceed_rqmc"]["replicates"] == 16 and summary["design_version"] == 2
+
+
+@one_dot_test_run
+def test_dot_test_precision_table_names_every_interval(dot_test_run):
     # Every probability with its interval's method and precision, for the report.
+    _, out, _ = dot_test_run
     precision = (out / "tiny-breakage/precision.csv").read_text()
     assert "p_break," in precision and "Student-t over 16" in precision and "target_met" in precision
+
+
+@one_dot_test_run
+def test_dot_test_provenance_is_the_scenarios_own_hash(dot_test_run, monkeypatch):
+    # Snakemake's validation fills in no default of the nested campaign keys.
     from boomrisk.study.scenario import load_scenario
 
-    cwd = os.getcwd()
-    os.chdir(work / ".test")
-    try:
-        assert summary["provenance"]["scenario_sha256"] == load_scenario("config/scenarios/tiny-breakage.yaml").sha256()
-    finally:
-        os.chdir(cwd)
-    assert (out / "report.html").stat().st_size > 100_000, result.stderr[-2000:]
+    folder, out, _ = dot_test_run
+    summary = json.loads((out / "tiny-breakage/summary.json").read_text())
+    monkeypatch.chdir(folder)
+    assert summary["provenance"]["scenario_sha256"] == load_scenario("config/scenarios/tiny-breakage.yaml").sha256()
 
+
+@one_dot_test_run
+@pytest.mark.parametrize("name", ["tiny-breakage", "tiny-flight"])
+def test_study_api_writes_what_the_workflow_writes(dot_test_run, tmp_path, monkeypatch, name):
     # The Python study API takes the same steps: the same tables (Arrow data, schema and provenance) and
     # the same summary.json as the workflow, for a breakage study with sensitivity and campaigns and for a flight.
     from boomrisk import Study
 
-    os.chdir(work / ".test")
-    try:
-        for name in ("tiny-breakage", "tiny-flight"):
-            result = Study.from_yaml(f"config/scenarios/{name}.yaml").run(folder=tmp_path / "py", progress=False)
-            assert result.summary == json.loads((out / name / "summary.json").read_text())
-            for table in sorted((out / name / "tables").glob("*.parquet")):
-                ours = pq.read_table(result.folder / "tables" / table.name)
-                theirs = pq.read_table(table)
-                assert ours.equals(theirs) and ours.schema.metadata == theirs.schema.metadata, (name, table.name)
-            assert set(result.figures) == {p.stem for p in (out / name / "figures").glob("*.png")}
-    finally:
-        os.chdir(cwd)
+    folder, out, _ = dot_test_run
+    monkeypatch.chdir(folder)
+    result = Study.from_yaml(f"config/scenarios/{name}.yaml").run(folder=tmp_path / "py", progress=False)
+    assert result.summary == json.loads((out / name / "summary.json").read_text())
+    for table in sorted((out / name / "tables").glob("*.parquet")):
+        ours = pq.read_table(result.folder / "tables" / table.name)
+        theirs = pq.read_table(table)
+        assert ours.equals(theirs) and ours.schema.metadata == theirs.schema.metadata, (name, table.name)
+    assert set(result.figures) == {p.stem for p in (out / name / "figures").glob("*.png")}
 
 
 def test_lint_and_format_are_clean(tmp_path):
