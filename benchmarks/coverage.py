@@ -32,8 +32,8 @@ sys.path.insert(0, str(REPO / "tests"))
 
 from test_precision import _all_lognormal  # noqa: E402  (the tests' own estimator-level case)
 
+from boomrisk.study.designs import unit_design  # noqa: E402
 from boomrisk.study.precision import replicate_interval, replicate_means  # noqa: E402
-from boomrisk.study.sampling import unit_design  # noqa: E402
 
 
 def irwin_hall_tail(c, d=10):

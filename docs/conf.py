@@ -2,7 +2,8 @@
 
 Offline by design: no intersphinx (no network at build time), every page and example from this
 repository. Warnings are errors (make docs passes -W). numpydoc validation scope: GL08 (a public
-object without a docstring) on the objects the API reference lists.
+object without a docstring) on the objects the API reference lists; and every public function of
+``boomrisk.physics`` and ``boomrisk.study`` has its Parameters and Returns sections (``_docstrings.py``).
 """
 
 import os
@@ -63,3 +64,17 @@ sphinx_gallery_conf = {
 }
 
 generate_pages(ROOT, Path(__file__).parent)
+
+
+def _check_sections(app):
+    """A public physics or study function without its Parameters or Returns section: a warning (an error with -W)."""
+    from _docstrings import missing_sections
+    from sphinx.util import logging
+
+    logger = logging.getLogger("boomrisk.docstrings")
+    for line in missing_sections():
+        logger.warning(f"[docstrings] {line}")
+
+
+def setup(app):
+    app.connect("builder-inited", _check_sections)

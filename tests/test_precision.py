@@ -11,11 +11,11 @@ from scipy import special, stats
 from boomrisk.physics.breakage import pane_class
 from boomrisk.physics.quadrature import integrated_break_probability, strength_integral
 from boomrisk.study._binning import fragility_moments, fragility_terms
+from boomrisk.study.designs import unit_design
+from boomrisk.study.estimate import Estimate, Interval
 from boomrisk.study.fragility import estimate_from_replicates
 from boomrisk.study.parameter import parse_parameter
 from boomrisk.study.precision import (
-    Estimate,
-    Interval,
     binomial_estimate,
     binomial_interval,
     importance_sampling_estimate,
@@ -26,7 +26,6 @@ from boomrisk.study.precision import (
     rqmc_proportion,
     with_target,
 )
-from boomrisk.study.sampling import unit_design
 from boomrisk.study.scenario import validate_config
 
 # sigma_D 0.1: the upper tail of the default study's DMF (its 99.9th percentile is 1.53 times its median, a

@@ -6,7 +6,8 @@ import pytest
 from scipy import stats
 from scipy.stats import qmc
 
-from boomrisk.study.sampling import BLOCK, sample_shard, unit_design
+from boomrisk.study.designs import BLOCK, unit_design
+from boomrisk.study.sampling import sample_shard
 from boomrisk.study.scenario import validate_config
 
 

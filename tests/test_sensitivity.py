@@ -6,18 +6,15 @@ import math
 import numpy as np
 import pytest
 
-from boomrisk.study.sampling import unit_design
+from boomrisk.study.designs import unit_design
 from boomrisk.study.scenario import validate_config
 from boomrisk.study.sensitivity import (
-    bootstrap_indices,
-    ishigami,
-    ishigami_indices,
     saltelli_rows,
     sample_rows,
     sensitivity_inputs,
-    sobol_table,
     solve_rows,
 )
+from boomrisk.study.sobol import bootstrap_indices, ishigami, ishigami_indices, sobol_table
 from boomrisk.study.streams import SENSITIVITY
 
 ANALYSIS = {"confidence": 0.95, "sensitivity": {"n": 2**14, "bootstrap": 100}}
@@ -67,7 +64,7 @@ def test_salib_estimators_agree_on_the_same_sample():
 def test_our_point_estimates_are_scipys():
     from scipy.stats import sobol_indices
 
-    from boomrisk.study.sensitivity import _saltelli
+    from boomrisk.study.sobol import _saltelli
 
     f_a, f_b, f_ab = _ishigami_sample(n=2**10, seed=4)
     ours = _saltelli(f_a, f_b, f_ab)
@@ -156,7 +153,7 @@ def test_one_input_indices_are_one_by_definition():
     # One input: the output is a function of it alone, so S_1 = S_T = Var(E[Y | X]) / Var(Y) = 1 by definition.
     # scipy's sobol_indices raises a TypeError for d = 1; the table reports the definition, and Saltelli's
     # estimators on the same design (AB_0 = B) agree with it within their bootstrap error.
-    from boomrisk.study.sensitivity import SINGLE_INPUT_METHOD, _saltelli
+    from boomrisk.study.sobol import SINGLE_INPUT_METHOD, _saltelli
 
     n = 2**10
     base = unit_design("sobol", 2, n, 2, 0, n, SENSITIVITY)
@@ -176,7 +173,7 @@ def test_one_input_indices_are_one_by_definition():
 def test_a_constant_output_has_no_index():
     # Var(Y) = 0: no index is defined (scipy reports 0, which reads as "no influence"); the output is left out
     # with a note, and with every output left out the table keeps its columns.
-    from boomrisk.study.sensitivity import TABLE_COLUMNS
+    from boomrisk.study.sobol import TABLE_COLUMNS
 
     n = 64
     table, notes = sobol_table({"dmf": np.full(n * 4, 1.7)}, ["x1", "x2"], n, ANALYSIS, seed=1)

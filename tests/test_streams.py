@@ -7,7 +7,7 @@ from itertools import combinations
 import numpy as np
 import pytest
 
-from boomrisk.study import sampling, streams
+from boomrisk.study import designs, streams
 
 
 def _can_be_equal(a, b) -> bool:
@@ -43,12 +43,12 @@ def test_the_designs_draw_with_the_registered_keys(monkeypatch):
         seen.append(tuple(spawn_key))
         return original(seed, spawn_key=spawn_key)
 
-    monkeypatch.setattr(sampling.np.random, "SeedSequence", recording)
+    monkeypatch.setattr(designs.np.random, "SeedSequence", recording)
     for design in ("random", "lhs", "sobol"):
         for replicates in (1, 4):
             for stream in (streams.STUDY, streams.BREAKAGE):
                 seen.clear()
-                sampling.unit_design(design, 7, 64, 3, 0, 64, stream, replicates)
+                designs.unit_design(design, 7, 64, 3, 0, 64, stream, replicates)
                 patterns = [p for p in streams.key_patterns(design) if p[0].startswith(
                     "study design" if stream == streams.STUDY else "breakage design")]
                 for key in seen:

@@ -66,13 +66,40 @@ _BASE_T, _BASE_P = _layer_bases()
 
 
 def geopotential_altitude(z_m):
-    """H = r0 z / (r0 + z): geopotential altitude (m) of a geometric altitude z (m) above mean sea level."""
+    """H = r0 z / (r0 + z): geopotential altitude (m) of a geometric altitude z (m) above mean sea level.
+
+    r0 = 6,356,766 m (U.S. Standard Atmosphere 1976, section 1.2). Not range-checked.
+
+    Parameters
+    ----------
+    z_m : array_like
+        Geometric altitude z above mean sea level. [m]
+
+    Returns
+    -------
+    h_m : ndarray or numpy.float64
+        Geopotential altitude H, the shape of ``z_m`` (a NumPy scalar for a scalar). [m]
+    """
     z = np.asarray(z_m, dtype=float)
     return EARTH_RADIUS_M * z / (EARTH_RADIUS_M + z)
 
 
 def geometric_altitude(h_m):
-    """z = r0 H / (r0 - H): geometric altitude (m above mean sea level) of a geopotential altitude H (m)."""
+    """z = r0 H / (r0 - H): geometric altitude (m above mean sea level) of a geopotential altitude H (m).
+
+    The inverse of :func:`geopotential_altitude` (U.S. Standard Atmosphere 1976, section 1.2). Not
+    range-checked.
+
+    Parameters
+    ----------
+    h_m : array_like
+        Geopotential altitude H (below r0 = 6,356,766 m). [m]
+
+    Returns
+    -------
+    z_m : ndarray or numpy.float64
+        Geometric altitude z above mean sea level, the shape of ``h_m`` (a NumPy scalar for a scalar). [m]
+    """
     h = np.asarray(h_m, dtype=float)
     return EARTH_RADIUS_M * h / (EARTH_RADIUS_M - h)
 
@@ -96,22 +123,101 @@ def _layers(z_m):
 
 
 def temperature(z_m):
-    """T (K) at geometric altitude z (m) above mean sea level."""
+    """T (K) at geometric altitude z (m) above mean sea level.
+
+    T = T_b + L_b (H - H_b) in the layer of geopotential altitude H (U.S. Standard Atmosphere 1976,
+    section 1.2; the module docstring lists the layers).
+
+    Parameters
+    ----------
+    z_m : array_like
+        Geometric altitude z above mean sea level, inside :data:`ALTITUDE_RANGE_M`. [m]
+
+    Returns
+    -------
+    temperature_k : ndarray or numpy.float64
+        Air temperature T, the shape of ``z_m`` (a NumPy scalar for a scalar). [K]
+
+    Raises
+    ------
+    ValueError
+        An altitude that is not finite or is outside :data:`ALTITUDE_RANGE_M`.
+    """
     h, k = _layers(z_m)
     return _BASE_T[k] + _LAPSE[k] * (h - _BASE_H[k])
 
 
 def pressure(z_m):
-    """p (Pa) at geometric altitude z (m) above mean sea level."""
+    """p (Pa) at geometric altitude z (m) above mean sea level.
+
+    Hydrostatic in each layer: p = p_b exp(-g0 (H - H_b) / (R T_b)) where the layer is isothermal,
+    p = p_b (T / T_b)^(-g0 / (L_b R)) otherwise (U.S. Standard Atmosphere 1976, section 1.2).
+
+    Parameters
+    ----------
+    z_m : array_like
+        Geometric altitude z above mean sea level, inside :data:`ALTITUDE_RANGE_M`. [m]
+
+    Returns
+    -------
+    pressure_pa : ndarray
+        Static air pressure p, the shape of ``z_m`` (0-d for a scalar). [Pa]
+
+    Raises
+    ------
+    ValueError
+        An altitude that is not finite or is outside :data:`ALTITUDE_RANGE_M`.
+    """
     h, k = _layers(z_m)
     return _pressure_in_layer(_BASE_P[k], _BASE_T[k], _LAPSE[k], h - _BASE_H[k])
 
 
 def speed_of_sound(z_m):
-    """a = sqrt(gamma R T) (m/s) at geometric altitude z (m) above mean sea level."""
+    """a = sqrt(gamma R T) (m/s) at geometric altitude z (m) above mean sea level.
+
+    gamma = :data:`GAMMA_AIR`, R = :data:`R_AIR` (U.S. Standard Atmosphere 1976, section 1.2).
+
+    Parameters
+    ----------
+    z_m : array_like
+        Geometric altitude z above mean sea level, inside :data:`ALTITUDE_RANGE_M`. [m]
+
+    Returns
+    -------
+    speed_m_s : ndarray or numpy.float64
+        Speed of sound a, the shape of ``z_m`` (a NumPy scalar for a scalar). [m/s]
+
+    Raises
+    ------
+    ValueError
+        An altitude that is not finite or is outside :data:`ALTITUDE_RANGE_M`.
+    """
     return np.sqrt(GAMMA_AIR * R_AIR * temperature(z_m))
 
 
 def standard_atmosphere(z_m):
-    """(T in K, p in Pa, a in m/s) at geometric altitudes z (m), arrays in, arrays out."""
+    """(T in K, p in Pa, a in m/s) at geometric altitudes z (m), arrays in, arrays out.
+
+    :func:`temperature`, :func:`pressure` and :func:`speed_of_sound` together (U.S. Standard
+    Atmosphere 1976, section 1.2).
+
+    Parameters
+    ----------
+    z_m : array_like
+        Geometric altitude z above mean sea level, inside :data:`ALTITUDE_RANGE_M`. [m]
+
+    Returns
+    -------
+    temperature_k : ndarray or numpy.float64
+        Air temperature T, the shape of ``z_m``. [K]
+    pressure_pa : ndarray
+        Static air pressure p, the shape of ``z_m``. [Pa]
+    speed_m_s : ndarray or numpy.float64
+        Speed of sound a, the shape of ``z_m``. [m/s]
+
+    Raises
+    ------
+    ValueError
+        An altitude that is not finite or is outside :data:`ALTITUDE_RANGE_M`.
+    """
     return temperature(z_m), pressure(z_m), speed_of_sound(z_m)

@@ -100,6 +100,28 @@ def pane_class(spec: dict, dynamic_stress=True) -> PaneClass:
     ``strength`` omitted is ``{model: gfpm}``; ``dynamic_stress`` applies the GFPM's first-mode
     stress factor (:func:`boomrisk.physics.glass.gfpm_law`).
 
+    Parameters
+    ----------
+    spec : dict
+        ``name`` (str), ``share`` (of the pane population) [-], ``type`` (a key of
+        :data:`boomrisk.physics.glass.GLASS_TYPES`), ``width_m`` and ``height_m`` [m], ``thickness_mm``
+        (nominal, one of the E1300 table) [mm], and optionally ``strength``: a dict with ``model``
+        (one of :data:`STRENGTH_MODELS`) and that model's parameters: ``gfpm``: ``exponent`` (m, 7
+        by default) [-]; ``weibull``: ``load_resistance_pa`` [Pa] and ``shape`` (beta, 7 by default)
+        [-]; ``plate``: ``shape`` (7 by default) [-]; ``lognormal``: ``median_pa`` [Pa],
+        ``sigma_ln`` [-] and ``duration_s`` (the duration they refer to) [s]; the user models also
+        ``duration_exponent`` (n, the glass type's by default) [-].
+    dynamic_stress : bool, default True
+        For a ``gfpm`` class, multiply B by the first mode's stress factor; ignored by the user models.
+
+    Returns
+    -------
+    PaneClass
+        The class with its minimum thickness [m], plate frequency f11 [Hz] and the strength model
+        resolved to numbers (``plate`` becomes a ``weibull`` class with ``from_plate`` true; a
+        ``weibull`` or ``plate`` class has ``reference_s`` = 3 s and ``scale_pa`` from
+        :func:`boomrisk.physics.glass.weibull_scale`; a ``gfpm`` class carries its ``law``).
+
     Raises
     ------
     ValueError
@@ -153,7 +175,25 @@ def pane_class(spec: dict, dynamic_stress=True) -> PaneClass:
 
 
 def normalised_load(load_pa, duration_s, pane: PaneClass):
-    """L* = L (t / t_ref)^(1/n): the load at the reference duration that does what L does over t (user models). [Pa]"""
+    """L* = L (t / t_ref)^(1/n): the load at the reference duration that does what L does over t (user models). [Pa]
+
+    Static fatigue: strength scales as t^(-1/n) (docs/user-guide/breakage.md, the user models' duration
+    exponent n).
+
+    Parameters
+    ----------
+    load_pa : array_like
+        Load L = p DMF. [Pa]
+    duration_s : array_like
+        Load duration t, broadcast with ``load_pa``. [s]
+    pane : PaneClass
+        Supplies t_ref (``reference_s``) [s] and n (``duration_exponent``) [-].
+
+    Returns
+    -------
+    normalised_pa : ndarray
+        L*, the broadcast shape of ``load_pa`` and ``duration_s``. [Pa]
+    """
     return np.asarray(load_pa, dtype=float) * (np.asarray(duration_s, dtype=float) / pane.reference_s) ** (
         1.0 / pane.duration_exponent)
 
@@ -162,6 +202,24 @@ def log_strength_cdf(normalised_pa, pane: PaneClass):
     """ln F_R(L*) for a user model's strength at its reference duration (breakage.md 2.2; log-normal 3).
 
     The GFPM is not a law in the duration-normalised load: use :func:`log_risk`.
+
+    Parameters
+    ----------
+    normalised_pa : array_like
+        Duration-normalised load L* (:func:`normalised_load`). [Pa]
+    pane : PaneClass
+        A ``weibull`` (scale q0 ``scale_pa``, shape beta ``shape``) or ``lognormal`` (median
+        ``scale_pa``, sigma of ln R ``shape``) class.
+
+    Returns
+    -------
+    log_cdf : ndarray
+        ln F_R(L*), the shape of ``normalised_pa`` (-inf at L* = 0). [-]
+
+    Raises
+    ------
+    ValueError
+        A ``gfpm`` class.
     """
     if pane.model == "weibull":
         return glass.weibull_log_cdf(normalised_pa, pane.scale_pa, pane.shape)
@@ -175,7 +233,24 @@ def log_risk(load_pa, duration_s, pane: PaneClass, weakened_factor=1.0):
 
     GFPM: ln B(L, t) + (-m ln c) for a weakened pane (surface strength c times a sound pane's,
     B_weak = c^(-m) B). User models: B = -ln(1 - F_R(L* / c)) (c = 1 for a sound pane), formed from
-    ln F_R without cancellation: ln(-log1p(-F)) for F > 1e-8, ln F + ln1p(F / 2) below.
+    ln F_R without cancellation: ln(-log1p(-F)) for F > 1e-8, ln F + ln1p(F / 2) below
+    (Beason & Morgan 1984; ASTM E1300; docs/user-guide/breakage.md, weakened panes).
+
+    Parameters
+    ----------
+    load_pa : array_like
+        Load L. [Pa]
+    duration_s : array_like
+        Load duration t, broadcast with ``load_pa``. [s]
+    pane : PaneClass
+        The pane class (any model of :data:`STRENGTH_MODELS` as resolved by :func:`pane_class`).
+    weakened_factor : float, default 1.0
+        c, a weakened pane's surface strength over a sound pane's (1: a sound pane). [-]
+
+    Returns
+    -------
+    log_risk : ndarray
+        ln B, the broadcast shape of ``load_pa`` and ``duration_s``; -inf at L = 0. [-]
     """
     c = float(weakened_factor)
     if pane.model == "gfpm":
@@ -198,7 +273,26 @@ class RiskTables(tuple):
 
 
 def risk_tables(panes, weakened_factor=1.0) -> RiskTables:
-    """:class:`RiskTables` of the classes (a NaN row for a class that is not GFPM)."""
+    """:class:`RiskTables` of the classes (a NaN row for a class that is not GFPM).
+
+    Parameters
+    ----------
+    panes : sequence of PaneClass
+        The classes, in the order of the class index the kernels use.
+    weakened_factor : float, default 1.0
+        c of the weakened share, giving ``weak_shift`` = -m ln c. [-]
+
+    Returns
+    -------
+    RiskTables
+        The tuple (``start``, ``step``, ``size``, ``slope_low``, ``slope_high``, ``kappa``,
+        ``weak_shift``, ``reference``, ``values``): the first eight arrays of shape (len(panes),)
+        (``start`` = ln q [ln Pa] of the first table point, ``step`` in ln q, ``size`` the table's
+        point count, ``slope_low`` = m, ``slope_high`` the last local slope, ``kappa`` = m / n [-],
+        ``weak_shift`` [-], ``reference`` = t_ref [s]); ``values``, shape (len(panes), largest
+        table size), ln B at t_ref, each row padded with its table's last value. NaN in every field
+        of a class that is not GFPM.
+    """
     size = max([p.law.table.size for p in panes if p.model == "gfpm"] + [1])
     values = np.full((len(panes), size), np.nan)
     fields = np.full((8, len(panes)), np.nan)
@@ -300,6 +394,30 @@ def sample_break_probability(load_pa, duration_s, index, panes, weakened_share=0
 
     The same numbers as :func:`break_probability` per class, in one compiled pass for the GFPM
     and Weibull classes; the parts are probabilities (they may underflow to 0; the log does not).
+
+    Parameters
+    ----------
+    load_pa : array_like
+        Loads L, any shape. [Pa]
+    duration_s : array_like
+        Load durations t, broadcast to the shape of ``load_pa``. [s]
+    index : array_like of int
+        The class of each load: an index into ``panes``, as many as loads.
+    panes : sequence of PaneClass
+        The pane classes.
+    weakened_share : float, default 0.0
+        f, the share of weakened panes, 0 <= f <= 1. [-]
+    weakened_factor : float, default 1.0
+        c, a weakened pane's surface strength over a sound pane's. [-]
+
+    Returns
+    -------
+    log_p : ndarray
+        ln p_break, p_break = (1 - f) F_R(L) + f F_R,weak(L); the shape of ``load_pa``; -inf at L = 0. [-]
+    normal : ndarray
+        F_R(L) of a sound pane, the shape of ``load_pa``. [-]
+    weak : ndarray
+        F_R,weak(L) of a weakened pane, the shape of ``load_pa`` (0 where f <= 0). [-]
     """
     load = np.ascontiguousarray(load_pa, dtype=float).ravel()
     duration = np.ascontiguousarray(np.broadcast_to(np.asarray(duration_s, dtype=float), np.shape(load_pa))).ravel()
@@ -328,6 +446,31 @@ def break_probability(normalised_pa, pane: PaneClass, weakened_share=0.0, weaken
 
     p_break = (1 - f) F_R(L*) + f F_R(L* / c), added in logs (``logaddexp``), so it is exact
     where either part is far below the smallest double. With f = 0 the second part is -inf.
+
+    Parameters
+    ----------
+    normalised_pa : array_like
+        Duration-normalised loads L* (:func:`normalised_load`). [Pa]
+    pane : PaneClass
+        A ``weibull`` or ``lognormal`` class.
+    weakened_share : float, default 0.0
+        f, the share of weakened panes. [-]
+    weakened_factor : float, default 1.0
+        c, a weakened pane's strength over a sound pane's. [-]
+
+    Returns
+    -------
+    log_p : ndarray
+        ln p_break, the shape of ``normalised_pa`` (ln F_R(L* / c) where f >= 1). [-]
+    log_normal : ndarray
+        ln F_R(L*), a sound pane's part. [-]
+    log_weak : ndarray
+        ln F_R(L* / c), a weakened pane's part (-inf everywhere where f <= 0). [-]
+
+    Raises
+    ------
+    ValueError
+        A ``gfpm`` class (:func:`log_strength_cdf`).
     """
     normal = log_strength_cdf(normalised_pa, pane)
     if weakened_share <= 0.0:

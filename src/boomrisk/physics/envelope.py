@@ -45,6 +45,11 @@ def fig20_path() -> Path:
 
     ``config/envelopes/crocker_hudson_1969_fig20.csv``, which scenarios name, is the same file
     (a test holds them byte-identical).
+
+    Returns
+    -------
+    pathlib.Path
+        Path of ``data/crocker_hudson_1969_fig20.csv`` inside the installed ``boomrisk`` package.
     """
     return Path(str(resources.files("boomrisk").joinpath("data/crocker_hudson_1969_fig20.csv")))
 
@@ -80,6 +85,17 @@ def load_envelope(path) -> Envelope:
     The file is read by :func:`boomrisk.io.read_csv`, the reader of every CSV input (UTF-8, a
     byte-order mark allowed, any line ends, blank lines skipped).
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The envelope CSV.
+
+    Returns
+    -------
+    Envelope
+        ``nu`` and ``dmf`` as float arrays in file order (nu strictly increasing, >= 0 [-]; dmf
+        finite, >= 0 and not all zero [-]) and ``source`` = ``str(path)``.
+
     Raises
     ------
     EnvelopeError
@@ -113,7 +129,22 @@ def load_envelope(path) -> Envelope:
 
 
 def write_envelope(nu, values, path, header_lines) -> None:
-    """Write an envelope CSV with ``#`` provenance lines, atomically."""
+    """Write an envelope CSV with ``#`` provenance lines, atomically.
+
+    Parameters
+    ----------
+    nu, values : sequence of float
+        The points' nu and DMF, written with four decimals. [-]
+    path : str or os.PathLike
+        The file to write (replaced atomically, :func:`boomrisk.io.atomic_path`).
+    header_lines : iterable of str
+        Provenance lines, each written as ``# <line>`` (``#`` alone for an empty one) above the
+        ``nu,dmf`` header.
+
+    Returns
+    -------
+    None
+    """
     with atomic_path(path) as tmp:
         with open(tmp, "w") as f:
             for line in header_lines:
@@ -124,7 +155,24 @@ def write_envelope(nu, values, path, header_lines) -> None:
 
 
 def fig20_single_effect_curves(nu, damping=FIG20["damping"]):
-    """DMF of the single-effect cases Figure 20 was drawn from (s = 2.2, r = 0.5, u = 0.2)."""
+    """DMF of the single-effect cases Figure 20 was drawn from (s = 2.2, r = 0.5, u = 0.2).
+
+    Crocker & Hudson 1969, section 8; each case is :func:`boomrisk.physics.response.dmf` with one
+    effect set and the others at their defaults.
+
+    Parameters
+    ----------
+    nu : array_like
+        Non-dimensional frequencies f_d tau', a 1-D array, > 0. [-]
+    damping : float, default ``FIG20["damping"]`` (0.02)
+        Viscous damping ratio of the window. [-]
+
+    Returns
+    -------
+    pandas.DataFrame
+        Column ``nu`` and one column of total DMF [-] per case, ``s = 2.2``, ``r = 0.5`` and
+        ``u = 0.2``; a row per value of ``nu``.
+    """
     from boomrisk.physics.response import dmf
 
     out = {"nu": np.asarray(nu, float)}
@@ -154,9 +202,28 @@ def reconstruct_fig20(knot_step=0.01, fine_step=0.0005):
     It is tabulated on knots ``knot_step`` apart (sparser on the plateau); knots
     are raised where linear interpolation between them would dip below E0.
 
+    Parameters
+    ----------
+    knot_step : float, default 0.01
+        Spacing of the output knots up to nu_p (beyond it only 1.0, 1.5, 2.0, 2.5 and 3.0). [-]
+    fine_step : float, default 0.0005
+        Spacing of the fine nu grid on [0, 3] on which E0 is computed and enclosed. [-]
+
     Returns
     -------
-    knots, values, info : arrays and a dict of the numbers used (nu_p, margins).
+    knots : ndarray
+        nu of the table's points, increasing from 0 to 3. [-]
+    values : ndarray
+        The envelope DMF at the knots, rounded up to four decimals. [-]
+    info : dict
+        The numbers used: ``nu_plateau`` (nu_p), ``min_margin`` (smallest margin of the envelope
+        over E0 on the fine grid), ``e0_max`` and ``e0_argmax`` (the peak of E0 and its nu), and
+        ``knots`` (the number of knots).
+
+    Raises
+    ------
+    ValueError
+        The single-effect curves exceed the stated peak 2.5.
     """
     peak_nu, peak, plateau = FIG20["peak_nu"], FIG20["peak_dmf"], FIG20["plateau_dmf"]
     fine = np.round(np.arange(0.0, FIG20["nu_max"] + fine_step / 2, fine_step), 10)
@@ -220,6 +287,20 @@ def computed_envelope(nu, box=None, damping=FIG20["damping"], levels=(5, 9, 17, 
     searched on tensor grids of ``levels`` points per axis (u = 0, the plain
     wave, included), then polished by a bounded Powell search from the best
     ``polish_starts`` grid points of the finest level.
+
+    Parameters
+    ----------
+    nu : array_like
+        Non-dimensional frequencies f_d tau', a 1-D array, > 0. [-]
+    box : dict, optional
+        ``s``, ``r`` and ``u``, each a (low, high) pair: the parameter box. Default (also when
+        empty) ``FIG20["box"]``, the paper's (s in [1.6, 2.2], r in [0, 0.5], u in [0, 0.2]). [-]
+    damping : float, default ``FIG20["damping"]`` (0.02)
+        Viscous damping ratio of the window. [-]
+    levels : sequence of int, default (5, 9, 17, 33)
+        Points per axis of each tensor grid; the last is the one polished from.
+    polish_starts : int, default 4
+        How many of the last grid's best points start a Powell search.
 
     Returns
     -------

@@ -150,17 +150,71 @@ def _by_mach(name, altitude_km, mach):
 
 
 def pressure_factor(altitude_km, effective_mach):
-    """K_p at vehicle altitude (km) and effective Mach number (>= 1.2), and whether the altitude was off the chart."""
+    """K_p at vehicle altitude (km) and effective Mach number (>= 1.2), and whether the altitude was off the chart.
+
+    Carlson's K_p chart (NASA TP-1122, 1978), digitised in ``data/carlson_tp1122/``:
+    linear in altitude along each curve, linear in 1 / M_e^2 between curves; M_e below 1.2 is read on
+    the M_e = 1.2 curve.
+
+    Parameters
+    ----------
+    altitude_km : array_like
+        Vehicle altitude h_v above mean sea level. [km]
+    effective_mach : array_like
+        Effective Mach number M_e, broadcast with ``altitude_km``. [-]
+
+    Returns
+    -------
+    value : ndarray
+        K_p, the broadcast shape (read at the chart's top where the altitude is above it). [-]
+    outside : ndarray of bool
+        The altitude was above the chart's top for the two curves read (value clamped there).
+    """
     return _by_mach("kp", altitude_km, np.maximum(effective_mach, MIN_EFFECTIVE_MACH))
 
 
 def duration_factor(altitude_km, mach):
-    """K_t at vehicle altitude (km) and flight Mach number (>= 1.2), and whether the altitude was off the chart."""
+    """K_t at vehicle altitude (km) and flight Mach number (>= 1.2), and whether the altitude was off the chart.
+
+    Carlson's K_t chart (NASA TP-1122, 1978), digitised in ``data/carlson_tp1122/``:
+    linear in altitude along each curve, linear in 1 / M^2 between curves; M below 1.2 is read on the
+    M = 1.2 curve.
+
+    Parameters
+    ----------
+    altitude_km : array_like
+        Vehicle altitude h_v above mean sea level. [km]
+    mach : array_like
+        Flight Mach number M, broadcast with ``altitude_km``. [-]
+
+    Returns
+    -------
+    value : ndarray
+        K_t, the broadcast shape (read at the chart's top where the altitude is above it). [-]
+    outside : ndarray of bool
+        The altitude was above the chart's top for the two curves read (value clamped there).
+    """
     return _by_mach("kt", altitude_km, np.maximum(mach, MIN_EFFECTIVE_MACH))
 
 
 def distance_factor(altitude_km, effective_mach):
-    """K_d (the along-track impact distance factor) at vehicle altitude (km) and M_e; NaN off its chart (0-28.75 km)."""
+    """K_d (the along-track impact distance factor) at vehicle altitude (km) and M_e; NaN off its chart (0-28.75 km).
+
+    Carlson's K_d chart (NASA TP-1122, 1978), digitised in ``data/carlson_tp1122/``, read as
+    :func:`pressure_factor` reads K_p.
+
+    Parameters
+    ----------
+    altitude_km : array_like
+        Vehicle altitude h_v above mean sea level. [km]
+    effective_mach : array_like
+        Effective Mach number M_e, broadcast with ``altitude_km``. [-]
+
+    Returns
+    -------
+    ndarray
+        K_d, the broadcast shape; NaN where the altitude is above the chart or M_e < 1.2. [-]
+    """
     value, outside = _by_mach("kd", altitude_km, np.maximum(effective_mach, MIN_EFFECTIVE_MACH))
     return np.where(outside | (np.asarray(effective_mach) < MIN_EFFECTIVE_MACH), np.nan, value)
 
@@ -170,6 +224,27 @@ def shape_factor(lift, aircraft_class):
 
     Along the digitised curve (first point K_L = 0.0002, last 0.0497), extended to the chart's
     edges 0 and 0.05 along its end segments (the change there is within the reading error).
+    The K_S chart of Carlson, NASA TP-1122, 1978, digitised in ``data/carlson_tp1122/ks.csv``.
+
+    Parameters
+    ----------
+    lift : array_like
+        Lift parameter K_L. [-]
+    aircraft_class : str
+        One of :data:`AIRCRAFT_CLASSES` (``large-fighter``, ``small-fighter``, ``medium-bomber``,
+        ``large-bomber``).
+
+    Returns
+    -------
+    value : ndarray
+        K_S, the shape of ``lift``; K_L outside [0, 0.05] is read at the nearer edge. [-]
+    outside : ndarray of bool
+        K_L was outside the chart [0, 0.05] (a NumPy bool for a scalar ``lift``).
+
+    Raises
+    ------
+    ValueError
+        An unknown aircraft class.
     """
     if aircraft_class not in AIRCRAFT_CLASSES:
         raise ValueError(f"aircraft class = {aircraft_class!r} is not one of {', '.join(AIRCRAFT_CLASSES)}")
@@ -208,6 +283,30 @@ def carpet_half_widths(mach, altitude_m, ground_m=0.0):
     Chart-valid: M_e >= 1.2; cutoff: M_e a_v = a_g (derived criterion, wind ignored). With
     k = M_e^2 - 1 at the edge, cos^2(theta) = k M^2 / (beta^2 M_e^2) and y = h tan(theta). A flight
     below M 1.2 has no chart-valid part (0); one whose M a_v does not exceed a_g has no carpet.
+    M_e as in Carlson, NASA TP-1122, 1978; the cutoff criterion is derived (docs/user-guide/flights.md,
+    "The carpet").
+
+    Parameters
+    ----------
+    mach : array_like
+        Flight Mach number M. [-]
+    altitude_m : array_like
+        Aircraft altitude above mean sea level, broadcast with ``mach``. [m]
+    ground_m : array_like, default 0.0
+        Ground altitude above mean sea level. [m]
+
+    Returns
+    -------
+    valid_m : ndarray
+        Chart-valid half-width (largest lateral offset with M_e >= 1.2), the broadcast shape. [m]
+    cutoff_m : ndarray
+        Cutoff half-width (largest lateral offset whose ray reaches the ground). [m]
+
+    Raises
+    ------
+    ValueError
+        An altitude or ground altitude outside the standard atmosphere
+        (:data:`boomrisk.physics.atmosphere.ALTITUDE_RANGE_M`).
     """
     m = np.asarray(mach, dtype=float)
     h = np.asarray(altitude_m, dtype=float) - np.asarray(ground_m, dtype=float)
@@ -391,6 +490,46 @@ def carpet(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None
     track, for a climbing or descending flight or one with no carpet) with the offset, azimuth,
     M_e, h_e, K_L, K_S, K_p, K_t, K_d, overpressure (Pa, psf), total and positive-phase duration,
     ``valid`` and the ``flag`` reasons.
+
+    Parameters
+    ----------
+    mach : float
+        Flight Mach number M > 1. [-]
+    altitude_m : float
+        Aircraft altitude above mean sea level. [m]
+    length_m : float
+        Aircraft length l > 0. [m]
+    weight_n : float
+        Aircraft weight W > 0. [N]
+    aircraft_class : str, optional
+        One of :data:`AIRCRAFT_CLASSES`; or give ``shape``.
+    shape : float, optional
+        A user K_S instead of the chart. [-]
+    ground_m : float, default 0.0
+        Ground altitude above mean sea level, below the aircraft. [m]
+    flight_path_deg : float, default 0.0
+        Climb (+) or descent (-) angle gamma. [deg]
+    reflection_factor : float, default :data:`REFLECTION_FACTOR`
+        Ground reflection factor K_R. [-]
+    points : int, default 101
+        Lateral offsets in the table, evenly from 0 to the cutoff half-width.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        A row per lateral offset: ``lateral_offset_m`` [m], ``azimuth_deg`` [deg], ``effective_mach``
+        [-], ``effective_altitude_m`` [m], ``K_L``, ``K_S``, ``K_p``, ``K_t``, ``K_d`` [-],
+        ``overpressure_pa`` [Pa], ``overpressure_psf`` [psf], ``duration_s`` and
+        ``positive_duration_s`` [s], ``valid`` (bool) and ``flag`` (the reasons, '' when valid).
+    valid_m : float
+        Chart-valid half-width (0 for a climbing or descending flight). [m]
+    cutoff_m : float
+        Cutoff half-width (0 for a climbing or descending flight). [m]
+
+    Raises
+    ------
+    ValueError
+        As :func:`carlson_boom`.
     """
     import pandas as pd
 
@@ -413,7 +552,25 @@ def carpet(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None
 
 
 def positive_phase_duration(total_duration_s, s, r):
-    """tau' = (1 + r) dt / (s + 2r): the positive phase of the spec's signature with total duration dt."""
+    """tau' = (1 + r) dt / (s + 2r): the positive phase of the spec's signature with total duration dt.
+
+    The signature has total duration (s + 2r) tau and positive phase tau' = (1 + r) tau (Crocker &
+    Hudson 1969, eq 4 and 16; docs/user-guide/flights.md).
+
+    Parameters
+    ----------
+    total_duration_s : array_like
+        Total duration dt of the wave (Carlson's). [s]
+    s : array_like
+        Total to positive duration ratio of the sharp wave. [-]
+    r : array_like
+        Rise time over tau. [-]
+
+    Returns
+    -------
+    ndarray or numpy.float64
+        tau', the broadcast shape of the arguments. [s]
+    """
     s = np.asarray(s, dtype=float)
     r = np.asarray(r, dtype=float)
     return (1.0 + r) * np.asarray(total_duration_s, dtype=float) / (s + 2.0 * r)
@@ -424,6 +581,21 @@ def weight_newtons(flight: dict) -> float:
 
     ``weight_kg`` is refused in its own unit when the product would overflow (``weight_n`` is
     checked by :func:`carlson_boom`).
+
+    Parameters
+    ----------
+    flight : dict
+        A flight record with ``weight_n`` [N] or ``weight_kg`` [kg] (``weight_n`` wins if both).
+
+    Returns
+    -------
+    float
+        W: ``weight_n`` as given, or ``weight_kg`` times :data:`WEIGHT_KG_TO_N`. [N]
+
+    Raises
+    ------
+    ValueError
+        ``weight_kg`` not in (0, largest float / g0].
     """
     if "weight_n" in flight:
         return flight["weight_n"]

@@ -66,6 +66,16 @@ LOAD_RESISTANCE_DURATION_S = 3.0
 def minimum_thickness(nominal_mm) -> float:
     """Minimum thickness (m) of a nominal thickness in mm, from the E1300 table (breakage.md 2.1).
 
+    Parameters
+    ----------
+    nominal_mm : float
+        Nominal thickness, a key of :data:`MINIMUM_THICKNESS_MM` (2.5 to 22). [mm]
+
+    Returns
+    -------
+    float
+        ASTM E1300's minimum thickness of that nominal thickness. [m]
+
     Raises
     ------
     ValueError
@@ -89,6 +99,17 @@ def plate_frequency(width_m, height_m, thickness_m, young=GLASS_YOUNG_MODULUS, p
         Sides a and b of the pane. [m]
     thickness_m : array_like
         Thickness h (the minimum thickness of a nominal one). [m]
+    young : float, default :data:`boomrisk.constants.GLASS_YOUNG_MODULUS` (71.7e9)
+        Young's modulus E. [Pa]
+    poisson : float, default :data:`boomrisk.constants.GLASS_POISSON` (0.22)
+        Poisson's ratio nu. [-]
+    density : float, default :data:`boomrisk.constants.GLASS_DENSITY` (2500)
+        Density rho. [kg/m^3]
+
+    Returns
+    -------
+    ndarray or numpy.float64
+        f11, the broadcast shape of the sides and thickness. [Hz]
     """
     a, b, h = (np.asarray(v, dtype=float) for v in (width_m, height_m, thickness_m))
     rigidity = young * h**3 / (12.0 * (1.0 - poisson**2))
@@ -104,6 +125,25 @@ def plate_stress_coefficient(aspect, poisson=GLASS_POISSON, terms=101) -> float:
     and M_y alike, summed over ``terms`` odd m and n; sigma_max = 6 max(M_x, M_y) / h^2.
     With 101 x 101 terms: 0.2873, 0.3761, 0.6101, 0.7477, 0.7500 at a/b = 1, 1.2, 2, 5, 50 for
     nu = 0.3 (the handbook values), as the data sheet gives.
+
+    Parameters
+    ----------
+    aspect : float
+        Aspect ratio a/b of the sides, >= 1. [-]
+    poisson : float, default :data:`boomrisk.constants.GLASS_POISSON` (0.22)
+        Poisson's ratio nu. [-]
+    terms : int, default 101
+        Odd m and odd n summed (``terms`` of each).
+
+    Returns
+    -------
+    float
+        beta_p, the centre stress coefficient. [-]
+
+    Raises
+    ------
+    ValueError
+        ``aspect`` below 1 (or NaN).
     """
     if not aspect >= 1.0:
         raise ValueError(f"aspect = {aspect!r}: give the sides with a >= b (aspect a/b >= 1)")
@@ -125,6 +165,22 @@ def plate_load_resistance(width_m, height_m, thickness_m, glass_type="annealed",
     (breakage.md 2.3), beta_p from :func:`plate_stress_coefficient` (2.4), b the shorter side.
     Membrane action at large deflection lowers the real stress, so this is a **lower bound** on
     the load resistance (conservative), and at it the deflection is many thicknesses.
+
+    Parameters
+    ----------
+    width_m, height_m : float
+        Pane sides, either order (b is the shorter). [m]
+    thickness_m : float
+        Thickness h (the minimum thickness of a nominal one). [m]
+    glass_type : str, default "annealed"
+        A key of :data:`GLASS_TYPES` (its ``surface_stress_pa`` is sigma_3s).
+    poisson : float, default :data:`boomrisk.constants.GLASS_POISSON` (0.22)
+        Poisson's ratio nu. [-]
+
+    Returns
+    -------
+    float
+        The small-deflection 3-s load resistance LR. [Pa]
     """
     a, b = max(width_m, height_m), min(width_m, height_m)
     sigma = GLASS_TYPES[glass_type]["surface_stress_pa"]
@@ -136,6 +192,22 @@ def weibull_scale(load_resistance_pa, duration_s, shape, duration_exponent=16.0)
 
     q0 = LR (3 s / t)^(1/n) / (-ln(1 - 0.008))^(1/beta): F_R(LR) = 0.008 at t = 3 s, and
     strength grows as t^(-1/n) for shorter loads (n = 16 for annealed glass).
+
+    Parameters
+    ----------
+    load_resistance_pa : array_like
+        The 3-s load resistance LR. [Pa]
+    duration_s : array_like
+        Load duration t, broadcast with ``load_resistance_pa``. [s]
+    shape : float
+        Weibull shape beta. [-]
+    duration_exponent : float, default 16.0
+        Static-fatigue exponent n. [-]
+
+    Returns
+    -------
+    ndarray or numpy.float64
+        q0 at duration t, the broadcast shape. [Pa]
     """
     lr, t = np.asarray(load_resistance_pa, dtype=float), np.asarray(duration_s, dtype=float)
     gain = (LOAD_RESISTANCE_DURATION_S / t) ** (1.0 / duration_exponent)
@@ -148,6 +220,20 @@ def weibull_log_cdf(load, scale, shape):
     Exact to rounding for every q >= 0: z = (q/q0)^beta is formed in logs, ln F = ln(-expm1(-z))
     for z >= 1e-8 and beta ln(q/q0) + ln1p(-z/2 + z^2/6) below (the series of (1 - e^-z) / z,
     whose next term is below 1e-25). F = 0 (ln F = -inf) at q = 0.
+
+    Parameters
+    ----------
+    load : array_like
+        Load q >= 0. [Pa]
+    scale : array_like
+        Weibull scale q0, broadcast with ``load``. [Pa]
+    shape : float
+        Weibull shape beta. [-]
+
+    Returns
+    -------
+    ndarray
+        ln F_R(q), the broadcast shape of ``load`` and ``scale``. [-]
     """
     q, q0 = np.broadcast_arrays(np.asarray(load, dtype=float), np.asarray(scale, dtype=float))
     with np.errstate(divide="ignore"):
@@ -161,7 +247,24 @@ def weibull_log_cdf(load, scale, shape):
 
 
 def lognormal_log_cdf(load, median, sigma_ln):
-    """ln F_R(q) of a log-normal strength, ln R ~ N(ln median, sigma_ln^2), by ``log_ndtr`` (exact in the tail)."""
+    """ln F_R(q) of a log-normal strength, ln R ~ N(ln median, sigma_ln^2), by ``log_ndtr`` (exact in the tail).
+
+    F_R(q) = Phi((ln q - ln median) / sigma_ln) (docs/user-guide/breakage.md, the ``lognormal`` user model).
+
+    Parameters
+    ----------
+    load : array_like
+        Load q >= 0. [Pa]
+    median : array_like
+        Median strength, broadcast with ``load``. [Pa]
+    sigma_ln : array_like
+        Standard deviation of ln R, > 0. [-]
+
+    Returns
+    -------
+    ndarray or numpy.float64
+        ln F_R(q), the broadcast shape (-inf at q = 0). [-]
+    """
     q = np.asarray(load, dtype=float)
     with np.errstate(divide="ignore"):
         return special.log_ndtr((np.log(q) - np.log(median)) / sigma_ln)
@@ -384,6 +487,12 @@ def gfpm_law(*, width_m, height_m, thickness_mm, glass_type="annealed", exponent
         Multiply B by the first mode's risk over the static shape's at equal centre deflection
         (:func:`boomrisk.physics.plate.modal_stress_factor`; about 1.07-1.08 for m = 7).
 
+    Returns
+    -------
+    GfpmLaw
+        The pane's risk table ln B at t_ref (60 s annealed, 3 s heat-treated) over ln q, with its
+        sides (a >= b) [m], minimum thickness [m], m, k, GTF, n, f_dyn and the plate table's provenance.
+
     Raises
     ------
     ValueError
@@ -479,6 +588,26 @@ def gfpm_load_resistance(*, width_m, height_m, thickness_mm, glass_type="anneale
     """E1300's load resistance of the GFPM: the uniform 3-s load at which P_b = 8/1000. [Pa]
 
     The same model as :func:`gfpm_probability` (large-deflection plate, glass type factor on the load).
+    Beason & Morgan 1984; ASTM E1300 (load resistance at P_b = 8/1000 for 3 s).
+
+    Parameters
+    ----------
+    width_m, height_m : float
+        Pane sides, either order. [m]
+    thickness_mm : float
+        Nominal thickness (E1300 table, :data:`MINIMUM_THICKNESS_MM`). [mm]
+    glass_type : str, default "annealed"
+        ``annealed``, ``heat-strengthened`` or ``fully-tempered`` (glass type factor on the load).
+
+    Returns
+    -------
+    float
+        The load resistance LR, static deflection shape (no dynamic-stress factor). [Pa]
+
+    Raises
+    ------
+    ValueError
+        As :func:`gfpm_law`.
     """
     return gfpm_law(width_m=width_m, height_m=height_m, thickness_mm=thickness_mm,
                     glass_type=glass_type).load_resistance()

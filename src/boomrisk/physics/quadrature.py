@@ -93,7 +93,27 @@ def score_rule(parameter, to_pa=1.0, step=0.1):
     phi(z_k) h, normalised to sum 1; x_k = F_p^-1(Phi(z_k)) on the truncated range, through the
     survival function above the median. ``parameter``: the overpressure
     :class:`boomrisk.study.parameter.Parameter` (a constant gives one node, y = 1). Returns
-    (y, weights, median in Pa).
+    (y, weights, median in Pa). The rule: Trefethen & Weideman 2014, section 5.
+
+    Parameters
+    ----------
+    parameter : boomrisk.study.parameter.Parameter
+        The overpressure: its ``ppf``, ``isf`` and ``sampled`` are used.
+    to_pa : float, default 1.0
+        Pascals per unit of the parameter's values (47.880 for psf, 1 for Pa). [Pa per unit]
+    step : float, default 0.1
+        Step h of the rule in the normal score z. [-]
+
+    Returns
+    -------
+    y : ndarray
+        Nodes x_k / median, 1-D, ascending; nodes whose weight underflows to 0 or whose x_k is not
+        finite or not > 0 are dropped. [-]
+    weights : ndarray
+        The nodes' weights phi(z_k) h, normalised over the whole rule (so they sum to 1 less the weight
+        of any dropped node). [-]
+    median : float
+        The parameter's median (of its truncated range), in Pa. [Pa]
     """
     median = float(parameter.ppf(np.array([0.5]))[0]) * to_pa
     if not parameter.sampled:
@@ -142,6 +162,24 @@ def strength_integral(weibull: bool, shape: float, parameter, to_pa=1.0) -> Stre
     The score step starts at 0.1 and is halved until two rules agree to 1e-9 relative (or the step
     reaches 0.1 / 32); ``error`` is the last difference plus the interpolation error of the grid,
     max abs(second difference of ln G) / 8, both where G > 1e-30.
+
+    Parameters
+    ----------
+    weibull : bool
+        A Weibull strength (else log-normal).
+    shape : float
+        Weibull beta, or the log-normal sigma_R (of ln R). [-]
+    parameter : boomrisk.study.parameter.Parameter
+        The overpressure (:func:`score_rule`).
+    to_pa : float, default 1.0
+        Pascals per unit of the parameter's values. [Pa per unit]
+
+    Returns
+    -------
+    StrengthIntegral
+        ``weibull``, ``shape``, the grid (``start`` = :data:`WEIBULL_RANGE` or :data:`LOGNORMAL_RANGE`'s
+        lower end, ``step`` = :data:`STEP`; in ln w or t), ``log_g`` (ln G at the grid points, at least
+        ``LOG_ZERO`` = -1500) and the measured relative ``error``.
     """
     step, previous = 0.1, None
     while True:
@@ -176,6 +214,24 @@ def integrated_break_probability(term, table: StrengthIntegral, log_scale=0.0):
 
     The scalar version of what the compiled fragility pass does (:mod:`boomrisk.study._binning`),
     for checks and small studies.
+
+    Parameters
+    ----------
+    term : array_like
+        Per sample, w = (L1 x_m / q0)^beta (Weibull) or t = (ln(L1 x_m) - ln median_R) / sigma_R
+        (log-normal), with x_m the median overpressure the table was made for. [-]
+    table : StrengthIntegral
+        The class's G (:func:`strength_integral`).
+    log_scale : float, default 0.0
+        ln(x / x_m): G for the overpressure distribution moved to median x (s = ln w + beta ln(x / x_m),
+        or t + ln(x / x_m) / sigma_R). [-]
+
+    Returns
+    -------
+    ndarray
+        G = P(break | sample) with the overpressure integrated out, the shape of ``term``: the table
+        read by linear interpolation of ln G (linear in w below it for a Weibull class, 0 below it for
+        a log-normal one; its last value above it). [-]
     """
     term = np.asarray(term, dtype=float)
     if table.weibull:
@@ -289,11 +345,31 @@ def _risk_g(lam, v, weight):
 
 
 def risk_integral(law, parameter, to_pa, s_range, v_range) -> RiskIntegral:
-    """The :class:`RiskIntegral` of a GFPM law over the overpressure ``parameter`` for s in ``s_range``, v in ``v_range``.
+    """The :class:`RiskIntegral` of a GFPM law over the overpressure ``parameter``, s in ``s_range``, v in ``v_range``.
 
     The score step starts at 0.1 and is halved until two rules agree to ``RISK_RULE_TOLERANCE``
     relative (or reaches 0.1 / 8); ``error`` is that difference plus the bilinear interpolation error,
     max over both axes of abs(second difference of ln G) / 8, where G > 1e-30.
+
+    Parameters
+    ----------
+    law : boomrisk.physics.glass.GfpmLaw
+        The class's GFPM law (its ``log_risk_60`` is Lambda).
+    parameter : boomrisk.study.parameter.Parameter
+        The overpressure (:func:`score_rule`).
+    to_pa : float
+        Pascals per unit of the parameter's values. [Pa per unit]
+    s_range : (float, float)
+        Lowest and highest s = ln(x_m L1) to cover (q in Pa); the grid adds two steps each side. [ln Pa]
+    v_range : (float, float)
+        Lowest and highest v = (m / n) ln(t / t_ref) (plus -m ln c) to cover; two steps added each side. [-]
+
+    Returns
+    -------
+    RiskIntegral
+        ``s0``, ``s_step`` (:data:`RISK_S_STEP`), ``v0``, ``v_step`` (:data:`RISK_V_STEP`), ``log_g``
+        (ln G, shape (s points, v points), at least 3 each, at least ``LOG_ZERO`` = -1500) and the
+        measured relative ``error``.
     """
     s_lo, s_hi = float(s_range[0]) - 2 * RISK_S_STEP, float(s_range[1]) + 2 * RISK_S_STEP
     v_lo, v_hi = float(v_range[0]) - 2 * RISK_V_STEP, float(v_range[1]) + 2 * RISK_V_STEP

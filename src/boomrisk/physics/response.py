@@ -770,6 +770,18 @@ def dmf_signature(signature: Signature, nu, damping=0.0, *, extremes=False) -> D
     extremes : bool
         Also compute the signed forced extremes, as in :func:`dmf`.
 
+    Returns
+    -------
+    DMF
+        ``forced``, ``free``, ``total`` (and, with ``extremes``, ``forced_max``, ``forced_min``), each
+        of the broadcast shape of ``nu`` and ``damping`` (NumPy scalars when both are scalars), in
+        units of the static displacement x_s = peak / K. [-]
+
+    Raises
+    ------
+    ParameterError
+        ``nu`` or ``damping`` outside its range, or shapes that do not broadcast.
+
     References
     ----------
     .. [1] spec sections 1, 3, 4 and 7.
@@ -799,7 +811,17 @@ def response_history(signature: Signature, nu: float, damping: float, times) -> 
     damping : float
         Viscous damping ratio. [-]
     times : array_like
-        Times at which to evaluate X, in the signature's unit.
+        Times at which to evaluate X, in the signature's unit, any shape, finite.
+
+    Returns
+    -------
+    ndarray
+        X(t), the shape of ``times`` (0 before the load starts; free motion after it ends). [-]
+
+    Raises
+    ------
+    ParameterError
+        ``nu`` or ``damping`` not a single number or outside its range, or a time that is not finite.
 
     References
     ----------
@@ -906,6 +928,17 @@ def equivalent_duration(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0
         The static-fatigue exponent n (16 for annealed glass). [-]
     dmf_total : array_like, optional
         The DMF of the same cases, if already computed.
+
+    Returns
+    -------
+    ndarray or float
+        t_eq in units of tau, the broadcast shape of the arguments (a float when all are scalars). [tau]
+
+    Raises
+    ------
+    ParameterError
+        A value outside its range (damping 0 among them), a non-positive ``exponent``, or shapes that do
+        not broadcast.
     """
     params = {"nu": nu, "s": s, "r": r, "u": u, "h": h, "delay": delay, "amp": amp, "damping": damping}
     arrays = {name: check_parameter(name, value) for name, value in params.items()}

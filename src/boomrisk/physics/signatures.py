@@ -328,6 +328,24 @@ def sine_pulse(cycles=1.0, segments_per_cycle=2048) -> Signature:
     of the peak (about 1.2e-6 at the default), and the DMF error is smaller,
     since the response integrates the load.
 
+    Parameters
+    ----------
+    cycles : float, default 1.0
+        Length of the pulse in periods T, > 0. [-]
+    segments_per_cycle : int, default 2048
+        Linear segments per period (ceil(cycles * segments_per_cycle) in all).
+
+    Returns
+    -------
+    Signature
+        Times in T/2 from 0 to 2 ``cycles``, pressures sin(pi t) in units of the peak,
+        ``positive_duration`` = 1, ``peak`` = 1, label ``sine pulse (<cycles> cycle)``.
+
+    Raises
+    ------
+    ParameterError
+        ``cycles`` not a finite number > 0.
+
     References
     ----------
     .. [1] Crocker & Hudson 1969, section 4 (sine pulse, citing Jacobsen & Ayre 1958).
@@ -341,5 +359,32 @@ def sine_pulse(cycles=1.0, segments_per_cycle=2048) -> Signature:
 
 
 def from_breakpoints(times, pressures, positive_duration=None, peak=None, label="") -> Signature:
-    """A user load from breakpoint times and pressures (repeat a time for a jump)."""
+    """A user load from breakpoint times and pressures (repeat a time for a jump).
+
+    Parameters
+    ----------
+    times : array_like of float
+        Breakpoint times, non-decreasing, at least two; a repeated time is a jump. [tau, or s]
+    pressures : array_like of float
+        Pressure at each breakpoint (as many as times), left value first at a jump. [p0, or Pa]
+    positive_duration : float, optional
+        tau', which defines nu = f_d tau'. Default: from the first rise to the first zero crossing.
+        [same unit as times]
+    peak : float, optional
+        The DMF's static reference pressure. Default: the largest abs(pressure). [same unit as pressures]
+    label : str, default ""
+        A name for legends and tables.
+
+    Returns
+    -------
+    Signature
+        The load, with its ``segments`` built.
+
+    Raises
+    ------
+    ValueError
+        Lengths that differ or are below 2, decreasing times, or no positive phase (with no
+        ``positive_duration``); :class:`boomrisk._validation.ParameterError` (a ValueError) for
+        non-finite values or a non-positive ``positive_duration`` or ``peak``.
+    """
     return Signature(times, pressures, positive_duration, peak, label)

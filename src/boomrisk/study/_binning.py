@@ -57,6 +57,23 @@ def bin_counts(values, events, edges):
     """Events k and trials n in each bin [edges[i], edges[i+1]); values outside (or NaN) are not counted.
 
     The same counts as ``np.digitize`` and ``np.bincount``, in one pass without temporaries.
+
+    Parameters
+    ----------
+    values : array_like of float, shape (n,)
+        The binned quantity of each sample (converted to float64). A value below ``edges[0]``, at or
+        above ``edges[-1]``, or NaN falls in no bin.
+    events : array_like of bool, shape (n,)
+        Whether each sample is an event (e.g. its DMF exceeds the envelope).
+    edges : array_like of float, shape (m + 1,)
+        The bin edges, strictly increasing (each value is placed by a binary search in them).
+
+    Returns
+    -------
+    k : ndarray of int64, shape (m,)
+        Events in each bin.
+    n : ndarray of int64, shape (m,)
+        Samples (trials) in each bin.
     """
     edges = np.ascontiguousarray(edges, dtype=np.float64)
     n = np.zeros(edges.size - 1, dtype=np.int64)
@@ -149,13 +166,47 @@ def _integrated_mixture(term, weibull, shape, log_x, share, shift, log_g, start,
 def fragility_moments(terms, group, classes, x_pa, share, factor, tables=None, replicates=1):
     """(n, mean, sum of squared deviations) of the mixture CDF at overpressure x, per replicate and class.
 
-    ``terms``: per-sample factors (w = (L1 / q0)^beta for Weibull classes, (ln L1 - ln median) /
-    sigma for log-normal ones), ``group``: each sample's class, ``classes``: (is_weibull, shape)
-    per class. ``tables``: None for F_R at a fixed x, or a
-    :class:`boomrisk.physics.quadrature.StrengthIntegral` per class for the overpressure integrated out
-    with median x. Rows are in sample order, n / ``replicates`` per replicate. Computed per
-    fixed chunk of samples in parallel and merged in chunk order, so the result does not depend
-    on the number of threads. Returns an array (replicates, classes, 3).
+    The value per sample is (1 - f) F + f F_weak at x, the sound and the weakened panes' strength CDFs
+    (Weibull F = 1 - exp(-w x^beta), log-normal F = Phi(t + ln x / sigma); the weakened pane's with
+    its strength times ``factor``; docs/user-guide/breakage.md, "Weakened panes" and "Fragility
+    curves"), or with ``tables`` its integral over the overpressure's scatter about the median x.
+    Rows are in sample order, n / ``replicates`` per replicate. Computed per fixed chunk of samples
+    in parallel (Welford's update per sample) and merged in chunk order (Chan, Golub and LeVeque's
+    pairwise formula), so the result does not depend on the number of threads.
+
+    Parameters
+    ----------
+    terms : ndarray of float, shape (n,)
+        Per-sample factors (:func:`fragility_terms`): w = (L1 / q0)^beta [Pa^-beta] for Weibull
+        classes, t = (ln L1 - ln median) / sigma [-] for log-normal ones.
+    group : ndarray of int, shape (n,)
+        Each sample's class, an index into ``classes``.
+    classes : sequence of (bool, float)
+        Per class, (is_weibull, shape): the Weibull shape beta or the log-normal sigma_ln [-].
+    x_pa : float
+        The overpressure x [Pa], > 0: fixed, or the median of the overpressure with ``tables``.
+    share : float
+        The weakened share f of the panes [-] (0: no weakened part).
+    factor : float
+        The weakened panes' strength factor c [-] (their strength is c times a sound pane's).
+    tables : sequence of boomrisk.physics.quadrature.StrengthIntegral, optional
+        One per class, for the overpressure integrated out with median x; None (default) for F_R at
+        a fixed x.
+    replicates : int, default 1
+        Replicates of the design, consecutive blocks of n / ``replicates`` rows (n a multiple of it).
+
+    Returns
+    -------
+    ndarray of float, shape (replicates, len(classes), 3)
+        Per replicate and class: the count of samples, the mean of the value [-] and the sum of
+        squared deviations from that mean.
+
+    References
+    ----------
+    .. [1] B. P. Welford, "Note on a method for calculating corrected sums of squares and products",
+       Technometrics 4(3), 419-420, 1962.
+    .. [2] T. F. Chan, G. H. Golub and R. J. LeVeque, "Algorithms for computing the sample variance:
+       analysis and recommendations", Am. Stat. 37(3), 242-247, 1983.
     """
     groups = len(classes)
     weibull = np.array([c[0] for c in classes], dtype=np.bool_)

@@ -103,7 +103,22 @@ def _log_g_all(s, j, offset, v, set_start, set_phases, y0, dy, ny, x_of_y, slope
 
 def term_set_phases(phase_set, sets):
     """Each term set's phases (``phase_set[k]``: the set phase k takes, of ``sets``), for the kernel: (set starts,
-    phase index), set t's phases ``phase[start[t]:start[t + 1]]`` in increasing order."""
+    phase index), set t's phases ``phase[start[t]:start[t + 1]]`` in increasing order.
+
+    Parameters
+    ----------
+    phase_set : array_like of int, shape (phases,)
+        The term set each phase takes, in 0 to ``sets`` - 1.
+    sets : int
+        The number of term sets.
+
+    Returns
+    -------
+    start : ndarray of int64, shape (sets + 1,)
+        Where each set's phases begin in ``phase`` (set t's are ``phase[start[t]:start[t + 1]]``).
+    phase : ndarray of int64, shape (phases,)
+        The phase indices ordered by set, each set's in increasing order (a stable sort).
+    """
     phase_set = np.asarray(phase_set, dtype=np.int64)
     phases = np.argsort(phase_set, kind="stable").astype(np.int64)
     return np.searchsorted(phase_set[phases], np.arange(sets + 1)).astype(np.int64), phases
@@ -113,7 +128,22 @@ def sparse_counts(counts):
     """The rows of ``counts`` (vectors x phases) as compressed sparse rows: (row starts, phase index, count) of
     the non-zero entries, each row's in increasing phase order (a draw of the common parts has booms in a few
     of its pseudo-phases only, so the kernel's sums over phases run over these alone; the sums are the same
-    numbers added in the same order, the zeros left out)."""
+    numbers added in the same order, the zeros left out).
+
+    Parameters
+    ----------
+    counts : array_like of float, shape (vectors, phases)
+        Booms per phase, one row per vector of counts (two-dimensional).
+
+    Returns
+    -------
+    starts : ndarray of int64, shape (vectors + 1,)
+        Where each row's entries begin (row q's are ``starts[q]:starts[q + 1]``).
+    phase : ndarray of int64, shape (nnz,)
+        The phase (column) of each non-zero entry.
+    count : ndarray of float, shape (nnz,)
+        The non-zero counts.
+    """
     counts = np.asarray(counts, dtype=float)
     rows, columns = np.nonzero(counts)
     starts = np.searchsorted(rows, np.arange(counts.shape[0] + 1)).astype(np.int64)
@@ -131,6 +161,45 @@ def campaign_probabilities(offset, v, set_start, set_phases, start, step, size, 
     layout); ``y0, dy, ny, x_of_y``: its inverse on a uniform grid of y; ``p0, dp, np_, log_cdf,
     log_sf``: each phase's overpressure tables in ln p (Pa), ``log_median`` its median; ``h_s`` the rule's
     step in s; ``nz_start, nz_phase, nz_count``: the counts as compressed sparse rows (:func:`sparse_counts`).
+    P = integral of (1 - exp(sum_k N_k ln G_k(s))) exp(s - e^s) ds by the trapezoid rule (the module
+    docstring; docs/user-guide/breakage.md, "Campaigns").
+
+    Parameters
+    ----------
+    offset, v : ndarray of float, shape (sets, panes, booms)
+        The pane-boom terms l and v of ln B = Lambda(ln p + l) + v, per term set.
+    set_start, set_phases : ndarray of int64
+        Each term set's phases (:func:`term_set_phases`).
+    start, step, size : ndarray of float, shape (1,)
+        Start and step of Lambda's uniform grid of ln q, and its number of points.
+    values : ndarray of float, shape (1, size)
+        Lambda (ln B) at those points.
+    y0, dy, ny : float
+        Start, step and number of points of the uniform grid of y = ln B of Lambda's inverse.
+    x_of_y : ndarray of float, shape (ny,)
+        Lambda^-1 at those points.
+    slope_low, slope_high : float
+        Lambda's end slopes d ln B / d ln q [-], the linear tails of its inverse.
+    p0, dp, np_ : ndarray of float, shape (phases,)
+        Start, step and number of points of each phase's uniform grid of ln p (p in Pa).
+    log_cdf, log_sf : ndarray of float, shape (phases, points)
+        ln F_p and ln S_p on those grids (padded with -1e300 beyond a phase's points).
+    log_median : ndarray of float, shape (phases,)
+        ln of each phase's median overpressure (p in Pa).
+    shift_l, shift_v : float
+        Added to every l and v (the weakened state; 0 for a sound pane).
+    h_s : float
+        The trapezoid rule's step in s = ln E [-].
+    nz_start, nz_phase, nz_count : ndarray
+        The booms per phase of every vector (vectors x phases) as compressed sparse rows
+        (:func:`sparse_counts`).
+    out : ndarray of float, shape (panes, vectors)
+        Filled in place: ``out[j, q]``, P(pane j breaks at least once) under the counts of vector q [-].
+
+    Returns
+    -------
+    None
+        The result is written into ``out``.
     """
     panes = offset.shape[1]
     phases = p0.size

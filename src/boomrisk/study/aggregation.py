@@ -40,6 +40,17 @@ def dmf_inputs_constant(scenario: Scenario) -> bool:
     The DMF's inputs are the design's dimensions (sampled fields but the breakage ones, and each
     optional effect's presence) and, where the frequency comes from the pane, the pane class and
     the frequency factor. With none sampled every sample has the same DMF and envelope.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study's scenario.
+
+    Returns
+    -------
+    bool
+        True when the design has no dimension and, with breakage and the frequency from the pane,
+        there is one pane class and ``window.frequency_factor`` is not sampled.
     """
     if design_dimensions(scenario):
         return False
@@ -54,6 +65,19 @@ def exact_by_construction(p, spectrum=False) -> str:
     ``p``: the share of samples that exceed (population mode) or whose curve crosses the envelope
     (spectrum mode), 0 or 1; in spectrum mode each grid point's exceedance is 0 or 1 too, and
     P(DMF > envelope) over the rows is the share of the grid where the one curve is above it.
+
+    Parameters
+    ----------
+    p : float
+        The share of samples that exceed (population mode) or whose curve crosses the envelope
+        (spectrum mode), 0 or 1 [-].
+    spectrum : bool, default False
+        Whether the study is in spectrum mode.
+
+    Returns
+    -------
+    str
+        The note (summary.json ``notes.p_exceed``).
     """
     what = (f"P(DMF > envelope) is {p:g}" if not spectrum else
             f"P(the curve crosses the envelope) is {p:g} and P(DMF > envelope) is the share of the grid where the "
@@ -64,7 +88,33 @@ def exact_by_construction(p, spectrum=False) -> str:
 
 
 def aggregate(scenario: Scenario, shard_paths) -> dict:
-    """Every aggregate table of a study, and the headline numbers for its summary."""
+    """Every aggregate table of a study, and the headline numbers for its summary.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study's scenario.
+    shard_paths : iterable of str or path-like
+        The study's solved shard files, in any order (checked and put in sample order by
+        :func:`boomrisk.study.shards.check_shards`).
+
+    Returns
+    -------
+    dict
+        ``tables``: a dict of pandas.DataFrame by the names of :data:`boomrisk.layout.TABLES`
+        (exceedance, exceedance_nu, exceedance_curve, quantiles, drivers, rank_correlation,
+        convergence, dmf_density); ``summary``: the headline entries of summary.json (scenario,
+        description, mode, design, samples, rows, p_exceed, p_exceed_rqmc, replicates,
+        design_version, interval, p_dmf_gt_2.0, p_dmf_gt_2.5, dmf_quantiles, dmf_max,
+        relative_half_width, density_grid, warnings, notes; p_curve_crosses_envelope in spectrum
+        mode; with a flight, the ``flight`` entry of
+        :func:`boomrisk.study.flight_report.flight_study_entries`).
+
+    Raises
+    ------
+    boomrisk.study.shards.ShardError
+        When the files are not exactly this study's shards.
+    """
     return aggregate_checked(scenario, check_shards(scenario, shard_paths))
 
 
@@ -142,7 +192,8 @@ def aggregate_checked(scenario: Scenario, shard_paths) -> dict:
         )
     last = out["convergence"].iloc[-1]
 
-    from boomrisk.study.precision import Estimate, rqmc_proportion
+    from boomrisk.study.estimate import Estimate
+    from boomrisk.study.precision import rqmc_proportion
 
     target = analysis.get("target_relative_error")
 
@@ -191,8 +242,38 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
                      extra=None) -> dict:
     """Compute the aggregates and write them (Parquet tables, summary JSON), with provenance.
 
-    ``breakage``: also the breakage tables and entries (:func:`boomrisk.study.breakage_summary.breakage_aggregates`), in the same
-    process. ``extra``: entries computed elsewhere (the sensitivity step's) added to the summary.
+    ``breakage``: also the breakage tables and entries
+    (:func:`boomrisk.study.breakage_summary.breakage_aggregates`), in the same process. ``extra``:
+    entries computed elsewhere (the sensitivity step's) added to the summary.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study's scenario.
+    shard_paths : iterable of str or path-like
+        The study's solved shard files, in any order (checked once for both passes).
+    tables_dir : str or path-like
+        The folder the tables are written to, ``<name>.parquet`` each (:data:`boomrisk.layout.TABLES`,
+        and with ``breakage`` :data:`boomrisk.layout.BREAKAGE_TABLES`), with the provenance (and a
+        degenerate table's ``note``) in their metadata.
+    summary_path : str or path-like
+        The summary JSON file written.
+    breakage : bool, default False
+        Also compute and write the breakage tables and summary entries.
+    extra : dict, optional
+        Entries added to the summary.
+
+    Returns
+    -------
+    dict
+        The summary as written: the ``summary`` of :func:`aggregate`, the breakage entries of
+        :func:`boomrisk.study.breakage_summary.breakage_tables` with ``breakage``, ``extra``, and
+        ``provenance`` (:func:`boomrisk.study.shards.provenance`).
+
+    Raises
+    ------
+    boomrisk.study.shards.ShardError
+        When the files are not exactly this study's shards.
     """
     import pyarrow as pa
 

@@ -8,7 +8,8 @@ import math
 
 import numpy as np
 
-from boomrisk.study.precision import Estimate, binomial_estimate
+from boomrisk.study.estimate import Estimate
+from boomrisk.study.precision import binomial_estimate
 from boomrisk.study.sampling import COLUMNS, design_dimensions
 from boomrisk.study.scenario import Scenario
 from boomrisk.study.shards import check_shards, read_columns
@@ -17,13 +18,68 @@ __all__ = ["breakage_aggregates", "breakage_tables", "write_breakage"]
 
 
 def breakage_aggregates(scenario: Scenario, shard_paths):
-    """P_b per boom (conditional and plain), fragility curves and the breakage table; their summary entries."""
+    """P_b per boom (conditional and plain), fragility curves and the breakage table; their summary entries.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study's scenario, with a ``glass:`` section.
+    shard_paths : iterable of str or path-like
+        The study's solved shard files, in any order (checked and put in sample order by
+        :func:`boomrisk.study.shards.check_shards`).
+
+    Returns
+    -------
+    tables : dict
+        pandas.DataFrame by the names of :data:`boomrisk.layout.BREAKAGE_TABLES`: ``breakage``
+        (:func:`boomrisk.study.breakage_drivers.breakage_table`), ``fragility``
+        (:func:`boomrisk.study.fragility.fragility_table`; with ``analysis.target_relative_error``
+        also ``target_met`` and ``samples_needed``) and ``failure_shift``
+        (:func:`boomrisk.study.breakage_drivers.failure_shift`).
+    entries : dict
+        The summary entries: ``p_break`` (P_b per boom, the overpressure integrated out),
+        ``p_break_per_boom_heard`` (a flight only), ``p_break_sampled``, ``p_break_plain`` (the count
+        of broken panes), ``fragility_fixed`` and ``fragility_nominal`` (an estimate at each
+        ``analysis.fragility.at_psf``, keyed by its value in psf), ``overpressure_median_pa`` [Pa]
+        (NaN when no sample hears a boom), ``glass`` (the pane classes, load duration, weakened share
+        and frequency), ``warnings`` (list of str) and ``notes`` (dict of str).
+
+    Raises
+    ------
+    boomrisk.study.shards.ShardError
+        When the files are not exactly this study's shards.
+    """
     return breakage_tables(scenario, check_shards(scenario, shard_paths))
 
 
 def breakage_tables(scenario: Scenario, paths):
-    """:func:`breakage_aggregates` of shards already checked, in sample order."""
-    from boomrisk.study.fragility import breakage_table, coverage_note, failure_shift, fragility_table, mean_estimate
+    """:func:`breakage_aggregates` of shards already checked, in sample order.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study's scenario, with a ``glass:`` section.
+    paths : list of str or path-like
+        The study's shard files, checked (:func:`boomrisk.study.shards.check_shards`), in sample order.
+
+    Returns
+    -------
+    tables : dict
+        pandas.DataFrame by the names of :data:`boomrisk.layout.BREAKAGE_TABLES`: ``breakage``
+        (:func:`boomrisk.study.breakage_drivers.breakage_table`), ``fragility``
+        (:func:`boomrisk.study.fragility.fragility_table`; with ``analysis.target_relative_error``
+        also ``target_met`` and ``samples_needed``) and ``failure_shift``
+        (:func:`boomrisk.study.breakage_drivers.failure_shift`).
+    entries : dict
+        The summary entries: ``p_break`` (P_b per boom, the overpressure integrated out),
+        ``p_break_per_boom_heard`` (a flight only), ``p_break_sampled``, ``p_break_plain`` (the count
+        of broken panes), ``fragility_fixed`` and ``fragility_nominal`` (an estimate at each
+        ``analysis.fragility.at_psf``, keyed by its value in psf), ``overpressure_median_pa`` [Pa]
+        (NaN when no sample hears a boom), ``glass`` (the pane classes, load duration, weakened share
+        and frequency), ``warnings`` (list of str) and ``notes`` (dict of str).
+    """
+    from boomrisk.study.breakage_drivers import breakage_table, failure_shift
+    from boomrisk.study.fragility import coverage_note, fragility_table, mean_estimate
 
     analysis = scenario.analysis
     replicates, target = scenario.replicates, analysis.get("target_relative_error")
@@ -198,7 +254,30 @@ def _plain(value):
 
 
 def write_breakage(scenario: Scenario, shard_paths, tables_dir, summary_path) -> dict:
-    """Write the breakage and fragility tables and the breakage summary entries (merged into summary.json later)."""
+    """Write the breakage and fragility tables and the breakage summary entries (merged into summary.json later).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study's scenario, with a ``glass:`` section.
+    shard_paths : iterable of str or path-like
+        The study's solved shard files, in any order.
+    tables_dir : str or path-like
+        The folder of the tables, ``<name>.parquet`` for breakage, fragility and failure_shift, with
+        the provenance in their metadata.
+    summary_path : str or path-like
+        The JSON file of the entries and ``provenance``.
+
+    Returns
+    -------
+    dict
+        The entries of :func:`breakage_aggregates` (without the provenance).
+
+    Raises
+    ------
+    boomrisk.study.shards.ShardError
+        When the files are not exactly this study's shards.
+    """
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet

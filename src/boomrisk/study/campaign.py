@@ -58,7 +58,7 @@ from boomrisk.study.campaign_integral import (
     rule_step,
 )
 from boomrisk.study.campaign_prediction import prediction_interval
-from boomrisk.study.precision import Estimate, Interval
+from boomrisk.study.estimate import Estimate, Interval
 from boomrisk.study.scenario import Scenario, validate_config
 from boomrisk.study.streams import CAMPAIGN_BOOTSTRAP_KEY
 
@@ -171,6 +171,41 @@ def campaign_table(scenario: Scenario, design: NestedDesign | None = None, predi
     Returns the table (one row per campaign, region and pane class or "all") and a summary dict
     per campaign: expected broken panes with its bootstrap confidence interval and the prediction
     interval of the realised count.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:`` and ``campaigns:`` (none: an empty table and summary).
+    design : NestedDesign, optional
+        The nested design the campaigns are estimated on (default :func:`nested_design` of the
+        scenario). The regions' per-pane P are cached in it.
+    prediction : bool, default True
+        Also the prediction interval of the realised count.
+    step : float, optional
+        The trapezoid rule's step in ln E [-] for every region (default: chosen per region by
+        :func:`boomrisk.study.campaign_integral.rule_step`).
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        Columns campaign, region, pane_class (a class name or "all"), booms (the region's total
+        N), panes (the region's panes times the class share), p_break_campaign (P(break at least
+        once) [-], the class mean or the share-weighted mix), expected_broken, ci_low and ci_high
+        (the region's percentile-bootstrap interval of expected broken panes; NaN but for "all"),
+        interval (its method; "" but for "all") and estimate (smooth or lower bound).
+    summary : dict
+        By campaign name, the :meth:`boomrisk.study.estimate.Estimate.to_dict` entry of its
+        expected broken panes over all regions: expected_broken, ci_low and ci_high (the bootstrap
+        interval widened by the rule's measured error, within 0 and the panes), relative_half_width,
+        quadrature_error, rule_step, common_variance_share, estimate, panes_in_design, observed,
+        interval, and prediction_low, prediction_high and prediction (the prediction interval of
+        the realised count and its method; None and "not computed" without ``prediction``).
+
+    References
+    ----------
+    .. [1] B. Efron, "Bootstrap methods: another look at the jackknife", Ann. Stat. 7(1), 1-26, 1979
+       (the percentile bootstrap over the design's panes).
+    .. [2] docs/user-guide/breakage.md, "Campaigns" (the campaign integral and both intervals).
     """
     design = nested_design(scenario) if design is None else design
     confidence = scenario.analysis["confidence"]
@@ -185,7 +220,22 @@ def campaign_table(scenario: Scenario, design: NestedDesign | None = None, predi
 
 def grown_design(scenario: Scenario) -> NestedDesign:
     """The nested design, its panes doubled until every campaign's expected count reaches
-    ``analysis.target_relative_error`` (relative half-width of its confidence interval), up to MAX_PANES."""
+    ``analysis.target_relative_error`` (relative half-width of its confidence interval), up to MAX_PANES.
+
+    A campaign whose expected count is 0 counts as reached. Without ``analysis.target_relative_error``
+    the design is :func:`nested_design`'s as it is.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:`` and ``campaigns:``.
+
+    Returns
+    -------
+    NestedDesign
+        The design, of ``analysis.campaign_design.panes`` panes or a doubling of it up to
+        :data:`MAX_PANES`, each pane under ``analysis.campaign_design.booms`` booms.
+    """
     design = nested_design(scenario)
     target = scenario.analysis.get("target_relative_error")
     if target is None:
@@ -199,7 +249,26 @@ def grown_design(scenario: Scenario) -> NestedDesign:
 
 
 def campaign_curve(scenario: Scenario, design: NestedDesign, points=16) -> pd.DataFrame:
-    """Expected broken panes against the number of booms N, each phase scaled in proportion (N = 1 to its total)."""
+    """Expected broken panes against the number of booms N, each phase scaled in proportion (N = 1 to its total).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:`` and ``campaigns:``.
+    design : NestedDesign
+        The nested design the campaigns are estimated on.
+    points : int, default 16
+        Values of N, geometrically spaced from 1 to the campaign's total booms and rounded (the
+        duplicates dropped, so there may be fewer). Each region takes its share of N in proportion
+        to its own total, each phase in proportion within the region
+        (:func:`boomrisk.study.campaign_integral.counts_of`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns campaign, booms (N) and expected_broken (summed over the regions' panes), one row
+        per campaign and N.
+    """
     rows = []
     for campaign in scenario.config.get("campaigns", []):
         total = sum(phase["booms"] for region in campaign["regions"] for phase in region["phases"])
@@ -234,6 +303,27 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     (or the reverse). One nested design serves every variant, since none changes a pane's or a
     boom's inputs. The table is computed on the design's first ONE_AT_A_TIME_PANES panes, the baseline
     on the same panes, so that each ratio is paired (its ``baseline`` column is that of those panes).
+
+    Only the assumptions that apply are moved: the overpressure spread with a log-normal
+    overpressure, the weakened share and strength factor with ``glass.weakened``, the dynamic-stress
+    factor with a GFPM class, and the equivalent load duration only with damping of at least 1e-3.
+    Every variant takes the baseline's rule step.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:`` and ``campaigns:``.
+    design : NestedDesign, optional
+        The nested design (default :func:`nested_design` of the scenario), cut to its first
+        ONE_AT_A_TIME_PANES panes.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per assumption, value and campaign (every campaign of the scenario): columns
+        campaign, assumption, value (the setting, as text), expected_broken (the campaign's
+        expected broken panes under it), baseline (the same at the scenario's own assumptions) and
+        ratio (expected_broken / baseline; NaN where the baseline is 0).
     """
     base_config = {k: v for k, v in scenario.config.items()}
     design = nested_design(scenario) if design is None else design  # one design serves every variant
@@ -307,7 +397,30 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
 
 def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict, dict]:
     """Write the campaign tables (campaign, campaign_curve, one_at_a_time) and their summary; return the
-    summary entries and the tables (the figure is drawn from them by :func:`boomrisk.report.plots.plot_campaign`)."""
+    summary entries and the tables (the figure is drawn from them by :func:`boomrisk.report.plots.plot_campaign`).
+
+    The tables are computed on :func:`grown_design`; the one-at-a-time table only when a campaign
+    sets ``one_at_a_time`` (else it is written empty, with its columns).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:`` and ``campaigns:``.
+    tables_dir : str or path-like
+        The folder of the tables, ``<name>.parquet`` each, with the provenance in their metadata.
+    summary_path : str or path-like
+        The JSON file the entries are written to (``campaign.json``).
+
+    Returns
+    -------
+    entries : dict
+        As written: ``campaigns`` (the summary of :func:`campaign_table`), ``campaign_design``
+        (panes, panes_requested, panes_cap, booms_per_pane, bootstrap, strength) and
+        ``provenance``.
+    tables : dict
+        pandas.DataFrame by name: ``campaign`` (:func:`campaign_table`), ``campaign_curve``
+        (:func:`campaign_curve`) and ``one_at_a_time`` (:func:`one_at_a_time`).
+    """
     import pyarrow as pa
 
     from boomrisk.io import write_json, write_parquet

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from boomrisk.study.designs import unit_design
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS, parse_parameter
 from boomrisk.study.sampling import (
     COLUMNS,
@@ -14,7 +15,6 @@ from boomrisk.study.sampling import (
     pane_classes,
     pane_frequency_hz,
     parameter_values,
-    unit_design,
     with_presence,
 )
 from boomrisk.study.scenario import Scenario
@@ -53,7 +53,28 @@ def facade_parameters(scenario):
 
 
 def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
-    """Sample the campaign design (sizes from ``analysis.campaign_design``, or ``panes``) and solve every pair."""
+    """Sample the campaign design (sizes from ``analysis.campaign_design``, or ``panes``) and solve every pair.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:`` (and so ``analysis.campaign_design``).
+    panes : int, optional
+        The number of panes M (default ``analysis.campaign_design.panes``); the booms per pane B are
+        ``analysis.campaign_design.booms``.
+
+    Returns
+    -------
+    NestedDesign
+        Per pane, arrays of shape (M,): ``damping`` [-], ``frequency_hz`` [Hz] (given, or the pane
+        class's plate frequency times ``frequency_factor``), ``frequency_factor`` [-] where it is a
+        parameter, ``pane_class`` (an index into ``scenario.panes``), ``weakened_uniform`` and, for
+        each region whose facade factor is sampled, ``facade:<campaign>:<region>`` (uniforms, mapped
+        to values where used). Per pane and boom, arrays of shape (M, B): the boom's sampled
+        columns (``s``, ``r``, ``u``, ``h``, ``delay``, ``amp``, ``positive_duration_s`` [s] ...),
+        ``pressure_uniform`` (the overpressure's uniforms; None when it is fixed), ``nu`` (f_d
+        tau' [-]) and ``dmf`` [-] (:func:`boomrisk.physics.response.dmf`).
+    """
     from boomrisk.physics.response import dmf
 
     sizes = scenario.analysis["campaign_design"]

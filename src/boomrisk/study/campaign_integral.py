@@ -32,7 +32,25 @@ LOWER_BOUND = ("lower bound: a fixed overpressure leaves the booms' empirical ri
 
 
 def phase_parameter(scenario, phase):
-    """(Parameter, factor to Pa, ln of the scale) of a phase's overpressure."""
+    """(Parameter, factor to Pa, ln of the scale) of a phase's overpressure.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario whose campaign the phase is of.
+    phase : dict
+        One phase of a campaign region: its own ``overpressure_pa`` or ``overpressure_psf``, or an
+        ``overpressure_scale`` on the scenario's overpressure (default 1).
+
+    Returns
+    -------
+    parameter : boomrisk.study.parameter.Parameter
+        The phase's own overpressure, or the scenario's.
+    to_pa : float
+        The factor from the parameter's unit to Pa (1 for Pa, :data:`boomrisk.constants.PSF_PA` for psf).
+    log_scale : float
+        ln of the phase's ``overpressure_scale`` (0 for an overpressure of its own).
+    """
     from boomrisk.constants import PSF_PA
 
     for key, factor in (("overpressure_pa", 1.0), ("overpressure_psf", PSF_PA)):
@@ -125,6 +143,54 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
     (default: ``design`` for every phase). Returns (P of shape (panes,
     vectors), smooth): ``smooth`` is False where a phase's overpressure is fixed and the result is a
     lower bound (module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:``.
+    design : NestedDesign
+        The nested design (:func:`boomrisk.study.campaign_design.nested_design`).
+    campaign : dict
+        The campaign (an entry of the scenario's ``campaigns``).
+    region : dict
+        The region of the campaign: its phases and its facade factor.
+    counts : array_like of float, shape (vectors, phases) or (phases,)
+        Booms N_k per phase, one row per vector of counts (the phases of ``tables`` where given).
+    tables : list of tuple, optional
+        Per phase, its overpressure tables (:func:`pressure_table`: start and step of the grid of ln p,
+        ln F_p, ln S_p, ln of the median; p in Pa); default the region's phases' own.
+    subset : ndarray of bool, shape (M,), optional
+        The design's panes to compute (default all).
+    booms : int, optional
+        Use only each pane's first so many sampled booms (default all B).
+    step : float, default DEFAULT_STEP
+        The trapezoid rule's step in ln E [-].
+    term_sets : list of NestedDesign, optional
+        Designs whose pane-boom terms the phases take (default ``[design]``).
+    phase_set : array_like of int, optional
+        The index into ``term_sets`` of each phase (default 0 for every phase).
+
+    Returns
+    -------
+    p : ndarray of float, shape (panes, vectors)
+        P(break at least once) [-] of each pane of ``subset`` (in design order) for each row of
+        ``counts``: the mixture (1 - f) P(sound) + f P(weakened) with the weakened share f.
+    smooth : bool
+        True when every phase's overpressure is distributed (integrated inside each boom's load
+        distribution by :func:`boomrisk.study._campaign_kernel.campaign_probabilities`); False when it
+        is fixed, each phase at its median, and ``p`` is the lower bound of
+        :func:`pane_campaign_probability` over the booms' empirical risks (``tables``, ``term_sets``
+        and ``phase_set`` are then not used).
+
+    Raises
+    ------
+    ValueError
+        When a pane class's risk table is not finite.
+
+    References
+    ----------
+    .. [1] docs/user-guide/breakage.md, "Campaigns" (P = E_E[1 - prod_k G_k(E)^N_k] by the trapezoid rule
+       in ln E).
     """
     from boomrisk.study._campaign_kernel import campaign_probabilities as kernel
     from boomrisk.study._campaign_kernel import sparse_counts, term_set_phases
@@ -209,6 +275,21 @@ def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
     CDF of the pane's B loads of phase k. The integrand is a step function of R between the sorted
     loads, so the expectation is a finite sum. Raising an empirical CDF to the power N biases it
     low (Jensen): the campaign uses this only for a fixed overpressure, as a lower bound.
+
+    Parameters
+    ----------
+    loads : array_like of float, shape (panes, phases, B)
+        Each pane's B loads per phase (the campaign passes the booms' risks B [-], with
+        ``log_cdf`` = ln(1 - e^-B)).
+    booms : sequence of float, length phases
+        The booms N_k of each phase.
+    log_cdf : callable
+        ``log_cdf(v)``: ln F_R at the values ``v`` (an array of shape (panes, phases * B)).
+
+    Returns
+    -------
+    ndarray of float, shape (panes,)
+        P(the pane breaks at least once) [-]; 0 where every N_k is 0.
     """
     loads = np.asarray(loads, dtype=float)
     panes, phases, b = loads.shape
@@ -232,7 +313,21 @@ def pane_campaign_probability(loads, booms, log_cdf) -> np.ndarray:
 
 
 def counts_of(region, scale=None):
-    """Booms per phase of a region, scaled to ``scale`` booms in all (at least one boom)."""
+    """Booms per phase of a region, scaled to ``scale`` booms in all (at least one boom).
+
+    Parameters
+    ----------
+    region : dict
+        A campaign region (its ``phases``, each with ``booms``).
+    scale : float, optional
+        The total booms to scale to, each phase in proportion and rounded to a whole number; where
+        every phase rounds to 0, the largest phase takes one boom. None (default): the phases' own.
+
+    Returns
+    -------
+    ndarray of float, shape (phases,)
+        The booms of each phase.
+    """
     counts = np.array([phase["booms"] for phase in region["phases"]], dtype=float)
     if scale is None:
         return counts
@@ -243,7 +338,33 @@ def counts_of(region, scale=None):
 
 
 def rule_step(scenario, design, campaign, region, counts):
-    """The rule's step in ln E for this region and its measured relative error (module constants RULE_*)."""
+    """The rule's step in ln E for this region and its measured relative error (module constants RULE_*).
+
+    The step is halved from RULE_STEP until the mean P over the design's first RULE_PROBE panes moves
+    by less than RULE_TOLERANCE (relative) between two steps, or the step reaches RULE_MIN_STEP.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:``.
+    design : NestedDesign
+        The nested design.
+    campaign : dict
+        The campaign (an entry of the scenario's ``campaigns``).
+    region : dict
+        The region of the campaign.
+    counts : array_like of float, shape (vectors, phases)
+        Booms per phase, one row per vector (:func:`campaign_probabilities`).
+
+    Returns
+    -------
+    step : float
+        The finer of the last two steps [-] (RULE_STEP where the overpressure is fixed and no rule is
+        used).
+    error : float
+        The last relative move of the mean P between the two steps [-] (0 with a fixed overpressure
+        or a mean of 0).
+    """
     m = design["pane_class"].size
     probe = np.arange(m) < min(m, RULE_PROBE)
     step = RULE_STEP

@@ -131,7 +131,42 @@ def prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_
     """Quantiles of the realised count, and the method: given the booms, binomial counts of each region's
     panes; their probability drawn from the bootstrap, and with a common part of the overpressure spread,
     from the booms' common draws (:func:`common_probabilities`). Returns (low, high, method, the common
-    share applied: 0 where no phase splits)."""
+    share applied: 0 where no phase splits).
+
+    For each of COMMON_DRAWS draws, each region's mean probability is its marginal (or a draw of the
+    booms' common parts, rescaled to the marginal) times a bootstrap resample's ratio to the
+    marginal, clipped to [0, 1]; PREDICTION_BINOMIALS binomial counts of the region's panes are drawn
+    at it (:func:`binomial_counts`) and summed over the regions. The limits are the empirical
+    (1 -+ confidence) / 2 quantiles of these counts (docs/user-guide/breakage.md, "Campaigns" and
+    "Common cause").
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario (its seed keys the draws).
+    design : NestedDesign
+        The nested design the campaign is estimated on.
+    campaign : dict
+        The campaign (an entry of the scenario's ``campaigns``; its ``common_variance_share``, default
+        :data:`COMMON_VARIANCE_SHARE`).
+    per_pane_by_region : list of ndarray, each of shape (M,)
+        Per region, P(break at least once) of each design pane [-].
+    boot_by_region : list of ndarray, each of shape (resamples,)
+        Per region, the bootstrap resamples of its share-weighted mean P [-].
+    confidence : float
+        Coverage of the interval, in (0, 1).
+    steps : list of float
+        Per region, the trapezoid rule's step in ln E [-] for the common draws.
+
+    Returns
+    -------
+    low, high : int or float
+        The limits of the realised count of broken panes (:func:`realised_count`: an int below 2^53).
+    method : str
+        How the interval was made.
+    share : float
+        The common variance share applied [-]; 0.0 where no region's draws used a common part.
+    """
     share = campaign.get("common_variance_share", COMMON_VARIANCE_SHARE)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=CAMPAIGN_PREDICTION_KEY))
     total = np.zeros((COMMON_DRAWS, PREDICTION_BINOMIALS))
@@ -174,6 +209,28 @@ def binomial_counts(rng, panes, p, shape):
 
     Binomial(panes, p), exactly, up to :data:`BINOMIAL_MAX_PANES` panes; beyond, the binomial's limits
     (:data:`LARGE_REGION_METHOD`), so that a region of 1e300 panes gives finite counts near panes x p.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The stream the counts are drawn from.
+    panes : int or float
+        The region's panes N.
+    p : float or ndarray
+        The probability that a pane breaks [-], in [0, 1]; broadcast to ``shape``.
+    shape : tuple of int
+        The shape of the draws.
+
+    Returns
+    -------
+    ndarray of shape ``shape``
+        The counts: int64 from Binomial(N, p); beyond :data:`BINOMIAL_MAX_PANES`, float, Poisson(N p)
+        where N p < 1e6, else the normal law of mean N p and variance N p (1 - p), rounded and at least 0.
+
+    References
+    ----------
+    .. [1] W. Feller, "An Introduction to Probability Theory and Its Applications", vol. 1, 3rd ed.,
+       Wiley, 1968, ch. VI and VII (the Poisson and the normal approximations to the binomial).
     """
     if panes <= BINOMIAL_MAX_PANES:
         return rng.binomial(int(panes), p, size=shape)

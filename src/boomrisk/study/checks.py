@@ -31,7 +31,26 @@ RESERVED_NAMES = ("paper", "comparison", "report.html", "logs", "benchmarks")
 def check_name(name, source):
     """Refuse, naming ``source``, a scenario name the workflow cannot take: not a folder name under results/, one
     of the workflow's own outputs, or ending in a substring repeated 20 times or more (Snakemake's runaway
-    wildcard)."""
+    wildcard).
+
+    Parameters
+    ----------
+    name : str
+        The scenario's ``name``.
+    source : str
+        Where the scenario was read from, named in the message.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    boomrisk.study.parameter.ScenarioError
+        When the name does not match :data:`NAME_PATTERN` (1 to 64 letters, digits, '_', '-' or '.',
+        starting with a letter or digit), is one of :data:`RESERVED_NAMES` (in any case), or ends in a
+        substring repeated 20 to 100 times (:data:`PERIODIC_WILDCARD`).
+    """
     if not NAME_PATTERN.fullmatch(name):
         raise ScenarioError(
             f"{source}: name = {name!r}: use 1 to 64 letters, digits, '_', '-' or '.', starting with a letter or "
@@ -57,7 +76,27 @@ DESIGN_VERSION = 2
 
 
 def check_replicates(config, source):
-    """Fill in analysis.replicates and check that the samples split into whole replicates."""
+    """Fill in analysis.replicates and check that the samples split into whole replicates.
+
+    Parameters
+    ----------
+    config : dict
+        The scenario's configuration, with ``design``, ``samples`` and ``analysis``; its
+        ``analysis.replicates`` is set, where not given, to 1 for design random and to
+        :data:`DEFAULT_REPLICATES` otherwise (in place).
+    source : str
+        Where the scenario was read from, named in the message.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    boomrisk.study.parameter.ScenarioError
+        When the replicates do not divide ``samples``, or leave fewer than :data:`MIN_PER_REPLICATE`
+        samples per replicate (with more than one replicate).
+    """
     analysis = config["analysis"]
     given = "replicates" in analysis
     analysis.setdefault("replicates", 1 if config["design"] == "random" else DEFAULT_REPLICATES)
@@ -97,7 +136,41 @@ def check_unique_names(names, where, what, source):
 
 
 def check_breakage(config, present, spectrum, source) -> tuple:
-    """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ()."""
+    """Check glass, overpressure, frequency_factor and campaigns together; the pane classes, or ().
+
+    With a ``glass:`` section, ``config`` is completed in place: ``glass`` with its defaults
+    (``load_duration`` positive_phase, ``dynamic_stress`` true) and ``analysis`` with
+    :data:`BREAKAGE_ANALYSIS` (its ``fragility`` and ``campaign_design`` key by key).
+
+    Parameters
+    ----------
+    config : dict
+        The scenario's configuration (schema-checked, analysis defaults filled in).
+    present : set of str
+        The dotted fields the scenario gives (``boom.overpressure_pa``, ``window.frequency_factor`` ...).
+    spectrum : bool
+        Whether the scenario is in spectrum mode (``nu_grid``).
+    source : str
+        Where the scenario was read from, named in the message.
+
+    Returns
+    -------
+    tuple of boomrisk.physics.breakage.PaneClass
+        The pane classes of ``glass.panes``, in order; () without ``glass:``.
+
+    Raises
+    ------
+    boomrisk.study.parameter.ScenarioError
+        Naming the field: an overpressure, frequency factor or campaigns without ``glass:``; both
+        overpressure fields; ``glass:`` in spectrum mode or with neither an overpressure nor a flight;
+        both window.frequency_hz and window.frequency_factor; pane classes or campaigns or regions of
+        one name; a pane whose long side is over :data:`MAX_PANE_ASPECT` times its short one; shares
+        that do not sum to 1 (within 1e-9); a pane class that cannot be built; fragility or band edges
+        out of order; a campaign design of other than powers of two for design sobol; a bad facade
+        factor; phases that mix fixed and distributed overpressures or give more than one of
+        overpressure_scale, overpressure_pa and overpressure_psf; a phase's median overpressure out of
+        range (:func:`check_overpressure_median`).
+    """
     from boomrisk.physics.breakage import pane_class
 
     pressures = [f for f in ("boom.overpressure_pa", "boom.overpressure_psf") if f in present]
@@ -203,6 +276,24 @@ def check_overpressure_median(parameter, scale=1.0):
     Every breakage estimate integrates the overpressure out in ln p about its median (the nominal
     fragility curves scale its law by the median, the campaigns read it in ln p), so a zero median
     has no scale to work in; and a boom of 0 Pa breaks no pane (P_b = 0, nothing to estimate).
+
+    Parameters
+    ----------
+    parameter : boomrisk.study.parameter.Parameter
+        The overpressure, ``boom.overpressure_pa`` [Pa] or ``boom.overpressure_psf`` [psf] (read by
+        the end of its field name).
+    scale : float, default 1.0
+        A factor on it [-] (a campaign phase's ``overpressure_scale``).
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    boomrisk.study.parameter.ScenarioError
+        When the median times ``scale`` is outside :data:`OVERPRESSURE_MEDIAN_PSF` (1e-4 to 1e5 psf);
+        the message names the field but not the source (the caller adds it).
     """
     from boomrisk.constants import PSF_PA
 
@@ -225,6 +316,38 @@ def check_nu_range(parameters, panes, source, durations=None, duration_name="boo
     """nu = f_n sqrt(1 - delta^2) tau' over the values the design can draw stays inside the solver's range.
 
     ``durations``: the least and greatest tau' (s), when they are not boom.positive_duration_s's (a flight).
+
+    The greatest nu is bounded by f_n,max tau'_max, the least by f_n,min sqrt(1 - delta_max^2) tau'_min,
+    with f_n from window.frequency_hz or, without it, the panes' plate frequencies times
+    window.frequency_factor.
+
+    Parameters
+    ----------
+    parameters : dict
+        :class:`boomrisk.study.parameter.Parameter` by dotted field name (window.damping, and
+        window.frequency_hz or window.frequency_factor; boom.positive_duration_s without
+        ``durations``).
+    panes : sequence of boomrisk.physics.breakage.PaneClass
+        The pane classes (their plate frequencies ``frequency_hz`` [Hz]; used without
+        window.frequency_hz).
+    source : str
+        Where the scenario was read from, named in the message.
+    durations : tuple of float, optional
+        (least, greatest) positive-phase duration tau' [s]; default the attainable values of
+        boom.positive_duration_s.
+    duration_name : str, default "boom.positive_duration_s"
+        What the message calls the duration.
+    advice : str, default "on either"
+        Where the message says to add or narrow bounds.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    boomrisk.study.parameter.ScenarioError
+        When nu reaches beyond the solver's range (``PARAMETER_RANGES["nu"]``: above 0, at most 1e6).
     """
     low, high = PARAMETER_RANGES["nu"][:2]
     if "window.frequency_hz" in parameters:

@@ -23,7 +23,24 @@ FIELD_COLUMNS = ["scenario", "campaign", "expected_broken_panes", "ci_low", "ci_
 
 
 def read_summary(path) -> dict:
-    """A study's ``summary.json``, checked to hold every field of :data:`COMPARED` (naming the file and field)."""
+    """A study's ``summary.json``, checked to hold every field of :data:`COMPARED` (naming the file and field).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The summary file.
+
+    Returns
+    -------
+    dict
+        The summary as read.
+
+    Raises
+    ------
+    boomrisk.io.InputError
+        When the file cannot be read as JSON (:func:`boomrisk.io.read_json`), is not a JSON object, or
+        lacks a field of :data:`COMPARED`.
+    """
     summary = read_json(path, "summary")
     if not isinstance(summary, dict):
         raise InputError(f"{path}: a study summary is a JSON object")
@@ -37,7 +54,26 @@ def read_summary(path) -> dict:
 
 
 def read_campaign_summary(path) -> tuple[str, dict]:
-    """(scenario name, campaigns) of a ``campaign.json`` written by ``boomrisk campaign``."""
+    """(scenario name, campaigns) of a ``campaign.json`` written by ``boomrisk campaign``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The campaign summary file.
+
+    Returns
+    -------
+    scenario_name : str
+        Its ``provenance.scenario_name``.
+    campaigns : dict
+        Its ``campaigns``: each campaign's entry by name
+        (:func:`boomrisk.study.campaign.campaign_table`'s summary).
+
+    Raises
+    ------
+    boomrisk.io.InputError
+        When the file cannot be read as JSON or lacks provenance.scenario_name or campaigns.
+    """
     entries = read_json(path, "campaign summary")
     try:
         return entries["provenance"]["scenario_name"], entries["campaigns"]
@@ -47,7 +83,19 @@ def read_campaign_summary(path) -> tuple[str, dict]:
 
 
 def comparison_table(summaries) -> pd.DataFrame:
-    """One row per study: the fields of :data:`COMPARED`, an estimate's as ``<key>_<field>`` columns."""
+    """One row per study: the fields of :data:`COMPARED`, an estimate's as ``<key>_<field>`` columns.
+
+    Parameters
+    ----------
+    summaries : iterable of dict
+        The studies' summaries (:func:`read_summary`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns scenario, mode, design, samples, then ``<key>_k``, ``<key>_n``, ``<key>_p``,
+        ``<key>_ci_low`` and ``<key>_ci_high`` for p_exceed, p_dmf_gt_2.0 and p_dmf_gt_2.5.
+    """
     rows = []
     for s in summaries:
         row = {key: s[key] for key, fields in COMPARED.items() if fields is None}
@@ -62,6 +110,23 @@ def field_table(summaries, campaigns: dict) -> pd.DataFrame:
 
     ``campaigns``: by scenario name, the campaigns of its ``campaign.json``
     (:func:`read_campaign_summary`). Columns :data:`FIELD_COLUMNS`.
+
+    Parameters
+    ----------
+    summaries : iterable of dict
+        The studies' summaries (:func:`read_summary`); their ``scenario`` names the campaigns.
+    campaigns : dict
+        By scenario name, a dict of its campaigns' entries by campaign name. A campaign's
+        ``observed.counts`` (label: stated count) gives its rows; ``observed.source`` and
+        ``observed.caveat`` are copied ("" when absent).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`FIELD_COLUMNS`: scenario, campaign, expected_broken_panes, ci_low, ci_high,
+        interval, prediction_low, prediction_high, stated (the count's label), stated_count,
+        stated_over_model (stated_count / expected_broken_panes; None where the model expects 0),
+        source and caveat. No rows (the same columns) when no campaign states a count.
     """
     rows = []
     for s in summaries:

@@ -86,6 +86,34 @@ def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
     ``ci_high_rqmc`` and ``method_rqmc``: the Student-t interval over the replicates'
     proportions (truncated at 0), or the binomial interval when the group has fewer events
     than replicates (:func:`boomrisk.study.precision.rqmc_proportion`).
+
+    Parameters
+    ----------
+    data : dict of ndarray
+        Per row, in sample order: ``exceeds`` (bool), ``nu`` [-], ``damping`` [-], ``peaked`` and
+        ``repeated`` (bool).
+    analysis : dict
+        The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson), and
+        the band edges ``nu_bands`` and ``damping_bands``.
+    replicates : int, default 1
+        The design's replicates R, consecutive blocks of rows / R rows.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows grouped by ``grouping``: overall ("all"), nu band, damping band, effect group (plain,
+        peaked, repeated, peaked and repeated); a group with no rows is left out. Columns grouping,
+        label, n, k, p (k / n [-]), ci_low, ci_high (the binomial interval), method, confidence; with
+        R > 1 also ci_low_rqmc, ci_high_rqmc (the Student-t interval over the replicates,
+        :func:`boomrisk.study.precision.replicate_interval`, truncated to [0, 1]) and method_rqmc.
+
+    References
+    ----------
+    .. [1] E. B. Wilson, "Probable inference, the law of succession, and statistical inference",
+       J. Am. Stat. Assoc. 22(158), 209-212, 1927.
+    .. [2] C. J. Clopper and E. S. Pearson, "The use of confidence or fiducial limits illustrated in the
+       case of the binomial", Biometrika 26(4), 404-413, 1934.
+    .. [3] docs/user-guide/designs.md, "Replicates" and "Which interval each number carries".
     """
     from boomrisk.study.precision import replicate_interval
 
@@ -119,7 +147,32 @@ def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
 
 
 def exceedance_curve(values, levels, analysis, quantity) -> pd.DataFrame:
-    """P(value > x) over levels x, with intervals (the complementary CDF)."""
+    """P(value > x) over levels x, with intervals (the complementary CDF).
+
+    Parameters
+    ----------
+    values : ndarray of float, shape (n,)
+        The samples' values (the DMF, or DMF / envelope) [-].
+    levels : array_like of float, shape (m,)
+        The levels x [-].
+    analysis : dict
+        The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson).
+    quantity : str
+        What the values are, written in the ``quantity`` column.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per level: columns x, n (every sample), k (samples with value > x), p, ci_low, ci_high
+        (the binomial interval), method, confidence and quantity.
+
+    References
+    ----------
+    .. [1] E. B. Wilson, "Probable inference, the law of succession, and statistical inference",
+       J. Am. Stat. Assoc. 22(158), 209-212, 1927.
+    .. [2] C. J. Clopper and E. S. Pearson, "The use of confidence or fiducial limits illustrated in the
+       case of the binomial", Biometrika 26(4), 404-413, 1934.
+    """
     ordered = np.sort(values)
     n = ordered.size
     k = n - np.searchsorted(ordered, levels, side="right")
@@ -128,7 +181,26 @@ def exceedance_curve(values, levels, analysis, quantity) -> pd.DataFrame:
 
 
 def quantile_curves(nu, values, edges=None, grid=None) -> pd.DataFrame:
-    """DMF quantiles (50, 90, 99, 99.9%) against nu: per grid point, or per nu bin."""
+    """DMF quantiles (50, 90, 99, 99.9%) against nu: per grid point, or per nu bin.
+
+    Parameters
+    ----------
+    nu : ndarray of float, shape (n,)
+        Each sample's nu = f_d tau' [-].
+    values : ndarray of float, shape (n,)
+        Each sample's DMF [-].
+    edges : ndarray of float, optional
+        The nu bin edges [edges[i], edges[i+1]) (positive, increasing), used without ``grid``.
+    grid : ndarray of float, optional
+        The spectrum-mode grid of nu (increasing): each sample is taken at the first grid point at or
+        above its nu.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per grid point or bin with samples: columns nu (the grid point, or the bin's
+        geometric centre), n, q50, q90, q99, q99.9 (the DMF's quantiles, :data:`QUANTILES`) and max.
+    """
     rows = []
     if grid is not None:
         index = np.searchsorted(grid, nu)
@@ -155,6 +227,24 @@ def dmf_density(nu, dmf, nu_max, dmf_top, bins=DENSITY_BINS) -> pd.DataFrame:
 
     Cells are [edge_i, edge_i+1), the last closed; rows beyond nu_max are not counted (the
     figure shows nu up to its 99.9% quantile). Columns: nu_bin, dmf_bin, their edges, count.
+
+    Parameters
+    ----------
+    nu, dmf : ndarray of float, shape (n,)
+        Each sample's nu [-] and DMF [-].
+    nu_max : float
+        The top of the nu range (> 0) [-].
+    dmf_top : float
+        The top of the DMF range (> 0) [-]; samples above it (or with a negative nu or DMF) are not
+        counted either.
+    bins : tuple of int, default DENSITY_BINS
+        The number of cells along nu and along DMF (equal widths from 0).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per non-empty cell: columns nu_bin and dmf_bin (the cell's indices), nu_low, nu_high,
+        dmf_low, dmf_high (its edges) and count.
     """
     nu_edges = np.linspace(0.0, nu_max, bins[0] + 1)
     dmf_edges = np.linspace(0.0, dmf_top, bins[1] + 1)
@@ -193,6 +283,37 @@ def drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis, bins=10):
     rows that ``rank_dmf`` covers (the first :data:`RANK_ROWS`). A parameter that
     takes one value only is left out; when none varies, both tables are empty, with
     the columns :data:`DRIVERS_COLUMNS` and :data:`RANK_COLUMNS`.
+
+    Parameters
+    ----------
+    column : callable
+        ``column(name)``: the parameter's values in every row, in sample order (NaN where it is not
+        defined).
+    names : list of str
+        The parameters (sample-table columns) to examine.
+    exceeds : ndarray of bool, shape (rows,)
+        Whether each row's DMF exceeds the envelope.
+    rank_dmf, rank_ratio : ndarray of float, shape (r,)
+        Average ranks of the DMF and of DMF / envelope over the first r rows (r <= :data:`RANK_ROWS`).
+    analysis : dict
+        The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson).
+    bins : int, default 10
+        Quantile bins of each parameter (deciles), their edges from the first r rows where it is
+        defined, duplicate edges merged, the end edges widened to every row's range.
+
+    Returns
+    -------
+    conditional : pandas.DataFrame
+        Columns :data:`DRIVERS_COLUMNS`: parameter, bin_low, bin_high, label, n, k, p, ci_low, ci_high
+        (the binomial interval), method, confidence; a bin with no rows is left out.
+    ranks : pandas.DataFrame
+        Columns :data:`RANK_COLUMNS`: parameter, n (the rows ranked), spearman_dmf and spearman_ratio
+        (NaN where the DMF or the ratio takes one value only).
+
+    References
+    ----------
+    .. [1] C. Spearman, "The proof and measurement of association between two things", Am. J. Psychol.
+       15(1), 72-101, 1904.
     """
     conditional, ranks = [], []
     for name in names:
@@ -239,7 +360,29 @@ def empty_table(columns: dict) -> pd.DataFrame:
 
 
 def convergence(indicator, analysis) -> pd.DataFrame:
-    """Running estimate of P(exceed) and its interval at n = 64, 128, ... and the full n (sample order)."""
+    """Running estimate of P(exceed) and its interval at n = 64, 128, ... and the full n (sample order).
+
+    Parameters
+    ----------
+    indicator : ndarray of bool, shape (n,)
+        Each sample's event (it exceeds, or its curve crosses the envelope), in sample order.
+    analysis : dict
+        The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per checkpoint (the powers of two from 64 below n, then n): columns samples, n, k, p,
+        ci_low, ci_high (the binomial interval over the first ``samples`` samples), method,
+        confidence and relative_half_width ((ci_high - ci_low) / 2 / p [-]; inf where p is 0).
+
+    References
+    ----------
+    .. [1] E. B. Wilson, "Probable inference, the law of succession, and statistical inference",
+       J. Am. Stat. Assoc. 22(158), 209-212, 1927.
+    .. [2] C. J. Clopper and E. S. Pearson, "The use of confidence or fiducial limits illustrated in the
+       case of the binomial", Biometrika 26(4), 404-413, 1934.
+    """
     n_total = indicator.size
     checkpoints = [2**j for j in range(6, int(np.log2(max(n_total, 1))) + 1) if 2**j < n_total] + [n_total]
     counts = np.cumsum(indicator, dtype=np.int64)[np.array(checkpoints) - 1]

@@ -25,7 +25,19 @@ FLIGHT_DEFAULTS = {
 
 
 def flight_name(exc) -> str:
-    """A parameter message with the aircraft's fields named as written (flight.aircraft.length_m)."""
+    """A parameter message with the aircraft's fields named as written (flight.aircraft.length_m).
+
+    Parameters
+    ----------
+    exc : Exception
+        The error (a :class:`boomrisk.study.parameter.ScenarioError` of a parameter); its message is used.
+
+    Returns
+    -------
+    str
+        The message, ``flight.<key>`` written ``flight.aircraft.<key>`` for length_m, weight_n,
+        weight_kg and shape_factor.
+    """
     text = str(exc)
     for key in ("length_m", "weight_n", "weight_kg", "shape_factor"):
         text = text.replace(f"flight.{key}", f"flight.aircraft.{key}")
@@ -33,7 +45,36 @@ def flight_name(exc) -> str:
 
 
 def check_flight(config, present, spectrum, source) -> dict:
-    """Check ``flight:`` against the rest of the scenario; its inputs as one flat section, defaults filled in."""
+    """Check ``flight:`` against the rest of the scenario; its inputs as one flat section, defaults filled in.
+
+    ``config["flight"]`` is completed in place with ``beyond_chart`` ("flag") and ``lateral_offset_m``
+    ("carpet") where not given.
+
+    Parameters
+    ----------
+    config : dict
+        The scenario's configuration, with ``flight:``.
+    present : set of str
+        The dotted boom and window fields the scenario gives.
+    spectrum : bool
+        Whether the scenario is in spectrum mode (``nu_grid``).
+    source : str
+        Where the scenario was read from, named in the message.
+
+    Returns
+    -------
+    dict
+        The flight's and its aircraft's inputs by key (not ``aircraft``, ``beyond_chart`` or the
+        aircraft's ``class``), the missing ones of :data:`FLIGHT_DEFAULTS` filled in; a lateral offset
+        of "carpet" (the default) replaced by ``carpet_position``, uniform on [-1, 1] across the carpet.
+
+    Raises
+    ------
+    boomrisk.study.parameter.ScenarioError
+        When the scenario also gives boom.positive_duration_s or an overpressure, is in spectrum mode
+        or has campaigns, or its aircraft gives not exactly one of weight_n and weight_kg, or not
+        exactly one of class and shape_factor.
+    """
     flight = config["flight"]
     given = [f for f in ("boom.positive_duration_s", "boom.overpressure_pa", "boom.overpressure_psf") if f in present]
     if given:
@@ -64,7 +105,41 @@ def check_flight(config, present, spectrum, source) -> dict:
 
 def check_flight_ranges(parameters, aircraft_class, panes, source):
     """Across the values the designs can draw: the aircraft above the ground, level flight off the track,
-    a climbing or descending flight inside K_d's chart with a positive effective altitude."""
+    a climbing or descending flight inside K_d's chart with a positive effective altitude.
+
+    Then the positive-phase duration's bounds from Carlson's method keep nu inside the solver's range
+    (:func:`boomrisk.study.checks.check_nu_range`) and, with panes, the median overpressure inside
+    :data:`boomrisk.study.checks.OVERPRESSURE_MEDIAN_PSF`.
+
+    Parameters
+    ----------
+    parameters : dict
+        :class:`boomrisk.study.parameter.Parameter` by dotted field name (the flight's inputs
+        flight.*, boom.s and boom.r, and the window's).
+    aircraft_class : str or None
+        The aircraft's K_S chart class; None with a user shape factor.
+    panes : sequence of boomrisk.physics.breakage.PaneClass
+        The pane classes (empty without breakage).
+    source : str
+        Where the scenario was read from, named in the message.
+
+    Returns
+    -------
+    None
+
+    Raises
+    ------
+    boomrisk.study.parameter.ScenarioError
+        When the altitude reaches down to the ground elevation; a climbing or descending flight is
+        off the track; the Mach number reaches below the charts' 1.2; a climbing or descending
+        flight's altitude reaches above K_d's chart; a climb's effective Mach number falls below 1.2;
+        a descent's effective altitude is not positive; nu leaves the solver's range; or, with panes,
+        the median overpressure can leave :data:`boomrisk.study.checks.OVERPRESSURE_MEDIAN_PSF`.
+
+    References
+    ----------
+    .. [1] H. W. Carlson, "Simplified Sonic-Boom Prediction", NASA TP-1122, 1978.
+    """
     from boomrisk.physics.flight import MIN_EFFECTIVE_MACH, chart, effective_mach
 
     low_altitude, high_altitude = parameters["flight.altitude_m"].attainable()

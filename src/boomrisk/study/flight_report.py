@@ -18,7 +18,21 @@ NO_BOOM_HEARD = ("no sample hears a boom: the flight's boom reaches no house (ev
 
 
 def nominal_flight(scenario: Scenario) -> dict:
-    """The flight's inputs at their medians (the flight the carpet figure and the summary describe)."""
+    """The flight's inputs at their medians (the flight the carpet figure and the summary describe).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scenario with ``flight:``.
+
+    Returns
+    -------
+    dict
+        The median of each flight input by its key (flight.<key>) but the two scatters, the carpet
+        position and the lateral offset: mach [-], altitude_m [m], ground_elevation_m [m],
+        flight_path_angle_deg [deg], length_m [m], weight_n [N] (a weight_kg converted),
+        reflection_factor [-] and, with a user shape factor, shape_factor [-].
+    """
     from boomrisk.physics.flight import WEIGHT_KG_TO_N
 
     median = {}
@@ -33,7 +47,31 @@ def nominal_flight(scenario: Scenario) -> dict:
 
 def flight_carpet(scenario: Scenario, points=101):
     """The nominal flight's boom across the carpet (:func:`boomrisk.physics.flight.carpet`); a climbing or
-    descending flight is predicted on the track only, so its carpet half-widths are reported as 0."""
+    descending flight is predicted on the track only, so its carpet half-widths are reported as 0.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scenario with ``flight:``; the flight is :func:`nominal_flight`'s.
+    points : int, default 101
+        Lateral offsets of the table, evenly from the track to the cutoff.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        A row per lateral offset (one row, the track, for a climbing or descending flight or one with
+        no carpet): columns lateral_offset_m [m], azimuth_deg [deg], effective_mach, effective_altitude_m
+        [m], K_L, K_S, K_p, K_t, K_d, overpressure_pa [Pa], overpressure_psf [psf], duration_s and
+        positive_duration_s [s], valid and flag.
+    valid : float
+        The carpet's chart-valid half-width (M_e >= 1.2) [m].
+    cutoff : float
+        The carpet's half-width to its lateral cutoff [m].
+
+    References
+    ----------
+    .. [1] H. W. Carlson, "Simplified Sonic-Boom Prediction", NASA TP-1122, 1978.
+    """
     from boomrisk.physics.flight import carpet
 
     f = nominal_flight(scenario)
@@ -47,7 +85,30 @@ def flight_carpet(scenario: Scenario, points=101):
 
 
 def flight_study_entries(scenario: Scenario, paths) -> dict:
-    """The flight's summary: its nominal boom on the track, the carpet, and how the samples fell on it."""
+    """The flight's summary: its nominal boom on the track, the carpet, and how the samples fell on it.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scenario with ``flight:``.
+    paths : list of str or path-like
+        The study's solved shard files, in sample order.
+
+    Returns
+    -------
+    entries : dict
+        ``{"flight": ...}``: nominal (:func:`nominal_flight`), aircraft_class, on_track
+        (overpressure_pa [Pa], overpressure_psf [psf] and duration_s [s], the total duration, of the
+        nominal boom on the track), carpet_half_width_chart_valid_m and carpet_half_width_cutoff_m [m],
+        carpet_note, samples, heard (samples that hear a boom), flag_counts (samples per flag text of
+        :data:`boomrisk.physics.flight.FLAGS`), beyond_chart, dropped (samples below the chart's
+        M_e = 1.2 inside the cutoff, with ``beyond_chart: drop``; else 0),
+        overpressure_nominal_psf_quantiles (q5, q50, q95 of the heard samples' nominal overpressure
+        [psf]; empty when none hears) and positive_duration_s_quantiles (q5, q50, q95 [s]).
+    warnings : list of str
+        A warning for samples whose lift parameter lies outside the K_S chart, and one for samples
+        whose vehicle altitude lies outside a chart.
+    """
     from boomrisk.physics.flight import FLAGS
 
     table, valid, cutoff = flight_carpet(scenario, points=2)

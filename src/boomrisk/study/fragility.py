@@ -31,21 +31,32 @@ import pandas as pd
 from scipy import special
 
 from boomrisk.constants import PSF_PA
-from boomrisk.study.precision import Estimate
+from boomrisk.study.estimate import Estimate
 
 __all__ = ["mean_estimate", "estimate_from_moments", "estimate_from_replicates", "fragility_grid", "fragility_table",
-           "breakage_table", "coverage_note", "MEAN_METHOD"]
+           "coverage_note", "MEAN_METHOD"]
 
 MEAN_METHOD = "normal interval on the mean (conditional Monte Carlo), truncated to [0, 1]"
 
-#: Columns of the failure-shift table (also when it has no rows).
-FAILURE_SHIFT_COLUMNS = {"parameter": str, "n": np.int64, "mean": float, "mean_given_break": float,
-                         "shift_sd": float, "median": float, "median_given_break": float, "q90_given_break": float,
-                         "effective_n": float, "weights": str}
-
 
 def coverage_note(design: str, replicates: int) -> str:
-    """What the interval's coverage is for a design (said beside every mean-type estimate)."""
+    """What the interval's coverage is for a design (said beside every mean-type estimate).
+
+    (``docs/user-guide/designs.md``, which interval each number carries.)
+
+    Parameters
+    ----------
+    design : {'random', 'lhs', 'sobol'}
+        The study's design (read only when ``replicates`` is 1; another name then raises ``KeyError``).
+    replicates : int
+        R, the design's independent replicates.
+
+    Returns
+    -------
+    str
+        With R > 1, ``"valid for any design: Student-t over <R> independent replicates"``; with R = 1,
+        near-nominal (random) or usually conservative, not guaranteed (a single lhs or sobol design).
+    """
     if replicates > 1:
         return f"valid for any design: Student-t over {replicates} independent replicates"
     return {"random": "near-nominal for independent samples",
@@ -58,7 +69,34 @@ def _z(confidence):
 
 
 def estimate_from_moments(n, mean, m2, *, confidence=0.95, min_effective=100.0) -> Estimate:
-    """:func:`mean_estimate` from the count, mean and sum of squared deviations of the values."""
+    """:func:`mean_estimate` from the count, mean and sum of squared deviations of the values.
+
+    The normal interval mean -+ z s / sqrt(n), s = sqrt(m2 / (n - 1)) and z the normal quantile at
+    1/2 + ``confidence`` / 2, and the effective sample size (sum p)^2 / sum p^2 = (n mean)^2 /
+    (m2 + n mean^2) (``docs/user-guide/breakage.md``, per boom; A. B. Owen, "Monte Carlo theory,
+    methods and examples", 2013, chapter 9).
+
+    Parameters
+    ----------
+    n : int
+        Count of the values.
+    mean : float
+        Their mean (probabilities: in [0, 1]).
+    m2 : float
+        Their sum of squared deviations from the mean.
+    confidence : float, default 0.95
+        Coverage of the interval, in (0, 1).
+    min_effective : float, default 100.0
+        Below this effective sample size the estimate is flagged.
+
+    Returns
+    -------
+    Estimate
+        ``value`` the mean, ``ci_low`` and ``ci_high`` truncated to [0, 1], ``half_width`` z s / sqrt(n)
+        (inf for n = 1), ``n``, ``effective_n`` (0 when every value is 0), ``details["flagged"]``
+        (effective_n < ``min_effective``) and ``method`` :data:`MEAN_METHOD`. For n = 0 the value, the
+        limits and the half-width are NaN, ``effective_n`` 0 and the estimate flagged.
+    """
     n = int(n)
     if n == 0:
         return Estimate(value=math.nan, ci_low=math.nan, ci_high=math.nan, half_width=math.nan, n=0,
@@ -113,7 +151,21 @@ def mean_estimate(values, *, confidence=0.95, min_effective=100.0, replicates=1,
 
 def fragility_grid(analysis, median_psf) -> np.ndarray:
     """Overpressures (psf) of the fragility curves: log-spaced, plus ``at_psf`` and the scenario's median
-    (when above 0: a constant overpressure of 0 has no point on the curves' log scale)."""
+    (when above 0: a constant overpressure of 0 has no point on the curves' log scale).
+
+    Parameters
+    ----------
+    analysis : dict
+        The scenario's analysis settings; its ``fragility`` entry holds ``start_psf``, ``stop_psf``
+        and ``num`` (the log-spaced points, ends included) and ``at_psf`` (a list). [psf]
+    median_psf : float
+        The median overpressure of the scenario. [psf]
+
+    Returns
+    -------
+    ndarray
+        The overpressures, sorted and without duplicates. [psf]
+    """
     grid = analysis["fragility"]
     points = np.geomspace(grid["start_psf"], grid["stop_psf"], grid["num"])
     return np.unique(np.concatenate([points, grid["at_psf"], [median_psf] if median_psf > 0 else []]))
@@ -123,6 +175,27 @@ def estimate_from_replicates(moments, *, confidence=0.95, min_effective=100.0, r
     """:func:`estimate_from_moments` of the pooled moments, with the replicate t-interval when R > 1.
 
     ``moments``: (R, 3) array of (count, mean, sum of squared deviations) per replicate.
+    The replicates' moments are pooled by Chan, Golub and LeVeque's pairwise formula
+    (:func:`boomrisk.study._binning.fragility_moments`); the t-interval is Student's t over the R
+    replicate means (:func:`boomrisk.study.precision.replicate_interval`; Owen 2023 and L'Ecuyer et
+    al. 2022, the references of :mod:`boomrisk.study.precision`).
+
+    Parameters
+    ----------
+    moments : array_like, shape (R, 3)
+        (count, mean, sum of squared deviations) per replicate (reshaped to rows of three).
+    confidence : float, default 0.95
+        Coverage of the interval, in (0, 1).
+    min_effective : float, default 100.0
+        Below this effective sample size (with R > 1: per replicate) the estimate is flagged.
+    replicates : int, default 1
+        R; with R > 1 (and at least one value) the interval is the replicate t-interval, else the normal one.
+
+    Returns
+    -------
+    Estimate
+        As :func:`estimate_from_moments` of the pooled moments; with R > 1 its ``ci_low``, ``ci_high``
+        (truncated to [0, 1]), ``half_width``, ``replicates`` and ``method`` are the replicate interval's.
     """
     from boomrisk.study.precision import replicate_interval
 
@@ -160,6 +233,42 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     numbers whatever the number of threads. With ``per_sample``, also each sample's probability
     of breaking with the overpressure integrated out at the scenario's median (float32; the
     weights of :func:`failure_shift`; all 0 for a constant overpressure of 0).
+    (``docs/user-guide/breakage.md``, fragility curves; ``docs/user-guide/precision.md``, the far tail.)
+
+    Parameters
+    ----------
+    data : dict of ndarray, shape (n,) each
+        ``dmf`` [-], ``load_duration_s`` [s] and ``pane_class`` (index into ``panes``), in sample order
+        (n / R per replicate); a flight's study also ``pressure_scale`` [-].
+    panes : sequence of boomrisk.physics.breakage.PaneClass
+        The scenario's pane classes.
+    weakened : dict
+        ``share`` (f, the weakened panes' share) and ``strength_factor`` (c) [-]
+        (:attr:`boomrisk.study.scenario.Scenario.weakened`).
+    overpressure : tuple (Parameter, float)
+        The overpressure parameter and its factor to Pa
+        (:attr:`boomrisk.study.scenario.Scenario.overpressure`); a flight's study gives its scatter
+        parameter and the median nominal overpressure [Pa].
+    analysis : dict
+        The scenario's analysis settings: ``confidence``, ``min_effective_samples`` and ``fragility``
+        (:func:`fragility_grid`).
+    replicates : int, default 1
+        R, the design's independent replicates.
+    per_sample : bool, default False
+        Return the per-sample probabilities too.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        One row per curve (``fixed`` then ``nominal``), grid point and cell (``all``, then each pane
+        class): ``curve``, ``pane_class``, ``overpressure_psf`` [psf], ``overpressure_pa`` [Pa], the
+        entries of :meth:`boomrisk.study.estimate.Estimate.to_dict` (``p``, ``ci_low``, ``ci_high``, ``n``,
+        ``relative_half_width``, ``effective_n``, ``flagged``, ``method``, and ``replicates`` when
+        R > 1) and ``quadrature_error`` [-] (0 on the fixed curve; on the nominal one the interval is
+        widened by p times it).
+    probabilities : ndarray of float32, shape (n,)
+        Only with ``per_sample``, which returns ``(table, probabilities)``: each sample's P(break)
+        with the overpressure integrated out at the scenario's median. [-]
     """
     from boomrisk.physics.quadrature import strength_integral
     from boomrisk.study._binning import fragility_moments, fragility_terms
@@ -320,87 +429,3 @@ def _merged(moments):
     return total
 
 
-def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.DataFrame:
-    """P_b by pane class, nu band, effect group and overpressure band, and the share of P_b each carries.
-
-    Columns: grouping, label, the fields of :func:`mean_estimate`, ``share_of_p_break`` (the
-    group's sum of the values over the study's), ``k_broken`` (the plain count), ``sampled_share``
-    and ``values``: the per-sample probabilities with the overpressure integrated out
-    (``integrated``, the more precise) for every grouping but the overpressure bands, which
-    need the sampled overpressure (``p_break``).
-    """
-    sampled = data["p_break"]
-    integrated = sampled if integrated is None else np.asarray(integrated, dtype=float)
-    confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
-
-    def groups():  # one mask at a time (memory)
-        yield "overall", "all", np.ones(sampled.size, dtype=bool)
-        for k, pane in enumerate(panes):
-            yield "pane class", pane.name, data["pane_class"] == k
-        edges = analysis["nu_bands"]
-        for a, b in zip(edges[:-1], edges[1:]):
-            yield "nu band", f"{a:g} <= nu < {'inf' if b >= 1e8 else f'{b:g}'}", (data["nu"] >= a) & (data["nu"] < b)
-        peaked, repeated = data["peaked"], data["repeated"]
-        yield "effect group", "plain", ~peaked & ~repeated
-        yield "effect group", "peaked", peaked & ~repeated
-        yield "effect group", "repeated", ~peaked & repeated
-        yield "effect group", "peaked and repeated", peaked & repeated
-        edges = np.asarray(analysis["overpressure_bands_psf"]) * PSF_PA
-        for a, b in zip(edges[:-1], edges[1:]):
-            label = f"{a / PSF_PA:g} <= p < {'inf' if b >= 1e8 * PSF_PA else f'{b / PSF_PA:g}'} psf"
-            yield "overpressure band", label, (data["overpressure_pa"] >= a) & (data["overpressure_pa"] < b)
-
-    rows = []
-    for grouping, label, mask in groups():
-        if not mask.any():
-            continue
-        p = sampled if grouping == "overpressure band" else integrated
-        total = float(np.sum(p))
-        est = mean_estimate(p, confidence=confidence, min_effective=min_effective, replicates=replicates, mask=mask)
-        rows.append({"grouping": grouping, "label": label, **est.to_dict(),
-                     "share_of_p_break": float(np.sum(p[mask])) / total if total > 0 else math.nan,
-                     "k_broken": int(np.count_nonzero(data["broken"][mask])),
-                     "sampled_share": float(mask.mean()),
-                     "values": "p_break (sampled overpressure)" if p is sampled else "overpressure integrated out"})
-    return pd.DataFrame(rows)
-
-
-def failure_shift(column, names, weights, integrated=None, sampled_only=("overpressure_pa",)) -> pd.DataFrame:
-    """How the inputs of broken panes differ from all samples': each input's law weighted by P(break | sample).
-
-    The law of an input X given a break is the sample's law reweighted by P(break | X) (Bayes: the
-    density of X given a break is f(x) P(break | x) / P_b), so no solver run is needed. The
-    weights are ``integrated`` (the overpressure integrated out: the more precise) for every
-    input but those in ``sampled_only``, which take ``weights`` (p_break at the sampled
-    overpressure), and the rows say which (``weights`` column). Per
-    input, over the rows where it is defined (a delay only where the wave is repeated): mean
-    and median, their values given a break, the shift of the mean in standard deviations of X,
-    and the weights' effective sample size (sum w)^2 / sum w^2, which says how many samples
-    carry the conditional law. ``column(name)`` returns one input's values. Two more rows give
-    the presence of the effects (``peaked``, ``repeated``) as 0/1 variables. An input that takes
-    one value only, or whose weights are all 0 (no sample can break), has no row; with none left
-    the table is empty, with the columns :data:`FAILURE_SHIFT_COLUMNS`.
-    """
-    weights = np.asarray(weights, dtype=float)
-    rows = []
-    for name in names:
-        values = np.asarray(column(name), dtype=float)
-        defined = np.isfinite(values)
-        use_integrated = integrated is not None and name not in sampled_only
-        x, w = values[defined], (integrated if use_integrated else weights)[defined].astype(float)
-        if x.size == 0 or x.min() == x.max() or not w.sum() > 0:
-            continue
-        mean, sd = float(x.mean()), float(x.std())
-        w_mean = float(np.dot(w, x) / w.sum())
-        order = np.argsort(x, kind="stable")
-        cumulative = np.cumsum(w[order])
-        rows.append({"parameter": name, "n": int(x.size), "mean": mean, "mean_given_break": w_mean,
-                     "shift_sd": (w_mean - mean) / sd if sd > 0 else 0.0, "median": float(np.median(x)),
-                     "median_given_break": float(x[order][np.searchsorted(cumulative, 0.5 * cumulative[-1])]),
-                     "q90_given_break": float(x[order][np.searchsorted(cumulative, 0.9 * cumulative[-1])]),
-                     "effective_n": float(w.sum() ** 2 / np.sum(w * w)),
-                     "weights": "overpressure integrated out" if use_integrated else "p_break (sampled overpressure)"})
-        del values, x, w, order, cumulative
-    if not rows:
-        return pd.DataFrame({name: pd.Series(dtype=dtype) for name, dtype in FAILURE_SHIFT_COLUMNS.items()})
-    return pd.DataFrame(rows)

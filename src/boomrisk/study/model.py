@@ -74,7 +74,31 @@ def solve_samples(scenario: Scenario, design: dict, stages: dict | None = None) 
 def load_durations(setting, columns: dict, exponent) -> np.ndarray:
     """t of the strength's duration scaling per sample, s: tau' (``positive_phase``), a constant, or the
     static-fatigue-equivalent duration of the exact response (``equivalent``:
-    :func:`boomrisk.physics.response.equivalent_duration` with the static-fatigue exponent n, per sample or one)."""
+    :func:`boomrisk.physics.response.equivalent_duration` with the static-fatigue exponent n, per sample or one).
+
+    With ``equivalent``, t = t_eq tau' / (1 + r): t_eq = integral of (abs(X(t)) / X_max)^n dt over the
+    exact response, in units of tau = tau' / (1 + r) (``docs/user-guide/breakage.md``, the load duration).
+
+    Parameters
+    ----------
+    setting : {'positive_phase', 'equivalent'} or float
+        ``glass.load_duration``: the positive phase tau' of each sample, the static-fatigue-equivalent
+        duration, or a constant duration > 0. [s]
+    columns : dict of ndarray
+        Solved samples: ``positive_duration_s`` (tau', for ``positive_phase`` and ``equivalent``),
+        ``dmf`` (its shape sizes a constant; the response's peak X_max for ``equivalent``) and, for
+        ``equivalent``, ``nu`` and the solver inputs :data:`SOLVER_INPUTS` (``s``, ``r``, ``u``, ``h``,
+        ``delay``, ``amp``, ``damping``; damping > 0).
+    exponent : float or ndarray
+        The static-fatigue exponent n of each sample's pane class (or one for all); read only by
+        ``equivalent``. [-]
+
+    Returns
+    -------
+    ndarray
+        The load duration t per sample, the shape of ``columns["dmf"]`` (of ``positive_duration_s`` for
+        ``positive_phase``). [s]
+    """
     if setting == "positive_phase":
         return np.asarray(columns["positive_duration_s"], dtype=float)
     if setting != "equivalent":
@@ -87,7 +111,29 @@ def load_durations(setting, columns: dict, exponent) -> np.ndarray:
 
 
 def breakage_columns(scenario: Scenario, columns: dict) -> dict:
-    """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3)."""
+    """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3).
+
+    L = p DMF; p_break = (1 - f) F_R(L) + f F_R,weak(L), with f the weakened share and F_R the pane
+    class's strength law at the load duration (:func:`boomrisk.physics.breakage.sample_break_probability`);
+    ``broken`` is U < p_break with U the breakage design's uniform (``docs/user-guide/breakage.md``).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study, with breakage (``glass:``): its pane classes, ``glass.load_duration`` and
+        ``glass.weakened``.
+    columns : dict of ndarray
+        Solved samples: ``overpressure_pa``, ``dmf``, ``pane_class`` (index into ``scenario.panes``),
+        ``broken_uniform``, and what :func:`load_durations` reads.
+
+    Returns
+    -------
+    dict of ndarray
+        Per sample: ``load_pa`` (L = p DMF) [Pa], ``load_duration_s`` (t) [s], ``p_break_normal``
+        (F_R(L), a sound pane) [-], ``p_break_weakened`` (F_R,weak(L), a weakened pane) [-],
+        ``p_break`` [-], ``log_p_break`` (ln p_break, exact below the smallest double) [-] and
+        ``broken`` (bool).
+    """
     from boomrisk.physics.breakage import sample_break_probability
 
     load = columns["overpressure_pa"] * columns["dmf"]

@@ -1,7 +1,7 @@
 """The precision of every reported probability: replicate intervals, relative error, samples needed.
 
 A mean-type estimate (P_b from ``p_break``, a fragility point, a group's mean) of a study with
-R > 1 independent replicates (randomised QMC, :func:`boomrisk.study.sampling.unit_design`) carries a
+R > 1 independent replicates (randomised QMC, :func:`boomrisk.study.designs.unit_design`) carries a
 Student-t interval over the R replicate means: the replicate means are independent and
 identically distributed, so the interval is valid for every design, QMC included (L'Ecuyer
 [1], Owen [2]). With R = 1 the interval is the normal one on the sample mean, valid for
@@ -34,190 +34,32 @@ References
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
 import pandas as pd
 from scipy import special
 
-__all__ = ["Estimate", "Interval", "binomial_interval", "proportion_table", "replicate_means", "replicate_interval",
+from boomrisk.study.estimate import Estimate
+
+__all__ = ["binomial_interval", "proportion_table", "replicate_means", "replicate_interval",
            "rqmc_proportion", "binomial_estimate", "with_target", "importance_sampling_estimate", "lognormal_proposal",
            "t_method"]
 
 
-#: The kinds of second interval an estimate may carry (:class:`Interval`).
-SECOND_INTERVALS = ("prediction", "credible")
-
-
-@dataclasses.dataclass(frozen=True)
-class Interval:
-    """A second named interval of an estimate, beside its Monte Carlo one.
-
-    Attributes
-    ----------
-    kind : str
-        What it is an interval of, and the prefix of its keys in the JSON files: ``"prediction"``
-        (the realised count of a campaign, given the booms) or ``"credible"`` (a calibrated
-        posterior).
-    low, high : float or None
-        Its limits (None: not computed, and ``method`` says why).
-    method : str
-        How it was made, said beside it.
-    """
-
-    kind: str
-    low: float | None
-    high: float | None
-    method: str
-
-    def to_dict(self) -> dict:
-        """``{<kind>_low, <kind>_high, <kind>: method}``, the keys of ``campaign.json``."""
-        return {f"{self.kind}_low": self.low, f"{self.kind}_high": self.high, self.kind: self.method}
-
-
-@dataclasses.dataclass(frozen=True, kw_only=True)
-class Estimate:
-    """An estimated probability (or expected count) with its interval and the interval's method.
-
-    The result object of every estimator of this module and of :mod:`boomrisk.study.fragility`
-    (in the manner of scipy's ``BinomTestResult`` and ``ConfidenceInterval``): what is estimated,
-    how precisely, by which method, from how many samples, and how the precision compares with a
-    target. :meth:`to_dict` gives the entry of ``summary.json`` and ``campaign.json``.
-
-    Attributes
-    ----------
-    value : float
-        The estimate: a probability (also ``p``) or an expected count.
-    ci_low, ci_high : float
-        The Monte Carlo interval (limits truncated to the quantity's range; ``method`` says so).
-    method : str
-        The interval's method, said beside it.
-    half_width : float
-        Half the width of the interval before truncation (inf: no interval; NaN: no estimate).
-    n, k : int or None
-        Samples, and events among them for a count.
-    effective_n : float or None
-        The effective sample size of a weighted or conditional mean, (sum w)^2 / sum w^2.
-    replicates : int or None
-        Independent replicates behind a Student-t interval.
-    coverage : str or None
-        What the interval's coverage is for the study's design.
-    second : Interval or None
-        A second named interval (a campaign's prediction interval, a credible interval).
-    target_relative_error : float or None
-        The target set by :meth:`with_target`; then ``target_met`` and, when it is not met,
-        ``samples_needed`` (None when the half-width is infinite) with its note.
-    details : mapping
-        Other named facts of the estimator, written beside the fields (``flagged``,
-        ``quadrature_error``, ``weights_mean`` ...).
-    """
-
-    value: float
-    ci_low: float
-    ci_high: float
-    method: str
-    half_width: float
-    n: int | None = None
-    k: int | None = None
-    effective_n: float | None = None
-    replicates: int | None = None
-    coverage: str | None = None
-    second: Interval | None = None
-    target_relative_error: float | None = None
-    target_met: bool | None = None
-    samples_needed: int | None = None
-    samples_needed_note: str | None = None
-    details: Mapping[str, Any] = dataclasses.field(default_factory=dict)
-
-    @classmethod
-    def from_dict(cls, entry: Mapping, *, value_key: str = "p", method_key: str = "method") -> Estimate:
-        """The estimate an entry of :meth:`to_dict` (or a row of a table built from them) describes.
-
-        The half-width is read back as ``relative_half_width * value`` (so that the relative one
-        may differ from the entry's in its last bit).
-        """
-        fields = {f.name for f in dataclasses.fields(cls)} - {"value", "method", "half_width", "details", "second"}
-        value, relative = float(entry[value_key]), float(entry.get("relative_half_width", math.nan))
-        half = relative * value if value > 0 and math.isfinite(relative) else relative
-        known = {name: entry[name] for name in fields if name in entry}
-        taken = {value_key, method_key, "relative_half_width", *fields}
-        second = None
-        for kind in SECOND_INTERVALS:
-            if kind in entry:
-                second = Interval(kind, entry.get(f"{kind}_low"), entry.get(f"{kind}_high"), entry[kind])
-                taken |= {kind, f"{kind}_low", f"{kind}_high"}
-        details = {key: v for key, v in entry.items() if key not in taken}
-        return cls(value=value, method=entry[method_key], half_width=half, second=second, details=details, **known)
-
-    @property
-    def p(self) -> float:
-        """The estimate, when it is a probability."""
-        return self.value
-
-    @property
-    def relative_half_width(self) -> float:
-        """``half_width / value``: inf when the value is 0 or there is no interval, NaN with no estimate."""
-        if math.isnan(self.value) or math.isnan(self.half_width):
-            return math.nan
-        return self.half_width / self.value if self.value > 0 else math.inf
-
-    def replace(self, **changes) -> Estimate:
-        """A copy with ``changes`` (fields; ``details`` merged with the given ones)."""
-        if "details" in changes:
-            changes["details"] = {**self.details, **changes["details"]}
-        return dataclasses.replace(self, **changes)
-
-    def with_target(self, target: float | None, *, n: int, design: str) -> Estimate:
-        """The estimate with ``target_met`` and ``samples_needed`` for a target relative error (None: unchanged).
-
-        samples_needed = ceil(n (h / target)^2) for relative half-width h and ``n`` samples, the
-        Monte Carlo rate n^(-1/2); for lhs and sobol designs it is conservative (their error falls
-        faster), and the note says so.
-        """
-        if target is None:
-            return self
-        h = self.relative_half_width
-        met = bool(h <= target)
-        needed, note = None, None
-        if not met:
-            needed = int(math.ceil(n * (h / target) ** 2)) if math.isfinite(h) else None
-            note = "at the Monte Carlo rate n^-1/2" + ("; conservative for QMC" if design != "random" else "")
-        return dataclasses.replace(self, target_relative_error=float(target), target_met=met,
-                                   samples_needed=needed, samples_needed_note=note)
-
-    def to_dict(self, *, value_key: str = "p", method_key: str = "method") -> dict:
-        """The entry of the JSON files: the fields that are set, ``relative_half_width``, and the details.
-
-        ``value_key`` and ``method_key`` name the value and the method (a campaign writes
-        ``expected_broken`` and ``interval``).
-        """
-        out = {value_key: self.value, "ci_low": self.ci_low, "ci_high": self.ci_high}
-        # (the order of the columns of the tables built from these entries: fragility, breakage)
-        for name in ("n", "k"):
-            if getattr(self, name) is not None:
-                out[name] = getattr(self, name)
-        out["relative_half_width"] = self.relative_half_width
-        if self.effective_n is not None:
-            out["effective_n"] = self.effective_n
-        out.update(self.details)
-        out[method_key] = self.method
-        for name in ("replicates", "coverage"):
-            if getattr(self, name) is not None:
-                out[name] = getattr(self, name)
-        if self.second is not None:
-            out.update(self.second.to_dict())
-        if self.target_relative_error is not None:
-            out.update(target_relative_error=self.target_relative_error, target_met=self.target_met)
-            if not self.target_met:
-                out.update(samples_needed=self.samples_needed, samples_needed_note=self.samples_needed_note)
-        return out
-
-
 def t_method(replicates: int) -> str:
-    """The name of the replicate interval, said beside every number that carries it."""
+    """The name of the replicate interval, said beside every number that carries it.
+
+    Parameters
+    ----------
+    replicates : int
+        R, the independent replicates whose means the Student-t interval is over.
+
+    Returns
+    -------
+    str
+        ``"Student-t over <R> independent replicate means (randomised QMC), truncated to [0, 1]"``.
+    """
     return f"Student-t over {replicates} independent replicate means (randomised QMC), truncated to [0, 1]"
 
 
@@ -225,6 +67,24 @@ def replicate_means(values, replicates: int, mask=None):
     """(sums, counts) per replicate of ``values`` (rows in sample order, n / R per replicate).
 
     ``mask`` keeps a subset; a replicate with no row of the subset has count 0.
+    Row i belongs to replicate i // (n / R), as :func:`boomrisk.study.designs.unit_design` lays them
+    out (``docs/user-guide/designs.md``, replicates).
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+        Per-sample values (0/1 events, probabilities), in sample order.
+    replicates : int
+        R, a divisor of n.
+    mask : array_like of bool, shape (n,), optional
+        The rows to keep (None: all).
+
+    Returns
+    -------
+    sums : ndarray, shape (R,)
+        Per replicate, the sum of its kept values.
+    counts : ndarray, shape (R,)
+        Per replicate, the number of its kept rows (as floats; 0 where none is kept).
     """
     values = np.asarray(values, dtype=float)
     m = values.size // replicates
@@ -275,6 +135,35 @@ def binomial_estimate(k: int, n: int, *, confidence=0.95, interval="wilson", met
     """k / n with its binomial interval (:func:`binomial_interval`); the half-width is half the interval's width.
 
     ``method``: the text said beside it (default: the interval's name, "on the count").
+
+    Parameters
+    ----------
+    k, n : int
+        Events and trials, 0 <= k <= n, n >= 1.
+    confidence : float, default 0.95
+        Coverage of the interval, in (0, 1).
+    interval : {'wilson', 'clopper-pearson'}, default 'wilson'
+        The binomial interval (Wilson 1927 [1]_, Clopper and Pearson 1934 [2]_).
+    method : str, optional
+        The text said beside the estimate (None: ``"<interval> interval on the count"``).
+
+    Returns
+    -------
+    Estimate
+        ``value`` k / n, ``ci_low`` and ``ci_high`` the binomial interval, ``half_width`` half its
+        width, ``k``, ``n`` and ``method``.
+
+    Raises
+    ------
+    ValueError
+        k or n outside 0 <= k <= n, n >= 1, or an unknown ``interval``.
+
+    References
+    ----------
+    .. [1] E. B. Wilson, "Probable inference, the law of succession, and statistical inference",
+       J. Am. Stat. Assoc. 22, 209-212, 1927.
+    .. [2] C. J. Clopper and E. S. Pearson, "The use of confidence or fiducial limits illustrated in
+       the case of the binomial", Biometrika 26, 404-413, 1934.
     """
     low, high = binomial_interval(k, n, confidence=confidence, method=interval)
     low, high = float(low), float(high)
@@ -287,6 +176,32 @@ def rqmc_proportion(events, replicates: int, *, confidence, wilson_low, wilson_h
 
     ``wilson_low``, ``wilson_high``: the study's binomial interval on the same count, the fallback
     (with few events the replicate proportions are mostly 0 and their spread says little).
+    The t-interval is Student's t with R - 1 degrees of freedom over the R replicate proportions of
+    randomised QMC (:func:`replicate_interval`; Owen 2023 [1]_, L'Ecuyer et al. 2022 [2]_).
+
+    Parameters
+    ----------
+    events : array_like of bool, shape (n,)
+        Whether each sample is an event, in sample order (n / R rows per replicate).
+    replicates : int
+        R, a divisor of n; with R < 2 the binomial interval is taken.
+    confidence : float
+        Coverage of the t-interval, in (0, 1).
+    wilson_low, wilson_high : float
+        The binomial interval on the same count (the fallback).
+
+    Returns
+    -------
+    Estimate
+        ``value`` k / n, ``k``, ``n`` and ``replicates``; with k >= R >= 2 the t-interval of
+        :func:`replicate_interval` (limits truncated to [0, 1]), else ``ci_low``, ``ci_high`` the
+        binomial interval given, ``half_width`` half its width, and a ``method`` that says why.
+
+    References
+    ----------
+    .. [1] A. B. Owen, "Practical Quasi-Monte Carlo Integration", 2023, chapter 17.
+    .. [2] P. L'Ecuyer, F. Puchhammer, A. Ben Abdellah, "Monte Carlo and quasi-Monte Carlo density
+       estimation via conditioning", INFORMS J. Computing 34, 2022, section 2.
     """
     events = np.asarray(events)
     k = int(np.count_nonzero(events))
@@ -299,7 +214,28 @@ def rqmc_proportion(events, replicates: int, *, confidence, wilson_low, wilson_h
 
 
 def with_target(estimate: Estimate, n: int, target, design: str) -> Estimate:
-    """:meth:`Estimate.with_target`, as a function."""
+    """:meth:`Estimate.with_target`, as a function.
+
+    samples_needed = ceil(n (h / target)^2) for relative half-width h, the Monte Carlo rate n^(-1/2)
+    (``docs/user-guide/precision.md``, replicates).
+
+    Parameters
+    ----------
+    estimate : Estimate
+        The estimate, its relative half-width h.
+    n : int
+        The samples behind it.
+    target : float or None
+        The target relative error (``analysis.target_relative_error``); None leaves the estimate unchanged.
+    design : {'random', 'lhs', 'sobol'}
+        The study's design: for lhs and sobol the note says the count is conservative.
+
+    Returns
+    -------
+    Estimate
+        A copy with ``target_relative_error``, ``target_met`` (h <= target) and, when not met,
+        ``samples_needed`` (None for an infinite h) and its note; ``estimate`` itself when ``target`` is None.
+    """
     return estimate.with_target(target, n=n, design=design)
 
 
@@ -308,7 +244,25 @@ def lognormal_proposal(sigma_ln: float, shift: float) -> dict:
 
     ``shift`` moves the samples towards large factors (a break is a large load); the likelihood
     ratio of a draw x is w = exp((-2 shift ln x + shift^2) / (2 sigma^2)), whose mean under the
-    proposal is 1.
+    proposal is 1 (the ratio of the nominal density to the proposal's; Owen 2013 [1]_).
+    :func:`proposal_draws` draws from it.
+
+    Parameters
+    ----------
+    sigma_ln : float
+        sigma, the standard deviation of ln X (nominal and proposal alike). [-]
+    shift : float
+        The mean of ln X under the proposal. [-]
+
+    Returns
+    -------
+    dict
+        ``{"family": "lognormal scatter factor", "sigma_ln": sigma, "shift_ln": shift}`` (floats), the
+        record :func:`importance_sampling_estimate` keeps as ``details["proposal"]``.
+
+    References
+    ----------
+    .. [1] A. B. Owen, "Monte Carlo theory, methods and examples", 2013, chapter 9.
     """
     return {"family": "lognormal scatter factor", "sigma_ln": float(sigma_ln), "shift_ln": float(shift)}
 
@@ -329,6 +283,28 @@ def importance_sampling_estimate(values, log_weights, *, confidence=0.95, propos
     values are probabilities, whose mean cannot pass 1; ``upper=None`` for other values); the
     weights' mean (1 within its error when the proposal is right) and the effective sample size
     (sum w)^2 / sum w^2 (Owen [3]), with the proposal, in ``details``.
+    The interval is mean(w f) -+ z s / sqrt(n), s the sample standard deviation of w f and z the
+    normal quantile at 1/2 + ``confidence`` / 2 (Owen [3]: A. B. Owen 2013, chapter 9, in the module's references).
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+        f at each draw of the proposal (P(break | draw)).
+    log_weights : array_like, shape (n,)
+        ln w, the log likelihood ratio (nominal over proposal) of each draw (:func:`proposal_draws`).
+    confidence : float, default 0.95
+        Coverage of the interval, in (0, 1).
+    proposal : dict, optional
+        The proposal's record (:func:`lognormal_proposal`), kept in ``details``.
+    upper : float or None, default 1.0
+        Upper limit the interval is truncated to (None: truncated at 0 only).
+
+    Returns
+    -------
+    Estimate
+        ``value`` mean(w f), ``ci_low`` (at least 0) and ``ci_high`` (at most ``upper``),
+        ``half_width`` z s / sqrt(n), ``n``, ``effective_n`` (sum w)^2 / sum w^2, ``method``, and
+        ``details``: ``weights_mean``, ``weights_mean_se`` (its standard error) and ``proposal``.
     """
     w = np.exp(np.asarray(log_weights, dtype=float))
     f = np.asarray(values, dtype=float)
@@ -405,7 +381,32 @@ def binomial_interval(k, n, *, confidence=0.95, method="wilson"):
 
 
 def proportion_table(labels, k, n, analysis) -> pd.DataFrame:
-    """Rows of (label, n, k, p, ci_low, ci_high, method, confidence); empty groups dropped."""
+    """Rows of (label, n, k, p, ci_low, ci_high, method, confidence); empty groups dropped.
+
+    Each row's interval is :func:`binomial_interval`'s (Wilson 1927 [1]_ or Clopper and Pearson
+    1934 [2]_).
+
+    Parameters
+    ----------
+    labels : array_like, shape (G,)
+        The group of each row (a name, a level, a nu).
+    k, n : array_like of int, shape (G,)
+        Events and samples per group, 0 <= k <= n.
+    analysis : dict
+        The scenario's analysis settings: ``confidence`` (in (0, 1)) and ``interval``
+        (``wilson`` or ``clopper-pearson``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per group with n > 0, in the order given: ``label``, ``n``, ``k``, ``p`` (k / n),
+        ``ci_low``, ``ci_high``, ``method`` (the interval's name) and ``confidence``.
+
+    References
+    ----------
+    .. [1] E. B. Wilson, J. Am. Stat. Assoc. 22, 209-212, 1927.
+    .. [2] C. J. Clopper and E. S. Pearson, Biometrika 26, 404-413, 1934.
+    """
     k = np.asarray(k, dtype=np.int64)
     n = np.asarray(n, dtype=np.int64)
     keep = n > 0

@@ -1,59 +1,30 @@
-"""Sampling designs (random, Latin hypercube, scrambled Sobol) and the sample tables of a shard.
-
-Reproducibility: every random number is drawn from a stream keyed by the root
-seed and a fixed tag (numpy SeedSequence spawn keys), in blocks of sample ids,
-never by shard. A shard [lo, hi) takes exactly the rows [lo, hi) of the one
-design of all ``samples`` rows, so the tables do not depend on how many shards
-or cores produce them.
-
-* random: uniforms from block streams ``(seed, spawn_key=(0, block))``.
-* lhs: x_ij = (pi_j(i) + U_ij) / n, a permutation per dimension from stream
-  ``(seed, (1, j))`` and jitter from block streams ``(seed, (2, block))``.
-* sobol: scipy.stats.qmc.Sobol, scrambled from stream ``(seed, (3,))``,
-  fast-forwarded to ``lo`` (n must be a power of two for its balance properties).
-
-Replicates (``analysis.replicates`` = R, design version 2): the n samples are R independent
-designs of n / R points, sample i in replicate i // (n / R), each with its own scramble or
-permutations, so that mean-type estimates get a Student-t interval over R independent
-replicate means. R = 1 is the single design above (design version 1).
+"""The sample tables of a shard: the designs' uniforms (:mod:`boomrisk.study.designs`) mapped to a study's
+inputs, the one mapping used by the study's design, the sensitivity design and the campaigns' nested design.
 
 Each sampled parameter takes one dimension, in the order of
 :data:`boomrisk.study.parameter.PARAMETER_DOMAINS`, then each optional effect takes one
-more for its presence (U < probability means present).
+more for its presence (U < probability means present); the breakage inputs (overpressure, pane
+class, frequency factor, the uniform behind ``broken``) come from their own design stream.
 
 References
 ----------
-.. [1] numpy, "Parallel random number generation" (SeedSequence spawning).
-.. [2] A. B. Owen, "Scrambling Sobol' and Niederreiter-Xing points", J. Complexity 14, 1998.
+.. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms", J. Sound Vib. 9, 1969
+   (nu = f_d tau', the signature parameters).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from boomrisk.study.designs import unit_design
 from boomrisk.study.parameter import BREAKAGE_FIELDS, OPTIONAL_EFFECTS
 from boomrisk.study.scenario import Scenario
-from boomrisk.study.streams import (
-    BREAKAGE,
-    LHS_JITTER,
-    LHS_PERMUTATION,
-    RANDOM_BLOCK,
-    REPLICATE_LHS_PERMUTATION,
-    REPLICATE_SOBOL_SCRAMBLE,
-    SOBOL_SCRAMBLE,
-    STUDY,
-    design_key,
-)
+from boomrisk.study.streams import BREAKAGE
 
-__all__ = ["BLOCK", "design_dimensions", "breakage_dimensions", "unit_design", "sample_shard", "sample_breakage",
+__all__ = ["design_dimensions", "breakage_dimensions", "sample_shard", "sample_breakage",
            "apply_flight", "FLIGHT_COLUMNS", "parameter_values", "with_presence", "pane_classes", "pane_frequency_hz",
            "damped_frequency_hz", "add_effect_flags"]
 
-#: Samples per random block: the unit of the random streams.
-BLOCK = 8192
-
-# Uniforms are kept inside (0, 1) so that inverse CDFs stay finite.
-_EPS = 2.0**-53
 
 COLUMNS = {  # sample-table column of each scenario field
     "boom.s": "s",
@@ -87,19 +58,67 @@ FLIGHT_COLUMNS = ("overpressure_nominal_pa", "boom_duration_s", "boom_heard", "b
 # (boomrisk.study.sensitivity) and the campaigns' nested design (boomrisk.study.campaign_design).
 
 def parameter_values(parameter, uniform, rows: int) -> np.ndarray:
-    """A parameter's values: F^-1(U) at its uniforms when sampled, else its constant ``rows`` times."""
+    """A parameter's values: F^-1(U) at its uniforms when sampled, else its constant ``rows`` times.
+
+    Parameters
+    ----------
+    parameter : boomrisk.study.parameter.Parameter
+        The parameter (F^-1 is :meth:`~boomrisk.study.parameter.Parameter.ppf`, on its truncated range).
+    uniform : ndarray or None
+        Its design column, in (0, 1) (read only when it is sampled; None for a constant).
+    rows : int
+        Rows wanted for a constant.
+
+    Returns
+    -------
+    ndarray of float
+        The values, the shape of ``uniform`` when sampled, else ``(rows,)``, in the field's unit as the
+        scenario writes it (its name says it: ``boom.overpressure_psf`` in psf, ``flight.weight_kg`` in kg).
+    """
     return parameter.ppf(uniform) if parameter.sampled else parameter.ppf(np.empty(rows))
 
 
 def with_presence(field: str, parameter, values, present_uniform) -> np.ndarray:
     """An optional effect's values where it is present (its uniform below ``probability``), its absent value
-    (:data:`boomrisk.study.parameter.OPTIONAL_EFFECTS`) elsewhere."""
+    (:data:`boomrisk.study.parameter.OPTIONAL_EFFECTS`) elsewhere.
+
+    Parameters
+    ----------
+    field : {'boom.u', 'boom.delay'}
+        The effect (a key of :data:`~boomrisk.study.parameter.OPTIONAL_EFFECTS`).
+    parameter : boomrisk.study.parameter.Parameter
+        Its parameter; ``probability`` q is the chance that the effect is present.
+    values : ndarray
+        Its values where present (:func:`parameter_values`).
+    present_uniform : ndarray
+        The design's presence column (``present:<field>``), the shape of ``values``.
+
+    Returns
+    -------
+    ndarray
+        ``values`` where U < q, else the absent value (u = 0; delay NaN, no second wave).
+    """
     return np.where(present_uniform < parameter.probability, values, OPTIONAL_EFFECTS[field])
 
 
 def pane_classes(panes, uniform, rows: int) -> np.ndarray:
     """The pane class (index into ``panes``) of each sample from one uniform: the inverse CDF over the classes'
-    shares; class 0 everywhere when ``uniform`` is None (one class)."""
+    shares; class 0 everywhere when ``uniform`` is None (one class).
+
+    Parameters
+    ----------
+    panes : sequence of boomrisk.physics.breakage.PaneClass
+        The classes; their ``share`` values (normalised by their sum) are the probabilities.
+    uniform : ndarray or None
+        The design's ``pane_class`` column, in (0, 1); None with one class.
+    rows : int
+        Rows wanted when ``uniform`` is None.
+
+    Returns
+    -------
+    ndarray of int
+        The class index of each sample, in [0, len(panes)), the shape of ``uniform`` (or ``(rows,)``).
+    """
     if uniform is None:
         return np.zeros(rows, dtype=np.int64)
     shares = np.cumsum([p.share for p in panes])
@@ -107,130 +126,106 @@ def pane_classes(panes, uniform, rows: int) -> np.ndarray:
 
 
 def pane_frequency_hz(panes, index, factor) -> np.ndarray:
-    """The window frequency from the pane: the class's plate frequency f11 (Hz) times the frequency factor."""
+    """The window frequency from the pane: the class's plate frequency f11 (Hz) times the frequency factor.
+
+    Parameters
+    ----------
+    panes : sequence of boomrisk.physics.breakage.PaneClass
+        The classes, each with its plate frequency ``frequency_hz`` (f11). [Hz]
+    index : ndarray of int
+        Each sample's class (:func:`pane_classes`).
+    factor : ndarray or float
+        ``window.frequency_factor`` per sample (broadcast with ``index``). [-]
+
+    Returns
+    -------
+    ndarray
+        f11 of each sample's class times its factor. [Hz]
+    """
     return np.array([p.frequency_hz for p in panes])[index] * factor
 
 
 def damped_frequency_hz(frequency_hz, damping) -> np.ndarray:
-    """f_d = f_n sqrt(1 - delta^2), Hz (spec section 3: nu = f_d tau')."""
+    """f_d = f_n sqrt(1 - delta^2), Hz (spec section 3: nu = f_d tau').
+
+    The damped natural frequency of the window's viscously damped oscillator (Crocker and Hudson 1969,
+    J. Sound Vib. 9(3), 454-468; ``docs/user-guide/physics.md`` and ``docs/user-guide/scenarios.md``).
+
+    Parameters
+    ----------
+    frequency_hz : ndarray or float
+        The undamped natural frequency f_n. [Hz]
+    damping : ndarray or float
+        The viscous damping ratio delta, in [0, 1). [-]
+
+    Returns
+    -------
+    ndarray or float
+        f_d, broadcast over the two. [Hz]
+    """
     return frequency_hz * np.sqrt(1.0 - damping ** 2)
 
 
 def add_effect_flags(table: dict) -> dict:
-    """``peaked`` (spikes present: u > 0 and h > 0) and ``repeated`` (a second wave: finite delay, amp > 0)."""
+    """``peaked`` (spikes present: u > 0 and h > 0) and ``repeated`` (a second wave: finite delay, amp > 0).
+
+    Parameters
+    ----------
+    table : dict of ndarray
+        A sample table with the columns ``u``, ``h``, ``delay`` (NaN: no second wave) and ``amp``;
+        modified in place.
+
+    Returns
+    -------
+    dict of ndarray
+        ``table`` itself, with the boolean columns ``peaked`` and ``repeated`` added.
+    """
     table["peaked"] = (table["u"] > 0) & (table["h"] > 0)
     table["repeated"] = np.isfinite(table["delay"]) & (table["amp"] > 0)
     return table
 
 
 def design_dimensions(scenario: Scenario) -> list[str]:
-    """The design's dimensions: sampled fields, then ``present:<field>`` per optional effect."""
+    """The design's dimensions: sampled fields, then ``present:<field>`` per optional effect.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+
+    Returns
+    -------
+    list of str
+        The sampled fields outside the breakage design (:data:`~boomrisk.study.parameter.BREAKAGE_FIELDS`),
+        in sampling order, then ``present:<field>`` for each optional effect (``boom.u``, ``boom.delay``)
+        whose ``probability`` is below 1: the columns of the study's :func:`unit_design`, in order.
+    """
     dims = [f for f, p in scenario.parameters.items() if p.sampled and f not in BREAKAGE_FIELDS]
     dims += [f"present:{f}" for f, p in scenario.parameters.items() if f in OPTIONAL_EFFECTS and p.probability < 1]
     return dims
 
 
 def breakage_dimensions(scenario: Scenario) -> list[str]:
-    """The breakage design's dimensions: its sampled fields, the pane class (if several), the uniform of ``broken``."""
+    """The breakage design's dimensions: its sampled fields, the pane class (if several), the uniform of ``broken``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+
+    Returns
+    -------
+    list of str
+        Empty without breakage; else the sampled fields of
+        :data:`~boomrisk.study.parameter.BREAKAGE_FIELDS` in sampling order, ``pane_class`` when there is
+        more than one pane class, and ``broken``: the columns of the breakage design, in order.
+    """
     if not scenario.breakage:
         return []
     dims = [f for f, p in scenario.parameters.items() if p.sampled and f in BREAKAGE_FIELDS]
     if len(scenario.panes) > 1:
         dims.append("pane_class")
     return dims + ["broken"]
-
-
-def _block_uniforms(seed, tag, lo, hi, d, stream=STUDY):
-    out = np.empty((hi - lo, d))
-    for block in range(lo // BLOCK, (hi - 1) // BLOCK + 1):
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, tag, block)))
-        values = rng.random((BLOCK, d))
-        start, stop = max(lo, block * BLOCK), min(hi, (block + 1) * BLOCK)
-        out[start - lo : stop - lo] = values[start - block * BLOCK : stop - block * BLOCK]
-    return out
-
-
-def unit_design(design: str, seed: int, n: int, d: int, lo: int, hi: int, stream: int = STUDY,
-                replicates: int = 1) -> np.ndarray:
-    """Rows [lo, hi) of an n-point design in [0, 1)^d, made of ``replicates`` independent designs.
-
-    With R replicates, row i belongs to replicate k = i // (n / R) at index j = i mod (n / R);
-    replicate k is an (n / R)-point design with its own scramble (Sobol, seed tag (4, k)) or
-    permutations (LHS, tags (5, k, j)), so that replicate means are independent and
-    identically distributed whatever the shards (randomised QMC, Owen [2]). R = 1 is the
-    single design of design version 1, bit for bit.
-
-    Parameters
-    ----------
-    design : {'random', 'lhs', 'sobol'}
-    seed : int
-        Root seed.
-    n : int
-        Points in the whole design.
-    d : int
-        Dimensions.
-    lo, hi : int
-        The rows wanted.
-    stream : int
-        0 for the study's design; another number for an independent design of the same kind
-        over the same sample ids (the breakage design is :data:`boomrisk.study.streams.BREAKAGE`; every key: :mod:`boomrisk.study.streams`).
-    replicates : int
-        R, a divisor of n.
-    """
-    if d == 0:
-        return np.empty((hi - lo, 0))
-    if replicates > 1:
-        m = n // replicates
-        parts = []
-        for k in range(lo // m, (hi - 1) // m + 1):
-            a, b = max(lo, k * m), min(hi, (k + 1) * m)
-            parts.append(_replicate_design(design, seed, m, d, k, a - k * m, b - k * m, k * m, stream))
-        return np.concatenate(parts)
-    if design == "random":
-        u = _block_uniforms(seed, RANDOM_BLOCK, lo, hi, d, stream)
-    elif design == "lhs":
-        jitter = _block_uniforms(seed, LHS_JITTER, lo, hi, d, stream)
-        u = np.empty((hi - lo, d))
-        for j in range(d):
-            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, LHS_PERMUTATION, j))).permutation(n)
-            u[:, j] = (perm[lo:hi] + jitter[:, j]) / n
-    elif design == "sobol":
-        u = _sobol_rows(d, design_key(stream, SOBOL_SCRAMBLE), seed, lo, hi)
-    else:
-        raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
-    return np.clip(u, _EPS, 1.0 - _EPS)
-
-
-def _replicate_design(design, seed, m, d, k, lo, hi, offset, stream):
-    """Rows [lo, hi) of replicate k (an m-point design) whose row 0 is sample id ``offset``."""
-    if design == "random":
-        u = _block_uniforms(seed, RANDOM_BLOCK, offset + lo, offset + hi, d, stream)
-    elif design == "lhs":
-        jitter = _block_uniforms(seed, LHS_JITTER, offset + lo, offset + hi, d, stream)
-        u = np.empty((hi - lo, d))
-        for j in range(d):
-            perm = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=design_key(stream, REPLICATE_LHS_PERMUTATION, k, j))).permutation(m)
-            u[:, j] = (perm[lo:hi] + jitter[:, j]) / m
-    elif design == "sobol":
-        u = _sobol_rows(d, design_key(stream, REPLICATE_SOBOL_SCRAMBLE, k), seed, lo, hi)
-    else:
-        raise ValueError(f"design = {design!r} is not one of random, lhs, sobol")
-    return np.clip(u, _EPS, 1.0 - _EPS)
-
-
-def _sobol_rows(d, key, seed, lo, hi):
-    import warnings
-
-    from scipy.stats import qmc
-
-    engine = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key)))
-    if lo:
-        engine.fast_forward(lo)
-    with warnings.catch_warnings():
-        # A shard takes rows [lo, hi) of a whole design whose size is a power of two; scipy
-        # warns about the part's size, which does not matter for the whole.
-        warnings.filterwarnings("ignore", message="The balance properties of Sobol")
-        return engine.random(hi - lo)
 
 
 def apply_flight(scenario: Scenario, table: dict) -> dict:
@@ -241,6 +236,27 @@ def apply_flight(scenario: Scenario, table: dict) -> dict:
     ``positive_duration_s`` = (1 + r) dt eta / (s + 2r), with dt the flight's total duration
     and eta the duration scatter (flight.md 1), and the :data:`FLIGHT_COLUMNS`. With
     ``beyond_chart: drop`` an uncharted boom counts as not heard.
+    (``docs/user-guide/flights.md``; the boom is :func:`boomrisk.physics.flight.carlson_boom`'s.)
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study, with a ``flight:`` section.
+    table : dict of ndarray
+        A sample table with ``s``, ``r`` and the flight's inputs: ``mach``, ``altitude_m`` and
+        ``ground_elevation_m`` [m], ``flight_path_angle_deg`` [deg], ``length_m`` [m], ``weight_n``
+        ([N], or [kg] when the scenario gives ``flight.weight_kg``), ``shape_factor`` (without an
+        aircraft class), ``reflection_factor``, ``lateral_offset_m`` ([m], or the carpet position in
+        [-1, 1] when the scenario gives ``flight.carpet_position``) and ``duration_scatter``; modified
+        in place.
+
+    Returns
+    -------
+    dict of ndarray
+        ``table`` itself: ``weight_n`` in N, ``lateral_offset_m`` in m, and the added columns
+        ``overpressure_nominal_pa`` (0 where no boom is heard) [Pa], ``boom_duration_s`` (dt) [s],
+        ``boom_heard`` (bool), ``boom_flags`` (int16, :data:`boomrisk.physics.flight.FLAGS`) and
+        ``positive_duration_s`` (tau') [s].
     """
     from boomrisk.physics.flight import WEIGHT_KG_TO_N, carlson_boom, carpet_half_widths, positive_phase_duration
 
@@ -271,6 +287,24 @@ def sample_breakage(scenario: Scenario, lo: int, hi: int, nominal_pa=None) -> di
     """Overpressure (Pa), pane class (index), frequency factor, the pane frequency, the uniform of ``broken``.
 
     With a flight the overpressure is ``nominal_pa`` (the flight's, per sample) times the sampled scatter.
+    The rows [lo, hi) of the breakage design (stream :data:`boomrisk.study.streams.BREAKAGE`,
+    :func:`breakage_dimensions`), over the same sample ids as the study's design.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study, with breakage (``glass:``).
+    lo, hi : int
+        The sample ids wanted, [lo, hi).
+    nominal_pa : ndarray, shape (hi - lo,), optional
+        With a flight: each sample's nominal overpressure (``overpressure_nominal_pa``). [Pa]
+
+    Returns
+    -------
+    dict of ndarray, shape (hi - lo,) each
+        ``overpressure_scatter`` (a flight only) [-], ``overpressure_pa`` [Pa], ``pane_class`` (int16,
+        index into ``scenario.panes``), ``frequency_factor`` [-] and ``frequency_hz`` [Hz] (when the
+        window frequency comes from the pane), and ``broken_uniform`` (the uniform U of ``broken``).
     """
     dims = breakage_dimensions(scenario)
     u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE,
@@ -302,6 +336,28 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
     design: ``overpressure_pa``, ``pane_class`` (index into the scenario's panes), the uniform
     behind ``broken``, and, when the frequency comes from the pane, ``frequency_factor`` and
     ``frequency_hz`` = f11 of the class times the factor.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+    shard : int
+        The shard, in [0, ``scenario.shards``): the sample ids
+        :meth:`boomrisk.study.scenario.Scenario.shard_range` gives.
+
+    Returns
+    -------
+    dict of ndarray, shape (hi - lo,) each
+        ``sample`` (int64); ``s``, ``r``, ``u``, ``h``, ``delay`` (NaN where there is no second wave),
+        ``amp`` [-], ``damping`` [-] and, in population mode, ``positive_duration_s`` [s] and
+        ``frequency_hz`` [Hz]; ``peaked`` and ``repeated`` (bool); with a flight its inputs and
+        :data:`FLIGHT_COLUMNS` (:func:`apply_flight`); with breakage the columns of
+        :func:`sample_breakage`; in population mode ``nu`` [-].
+
+    Raises
+    ------
+    ScenarioError
+        ``shard`` outside [0, ``scenario.shards``).
     """
     lo, hi = scenario.shard_range(shard)
     dims = design_dimensions(scenario)

@@ -11,7 +11,6 @@ from __future__ import annotations
 import copy
 import hashlib
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,9 +37,8 @@ from boomrisk.study.parameter import (
     parse_parameter,
 )
 from boomrisk.study.schema import (
-    LONGEST_INTEGER_BITS,
-    OversizedInteger,
     StrictValidator,
+    plain_values,
     scenario_schema,
     schema_message,
 )
@@ -172,7 +170,7 @@ class Scenario:
 
     @property
     def design_version(self) -> int:
-        """2: R > 1 independent replicates (:func:`boomrisk.study.sampling.unit_design`); 1: one design, as before."""
+        """2: R > 1 independent replicates (:func:`boomrisk.study.designs.unit_design`); 1: one design, as before."""
         return DESIGN_VERSION if self.replicates > 1 and self.design != "random" else 1
 
     def science(self) -> dict:
@@ -224,7 +222,29 @@ class Scenario:
 
 
 def split_range(total: int, parts: int, part: int) -> tuple[int, int]:
-    """Rows [lo, hi) of part ``part`` of ``total`` rows cut into ``parts`` contiguous parts differing by at most one."""
+    """Rows [lo, hi) of part ``part`` of ``total`` rows cut into ``parts`` contiguous parts differing by at most one.
+
+    The first ``total mod parts`` parts take one row more than the others.
+
+    Parameters
+    ----------
+    total : int
+        Rows to cut (a study's samples, the Saltelli design's rows).
+    parts : int
+        How many parts (shards), >= 1.
+    part : int
+        The part wanted, in [0, parts).
+
+    Returns
+    -------
+    lo, hi : int
+        The part's first row and one past its last.
+
+    Raises
+    ------
+    ScenarioError
+        ``part`` outside [0, parts) (the message names it as a shard).
+    """
     if not 0 <= part < parts:
         raise ScenarioError(f"shard = {part} is outside the allowed range [0, {parts - 1}]")
     base, extra = divmod(total, parts)
@@ -241,35 +261,40 @@ DEFAULT_ANALYSIS = {
 }
 
 
-def _plain(value):
-    """``value`` in Python's own types: numpy scalars and arrays (np.int64(4096), np.float32(0.02))
-    as int, float, bool, str and lists, tuples as lists, so that a dict built in Python validates
-    as its YAML file would."""
-    if isinstance(value, dict):
-        return {_plain(key): _plain(item) for key, item in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(item) for item in value]
-    if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
-    if isinstance(value, np.generic):
-        return _plain(value.item())
-    if isinstance(value, int) and value.bit_length() > LONGEST_INTEGER_BITS:
-        try:
-            return OversizedInteger(len(str(abs(value))))
-        except ValueError:  # beyond Python's integer-string limit
-            return OversizedInteger(int(value.bit_length() * math.log10(2)) + 1, about=True)
-    return value
-
-
 def validate_config(config: dict, source: str = "scenario") -> Scenario:
     """Validate a scenario dict (schema, then physics and design) and build a :class:`Scenario`.
 
     Numpy scalars and arrays are taken as the Python numbers and lists they hold.
+    The keys are those of ``docs/user-guide/scenarios.md`` and ``docs/user-guide/scenario-keys.md``.
+
+    Parameters
+    ----------
+    config : dict
+        The scenario as written (a YAML file's mapping); not modified.
+    source : str, default "scenario"
+        What to call it in messages (the file it was read from); recorded as ``Scenario.source``.
+
+    Returns
+    -------
+    Scenario
+        Its ``config`` a copy with the defaults filled in (``shards: auto``, ``design: random``, the
+        analysis defaults, ``analysis.replicates``, with glass the breakage analysis keys, with
+        ``analysis.sensitivity`` its ``bootstrap``); its parameters in sampling order, its mode
+        (``population`` or ``spectrum``, with the nu grid), its pane classes, and the SHA-256 of
+        the envelope file, which is read.
+
+    Raises
+    ------
+    ScenarioError
+        The first error found, as one line naming the field (prefixed by ``source``): a schema error,
+        an invalid parameter, design or replicate count, a nu range outside the solver's, an unreadable
+        envelope, and the other checks of :mod:`boomrisk.study.checks` and
+        :mod:`boomrisk.study.flight_checks`.
     """
     if not isinstance(config, dict):
         raise ScenarioError(f"{source}: a scenario is a mapping of fields, got {type(config).__name__}")
     try:
-        config = _plain(config)
+        config = plain_values(config)
     except RecursionError:
         raise ScenarioError(f"{source}: not a scenario: its lists or mappings are nested too deeply") from None
     schema = scenario_schema()
@@ -375,7 +400,29 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
 
 
 def load_scenario(path) -> Scenario:
-    """Read a scenario YAML (or JSON) file and validate it (see :func:`validate_config`)."""
+    """Read a scenario YAML (or JSON) file and validate it (see :func:`validate_config`).
+
+    A canonical ``results/<name>/scenario.json`` (:meth:`Scenario.canonical_json`) is read back as the
+    study it records, with the scenario file it names as its source.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The scenario file: YAML, or JSON (which YAML reads).
+
+    Returns
+    -------
+    Scenario
+        The validated scenario; ``source`` is ``path`` (for a canonical JSON file, the source it records).
+
+    Raises
+    ------
+    ScenarioError
+        The file is missing, not text or not valid YAML, nested too deeply, invalid
+        (:func:`validate_config`), or a canonical JSON file whose envelope has changed since it was written.
+    OSError
+        The file exists but cannot be read (permissions, an I/O error).
+    """
     path = Path(path)
     if not path.is_file():
         raise ScenarioError(f"scenario file not found: {path}")

@@ -10,20 +10,34 @@ import sys
 from importlib import resources
 
 import jsonschema
+import numpy as np
 
 from boomrisk.study.parameter import short_number
 
-__all__ = ["scenario_schema", "schema_path", "StrictValidator", "schema_message", "OversizedInteger"]
+__all__ = ["scenario_schema", "schema_path", "StrictValidator", "schema_message", "OversizedInteger", "plain_values"]
 
 
 def scenario_schema() -> dict:
-    """The JSON schema of scenario files (package data, also used by the workflow)."""
+    """The JSON schema of scenario files (package data, also used by the workflow).
+
+    Returns
+    -------
+    dict
+        ``boomrisk/schemas/scenario.schema.json`` parsed (JSON Schema draft 2020-12; its ``$defs``
+        hold the shared definitions); a new dict at every call.
+    """
     text = resources.files("boomrisk").joinpath("schemas/scenario.schema.json").read_text()
     return json.loads(text)
 
 
 def schema_path() -> str:
-    """Filesystem path of the scenario schema (for snakemake.utils.validate)."""
+    """Filesystem path of the scenario schema (for snakemake.utils.validate).
+
+    Returns
+    -------
+    str
+        The path of the package data file ``boomrisk/schemas/scenario.schema.json``.
+    """
     return str(resources.files("boomrisk").joinpath("schemas/scenario.schema.json"))
 
 
@@ -140,7 +154,29 @@ RETIRED_KEYS = {
 
 def schema_message(error, schema, config=None) -> str:
     """One line for a jsonschema ``error`` of ``config``: the key, the value as written and what is allowed (a
-    spelling hint for an unknown key, the reason a number written as text is text)."""
+    spelling hint for an unknown key, the reason a number written as text is text).
+
+    A ``oneOf`` error is explained by its first alternative's error; a key no longer taken
+    (:data:`RETIRED_KEYS`) says what to write instead.
+
+    Parameters
+    ----------
+    error : jsonschema.ValidationError
+        One error of :data:`StrictValidator` on ``config``.
+    schema : dict
+        The schema it was validated against (:func:`scenario_schema`): the keys allowed at the error's
+        path are read from it, for the hints.
+    config : dict, optional
+        The scenario validated; it gives a parameter's ``dist``, whose scipy.stats parameters an unknown
+        key of that parameter is compared with (None: no such hint).
+
+    Returns
+    -------
+    str
+        One line, the dotted path of the key first (``(top level)`` at the root), e.g.
+        ``"<path> = <value>: must be at least 0"`` or ``"<path>: unknown key; did you mean ...?"``;
+        values as :func:`describe_value` writes them.
+    """
     if error.validator == "oneOf" and error.context:  # e.g. shards: an integer or auto; explain the first
         return schema_message(sorted(error.context, key=lambda e: e.schema_path)[0], schema, config)
     path = list(error.absolute_path)
@@ -194,3 +230,33 @@ def schema_message(error, schema, config=None) -> str:
     if error.validator == "required":
         return f"{where}: {error.message}"
     return f"{where} = {describe_value(value)}: {error.message}"
+def plain_values(value):
+    """``value`` in Python's own types, so that a dict built in Python validates as its YAML file would.
+
+    Parameters
+    ----------
+    value : object
+        A scenario or part of one: numpy scalars and arrays (np.int64(4096), np.float32(0.02)),
+        tuples, dicts and lists of them.
+
+    Returns
+    -------
+    object
+        The same value with numpy scalars and arrays as int, float, bool, str and lists, tuples as
+        lists, and an integer longer than :data:`LONGEST_INTEGER_BITS` bits as an
+        :class:`OversizedInteger` (refused by the validator with its number of digits).
+    """
+    if isinstance(value, dict):
+        return {plain_values(key): plain_values(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain_values(item) for item in value]
+    if isinstance(value, np.ndarray):
+        return plain_values(value.tolist())
+    if isinstance(value, np.generic):
+        return plain_values(value.item())
+    if isinstance(value, int) and value.bit_length() > LONGEST_INTEGER_BITS:
+        try:
+            return OversizedInteger(len(str(abs(value))))
+        except ValueError:  # beyond Python's integer-string limit
+            return OversizedInteger(int(value.bit_length() * math.log10(2)) + 1, about=True)
+    return value

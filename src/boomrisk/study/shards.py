@@ -1,4 +1,5 @@
-"""Shard tables of a study: explicit Arrow schemas, provenance, the simulate step, and shard checks.
+"""Shard tables of a study: provenance, the simulate step, and shard checks (the Arrow schemas:
+:mod:`boomrisk.study.shard_schema`).
 
 A study's samples are split into shards of contiguous sample ids. Each shard is
 one Parquet file (``samples/shard-NNNN.parquet``) holding every input of every
@@ -26,12 +27,11 @@ from boomrisk import __version__
 from boomrisk.io import InputError, read_parquet_metadata, write_parquet
 from boomrisk.study.model import solve_samples
 from boomrisk.study.scenario import Scenario
+from boomrisk.study.shard_schema import SCHEMA_VERSION, design_schema, result_schema
 
-__all__ = ["SCHEMA_VERSION", "ShardError", "design_schema", "result_schema", "provenance", "write_design",
+__all__ = ["ShardError", "provenance", "write_design",
            "solve_design", "simulate_shard", "check_shards", "read_columns", "FAULT_VARIABLE"]
 
-#: Version of the shard tables' layout; 2 added the table kind to the metadata.
-SCHEMA_VERSION = 2
 
 #: Environment variable that makes ``simulate`` of the named shard fail after computing and
 #: before writing (fault-injection for the resume tests; a 0.02 s job cannot be killed reliably).
@@ -39,109 +39,28 @@ FAULT_VARIABLE = "BOOMRISK_FAIL_SHARD"
 
 ROW_GROUP_ROWS = 1 << 20
 
-_PARAMETERS = [
-    ("s", "total to positive duration ratio [-]"),
-    ("r", "rise time over tau [-]"),
-    ("u", "reflection spike duration over tau (0: none) [-]"),
-    ("h", "share of the peak in the spikes [-]"),
-    ("delay", "delay of the repeated wave, null if none [tau]"),
-    ("amp", "amplitude of the repeated wave [-]"),
-]
-
 
 class ShardError(InputError):
     """A shard file that does not belong to the study, or a set of shards with duplicates or gaps."""
 
 
-def _field(name, dtype, doc):
-    # delay is null (NaN in pandas) where there is no second wave; nothing else may be missing.
-    return pa.field(name, dtype, nullable=name == "delay", metadata={"description": doc})
-
-
-PANE_CLASS_TYPE = pa.dictionary(pa.int16(), pa.string())
-
-
-def _breakage_design_fields(scenario) -> list:
-    if scenario is None or not scenario.breakage:
-        return []
-    fields = [_field("overpressure_pa", pa.float64(), "peak overpressure at the pane p [Pa]"),
-              _field("pane_class", PANE_CLASS_TYPE, "pane class (glass.panes name)")]
-    if scenario.flight:
-        fields.insert(0, _field("overpressure_scatter", pa.float64(), "multiplicative overpressure scatter about "
-                                                                       "the flight's nominal [-]"))
-    if scenario.frequency_from_pane:
-        fields.append(_field("frequency_factor", pa.float64(), "multiplier on the pane's plate frequency [-]"))
-    return fields
-
-
-def _flight_fields(scenario) -> list:
-    if scenario is None or not scenario.flight:
-        return []
-    fields = [_field("mach", pa.float64(), "flight Mach number [-]"),
-              _field("altitude_m", pa.float64(), "aircraft altitude above mean sea level [m]"),
-              _field("ground_elevation_m", pa.float64(), "ground elevation above mean sea level [m]"),
-              _field("flight_path_angle_deg", pa.float64(), "climb (+) or descent (-) angle [deg]"),
-              _field("length_m", pa.float64(), "aircraft length [m]"),
-              _field("weight_n", pa.float64(), "aircraft weight [N]")]
-    if scenario.aircraft_class is None:
-        fields.append(_field("shape_factor", pa.float64(), "aircraft shape factor K_S [-]"))
-    fields += [_field("reflection_factor", pa.float64(), "ground reflection factor K_R [-]"),
-               _field("lateral_offset_m", pa.float64(), "ground distance from the track [m]"),
-               _field("duration_scatter", pa.float64(), "multiplicative duration scatter [-]"),
-               _field("overpressure_nominal_pa", pa.float64(), "the flight's nominal ground overpressure, 0 if no "
-                                                                "boom [Pa]"),
-               _field("boom_duration_s", pa.float64(), "the flight's nominal total N-wave duration dt [s]"),
-               _field("boom_heard", pa.bool_(), "the boom reaches this point (inside the cutoff, not dropped)"),
-               _field("boom_flags", pa.int16(), "validity flags of boomrisk.physics.flight.FLAGS (0: charted)")]
-    return fields
-
-
-def design_schema(mode: str, scenario: Scenario | None = None) -> pa.Schema:
-    """Arrow schema of a design shard (``population`` or ``spectrum`` mode; with breakage columns if any)."""
-    fields = [_field("sample", pa.int64(), "global sample id")]
-    fields += [_field(n, pa.float64(), d) for n, d in _PARAMETERS]
-    if mode == "population":
-        fields.append(_field("positive_duration_s", pa.float64(), "positive-phase duration tau' [s]"))
-    fields.append(_field("damping", pa.float64(), "viscous damping ratio [-]"))
-    if mode == "population":
-        fields.append(_field("frequency_hz", pa.float64(), "undamped natural frequency [Hz]"))
-    fields += [
-        _field("peaked", pa.bool_(), "reflection spikes present"),
-        _field("repeated", pa.bool_(), "second wave present"),
-    ]
-    fields += _flight_fields(scenario)
-    fields += _breakage_design_fields(scenario)
-    if mode == "population":
-        fields.append(_field("nu", pa.float64(), "f_d * tau' [-]"))
-    return pa.schema(fields)
-
-
-def result_schema(mode: str, scenario: Scenario | None = None) -> pa.Schema:
-    """Arrow schema of a result shard: the design columns, nu, DMFs, envelope, exceedance (and breakage)."""
-    fields = [f for f in design_schema(mode, scenario) if f.name != "nu"]
-    fields += [
-        _field("nu", pa.float64(), "f_d * tau' [-]"),
-        _field("dmf_forced", pa.float64(), "max |X| during forcing [-]"),
-        _field("dmf_free", pa.float64(), "sup |X| after the load [-]"),
-        _field("dmf", pa.float64(), "dynamic magnification factor, sup |X| [-]"),
-        _field("envelope", pa.float64(), "envelope DMF at nu [-]"),
-        _field("exceeds", pa.bool_(), "dmf > envelope"),
-    ]
-    if scenario is not None and scenario.breakage:
-        fields += [
-            _field("load_pa", pa.float64(), "load on the pane L = p * dmf [Pa]"),
-            _field("load_duration_s", pa.float64(), "load duration t of the strength's duration scaling [s]"),
-            _field("p_break_normal", pa.float64(), "F_R(L): break probability of a normal pane [-]"),
-            _field("p_break_weakened", pa.float64(), "F_R,weak(L): break probability of a weakened pane [-]"),
-            _field("p_break", pa.float64(), "(1 - f) F_R(L) + f F_R(L / c): this boom breaks this pane [-]"),
-            _field("log_p_break", pa.float64(), "ln p_break (exact below the smallest double) [-]"),
-            _field("broken", pa.bool_(), "U < p_break, U from the breakage design"),
-        ]
-    return pa.schema(fields)
-
-
 def provenance(scenario: Scenario) -> dict:
-    """What every output of a study records: package version, scenario, its hash, seed, input hashes."""
+    """What every output of a study records: package version, scenario, its hash, seed, input hashes.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+
+    Returns
+    -------
+    dict
+        ``boomrisk_version``, ``schema_version`` (:data:`SCHEMA_VERSION`), ``scenario_name``,
+        ``scenario_sha256`` (:meth:`~boomrisk.study.scenario.Scenario.sha256`), ``scenario``
+        (:meth:`~boomrisk.study.scenario.Scenario.science`), ``scenario_source``, ``envelope_sha256``,
+        ``seed``, ``design``, ``design_version``, ``replicates``, ``mode``, and with a GFPM pane class
+        ``gfpm_tables`` (``{class name: its plate table's provenance}``).
+    """
     return {
         "boomrisk_version": __version__,
         "schema_version": SCHEMA_VERSION,
@@ -185,7 +104,23 @@ def _design_table(scenario, shard) -> pa.Table:
 
 
 def write_design(scenario: Scenario, shard: int, path) -> int:
-    """Sample one shard's design and write it; returns the number of rows."""
+    """Sample one shard's design and write it; returns the number of rows.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+    shard : int
+        The shard, in [0, ``scenario.shards``).
+    path : str or os.PathLike
+        The Parquet file to write (atomically), in :func:`design_schema`'s layout, its metadata
+        :func:`provenance` with ``table`` ``"design"``, ``shard``, ``shards`` and ``sample_range``.
+
+    Returns
+    -------
+    int
+        The rows written (the shard's samples).
+    """
     table = _design_table(scenario, shard)
     write_parquet(table, path, _shard_metadata(scenario, shard, "design"), row_group_size=ROW_GROUP_ROWS)
     return table.num_rows
@@ -200,7 +135,33 @@ def _write_result(scenario, shard, columns, path) -> int:
 
 
 def solve_design(scenario: Scenario, design_path, path) -> int:
-    """Solve a design shard written by :func:`write_design` and write the results."""
+    """Solve a design shard written by :func:`write_design` and write the results.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study the design belongs to.
+    design_path : str or os.PathLike
+        The design shard.
+    path : str or os.PathLike
+        The result shard to write (atomically), in :func:`result_schema`'s layout, its metadata
+        :func:`provenance` with ``table`` ``"samples"``, ``shard``, ``shards`` and ``sample_range``.
+
+    Returns
+    -------
+    int
+        The rows written (in spectrum mode, samples times grid points).
+
+    Raises
+    ------
+    ShardError
+        ``design_path`` is not a design shard of this scenario (its table kind or scenario hash), or
+        holds a pane class the scenario does not have.
+    boomrisk.io.InputError
+        ``design_path`` is missing, a directory, or not Parquet.
+    RuntimeError
+        :data:`FAULT_VARIABLE` names the shard (fault injection: nothing is written).
+    """
     meta = read_parquet_metadata(design_path, "design shard")
     if meta.get("table") != "design" or meta.get("scenario_sha256") != scenario.sha256():
         raise ShardError(f"{design_path}: not a design shard of scenario {scenario.name!r} "
@@ -223,6 +184,27 @@ def simulate_shard(scenario: Scenario, shard: int, path, stages: dict | None = N
 
     ``stages``, if given, receives the wall seconds of ``sample``, ``kernel`` (the DMF solver
     alone), ``solve`` (the rest of the result columns) and ``write``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+    shard : int
+        The shard, in [0, ``scenario.shards``).
+    path : str or os.PathLike
+        The result shard to write (atomically), as :func:`solve_design` writes it.
+    stages : dict, optional
+        Receives the timings above. [s]
+
+    Returns
+    -------
+    int
+        The rows written (in spectrum mode, samples times grid points).
+
+    Raises
+    ------
+    RuntimeError
+        :data:`FAULT_VARIABLE` names this shard (fault injection: nothing is written).
     """
     import time
 
@@ -259,10 +241,24 @@ def check_shards(scenario: Scenario, paths) -> list[str]:
     mode each sample at every grid nu, in grid order), and the files together must
     cover every sample id once: no file given twice, no duplicate, no gap.
 
+    Parameters
+    ----------
+    scenario : Scenario
+        The study.
+    paths : iterable of str or os.PathLike
+        The shard files, in any order.
+
+    Returns
+    -------
+    list of str
+        ``paths`` as strings, sorted by their sample ranges.
+
     Raises
     ------
     ShardError
         Naming the offending file and what is wrong with it.
+    boomrisk.io.InputError
+        A file that is missing, a directory, or not Parquet.
     """
     paths = [str(p) for p in paths]
     if not paths:
@@ -346,6 +342,26 @@ def read_columns(paths, columns, categories=None) -> dict:
     Each column is filled into one preallocated array, shard by shard, so
     reading costs little more memory than the result. ``categories`` names the values of
     dictionary columns (``{"pane_class": [names]}``), which are returned as indices into them.
+
+    Parameters
+    ----------
+    paths : iterable of str or os.PathLike
+        The shard files (:func:`check_shards`' order for sample order).
+    columns : sequence of str
+        The columns to read (the first file's schema gives their types).
+    categories : dict of list of str, optional
+        ``{column: names}`` for dictionary columns.
+
+    Returns
+    -------
+    dict of ndarray
+        ``{column: values}``, each of the files' total rows, in the column's numpy type (a dictionary
+        column as int16 indices into its names); with no file, empty float64 arrays.
+
+    Raises
+    ------
+    ShardError
+        A file whose data cannot be read, or a dictionary value not among its ``categories``.
     """
     categories = categories or {}
     paths = list(paths)

@@ -1,7 +1,7 @@
 """Every seed stream of a study, in one registry: the numpy ``SeedSequence`` spawn keys drawn under the
 scenario's seed, so that no two draws of one study share a key (two equal keys give the same random numbers).
 
-A design stream (:func:`boomrisk.study.sampling.unit_design`) keys its draws by a tag and one or two numbers (a
+A design stream (:func:`boomrisk.study.designs.unit_design`) keys its draws by a tag and one or two numbers (a
 block of sample ids, a column, a replicate); the study's own design writes them bare, as it always has, and
 every other design stream behind its stream number. The other draws have fixed keys. :func:`key_patterns`
 lists the keys a scenario of each design can use, as patterns, for the test that no two of them can be equal.
@@ -25,7 +25,7 @@ SENSITIVITY = 8
 #: The campaign's resampling: the bootstrap over the nested design's panes and the prediction interval's draws.
 CAMPAIGN_RESAMPLING = 9
 
-#: A design stream's tags (:func:`boomrisk.study.sampling.unit_design` keys its draws with these names).
+#: A design stream's tags (:func:`boomrisk.study.designs.unit_design` keys its draws with these names).
 RANDOM_BLOCK, LHS_PERMUTATION, LHS_JITTER, SOBOL_SCRAMBLE, REPLICATE_SOBOL_SCRAMBLE, REPLICATE_LHS_PERMUTATION = range(6)
 #: Each tag: (what it keys, how many numbers follow it in the key).
 DESIGN_TAGS = {
@@ -50,7 +50,36 @@ CAMPAIGN_PREDICTION_KEY = (CAMPAIGN_RESAMPLING, 1)
 
 def design_key(stream: int, tag: int, *numbers: int) -> tuple:
     """The spawn key of a design stream's draw: ``(tag, *numbers)`` for the study's design, else
-    ``(stream, tag, *numbers)``."""
+    ``(stream, tag, *numbers)``.
+
+    The key is the ``spawn_key`` of a ``numpy.random.SeedSequence`` under the scenario's seed; two
+    draws with different keys are independent streams (numpy's SeedSequence documentation [1]_).
+
+    Parameters
+    ----------
+    stream : int
+        The design stream: :data:`STUDY` (written bare, as the study's design always has been),
+        :data:`BREAKAGE`, :data:`CAMPAIGN_PANES`, :data:`CAMPAIGN_BOOMS` or :data:`SENSITIVITY`.
+    tag : int
+        What the draw keys, one of :data:`DESIGN_TAGS` (``RANDOM_BLOCK`` ... ``REPLICATE_LHS_PERMUTATION``).
+    *numbers : int
+        The numbers the tag takes, as many as ``DESIGN_TAGS[tag][1]`` (a block number, a column, a
+        replicate; for ``REPLICATE_LHS_PERMUTATION`` the replicate, then the column).
+
+    Returns
+    -------
+    key : tuple of int
+        ``(tag, *numbers)`` when ``stream`` is :data:`STUDY`, else ``(stream, tag, *numbers)``.
+
+    Raises
+    ------
+    ValueError
+        ``tag`` is not a design tag, or is given the wrong count of numbers.
+
+    References
+    ----------
+    .. [1] numpy, "Parallel random number generation" and ``numpy.random.SeedSequence`` (spawn keys).
+    """
     if tag not in DESIGN_TAGS or len(numbers) != DESIGN_TAGS[tag][1]:
         raise ValueError(f"tag {tag} with {len(numbers)} numbers is not a design stream's key")
     return (tag, *numbers) if stream == STUDY else (stream, tag, *numbers)
@@ -59,7 +88,24 @@ def design_key(stream: int, tag: int, *numbers: int) -> tuple:
 def key_patterns(design: str) -> list[tuple[str, tuple, int]]:
     """The keys a scenario of ``design`` can draw with, as (what, fixed leading entries, free numbers after them):
     the study's and the breakage design's (with one replicate or several), the nested design's two levels
-    (one replicate), the sensitivity step's Sobol design (one replicate) and the fixed keys."""
+    (one replicate), the sensitivity step's Sobol design (one replicate) and the fixed keys.
+
+    Parameters
+    ----------
+    design : {'random', 'lhs', 'sobol'}
+        The scenario's design (:data:`DESIGN_TAGS_USED`); any other name raises ``KeyError``.
+
+    Returns
+    -------
+    patterns : list of tuple (str, tuple of int, int)
+        One per tag each design stream draws with, in the order: study design, breakage design,
+        campaign panes, campaign booms, sensitivity design (tags in increasing order), then the fixed
+        keys :data:`SENSITIVITY_BOOTSTRAP_KEY`, :data:`CAMPAIGN_BOOTSTRAP_KEY` and
+        :data:`CAMPAIGN_PREDICTION_KEY`. Each is ``(what, fixed, free)``: a description (e.g.
+        ``"study design: a Sobol design's scramble"``), the key's fixed leading entries (``(tag,)`` for
+        the study's design, ``(stream, tag)`` for another stream, the whole key for a fixed one) and
+        how many free numbers follow them (0 for a fixed key).
+    """
     patterns = []
 
     def add(name, stream, tags):

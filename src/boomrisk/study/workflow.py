@@ -103,10 +103,25 @@ def read_scenarios(paths, results="results") -> dict:
     name (a copy that kept its name would silently replace it). A name Snakemake cannot take as a
     wildcard value (ending in a substring repeated 20 times or more) is refused by the scenario's own
     validation (:func:`boomrisk.study.scenario.validate_config`).
+    (``docs/user-guide/workflow.md``.)
+
+    Parameters
+    ----------
+    paths : iterable of str or os.PathLike
+        The configured scenario files, in order.
+    results : str or os.PathLike, default "results"
+        The results folder, whose ``<name>/scenario.json`` records each existing study's source.
+
+    Returns
+    -------
+    dict
+        ``{name: (path, scenario)}`` in the order given: the path as a string and its
+        :class:`~boomrisk.study.scenario.Scenario`.
 
     Raises
     ------
     WorkflowInputError
+        One of the refusals above, as one line naming the file(s).
     """
     scenarios, folded, files = {}, {}, []
     for path in paths:
@@ -140,6 +155,17 @@ def shard_damage(path):
 
     None also when the file is not there or cannot be opened (a missing file is rebuilt anyway; an
     unreadable one is left for the aggregation to report). Only the file's footer is read.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The shard file.
+
+    Returns
+    -------
+    str or None
+        What Arrow says about the file's footer, on one line (the exception's name if it says
+        nothing), or None for a readable footer, a missing or an unopenable file.
     """
     import pyarrow.parquet as pq
 
@@ -157,7 +183,19 @@ def shard_damage(path):
 
 
 def repair_shards(paths) -> list:
-    """Remove each file of ``paths`` that :func:`shard_damage` finds damaged; the ``(path, reason)`` removed."""
+    """Remove each file of ``paths`` that :func:`shard_damage` finds damaged; the ``(path, reason)`` removed.
+
+    Parameters
+    ----------
+    paths : iterable of str or os.PathLike
+        The shard files to check.
+
+    Returns
+    -------
+    list of tuple (str, str)
+        ``(path, reason)`` of each file removed, in the order given: the path as a string and
+        :func:`shard_damage`'s reason.
+    """
     removed = []
     for path in paths:
         reason = shard_damage(path)
@@ -173,6 +211,20 @@ def stale_outputs(folder, scenario) -> list:
     Owned: every figure (``figures/<name>.png``) and table (``tables/<name>.parquet``) a study can have,
     ``campaign.json``, ``sensitivity.json`` and the sensitivity design's shards. Any other file is left alone.
     The samples' shards are :func:`boomrisk.study.shards.remove_stale_shards`' (the aggregation's own input).
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The study's folder, ``results/<name>``.
+    scenario : Scenario
+        Its current scenario (:func:`boomrisk.layout.study_outputs` says what it produces).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The owned files (or symbolic links) present in ``folder`` that the scenario does not produce:
+        figures, tables, ``campaign.json``, ``sensitivity.json``, then the ``sensitivity/shard-*.parquet``
+        files beyond the sensitivity design's shards (all of them without ``analysis.sensitivity``).
     """
     folder = Path(folder)
     produced = set(study_outputs(scenario))
@@ -190,7 +242,20 @@ def stale_outputs(folder, scenario) -> list:
 
 
 def remove_stale_outputs(folder, scenario) -> list:
-    """Remove :func:`stale_outputs` (and the sensitivity folder if that leaves it empty); the paths removed."""
+    """Remove :func:`stale_outputs` (and the sensitivity folder if that leaves it empty); the paths removed.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The study's folder, ``results/<name>``.
+    scenario : Scenario
+        Its current scenario.
+
+    Returns
+    -------
+    list of str
+        The files removed (the sensitivity folder, if removed, is not listed).
+    """
     removed = []
     for path in stale_outputs(folder, scenario):
         path.unlink()
@@ -203,14 +268,40 @@ def remove_stale_outputs(folder, scenario) -> list:
 
 def orphan_outputs(folder, scenario) -> list:
     """The figures (and ``precision.csv``) in ``folder`` one of whose tables or summaries is missing
-    (:func:`boomrisk.layout.drawn_from`): drawn from results that are no longer there."""
+    (:func:`boomrisk.layout.drawn_from`): drawn from results that are no longer there.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The study's folder, ``results/<name>``.
+    scenario : Scenario
+        Its current scenario (which figures it draws, from what).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The figures (``figures/<name>.png``) and ``precision.csv`` present in ``folder`` with a source missing.
+    """
     folder = Path(folder)
     return [folder / output for output, sources in drawn_from(scenario).items()
             if (folder / output).is_file() and not all((folder / s).is_file() for s in sources)]
 
 
 def remove_orphan_outputs(folder, scenario) -> list:
-    """Remove :func:`orphan_outputs` (the run draws them again from the rebuilt tables); the paths removed."""
+    """Remove :func:`orphan_outputs` (the run draws them again from the rebuilt tables); the paths removed.
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The study's folder, ``results/<name>``.
+    scenario : Scenario
+        Its current scenario.
+
+    Returns
+    -------
+    list of str
+        The files removed.
+    """
     removed = []
     for path in orphan_outputs(folder, scenario):
         path.unlink()
