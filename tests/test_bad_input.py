@@ -887,3 +887,15 @@ def test_aggregate_names_a_shard_damaged_past_its_footer(tmp_path, capsys, study
     err = capsys.readouterr().err
     assert f"{damaged}: damaged, its data cannot be read" in err and "delete it and run again" in err, err
     assert err.count("\n") == 1 and sorted(p.name for p in tmp_path.iterdir()) == ["shard-0001.parquet"]
+
+
+def test_a_design_shard_of_another_shard_count_is_refused(study, base, tmp_path, capsys):
+    # The scenario hash leaves out `shards` (results do not depend on it), so a design written for 2 shards
+    # passed the hash check when solved as shard 0 of 4: samples [0, 512) taken for [0, 256). Refused now.
+    folder, _, _ = study
+    four = write_yaml(tmp_path / "tiny.yaml", {**base, "shards": 4})
+    out = tmp_path / "solved.parquet"
+    assert main(["solve", str(four), str(folder / "design-0000.parquet"), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "design shard 0 of 2 (samples [0, 512)) is not shard 0 of this scenario's 4 (samples [0, 256))" in err
+    assert err.count("\n") == 1 and not out.exists()

@@ -209,3 +209,22 @@ def test_large_region_counts_follow_the_binomial_limits():
     # up to 2^62 panes the count is numpy's binomial itself
     exact = binomial_counts(np.random.default_rng(2), BINOMIAL_MAX_PANES, p, (4, 3))
     assert np.array_equal(exact, np.random.default_rng(2).binomial(BINOMIAL_MAX_PANES, p, size=(4, 3)))
+
+
+def test_the_one_at_a_time_table_holds_the_campaigns_that_ask_for_it(example_config):
+    # One of two campaigns sets one_at_a_time: the table has its rows only (it had both campaigns').
+    from test_breakage import PANE
+
+    from boomrisk.study.campaign import one_at_a_time
+    from boomrisk.study.scenario import validate_config
+
+    config = copy.deepcopy(example_config)
+    config.update(name="oat", samples=1024)
+    config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
+    config["glass"] = {"panes": [PANE]}
+    config["campaigns"] = [
+        {"name": "asked", "one_at_a_time": True, "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 5}]}]},
+        {"name": "not-asked", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 5}]}]}]
+    config["analysis"] = {"campaign_design": {"panes": 32, "booms": 8, "bootstrap": 10}}
+    table = one_at_a_time(validate_config(config))
+    assert set(table["campaign"]) == {"asked"} and len(table) > 4

@@ -299,3 +299,15 @@ def test_fragility_intervals_stay_below_one(example_config, tmp_path):
         assert 0.0 <= entries[key]["ci_low"] <= entries[key]["ci_high"] <= 1.0, key
     breakage = tables["breakage"]
     assert breakage["ci_high"].max() <= 1.0
+
+
+def test_one_replicate_is_named_as_such_not_as_fewer_events():
+    # With R = 1 (a random design) there is no replicate interval: the binomial one, said so (it read
+    # "fewer events, 50, than replicates, 1" whatever the count).
+    events = np.zeros(1000, dtype=bool)
+    events[:50] = True
+    est = rqmc_proportion(events, 1, confidence=0.95, wilson_low=0.038, wilson_high=0.065)
+    assert est.method == "binomial interval (one replicate: no replicate interval)"
+    assert (est.k, est.n, est.ci_low, est.ci_high) == (50, 1000, 0.038, 0.065)
+    with pytest.raises(ValueError, match="does not divide the 10 values"):
+        replicate_means(np.ones(10), 3)

@@ -101,7 +101,7 @@ def load_envelope(path) -> Envelope:
     EnvelopeError
         Missing file (or a directory), not UTF-8, missing or unknown columns, a value that is
         not a number, fewer than two points, nu not strictly increasing or negative, dmf not
-        finite and positive.
+        finite and non-negative, or all zero.
     """
     from boomrisk.io import InputError, numeric_columns, read_csv
 

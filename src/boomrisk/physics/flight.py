@@ -598,7 +598,7 @@ def weight_newtons(flight: dict) -> float:
         ``weight_kg`` not in (0, largest float / g0].
     """
     if "weight_n" in flight:
-        return flight["weight_n"]
+        return float(flight["weight_n"])
     kg = flight["weight_kg"]
     largest = sys.float_info.max / WEIGHT_KG_TO_N
     if not 0.0 < kg <= largest:

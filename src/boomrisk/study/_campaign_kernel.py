@@ -215,7 +215,7 @@ def campaign_probabilities(offset, v, set_start, set_phases, start, step, size, 
         s_start = h_s * math.floor(np.median(centre) / h_s)
         log_gs = np.empty((2 * MAX_POINTS + 1, phases))
         h = np.empty(phases)
-        # downwards until prod_k G_k^N_k < e^-28 for every vector (the integrand is 1 below, to 1e-12)
+        # downwards until prod_k G_k^N_k < e^-18 (_LOG_TINY) for every vector (the integrand is 1 below, to 1.5e-8)
         i = MAX_POINTS
         while True:
             s = s_start + (i - MAX_POINTS) * h_s
@@ -233,7 +233,7 @@ def campaign_probabilities(offset, v, set_start, set_phases, start, step, size, 
         lo_index = i
         s_lo = s_start + (lo_index - MAX_POINTS) * h_s
         below = -math.expm1(-math.exp(s_lo))
-        # upwards until the rest, at most sum_k N_k (1 - G_k) e^(-e^s), is below 1e-9 of the part below
+        # upwards until the rest, at most sum_k N_k (1 - G_k) e^(-e^s), is below UPPER_TOLERANCE (1e-8) of the part below
         i = MAX_POINTS + 1
         while i < 2 * MAX_POINTS + 1:
             s = s_start + (i - MAX_POINTS) * h_s

@@ -20,18 +20,16 @@ every shipped campaign's N. With a fixed overpressure nothing smooths G: the sam
 booms' empirical risks is then a **lower bound** and says so. The weakened share f enters as the
 mixture (1 - f) P_j(sound) + f P_j(weak) of the pane's two states.
 
-Expected broken panes sum panes x P over regions (per class, weighted by the class shares). Its
-confidence interval is a percentile bootstrap over the design's panes (each pane with its B
-booms resampled whole). The prediction interval of the realised count: given the booms, each
-pane breaks or not independently, so the count of a region is binomial (never above its pane
-count). The booms are shared: a share ``common_variance_share`` of the variance of ln p (flight-to-
-flight variation, weather) is one draw per boom for every pane under it [uncertain: default 0.5],
-the rest local (turbulence, site), and so is the positive-phase duration. The expected count is the same for every share (each pane's
-marginal); the common part enters the prediction interval only, through draws of the booms'
-common factors (:func:`boomrisk.study.campaign_prediction.common_probabilities`, tested against a brute force in which all panes
-share each boom's draw). Static fatigue across booms is not
-modelled: a pane breaks at the largest risk it sees (cumulative fatigue would add about x1.0-1.6
-to the count).
+Expected broken panes sum panes x P over regions (per class, weighted by the class shares). Its confidence
+interval is a percentile bootstrap over the design's panes (each pane with its B booms resampled whole). The
+prediction interval of the realised count: given the booms, each pane breaks or not independently, so the count
+of a region is binomial (never above its pane count). The booms are shared: a share ``common_variance_share`` of
+the variance of ln p (flight-to-flight variation, weather) is one draw per boom for every pane under it
+[uncertain: default 0.5], the rest local (turbulence, site), and so is the positive-phase duration. The expected
+count is the same for every share (each pane's marginal); the common part enters the prediction interval only,
+through draws of the booms' common factors (:func:`boomrisk.study.campaign_prediction.common_probabilities`,
+tested against a brute force in which all panes share each boom's draw). Static fatigue across booms is not
+modelled: a pane breaks at the largest risk it sees (cumulative fatigue would add about x1.0-1.6 to the count).
 
 References
 ----------
@@ -320,12 +318,17 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     Returns
     -------
     pandas.DataFrame
-        One row per assumption, value and campaign (every campaign of the scenario): columns
+        One row per assumption, value and campaign (those that set ``one_at_a_time``; every campaign
+        when none does): columns
         campaign, assumption, value (the setting, as text), expected_broken (the campaign's
         expected broken panes under it), baseline (the same at the scenario's own assumptions) and
         ratio (expected_broken / baseline; NaN where the baseline is 0).
     """
     base_config = {k: v for k, v in scenario.config.items()}
+    flagged = [c for c in base_config.get("campaigns", []) if c.get("one_at_a_time", False)]
+    if flagged and len(flagged) < len(base_config["campaigns"]):  # the campaigns that ask for the table only
+        base_config["campaigns"] = flagged
+        scenario = validate_config(copy.deepcopy(base_config), scenario.source)
     design = nested_design(scenario) if design is None else design  # one design serves every variant
     design = first_panes(design, ONE_AT_A_TIME_PANES)
     baseline, summary = campaign_table(scenario, design, prediction=False)
@@ -428,7 +431,7 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
 
     design = grown_design(scenario)
     table, summary = campaign_table(scenario, design)
-    oat = [c for c in scenario.config["campaigns"] if c.get("one_at_a_time", False)]
+    oat = [c for c in scenario.config.get("campaigns", []) if c.get("one_at_a_time", False)]
     tables = {"campaign": table, "campaign_curve": campaign_curve(scenario, design),
               "one_at_a_time": one_at_a_time(scenario, design) if oat else pd.DataFrame(
                   columns=["campaign", "assumption", "value", "expected_broken", "baseline", "ratio"])}

@@ -24,8 +24,6 @@ __all__ = ["campaign_probabilities", "pane_campaign_probability", "rule_step", "
 RULE_STEP, RULE_MIN_STEP, RULE_PROBE, RULE_TOLERANCE = 1.0, 1.0 / 64, 128, 1e-4
 #: The rule's step where a caller gives none (the tables choose theirs: :func:`rule_step`).
 DEFAULT_STEP = 0.25
-#: Panes of the design the one-at-a-time table is computed on (the baseline on the same panes: paired ratios).
-ONE_AT_A_TIME_PANES = 256
 SMOOTH = "overpressure integrated inside each boom's load distribution"
 LOWER_BOUND = ("lower bound: a fixed overpressure leaves the booms' empirical risks raised to the power N "
                "(sample analysis.campaign_design.booms >= N to shrink the gap)")

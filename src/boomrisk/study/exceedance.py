@@ -80,12 +80,12 @@ def _group_counts(data, analysis, lo=0, hi=None):
 
 
 def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
-    """P(DMF > envelope) overall, by nu band, by effect group and by damping band.
+    """P(DMF > envelope) overall, by nu band, by damping band and by effect group (rows in that order).
 
     With R > 1 replicates (rows in sample order) each row also carries ``ci_low_rqmc``,
     ``ci_high_rqmc`` and ``method_rqmc``: the Student-t interval over the replicates'
-    proportions (truncated at 0), or the binomial interval when the group has fewer events
-    than replicates (:func:`boomrisk.study.precision.rqmc_proportion`).
+    proportions (truncated to [0, 1]: :func:`boomrisk.study.precision.replicate_interval`), or the
+    binomial interval when the group has fewer events than replicates.
 
     Parameters
     ----------

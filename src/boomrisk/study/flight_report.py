@@ -84,7 +84,7 @@ def flight_carpet(scenario: Scenario, points=101):
     return table, valid, cutoff
 
 
-def flight_study_entries(scenario: Scenario, paths) -> dict:
+def flight_study_entries(scenario: Scenario, paths) -> tuple[dict, list[str]]:
     """The flight's summary: its nominal boom on the track, the carpet, and how the samples fell on it.
 
     Parameters

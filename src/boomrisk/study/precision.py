@@ -87,6 +87,8 @@ def replicate_means(values, replicates: int, mask=None):
         Per replicate, the number of its kept rows (as floats; 0 where none is kept).
     """
     values = np.asarray(values, dtype=float)
+    if replicates < 1 or values.size % replicates:
+        raise ValueError(f"replicates = {replicates} does not divide the {values.size} values into equal replicates")
     m = values.size // replicates
     which = np.arange(values.size) // m
     if mask is not None:
@@ -209,7 +211,8 @@ def rqmc_proportion(events, replicates: int, *, confidence, wilson_low, wilson_h
     if k < replicates or replicates < 2:
         return Estimate(value=k / n, k=k, n=n, ci_low=float(wilson_low), ci_high=float(wilson_high),
                         half_width=(wilson_high - wilson_low) / 2.0, replicates=replicates,
-                        method=f"binomial interval (fewer events, {k}, than replicates, {replicates})")
+                        method=("binomial interval (one replicate: no replicate interval)" if replicates < 2 else
+                                f"binomial interval (fewer events, {k}, than replicates, {replicates})"))
     return replicate_interval(*replicate_means(events, replicates), confidence=confidence).replace(k=k, n=n)
 
 

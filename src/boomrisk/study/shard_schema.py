@@ -135,7 +135,8 @@ def result_schema(mode: str, scenario: Scenario | None = None) -> pa.Schema:
         _field("dmf_free", pa.float64(), "sup |X| after the load [-]"),
         _field("dmf", pa.float64(), "dynamic magnification factor, sup |X| [-]"),
         _field("envelope", pa.float64(), "envelope DMF at nu [-]"),
-        _field("exceeds", pa.bool_(), "dmf > envelope"),
+        _field("exceeds", pa.bool_(), "dmf > envelope" + (" and a boom heard" if scenario is not None and scenario.flight
+                                                          else "")),
     ]
     if scenario is not None and scenario.breakage:
         fields += [

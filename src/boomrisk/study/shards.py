@@ -155,8 +155,8 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     Raises
     ------
     ShardError
-        ``design_path`` is not a design shard of this scenario (its table kind or scenario hash), or
-        holds a pane class the scenario does not have.
+        ``design_path`` is not a design shard of this scenario (its table kind or scenario hash, or
+        it was written for another number of shards), or holds a pane class the scenario does not have.
     boomrisk.io.InputError
         ``design_path`` is missing, a directory, or not Parquet.
     RuntimeError
@@ -166,6 +166,15 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     if meta.get("table") != "design" or meta.get("scenario_sha256") != scenario.sha256():
         raise ShardError(f"{design_path}: not a design shard of scenario {scenario.name!r} "
                          f"(its table {meta.get('table')!r}, scenario hash {str(meta.get('scenario_sha256'))[:12]})")
+    shard = int(meta["shard"])
+    recorded, wanted = meta.get("sample_range"), list(scenario.shard_range(shard))
+    if recorded != wanted or meta.get("shards") != scenario.shards:
+        def rows(r):
+            return f"[{r[0]}, {r[1]})" if isinstance(r, list) and len(r) == 2 else repr(r)
+
+        raise ShardError(f"{design_path}: design shard {shard} of {meta.get('shards')} (samples {rows(recorded)}) is "
+                         f"not shard {shard} of this scenario's {scenario.shards} (samples {rows(wanted)}): write it "
+                         f"again with boomrisk sample")
     from boomrisk.study.sampling import sample_breakage
 
     # The design file holds the inputs; the uniform behind `broken` is drawn again from the breakage
@@ -174,9 +183,8 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     names = {"pane_class": [p.name for p in scenario.panes]}
     design = {name: _numpy(table.column(name), names.get(name)) for name in table.column_names}
     if scenario.breakage:
-        design["broken_uniform"] = sample_breakage(scenario, *scenario.shard_range(int(meta["shard"])))[
-            "broken_uniform"]
-    return _write_result(scenario, int(meta["shard"]), solve_samples(scenario, design), path)
+        design["broken_uniform"] = sample_breakage(scenario, *scenario.shard_range(shard))["broken_uniform"]
+    return _write_result(scenario, shard, solve_samples(scenario, design), path)
 
 
 def simulate_shard(scenario: Scenario, shard: int, path, stages: dict | None = None) -> int:
