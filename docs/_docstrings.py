@@ -34,17 +34,23 @@ def public_functions():
                 yield info.name, name, obj
 
 
+def sections(docstring: str | None) -> set[str]:
+    """The numpydoc section headers of a docstring (a title line underlined by dashes of its length), with no
+    dependency on numpydoc itself (the test extra does not install the docs tools)."""
+    lines = inspect.cleandoc(docstring or "").splitlines()
+    return {title.strip() for title, rule in zip(lines, lines[1:])
+            if title.strip() and set(rule.strip()) == {"-"} and len(rule.strip()) == len(title.strip())}
+
+
 def missing_sections() -> list[str]:
     """``module.function: missing Parameters, Returns`` for each public function that lacks a section."""
-    from numpydoc.docscrape import FunctionDoc
-
     out = []
     for module, name, function in public_functions():
-        doc = FunctionDoc(function)
+        found = sections(function.__doc__)
         lacks = []
-        if any(p not in ("self", "cls") for p in inspect.signature(function).parameters) and not doc["Parameters"]:
+        if any(p not in ("self", "cls") for p in inspect.signature(function).parameters) and "Parameters" not in found:
             lacks.append("Parameters")
-        if not (doc["Returns"] or doc["Yields"]):
+        if not found & {"Returns", "Yields"}:
             lacks.append("Returns")
         if lacks:
             out.append(f"{module}.{name}: missing {', '.join(lacks)}")
