@@ -899,3 +899,18 @@ def test_a_design_shard_of_another_shard_count_is_refused(study, base, tmp_path,
     err = capsys.readouterr().err
     assert "design shard 0 of 2 (samples [0, 512)) is not shard 0 of this scenario's 4 (samples [0, 256))" in err
     assert err.count("\n") == 1 and not out.exists()
+
+
+def test_one_coverage_check_for_every_kind_of_shard():
+    # check_coverage: the study's samples and the sensitivity design's rows, one rule and one message shape.
+    from boomrisk.study.shards import ShardError, check_coverage
+
+    assert check_coverage([(4, 8, "b"), (0, 4, "a")], 8, "samples", "the scenario has 8") == ["a", "b"]
+    for ranges, message in [
+        ([(0, 4, "a"), (2, 8, "b")], "b: samples [2, 8) are also in a (a copied or stale shard)"),
+        ([(0, 2, "a"), (4, 8, "b")], "samples [2, 4) are in no shard given (before b)"),
+        ([(0, 4, "a")], "samples [4, 8) are in no shard given (the scenario has 8)"),
+    ]:
+        with pytest.raises(ShardError) as caught:
+            check_coverage(ranges, 8, "samples", "the scenario has 8")
+        assert str(caught.value) == message

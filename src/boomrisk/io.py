@@ -824,10 +824,15 @@ def write_parquet(table: pa.Table, path, metadata: dict | None = None, row_group
 
 
 def write_table(frame, path, metadata: dict | None = None) -> None:
-    """Write a DataFrame as CSV or Parquet (by extension), atomically."""
+    """Write a DataFrame as CSV or Parquet (by extension), atomically: the one table writer of the package.
+
+    Parquet keeps the columns and their Arrow types and, as key-value metadata, ``metadata`` only (the
+    provenance; pandas' own schema record is dropped, so that a table's bytes depend on its data and
+    provenance alone); CSV writes every float with 17 significant digits.
+    """
     fmt = _format(path)
     if fmt == ".parquet":
-        write_parquet(pa.Table.from_pandas(frame, preserve_index=False), path, metadata)
+        write_parquet(pa.Table.from_pandas(frame, preserve_index=False).replace_schema_metadata({}), path, metadata)
         return
     with atomic_path(path) as tmp:
         frame.to_csv(tmp, index=False, float_format="%.17g")

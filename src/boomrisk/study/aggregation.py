@@ -275,9 +275,8 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
     boomrisk.study.shards.ShardError
         When the files are not exactly this study's shards.
     """
-    import pyarrow as pa
 
-    from boomrisk.io import write_json, write_parquet
+    from boomrisk.io import write_json, write_table
     from boomrisk.study.shards import provenance
 
     paths = check_shards(scenario, shard_paths)  # once for both passes (it reads every shard's ids)
@@ -291,9 +290,8 @@ def write_aggregates(scenario: Scenario, shard_paths, tables_dir, summary_path, 
         result["summary"].update(entries)
     notes = result["summary"]["notes"]
     for name in TABLES + (tuple(BREAKAGE_TABLES) if breakage else ()):
-        table = pa.Table.from_pandas(result["tables"][name], preserve_index=False)
-        write_parquet(table.replace_schema_metadata({}), f"{tables_dir}/{name}.parquet",
-                      {**meta, **({"note": notes[name]} if name in notes else {})})
+        write_table(result["tables"][name], f"{tables_dir}/{name}.parquet",
+                    {**meta, **({"note": notes[name]} if name in notes else {})})
     summary = {**result["summary"], **(extra or {}), "provenance": meta}
     write_json(summary, summary_path)
     return summary

@@ -278,15 +278,13 @@ def write_breakage(scenario: Scenario, shard_paths, tables_dir, summary_path) ->
     boomrisk.study.shards.ShardError
         When the files are not exactly this study's shards.
     """
-    import pyarrow as pa
 
-    from boomrisk.io import write_json, write_parquet
+    from boomrisk.io import write_json, write_table
     from boomrisk.study.shards import provenance
 
     tables, entries = breakage_aggregates(scenario, shard_paths)
     meta = provenance(scenario)
     for name, table in tables.items():
-        write_parquet(pa.Table.from_pandas(table, preserve_index=False).replace_schema_metadata({}),
-                      f"{tables_dir}/{name}.parquet", meta)
+        write_table(table, f"{tables_dir}/{name}.parquet", meta)
     write_json({**entries, "provenance": meta}, summary_path)
     return entries

@@ -424,9 +424,8 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
         pandas.DataFrame by name: ``campaign`` (:func:`campaign_table`), ``campaign_curve``
         (:func:`campaign_curve`) and ``one_at_a_time`` (:func:`one_at_a_time`).
     """
-    import pyarrow as pa
 
-    from boomrisk.io import write_json, write_parquet
+    from boomrisk.io import write_json, write_table
     from boomrisk.study.shards import provenance
 
     design = grown_design(scenario)
@@ -437,8 +436,7 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
                   columns=["campaign", "assumption", "value", "expected_broken", "baseline", "ratio"])}
     meta = provenance(scenario)
     for name, frame in tables.items():
-        write_parquet(pa.Table.from_pandas(frame, preserve_index=False).replace_schema_metadata({}),
-                      f"{tables_dir}/{name}.parquet", meta)
+        write_table(frame, f"{tables_dir}/{name}.parquet", meta)
     sizes = scenario.analysis["campaign_design"]
     entries = {"campaigns": summary,
                "campaign_design": {"panes": int(design["pane_class"].size), "panes_requested": sizes["panes"],

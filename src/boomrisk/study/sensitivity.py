@@ -337,23 +337,18 @@ def read_shards(scenario: Scenario, paths) -> dict:
     import pyarrow.parquet as pq
 
     from boomrisk.io import read_parquet_metadata
-    from boomrisk.study.shards import ShardError
+    from boomrisk.study.shards import ShardError, check_coverage
 
     parts = []
     for path in paths:
         meta = read_parquet_metadata(path, "sensitivity shard")
         if meta.get("table") != "sensitivity" or meta.get("scenario_sha256") != scenario.sha256():
             raise ShardError(f"{path}: not a sensitivity shard of scenario {scenario.name!r}")
-        parts.append((tuple(meta["row_range"]), path))
-    parts.sort()
-    expected = 0
-    for (lo, hi), path in parts:
-        if lo != expected:
-            raise ShardError(f"{path}: rows [{lo}, {hi}) do not follow row {expected} (a missing or repeated shard)")
-        expected = hi
-    if expected != saltelli_rows(scenario):
-        raise ShardError(f"rows [{expected}, {saltelli_rows(scenario)}) of the sensitivity design are in no shard")
-    tables = [pq.read_table(path) for _, path in parts]
+        lo, hi = (int(v) for v in meta["row_range"])
+        parts.append((lo, hi, str(path)))
+    total = saltelli_rows(scenario)
+    ordered = check_coverage(parts, total, "rows of the sensitivity design", f"the design has {total}")
+    tables = [pq.read_table(path) for path in ordered]
     return {name: np.concatenate([t.column(name).to_numpy() for t in tables]) for name in tables[0].column_names}
 
 
@@ -377,9 +372,8 @@ def write_sensitivity(scenario: Scenario, paths, table_path, summary_path) -> tu
     table : pandas.DataFrame
         The indices with their bootstrap intervals.
     """
-    import pyarrow as pa
 
-    from boomrisk.io import write_json, write_parquet
+    from boomrisk.io import write_json, write_table
     from boomrisk.study.shards import provenance
 
     outputs = read_shards(scenario, paths)
@@ -388,7 +382,7 @@ def write_sensitivity(scenario: Scenario, paths, table_path, summary_path) -> tu
     n = scenario.analysis["sensitivity"]["n"]
     table, notes = sobol_table(outputs, inputs, n, scenario.analysis, scenario.seed)
     meta = provenance(scenario)
-    write_parquet(pa.Table.from_pandas(table, preserve_index=False).replace_schema_metadata({}), table_path, meta)
+    write_table(table, table_path, meta)
     entries = {"sensitivity_top": top_total(table), "sensitivity": {
         "n": n, "inputs": inputs, "solver_runs": saltelli_rows(scenario), "notes": notes,
         "method": table["method"].iloc[0] if len(table) else "",

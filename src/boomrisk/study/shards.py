@@ -29,7 +29,7 @@ from boomrisk.study.model import solve_samples
 from boomrisk.study.scenario import Scenario
 from boomrisk.study.shard_schema import SCHEMA_VERSION, design_schema, result_schema
 
-__all__ = ["ShardError", "provenance", "write_design",
+__all__ = ["ShardError", "check_coverage", "provenance", "write_design",
            "solve_design", "simulate_shard", "check_shards", "read_columns", "FAULT_VARIABLE"]
 
 
@@ -298,18 +298,46 @@ def check_shards(scenario: Scenario, paths) -> list[str]:
         if not np.array_equal(samples, np.repeat(np.arange(lo, hi, dtype=np.int64), grid)):
             raise ShardError(f"{path}: its sample ids are not its recorded range [{lo}, {hi})")
         ranges.append((lo, hi, path))
-    ranges.sort()
+    return check_coverage(ranges, scenario.samples, "samples", f"the scenario has {scenario.samples}")
+
+
+def check_coverage(ranges, total: int, what: str, whole: str) -> list:
+    """The shards of ``ranges`` in order, after checking that together they hold [0, ``total``) exactly once.
+
+    The one coverage check of the package's shards (the study's samples, the sensitivity design's rows).
+
+    Parameters
+    ----------
+    ranges : iterable of (int, int, str)
+        Each shard's recorded range [lo, hi) and its path.
+    total : int
+        The rows the shards must cover.
+    what : str
+        What the rows are, in messages (``"samples"``, ``"rows of the sensitivity design"``).
+    whole : str
+        What says the total, in the message of a missing tail (``"the scenario has 4096"``).
+
+    Returns
+    -------
+    list of str
+        The paths, in the order of their ranges.
+
+    Raises
+    ------
+    ShardError
+        Two shards overlap (a copied or stale shard), or rows are in no shard.
+    """
+    ranges = sorted(ranges)
     for (lo_a, hi_a, path_a), (lo_b, hi_b, path_b) in zip(ranges, ranges[1:]):
         if lo_b < hi_a:
-            raise ShardError(f"{path_b}: samples [{lo_b}, {hi_b}) are also in {path_a} (a copied or stale shard)")
+            raise ShardError(f"{path_b}: {what} [{lo_b}, {hi_b}) are also in {path_a} (a copied or stale shard)")
     expected = 0
     for lo, hi, path in ranges:
         if lo > expected:
-            raise ShardError(f"samples [{expected}, {lo}) are in no shard given (before {path})")
+            raise ShardError(f"{what} [{expected}, {lo}) are in no shard given (before {path})")
         expected = hi
-    if expected != scenario.samples:
-        raise ShardError(f"samples [{expected}, {scenario.samples}) are in no shard given "
-                         f"(the scenario has {scenario.samples})")
+    if expected != total:
+        raise ShardError(f"{what} [{expected}, {total}) are in no shard given ({whole})")
     return [p for _, _, p in ranges]
 
 
