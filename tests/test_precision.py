@@ -24,7 +24,6 @@ from boomrisk.study.precision import (
     replicate_interval,
     replicate_means,
     rqmc_proportion,
-    with_target,
 )
 from boomrisk.study.scenario import validate_config
 
@@ -168,7 +167,7 @@ def _estimate(p, relative_half_width, **fields):
 
 
 def test_target_and_samples_needed():
-    est = with_target(_estimate(1e-3, 0.2), 10_000, 0.1, "sobol")
+    est = _estimate(1e-3, 0.2).with_target(0.1, n=10_000, design="sobol")
     # ceil(n (h / e)^2) = 10,000 x (0.2 / 0.1)^2, written out
     assert not est.target_met and est.samples_needed == 40_000 and "conservative for QMC" in est.samples_needed_note
     assert _estimate(1e-3, 0.05).with_target(0.1, n=10_000, design="random").target_met

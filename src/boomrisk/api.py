@@ -150,13 +150,14 @@ class Study:
         remove_stale_outputs(out, sc)  # what an earlier scenario of this name produced and this one does not
         bar.update()
         bar.close()
-        outputs = study_outputs(sc, figures=figures)
+        every = study_outputs(sc)
+        outputs = every if figures else study_outputs(sc, figures=False)
         missing = [name for name in outputs if not (out / name).is_file()]
         if missing:  # the steps above and study_outputs disagree: a defect, not bad input
             raise RuntimeError(f"{sc.name}: the study did not write {', '.join(missing)}")
         summary = _read_json(out / "summary.json")
         tables = {Path(p).stem: pd.read_parquet(out / p) for p in outputs if p.startswith("tables/")}
-        pictures = {Path(p).stem: out / p for p in study_outputs(sc) if p.startswith("figures/") and (out / p).is_file()}
+        pictures = {Path(p).stem: out / p for p in every if p.startswith("figures/") and (out / p).is_file()}
         return StudyResult(sc, out, summary, tables, pictures)
 
     def _figures(self, out, campaign, sensitivity):

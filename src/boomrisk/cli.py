@@ -304,9 +304,7 @@ def _cmd_summary(args):
         if not folders:
             raise CommandError("no study under results/ (no results/<name>/summary.json): run one first, or name "
                                "the folders")
-    rows = start_here(folders)
-    if not given:
-        rows = [type(h)(**{**h.__dict__, "default": False}) for h in rows]
+    rows = start_here(folders, default_first=given)
     with all_or_nothing():
         for path, text in ((args.html, start_here_html), (args.markdown, start_here_markdown)):
             if path:

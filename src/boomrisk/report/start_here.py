@@ -175,11 +175,12 @@ def study_headlines(folder, default=False) -> list[Headline]:
     return rows
 
 
-def start_here(folders) -> list[Headline]:
-    """The headlines of every study folder, the first (the run's default study) marked and first."""
+def start_here(folders, default_first=True) -> list[Headline]:
+    """The headlines of every study folder, in order; with ``default_first`` the first (the run's default
+    study) marked."""
     rows = []
     for k, folder in enumerate(folders):
-        rows += study_headlines(folder, default=k == 0)
+        rows += study_headlines(folder, default=default_first and k == 0)
     return rows
 
 
@@ -191,6 +192,8 @@ def _table_rows(rows):
 
 
 HEADER = ("study", "quantity", "estimate", "95% interval", "interval", "method", "what it rests on")
+#: The columns of the tables (the method goes under the interval's kind in HTML, and is left out in Markdown).
+SHOWN = HEADER[:5] + HEADER[6:]
 
 
 def start_here_text(rows) -> str:
@@ -211,7 +214,7 @@ def start_here_markdown(rows) -> str:
     """The headlines as a Markdown table (the docs' results page)."""
     def cell(text):
         return str(text).replace("|", "\\|")
-    out = ["| " + " | ".join(HEADER[:5] + HEADER[6:]) + " |", "|" + "---|" * 6]
+    out = ["| " + " | ".join(SHOWN) + " |", "|" + "---|" * len(SHOWN)]
     for name, quantity, value, interval, kind, method, note in _table_rows(rows):
         out.append("| " + " | ".join(cell(c) for c in (name, quantity, value, interval, kind, note)) + " |")
     return "\n".join(out) + "\n"
@@ -224,7 +227,7 @@ def start_here_html(rows, title="Start here: how many windows, and how sure") ->
              "vertical-align:top}.start-here td.n{text-align:right;white-space:nowrap}"
              ".start-here .m{font-size:11px;color:#555}.start-here tr.default td{background:#f3f7fb}</style>")
     out = [style, f"<h3>{html.escape(title)}</h3>", '<table class="start-here">',
-           "<tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in HEADER[:4] + HEADER[4:5] + HEADER[6:]) + "</tr>"]
+           "<tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in SHOWN) + "</tr>"]
     defaults = {h.scenario for h in rows if h.default}
     for h, (name, quantity, value, interval, kind, method, note) in zip(rows, _table_rows(rows)):
         cls = ' class="default"' if h.scenario in defaults else ""

@@ -52,7 +52,7 @@ def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.D
         R, the design's independent replicates (:func:`mean_estimate`).
     integrated : array_like, shape (n,), optional
         Each sample's P(break) with the overpressure integrated out (the second return of
-        :func:`fragility_table`); None: ``p_break`` everywhere.
+        :func:`boomrisk.study.fragility.fragility_table`); None: ``p_break`` everywhere.
 
     Returns
     -------

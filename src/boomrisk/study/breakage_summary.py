@@ -64,19 +64,8 @@ def breakage_tables(scenario: Scenario, paths):
 
     Returns
     -------
-    tables : dict
-        pandas.DataFrame by the names of :data:`boomrisk.layout.BREAKAGE_TABLES`: ``breakage``
-        (:func:`boomrisk.study.breakage_drivers.breakage_table`), ``fragility``
-        (:func:`boomrisk.study.fragility.fragility_table`; with ``analysis.target_relative_error``
-        also ``target_met`` and ``samples_needed``) and ``failure_shift``
-        (:func:`boomrisk.study.breakage_drivers.failure_shift`).
-    entries : dict
-        The summary entries: ``p_break`` (P_b per boom, the overpressure integrated out),
-        ``p_break_per_boom_heard`` (a flight only), ``p_break_sampled``, ``p_break_plain`` (the count
-        of broken panes), ``fragility_fixed`` and ``fragility_nominal`` (an estimate at each
-        ``analysis.fragility.at_psf``, keyed by its value in psf), ``overpressure_median_pa`` [Pa]
-        (NaN when no sample hears a boom), ``glass`` (the pane classes, load duration, weakened share
-        and frequency), ``warnings`` (list of str) and ``notes`` (dict of str).
+    tables, entries : dict
+        As :func:`breakage_aggregates` returns them.
     """
     from boomrisk.study.breakage_drivers import breakage_table, failure_shift
     from boomrisk.study.fragility import coverage_note, fragility_table, mean_estimate

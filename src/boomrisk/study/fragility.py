@@ -232,7 +232,7 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     point (:func:`boomrisk.study._binning.fragility_moments`): the memory of one column, and the same
     numbers whatever the number of threads. With ``per_sample``, also each sample's probability
     of breaking with the overpressure integrated out at the scenario's median (float32; the
-    weights of :func:`failure_shift`; all 0 for a constant overpressure of 0).
+    weights of :func:`boomrisk.study.breakage_drivers.failure_shift`; all 0 for a constant overpressure of 0).
     (``docs/user-guide/breakage.md``, fragility curves; ``docs/user-guide/precision.md``, the far tail.)
 
     Parameters

@@ -43,7 +43,7 @@ from scipy import special
 from boomrisk.study.estimate import Estimate
 
 __all__ = ["binomial_interval", "proportion_table", "replicate_means", "replicate_interval",
-           "rqmc_proportion", "binomial_estimate", "with_target", "importance_sampling_estimate", "lognormal_proposal",
+           "rqmc_proportion", "binomial_estimate", "importance_sampling_estimate", "lognormal_proposal",
            "t_method"]
 
 
@@ -214,32 +214,6 @@ def rqmc_proportion(events, replicates: int, *, confidence, wilson_low, wilson_h
                         method=("binomial interval (one replicate: no replicate interval)" if replicates < 2 else
                                 f"binomial interval (fewer events, {k}, than replicates, {replicates})"))
     return replicate_interval(*replicate_means(events, replicates), confidence=confidence).replace(k=k, n=n)
-
-
-def with_target(estimate: Estimate, n: int, target, design: str) -> Estimate:
-    """:meth:`Estimate.with_target`, as a function.
-
-    samples_needed = ceil(n (h / target)^2) for relative half-width h, the Monte Carlo rate n^(-1/2)
-    (``docs/user-guide/precision.md``, replicates).
-
-    Parameters
-    ----------
-    estimate : Estimate
-        The estimate, its relative half-width h.
-    n : int
-        The samples behind it.
-    target : float or None
-        The target relative error (``analysis.target_relative_error``); None leaves the estimate unchanged.
-    design : {'random', 'lhs', 'sobol'}
-        The study's design: for lhs and sobol the note says the count is conservative.
-
-    Returns
-    -------
-    Estimate
-        A copy with ``target_relative_error``, ``target_met`` (h <= target) and, when not met,
-        ``samples_needed`` (None for an infinite h) and its note; ``estimate`` itself when ``target`` is None.
-    """
-    return estimate.with_target(target, n=n, design=design)
 
 
 def lognormal_proposal(sigma_ln: float, shift: float) -> dict:

@@ -198,7 +198,7 @@ def design_dimensions(scenario: Scenario) -> list[str]:
     list of str
         The sampled fields outside the breakage design (:data:`~boomrisk.study.parameter.BREAKAGE_FIELDS`),
         in sampling order, then ``present:<field>`` for each optional effect (``boom.u``, ``boom.delay``)
-        whose ``probability`` is below 1: the columns of the study's :func:`unit_design`, in order.
+        whose ``probability`` is below 1: the columns of the study's :func:`boomrisk.study.designs.unit_design`, in order.
     """
     dims = [f for f, p in scenario.parameters.items() if p.sampled and f not in BREAKAGE_FIELDS]
     dims += [f"present:{f}" for f, p in scenario.parameters.items() if f in OPTIONAL_EFFECTS and p.probability < 1]
@@ -312,11 +312,11 @@ def sample_breakage(scenario: Scenario, lo: int, hi: int, nominal_pa=None) -> di
     column = {name: u[:, k] for k, name in enumerate(dims)}
     pressure, to_pa = scenario.overpressure
     rows = hi - lo
+    drawn = parameter_values(pressure, column.get(pressure.field), rows)
     if scenario.flight:
-        scatter = parameter_values(pressure, column.get(pressure.field), rows)
-        out = {"overpressure_scatter": scatter, "overpressure_pa": scatter * nominal_pa}
+        out = {"overpressure_scatter": drawn, "overpressure_pa": drawn * nominal_pa}
     else:
-        out = {"overpressure_pa": parameter_values(pressure, column.get(pressure.field), rows) * to_pa}
+        out = {"overpressure_pa": drawn * to_pa}
     index = pane_classes(scenario.panes, column.get("pane_class"), rows)
     out["pane_class"] = index.astype(np.int16)
     if scenario.frequency_from_pane:

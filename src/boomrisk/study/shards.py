@@ -113,7 +113,7 @@ def write_design(scenario: Scenario, shard: int, path) -> int:
     shard : int
         The shard, in [0, ``scenario.shards``).
     path : str or os.PathLike
-        The Parquet file to write (atomically), in :func:`design_schema`'s layout, its metadata
+        The Parquet file to write (atomically), in :func:`boomrisk.study.shard_schema.design_schema`'s layout, its metadata
         :func:`provenance` with ``table`` ``"design"``, ``shard``, ``shards`` and ``sample_range``.
 
     Returns
@@ -144,7 +144,7 @@ def solve_design(scenario: Scenario, design_path, path) -> int:
     design_path : str or os.PathLike
         The design shard.
     path : str or os.PathLike
-        The result shard to write (atomically), in :func:`result_schema`'s layout, its metadata
+        The result shard to write (atomically), in :func:`boomrisk.study.shard_schema.result_schema`'s layout, its metadata
         :func:`provenance` with ``table`` ``"samples"``, ``shard``, ``shards`` and ``sample_range``.
 
     Returns

@@ -136,7 +136,7 @@ def sobol_table(outputs: dict, inputs, n, analysis, seed) -> tuple[pd.DataFrame,
         ``exceeds`` needs :data:`MIN_EVENTS` events in A and B, ``p_break`` is flagged noisy below an
         effective sample size of :data:`MIN_EFFECTIVE` in A and B.
     inputs : sequence of str
-        The d inputs (:func:`sensitivity_inputs`), in design order.
+        The d inputs (:func:`boomrisk.study.sensitivity.sensitivity_inputs`), in design order.
     n : int
         Rows of each of A, B and AB_i.
     analysis : dict
