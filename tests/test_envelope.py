@@ -113,6 +113,7 @@ def test_paper_checks_agree():
     assert len(checks) >= 25
 
 
+@pytest.mark.slow  # 15 s, mostly figures; `make paper` (CI) runs the whole reproduction with its checks too
 def test_reproduction_target_on_a_small_grid(tmp_path):
     checks = reproduce(tmp_path, quick=True)
     assert checks["agrees"].all()

@@ -18,6 +18,8 @@ from boomrisk.report.start_here import (
     start_here_text,
 )
 
+# One worker runs the module, so its study (the module fixture) is run once.
+pytestmark = pytest.mark.xdist_group("start-here")
 
 @pytest.fixture(scope="module")
 def breakage_study(tmp_path_factory):

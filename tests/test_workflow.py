@@ -355,13 +355,14 @@ def test_two_scenario_files_with_one_name_are_refused(tmp_path, example_config, 
     # in case: one folder on a case-insensitive file system), a file listed twice, and a file whose name is
     # that of a study already in results/<name>/ from another file (make run SCENARIO=copy.yaml).
     # The cases are read_scenarios' (called directly); the Snakemake runs show the workflow's wiring: a
-    # refusal is one line and exit status 2, and what it records in results/<name>/ is what it compares.
+    # refusal (the across-runs one) is one line and exit status 2, and what it records in results/<name>/ is
+    # what it compares.
     from boomrisk.study.workflow import read_scenarios
 
     wd = workdir(tmp_path, tiny(example_config, samples=1024, shards=1))
     write_yaml(wd / "config/other.yaml", tiny(example_config, samples=1024, shards=1, seed=7))
     write_yaml(wd / "config/upper.yaml", tiny(example_config, samples=1024, shards=1, name="Tiny"))
-    line = _refusal(_dry_run(wd, "config/tiny.yaml", "config/other.yaml"))
+    line = _refused_by_read_scenarios(wd, monkeypatch, "config/tiny.yaml", "config/other.yaml")
     assert "'tiny'" in line and "config/tiny.yaml" in line and "config/other.yaml" in line, line
     line = _refused_by_read_scenarios(wd, monkeypatch, "config/tiny.yaml", "config/upper.yaml")
     assert "'Tiny'" in line and "'tiny'" in line and "config/upper.yaml" in line, line
