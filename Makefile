@@ -9,7 +9,7 @@ SCENARIO ?=
 # report; the filter applies to its own process only, not to the jobs.
 SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:RuntimeWarning" -m snakemake
 
-.PHONY: install run run-all test test-slow bench docs paper paper-data unlock clean
+.PHONY: install run run-all test test-slow bench docs paper paper-data config-readme unlock clean
 
 install: $(STAMP)
 
@@ -76,6 +76,11 @@ test-slow: $(VENV)/.installed-test $(STAMP)
 # (after a change to the solver, with the change's commit).
 paper: install
 	$(BIN)/boomrisk paper --recompute --out-dir results/paper
+
+# The scenario-key table of config/README.md, from the schema and the code's domains and defaults
+# (boomrisk.study.key_table); the suite fails while it is stale.
+config-readme: install
+	$(BIN)/python -m boomrisk.study.key_table config/README.md
 
 paper-data: install
 	$(BIN)/python -c "from boomrisk.report.paper import compute_bound, write_shipped_bound as w; print(w(compute_bound()))"

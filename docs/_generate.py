@@ -13,52 +13,21 @@ import json
 from pathlib import Path
 
 
-def _type(spec) -> str:
-    if "$ref" in spec:
-        return "parameter (a constant or a distribution)"
-    if "enum" in spec:
-        return " \\| ".join(f"`{v}`" for v in spec["enum"])
-    if "oneOf" in spec:
-        return " or ".join(_type(s) for s in spec["oneOf"])
-    if "const" in spec:
-        return f"`{spec['const']}`"
-    kind = spec.get("type", "")
-    if isinstance(kind, list):
-        kind = " or ".join(kind)
-    bounds = []
-    for key, sign in (("minimum", ">="), ("exclusiveMinimum", ">"), ("maximum", "<="), ("exclusiveMaximum", "<")):
-        if key in spec:
-            bounds.append(f"{sign} {spec[key]:g}")
-    return kind + (f" ({', '.join(bounds)})" if bounds else "")
-
-
-def _rows(properties, prefix, required):
-    for key, spec in properties.items():
-        name = f"{prefix}{key}"
-        default = spec.get("default", "required" if key in required else "")
-        if isinstance(default, (list, dict)):
-            default = json.dumps(default)
-        description = " ".join(spec.get("description", "").split()).replace("|", "\\|")
-        yield f"| `{name}` | {_type(spec)} | {default} | {description} |"
-        if spec.get("type") == "object" and "properties" in spec:
-            yield from _rows(spec["properties"], f"{name}.", set(spec.get("required", [])))
-        if spec.get("type") == "array" and "properties" in spec.get("items", {}):
-            yield from _rows(spec["items"]["properties"], f"{name}[].", set(spec["items"].get("required", [])))
-
-
 def scenario_keys(root: Path) -> str:
-    schema = json.loads((root / "src/boomrisk/schemas/scenario.schema.json").read_text())
+    from boomrisk.study.key_table import key_table
+    from boomrisk.study.schema import scenario_schema
+
     lines = ["# Scenario keys (generated from the schema)", "",
              "Generated at build time from `src/boomrisk/schemas/scenario.schema.json`, the schema "
-             "`boomrisk validate` and the workflow check every scenario against; a key that is not here is "
-             "refused, with the nearest key suggested. A *parameter* is a number, `{value: x}`, or "
-             "`{dist: <scipy.stats name>, <its shape parameters>, loc, scale, bounds: [low, high]}`, "
-             "and an optional effect also takes `probability`.", "",
-             "| key | type | default | meaning |", "|---|---|---|---|"]
-    lines += list(_rows(schema["properties"], "", set(schema.get("required", []))))
-    parameter = schema["$defs"]["parameter"]["properties"]
-    lines += ["", "## A parameter", "", "| key | type | meaning |", "|---|---|---|"]
-    lines += [f"| `{k}` | {_type(v)} | {' '.join(v.get('description', '').split())} |" for k, v in parameter.items()]
+             "`boomrisk validate` and the workflow check every scenario against, with the domain the validator "
+             "checks for each parameter and the default the code fills in (the same table as `config/README.md`'s); "
+             "a key that is not here is refused, with the nearest key suggested. A *parameter* is a number, "
+             "`{value: x}`, or `{dist: <scipy.stats name>, <its shape parameters>, loc, scale, bounds: [low, high]}`, "
+             "and an optional effect also takes `probability`. Values marked [uncertain] are assumptions.", "",
+             key_table()]
+    parameter = scenario_schema()["$defs"]["parameter"]["properties"]
+    lines += ["## A parameter", "", "| key | meaning |", "|---|---|"]
+    lines += [f"| `{k}` | {' '.join(v.get('description', '').split())} |" for k, v in parameter.items()]
     return "\n".join(lines) + "\n"
 
 

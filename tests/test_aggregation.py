@@ -6,8 +6,9 @@ from scipy import stats
 
 from boomrisk.study.exceedance import convergence, exceedance_curve, quantile_curves
 from boomrisk.study.precision import binomial_interval
+from boomrisk.study.sections import Analysis
 
-ANALYSIS = {"confidence": 0.95, "interval": "wilson"}
+ANALYSIS = Analysis(confidence=0.95, interval="wilson")
 
 
 def coverage(n, method):

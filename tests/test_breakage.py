@@ -333,7 +333,7 @@ def test_p_b_flag_prints_what_it_compares(tmp_path, example_config):
     scenario = validate_config(config)
     simulate_shard(scenario, 0, tmp_path / "s.parquet")
     _, entries = breakage_aggregates(scenario, [tmp_path / "s.parquet"])
-    p_b, minimum = entries["p_break"], scenario.analysis["min_effective_samples"]
+    p_b, minimum = entries["p_break"], scenario.analysis.min_effective_samples
     per_replicate = p_b["effective_n"] / scenario.replicates
     assert p_b["flagged"] and per_replicate < minimum <= p_b["effective_n"]  # the case the message misread
     (warning,) = [w for w in entries["warnings"] if w.startswith("P_b's effective sample size")]

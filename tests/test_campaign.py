@@ -89,7 +89,7 @@ def _brute_force(scenario, design, n_booms, seed):
     law = scenario.panes[0].law
     log_b = law.log_risk(p * total, tau)
     top = log_b.max(axis=1)
-    share, c = scenario.weakened["share"], scenario.weakened["strength_factor"]
+    share, c = scenario.weakened.share, scenario.weakened.strength_factor
     sound = -np.expm1(-np.exp(top))
     weak = -np.expm1(-np.exp(top - law.exponent * math.log(c)))
     return (1 - share) * sound + share * weak
@@ -171,7 +171,7 @@ def test_common_cause_against_a_brute_force_sharing_each_booms_draw(example_conf
     rng = np.random.default_rng(17)
     params, law = scenario.parameters, scenario.panes[0].law
     sigma_c, sigma_l = 0.3 * math.sqrt(share), 0.3 * math.sqrt(1 - share)
-    weak_share, c = scenario.weakened["share"], scenario.weakened["strength_factor"]
+    weak_share, c = scenario.weakened.share, scenario.weakened.strength_factor
     m = design["pane_class"].size
     brute = np.empty(cpp.COMMON_DRAWS)
     for d in range(cpp.COMMON_DRAWS):

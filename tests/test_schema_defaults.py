@@ -6,6 +6,7 @@ import pytest
 
 from boomrisk.study.scenario import validate_config
 from boomrisk.study.schema import scenario_schema
+from boomrisk.study.sections import CampaignDefaults, NuGrid
 
 
 def _defaults(properties, prefix=""):
@@ -32,11 +33,12 @@ def _values(config, path):
     return nodes
 
 
-#: Defaults the code reads where it uses the key, rather than filling them into the scenario: the value it reads.
+#: Defaults the code reads where it uses the key, rather than filling them into the scenario: the value it reads
+#: (boomrisk.study.sections, the one home of the defaults).
 READ_AT_USE = {
-    "nu_grid.spacing": "linear",  # Scenario.nu_grid: grid.get("spacing", "linear")
-    "campaigns[].one_at_a_time": False,  # campaign.write_campaigns: c.get("one_at_a_time", False)
-    "campaigns[].common_variance_share": None,  # campaign_prediction.COMMON_VARIANCE_SHARE (below)
+    "nu_grid.spacing": NuGrid.spacing,
+    "campaigns[].one_at_a_time": CampaignDefaults.one_at_a_time,
+    "campaigns[].common_variance_share": CampaignDefaults.common_variance_share,
 }
 
 
@@ -66,13 +68,45 @@ def _configs(example_config):
 @pytest.mark.parametrize("path, default", list(_defaults(scenario_schema()["properties"])))
 def test_the_code_fills_in_the_schemas_default(example_config, path, default):
     if path in READ_AT_USE:
-        from boomrisk.study.campaign_prediction import COMMON_VARIANCE_SHARE
-
-        read = COMMON_VARIANCE_SHARE if path == "campaigns[].common_variance_share" else READ_AT_USE[path]
-        assert read == default, (path, default, read)
+        assert READ_AT_USE[path] == default, (path, default, READ_AT_USE[path])
         return
     configs = _configs(example_config)
     assert not any(_values(c, path) for c in configs), f"{path}: the test's scenarios should leave it out"
     values = [v for c in configs for v in _values(validate_config(c).config, path)]
     assert values, f"{path}: no scenario of the test has it once validated (the code fills in no default)"
     assert all(v == default for v in values), (path, default, values)
+
+
+@pytest.mark.parametrize("path, section", [("analysis", "Analysis"), ("analysis.fragility", "Fragility"),
+                                           ("analysis.campaign_design", "CampaignDesign"),
+                                           ("analysis.sensitivity", "Sensitivity"), ("glass", "Glass"),
+                                           ("glass.weakened", "Weakened"), ("flight", "FlightSettings"),
+                                           ("nu_grid", "NuGrid")])
+def test_each_sections_defaults_are_the_schemas(path, section):
+    # Each typed section's fields (boomrisk.study.sections) against the schema's keys of the same path: a field with
+    # a default has the schema's default (or, for the breakage analysis keys and the replicates, which only some
+    # scenarios get, the schema states none and the section's is None or filled in by validation).
+    from dataclasses import MISSING, fields
+
+    from boomrisk.study import sections
+
+    spec = scenario_schema()
+    for part in path.split("."):
+        spec = spec["properties"][part]
+    keys = spec["properties"]
+    filled_elsewhere = {"replicates", "aircraft_class", "panes"}
+    for field in fields(getattr(sections, section)):
+        if field.name in filled_elsewhere:
+            continue
+        assert field.name in keys, f"{section}.{field.name} is not a key of {path}"
+        stated = keys[field.name].get("default")
+        if field.default is MISSING:
+            assert stated is None, (path, field.name, stated)
+        elif field.default is None:
+            assert stated is None or field.name in sections.BREAKAGE_DEFAULTS, (path, field.name, stated)
+        else:
+            value = sections.config_defaults(getattr(sections, section), (field.name,))[field.name]
+            assert value == stated, (path, field.name, value, stated)
+    for key, value in sections.BREAKAGE_DEFAULTS.items():
+        if path == "analysis":
+            assert value == keys[key].get("default", value), key

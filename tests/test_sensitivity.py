@@ -8,6 +8,7 @@ import pytest
 
 from boomrisk.study.designs import unit_design
 from boomrisk.study.scenario import validate_config
+from boomrisk.study.sections import Analysis, Sensitivity
 from boomrisk.study.sensitivity import (
     saltelli_rows,
     sample_rows,
@@ -17,7 +18,7 @@ from boomrisk.study.sensitivity import (
 from boomrisk.study.sobol import bootstrap_indices, ishigami, ishigami_indices, sobol_table
 from boomrisk.study.streams import SENSITIVITY
 
-ANALYSIS = {"confidence": 0.95, "sensitivity": {"n": 2**14, "bootstrap": 100}}
+ANALYSIS = Analysis(confidence=0.95, sensitivity=Sensitivity(n=2**14, bootstrap=100))
 
 
 def _ishigami_sample(n=2**14, seed=1):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ParameterError", "check_range", "check_parameter", "describe_range", "outside_range", "PARAMETER_RANGES",
+__all__ = ["ParameterError", "check_range", "check_parameter", "describe_range", "outside_range", "interval_text", "PARAMETER_RANGES",
            "PARAMETER_DEFAULTS"]
 
 #: Defaults of the signature and window parameters of :func:`boomrisk.dmf` (delay NaN: no second wave).
@@ -37,7 +37,7 @@ class ParameterError(ValueError):
 def describe_range(name) -> str:
     """The allowed range of a parameter of :data:`PARAMETER_RANGES` as text, e.g. ``[0, 0.99]``."""
     low, high, low_open, high_open, allow_nan = PARAMETER_RANGES[name]
-    return _interval(low, high, low_open, high_open) + (" or NaN" if allow_nan else "")
+    return interval_text(low, high, low_open, high_open) + (" or NaN" if allow_nan else "")
 
 
 def outside_range(name, values) -> np.ndarray:
@@ -57,7 +57,8 @@ def check_parameter(name, values):
     return check_range(name, values, low, high, low_open=low_open, high_open=high_open, allow_nan=allow_nan)
 
 
-def _interval(low, high, low_open, high_open) -> str:
+def interval_text(low, high, low_open, high_open) -> str:
+    """An interval as text, ``[low, high]`` with a round bracket at an open or infinite end (``(0, inf)``)."""
     left = "(" if low_open or low == -np.inf else "["
     right = ")" if high_open or high == np.inf else "]"
     fmt = lambda v: "inf" if v == np.inf else ("-inf" if v == -np.inf else f"{v:g}")  # noqa: E731
@@ -97,6 +98,6 @@ def check_range(
         nan_note = ", or NaN" if allow_nan else ""
         raise ParameterError(
             f"{name} = {float(first)!r} is outside the allowed range "
-            f"{_interval(low, high, low_open, high_open)}{nan_note}{extra}"
+            f"{interval_text(low, high, low_open, high_open)}{nan_note}{extra}"
         )
     return arr

@@ -81,7 +81,7 @@ class Study:
         """The steps :meth:`run` takes, in order (the workflow's jobs for this scenario)."""
         sc = self.scenario
         steps = [f"simulate shard {k}" for k in range(sc.shards)]
-        if "sensitivity" in sc.analysis:
+        if sc.analysis.sensitivity is not None:
             from boomrisk.study.sensitivity import sensitivity_shards
 
             steps += [f"sensitivity shard {k}" for k in range(sensitivity_shards(sc))] + ["sensitivity"]
@@ -122,7 +122,7 @@ class Study:
             simulate_shard(sc, k, path)
             bar.update()
         extra, sensitivity = {}, None
-        if "sensitivity" in sc.analysis:
+        if sc.analysis.sensitivity is not None:
             from boomrisk.study.sensitivity import SUMMARY_KEYS, sensitivity_shards, write_sensitivity, write_shard
 
             rows = [out / "sensitivity" / shard_file(k) for k in range(sensitivity_shards(sc))]

@@ -253,7 +253,7 @@ def _cmd_sensitivity_shard(args):
     from boomrisk.study.sensitivity import write_shard
 
     scenario = load_scenario(args.scenario)
-    if "sensitivity" not in scenario.analysis:
+    if scenario.analysis.sensitivity is None:
         raise CommandError(f"{args.scenario}: the scenario has no analysis.sensitivity")
     rows = write_shard(scenario, args.shard, args.output)
     print(f"{scenario.name}: sensitivity shard {args.shard}: {rows} rows solved -> {args.output}")
@@ -265,7 +265,7 @@ def _cmd_sensitivity(args):
     from boomrisk.study.sensitivity import write_sensitivity
 
     scenario = load_scenario(args.scenario)
-    if "sensitivity" not in scenario.analysis:
+    if scenario.analysis.sensitivity is None:
         raise CommandError(f"{args.scenario}: the scenario has no analysis.sensitivity")
     entries, table = write_sensitivity(scenario, args.shards, args.table, args.summary)
     if args.figure:

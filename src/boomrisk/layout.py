@@ -35,7 +35,7 @@ def study_figures(scenario) -> tuple:
     """The figures of a scenario."""
     return (FIGURES + (BREAKAGE_FIGURES if scenario.breakage else ())
             + (CAMPAIGN_FIGURES if scenario.config.get("campaigns") else ())
-            + ((SENSITIVITY_FIGURE,) if "sensitivity" in scenario.analysis else ())
+            + ((SENSITIVITY_FIGURE,) if scenario.analysis.sensitivity is not None else ())
             + (FLIGHT_FIGURES if scenario.flight else ()))
 
 
@@ -43,7 +43,7 @@ def study_tables(scenario) -> tuple:
     """The tables of a scenario (the aggregation's, and the campaign and sensitivity steps')."""
     return (TABLES + (BREAKAGE_TABLES if scenario.breakage else ())
             + (CAMPAIGN_TABLES if scenario.config.get("campaigns") else ())
-            + ((SENSITIVITY_TABLE,) if "sensitivity" in scenario.analysis else ()))
+            + ((SENSITIVITY_TABLE,) if scenario.analysis.sensitivity is not None else ()))
 
 
 def study_outputs(scenario, *, figures=True) -> tuple:
@@ -59,7 +59,7 @@ def study_outputs(scenario, *, figures=True) -> tuple:
     out = ["summary.json"]
     if scenario.config.get("campaigns"):
         out.append("campaign.json")
-    if "sensitivity" in scenario.analysis:
+    if scenario.analysis.sensitivity is not None:
         out.append("sensitivity.json")
     out += [f"tables/{name}.parquet" for name in study_tables(scenario)]
     if figures:
@@ -79,7 +79,7 @@ def drawn_from(scenario) -> dict:
         out.update({f"figures/{f}.png": tables(BREAKAGE_TABLES) + summary for f in BREAKAGE_FIGURES})
     if scenario.config.get("campaigns"):
         out.update({f"figures/{f}.png": tables(CAMPAIGN_TABLES) + ("campaign.json",) for f in CAMPAIGN_FIGURES})
-    if "sensitivity" in scenario.analysis:
+    if scenario.analysis.sensitivity is not None:
         out[f"figures/{SENSITIVITY_FIGURE}.png"] = tables((SENSITIVITY_TABLE,)) + ("sensitivity.json",)
     if scenario.flight:
         out.update({f"figures/{f}.png": summary for f in FLIGHT_FIGURES})

@@ -113,7 +113,7 @@ def study_sensitivity_shards(name):
     from boomrisk.study.sensitivity import sensitivity_shards
 
     scenario = SCENARIOS[name][1]
-    if "sensitivity" not in scenario.analysis:
+    if scenario.analysis.sensitivity is None:
         return []
     return [
         f"results/{name}/sensitivity/{shard_file(i)}"
@@ -127,7 +127,7 @@ def sensitivity_shard_files(wildcards):
 
 def sensitivity_summary(wildcards):
     """The study's sensitivity.json, when it asks for sensitivity (its top inputs go into summary.json)."""
-    if "sensitivity" in SCENARIOS[wildcards.scenario][1].analysis:
+    if SCENARIOS[wildcards.scenario][1].analysis.sensitivity is not None:
         return f"results/{wildcards.scenario}/sensitivity.json"
     return []
 

@@ -494,7 +494,7 @@ def plot_flight(scenario, figures_dir):
         summary = {}
     if (summary.get("provenance", {}).get("scenario_sha256") == scenario.sha256()
             and summary.get("flight", {}).get("heard") == 0):
-        offset = scenario.config["flight"]["lateral_offset_m"]
+        offset = scenario.flight_settings.lateral_offset_m
         where = "" if offset == "carpet" else f" (lateral offset {_describe(offset)} m)"
         edge = ("beyond the cutoff or dropped beyond the chart-valid edge (beyond_chart: drop)"
                 if summary["flight"].get("dropped") else "beyond the cutoff")

@@ -185,9 +185,9 @@ def aggregate_checked(scenario: Scenario, shard_paths) -> dict:
         warnings.append(notes["p_exceed"])
     elif deterministic:
         notes["p_exceed"] = exact_by_construction(k_boom / per_boom.size, scenario.mode == "spectrum")
-    elif k_boom < analysis["min_exceedances"]:
+    elif k_boom < analysis.min_exceedances:
         warnings.append(
-            f"only {k_boom} exceedance(s) in {per_boom.size} samples (fewer than {analysis['min_exceedances']}): "
+            f"only {k_boom} exceedance(s) in {per_boom.size} samples (fewer than {analysis.min_exceedances}): "
             f"the estimate means little beyond its upper bound; run more samples"
         )
     last = out["convergence"].iloc[-1]
@@ -195,12 +195,12 @@ def aggregate_checked(scenario: Scenario, shard_paths) -> dict:
     from boomrisk.study.estimate import Estimate
     from boomrisk.study.precision import rqmc_proportion
 
-    target = analysis.get("target_relative_error")
+    target = analysis.target_relative_error
 
     def estimate(row):
         low, high = float(row["ci_low"]), float(row["ci_high"])
         return Estimate(value=float(row["p"]), ci_low=low, ci_high=high, half_width=(high - low) / 2, k=int(row["k"]),
-                        n=int(row["n"]), method=f"{analysis['interval']} interval on the count"
+                        n=int(row["n"]), method=f"{analysis.interval} interval on the count"
                         ).with_target(target, n=int(row["n"]), design=scenario.design).to_dict()
 
     def level(x):
@@ -214,12 +214,12 @@ def aggregate_checked(scenario: Scenario, shard_paths) -> dict:
         "samples": scenario.samples,
         "rows": int(n_rows),
         "p_exceed": estimate(overall),
-        "p_exceed_rqmc": rqmc_proportion(exceeds, scenario.replicates, confidence=analysis["confidence"],
+        "p_exceed_rqmc": rqmc_proportion(exceeds, scenario.replicates, confidence=analysis.confidence,
                                          wilson_low=float(overall["ci_low"]), wilson_high=float(overall["ci_high"])
                                          ).with_target(target, n=exceeds.size, design=scenario.design).to_dict(),
         "replicates": scenario.replicates,
         "design_version": scenario.design_version,
-        "interval": {"method": analysis["interval"], "confidence": analysis["confidence"]},
+        "interval": {"method": analysis.interval, "confidence": analysis.confidence},
         "p_dmf_gt_2.0": level(2.0),
         "p_dmf_gt_2.5": level(2.5),
         "dmf_quantiles": {f"q{100 * q:g}": float(v) for q, v in zip(QUANTILES, dmf_quantiles)},

@@ -45,7 +45,7 @@ def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.D
         (index into ``panes``), ``nu`` [-], ``peaked`` and ``repeated``.
     panes : sequence of boomrisk.physics.breakage.PaneClass
         The scenario's pane classes.
-    analysis : dict
+    analysis : boomrisk.study.sections.Analysis
         The scenario's analysis settings: ``confidence``, ``min_effective_samples``, ``nu_bands`` (edges
         [-]) and ``overpressure_bands_psf`` (edges [psf]).
     replicates : int, default 1
@@ -67,13 +67,13 @@ def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.D
     """
     sampled = data["p_break"]
     integrated = sampled if integrated is None else np.asarray(integrated, dtype=float)
-    confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
+    confidence, min_effective = analysis.confidence, analysis.min_effective_samples
 
     def groups():  # one mask at a time (memory)
         yield "overall", "all", np.ones(sampled.size, dtype=bool)
         for k, pane in enumerate(panes):
             yield "pane class", pane.name, data["pane_class"] == k
-        edges = analysis["nu_bands"]
+        edges = analysis.nu_bands
         for a, b in zip(edges[:-1], edges[1:]):
             yield "nu band", f"{a:g} <= nu < {'inf' if b >= 1e8 else f'{b:g}'}", (data["nu"] >= a) & (data["nu"] < b)
         peaked, repeated = data["peaked"], data["repeated"]
@@ -81,7 +81,7 @@ def breakage_table(data, panes, analysis, replicates=1, integrated=None) -> pd.D
         yield "effect group", "peaked", peaked & ~repeated
         yield "effect group", "repeated", ~peaked & repeated
         yield "effect group", "peaked and repeated", peaked & repeated
-        edges = np.asarray(analysis["overpressure_bands_psf"]) * PSF_PA
+        edges = np.asarray(analysis.overpressure_bands_psf) * PSF_PA
         for a, b in zip(edges[:-1], edges[1:]):
             label = f"{a / PSF_PA:g} <= p < {'inf' if b >= 1e8 * PSF_PA else f'{b / PSF_PA:g}'} psf"
             yield "overpressure band", label, (data["overpressure_pa"] >= a) & (data["overpressure_pa"] < b)

@@ -4,6 +4,7 @@ curves, the breakage table, and their summary entries (spec section 9; the estim
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -12,6 +13,7 @@ from boomrisk.study.estimate import Estimate
 from boomrisk.study.precision import binomial_estimate
 from boomrisk.study.sampling import COLUMNS, design_dimensions
 from boomrisk.study.scenario import Scenario
+from boomrisk.study.sections import Overpressure
 from boomrisk.study.shards import check_shards, read_columns
 
 __all__ = ["breakage_aggregates", "breakage_tables", "write_breakage"]
@@ -71,13 +73,13 @@ def breakage_tables(scenario: Scenario, paths):
     from boomrisk.study.fragility import coverage_note, fragility_table, mean_estimate
 
     analysis = scenario.analysis
-    replicates, target = scenario.replicates, analysis.get("target_relative_error")
-    options = {"confidence": analysis["confidence"], "min_effective": analysis["min_effective_samples"]}
+    replicates, target = scenario.replicates, analysis.target_relative_error
+    options = {"confidence": analysis.confidence, "min_effective": analysis.min_effective_samples}
     categories = {"pane_class": [p.name for p in scenario.panes]}
     # Two passes over the columns, so that at most five whole columns are held at once (1 GB at 10M rows).
     data = read_columns(paths, ["dmf", "load_duration_s", "pane_class"], categories=categories)
     weakened = scenario.weakened
-    pressure, to_pa = scenario.overpressure
+    pressure, to_pa = scenario.overpressure.parameter, scenario.overpressure.to_pa
     heard = None
     if scenario.flight:  # the scatter about each sample's nominal overpressure is integrated out
         nominal = read_columns(paths, ["overpressure_nominal_pa"])["overpressure_nominal_pa"]
@@ -86,7 +88,7 @@ def breakage_tables(scenario: Scenario, paths):
         data["pressure_scale"] = nominal / to_pa
         del nominal
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
-    fragility, integrated_weights = fragility_table(data, scenario.panes, weakened, (pressure, to_pa), analysis,
+    fragility, integrated_weights = fragility_table(data, scenario.panes, weakened, Overpressure(pressure, to_pa), analysis,
                                                     replicates, per_sample=True)
     del data
     n = scenario.samples
@@ -115,8 +117,8 @@ def breakage_tables(scenario: Scenario, paths):
     conditional = mean_estimate(data["p_break"], replicates=replicates, **options)
     conditional = conditional.replace(coverage=coverage).with_target(target, n=n, design=scenario.design)
     k = int(np.count_nonzero(data["broken"]))
-    plain = binomial_estimate(k, n, confidence=analysis["confidence"], interval=analysis["interval"],
-                              method=f"{analysis['interval']} interval on the count of broken panes"
+    plain = binomial_estimate(k, n, confidence=analysis.confidence, interval=analysis.interval,
+                              method=f"{analysis.interval} interval on the count of broken panes"
                               ).with_target(target, n=n, design=scenario.design)
     if target is not None:
         half = fragility["relative_half_width"].to_numpy()
@@ -138,7 +140,7 @@ def breakage_tables(scenario: Scenario, paths):
     def curve_points(curve):
         rows = fragility[(fragility["curve"] == curve) & (fragility["pane_class"] == "all")]
         out = {}
-        for x in analysis["fragility"]["at_psf"]:
+        for x in analysis.fragility.at_psf:
             row = rows.iloc[int(np.argmin(np.abs(rows["overpressure_psf"] - x)))]
             point = Estimate.from_dict({key: _plain(row[key]) for key in ("p", "ci_low", "ci_high",
                                                                           "relative_half_width", "effective_n",
@@ -173,7 +175,7 @@ def breakage_tables(scenario: Scenario, paths):
                                 f"error {target:g} (target_met false in tables/fragility.parquet)")
         if integrated.details["flagged"]:
             warnings.append(_effective_n_warning(integrated.effective_n, replicates,
-                                                 analysis["min_effective_samples"]))
+                                                 analysis.min_effective_samples))
     panes = [{"name": p.name, "share": p.share, "type": p.glass_type, "width_m": p.width_m, "height_m": p.height_m,
               "thickness_mm": p.thickness_mm, "min_thickness_mm": p.min_thickness_m * 1e3,
               "plate_frequency_hz": p.frequency_hz, "strength_model": "plate" if p.from_plate else p.model,
@@ -188,8 +190,8 @@ def breakage_tables(scenario: Scenario, paths):
     if weak_share is not None:
         integrated = integrated.replace(details={
             "weakened_share_of_p_break": weak_share,
-            "note": (f"{100 * weak_share:.0f}% of P_b comes from the weakened share ({100 * weakened['share']:g}% of "
-                     f"panes at strength factor {weakened['strength_factor']:g}, an assumption)")})
+            "note": (f"{100 * weak_share:.0f}% of P_b comes from the weakened share ({100 * weakened.share:g}% of "
+                     f"panes at strength factor {weakened.strength_factor:g}, an assumption)")})
     entries = {
         "p_break": integrated.to_dict(),
         **({"p_break_per_boom_heard": per_boom_heard.to_dict()} if per_boom_heard is not None else {}),
@@ -198,11 +200,11 @@ def breakage_tables(scenario: Scenario, paths):
         "fragility_fixed": curve_points("fixed"),
         "fragility_nominal": curve_points("nominal"),
         "overpressure_median_pa": math.nan if no_boom_heard else median_pa,  # (of the booms heard; none: null)
-        "glass": {"panes": panes, "load_duration": scenario.config["glass"]["load_duration"],
+        "glass": {"panes": panes, "load_duration": scenario.glass.load_duration,
                   "load_duration_note": ("positive phase tau' [uncertain; conservative: the static-fatigue-equivalent "
                                          "duration of the response is shorter]")
-                  if scenario.config["glass"]["load_duration"] == "positive_phase" else "a constant duration (s)",
-                  "weakened": weakened,
+                  if scenario.glass.load_duration == "positive_phase" else "a constant duration (s)",
+                  "weakened": dataclasses.asdict(weakened),
                   "frequency": ("the panes' plate frequency f11 times window.frequency_factor"
                                 if scenario.frequency_from_pane else "window.frequency_hz as given (glass: sets "
                                                                      "the strength only)")},
@@ -229,7 +231,7 @@ def _effective_n_warning(effective_n, replicates, min_effective) -> str:
 
 def _weakened_share(scenario: Scenario, paths, p_break):
     """The share of P_b (sampled overpressure) that the weakened panes carry: f mean(F_weak) / mean(p_break)."""
-    share = scenario.weakened["share"]
+    share = scenario.weakened.share
     total = float(np.sum(p_break))
     if share <= 0 or not total > 0:
         return None

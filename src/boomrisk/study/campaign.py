@@ -58,6 +58,7 @@ from boomrisk.study.campaign_integral import (
 from boomrisk.study.campaign_prediction import prediction_interval
 from boomrisk.study.estimate import Estimate, Interval
 from boomrisk.study.scenario import Scenario, validate_config
+from boomrisk.study.sections import CampaignDefaults
 from boomrisk.study.streams import CAMPAIGN_BOOTSTRAP_KEY
 
 __all__ = ["NestedDesign", "nested_design", "pane_campaign_probability", "campaign_probabilities", "campaign_table",
@@ -153,7 +154,7 @@ def _campaign_summary(scenario, design, campaign, confidence, resample, predicti
 
 
 def _resample(scenario, m):
-    n_boot = scenario.analysis["campaign_design"]["bootstrap"]
+    n_boot = scenario.analysis.campaign_design.bootstrap
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=CAMPAIGN_BOOTSTRAP_KEY))
     return rng.integers(0, m, size=(n_boot, m))
 
@@ -206,7 +207,7 @@ def campaign_table(scenario: Scenario, design: NestedDesign | None = None, predi
     .. [2] docs/user-guide/breakage.md, "Campaigns" (the campaign integral and both intervals).
     """
     design = nested_design(scenario) if design is None else design
-    confidence = scenario.analysis["confidence"]
+    confidence = scenario.analysis.confidence
     resample = _resample(scenario, design["pane_class"].size)
     rows, summary = [], {}
     for campaign in scenario.config.get("campaigns", []):
@@ -235,7 +236,7 @@ def grown_design(scenario: Scenario) -> NestedDesign:
         :data:`MAX_PANES`, each pane under ``analysis.campaign_design.booms`` booms.
     """
     design = nested_design(scenario)
-    target = scenario.analysis.get("target_relative_error")
+    target = scenario.analysis.target_relative_error
     if target is None:
         return design
     while design["pane_class"].size < MAX_PANES:
@@ -325,7 +326,7 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
         ratio (expected_broken / baseline; NaN where the baseline is 0).
     """
     base_config = {k: v for k, v in scenario.config.items()}
-    flagged = [c for c in base_config.get("campaigns", []) if c.get("one_at_a_time", False)]
+    flagged = [c for c in base_config.get("campaigns", []) if c.get("one_at_a_time", CampaignDefaults.one_at_a_time)]
     if flagged and len(flagged) < len(base_config["campaigns"]):  # the campaigns that ask for the table only
         base_config["campaigns"] = flagged
         scenario = validate_config(copy.deepcopy(base_config), scenario.source)
@@ -341,7 +342,7 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
              "ratio": float(base[name] * factor / base[name]) if base[name] > 0 else math.nan}
             for factor in (0.5, 2.0) for name in base.index]
     variants = []
-    pressure, _ = scenario.overpressure
+    pressure = scenario.overpressure.parameter
     if pressure.spec.get("dist") == "lognorm":
         key = pressure.field.split(".")[1]
         for delta in (-0.1, 0.1):
@@ -354,7 +355,7 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
                 for spec in specs:
                     spec["s"] = max(0.01, spec["s"] + delta)
             variants.append(("overpressure spread (sigma_ln)", f"{delta:+.1f}", change))
-    if "weakened" in scenario.config["glass"]:
+    if scenario.glass.weakened is not None:
         for factor in (0.5, 2.0):
             def change(c, factor=factor):
                 c["glass"]["weakened"]["share"] = min(1.0, c["glass"]["weakened"]["share"] * factor)
@@ -380,10 +381,10 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
                     region["facade_factor"] = {"value": value}
         variants.append(("facade factor", f"{value:g}", change))
     if any(p.model == "gfpm" for p in scenario.panes):
-        on = scenario.config["glass"]["dynamic_stress"]
+        on = scenario.glass.dynamic_stress
         variants.append(("dynamic-stress factor", "off" if on else "on",
                          lambda c: c["glass"].__setitem__("dynamic_stress", not on)))
-    alternative = "equivalent" if scenario.config["glass"]["load_duration"] != "equivalent" else "positive_phase"
+    alternative = "equivalent" if scenario.glass.load_duration != "equivalent" else "positive_phase"
     if alternative != "equivalent" or scenario.parameters["window.damping"].attainable()[0] >= 1e-3:
         variants.append(("load duration", alternative,
                          lambda c: c["glass"].__setitem__("load_duration", alternative)))
@@ -430,18 +431,18 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
 
     design = grown_design(scenario)
     table, summary = campaign_table(scenario, design)
-    oat = [c for c in scenario.config.get("campaigns", []) if c.get("one_at_a_time", False)]
+    oat = [c for c in scenario.config.get("campaigns", []) if c.get("one_at_a_time", CampaignDefaults.one_at_a_time)]
     tables = {"campaign": table, "campaign_curve": campaign_curve(scenario, design),
               "one_at_a_time": one_at_a_time(scenario, design) if oat else pd.DataFrame(
                   columns=["campaign", "assumption", "value", "expected_broken", "baseline", "ratio"])}
     meta = provenance(scenario)
     for name, frame in tables.items():
         write_table(frame, f"{tables_dir}/{name}.parquet", meta)
-    sizes = scenario.analysis["campaign_design"]
+    sizes = scenario.analysis.campaign_design
     entries = {"campaigns": summary,
-               "campaign_design": {"panes": int(design["pane_class"].size), "panes_requested": sizes["panes"],
-                                   "panes_cap": MAX_PANES, "booms_per_pane": sizes["booms"],
-                                   "bootstrap": sizes["bootstrap"],
+               "campaign_design": {"panes": int(design["pane_class"].size), "panes_requested": sizes.panes,
+                                   "panes_cap": MAX_PANES, "booms_per_pane": sizes.booms,
+                                   "bootstrap": sizes.bootstrap,
                                    "strength": "flaw state per pane integrated by quadrature in ln E; " + SMOOTH},
                "provenance": meta}
     write_json(entries, summary_path)

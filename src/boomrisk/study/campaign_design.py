@@ -77,8 +77,8 @@ def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
     """
     from boomrisk.physics.response import dmf
 
-    sizes = scenario.analysis["campaign_design"]
-    m, b = panes or sizes["panes"], sizes["booms"]
+    sizes = scenario.analysis.campaign_design
+    m, b = panes or sizes.panes, sizes.booms
     params = scenario.parameters
     pane_fields = [f for f in _PANE_FIELDS if f in params]
     facades = [f"facade:{c}:{r}" for (c, r), p in facade_parameters(scenario).items() if p.sampled]
@@ -86,7 +86,7 @@ def nested_design(scenario: Scenario, panes: int | None = None) -> NestedDesign:
                     (["pane_class", "weakened"] if len(scenario.panes) > 1 else ["weakened"]) + facades)
     boom_fields = [f for f in params if f not in _PANE_FIELDS and f not in BREAKAGE_FIELDS]
     presence = [f for f in boom_fields if f in OPTIONAL_EFFECTS and params[f].probability < 1]
-    pressure, _ = scenario.overpressure
+    pressure = scenario.overpressure.parameter
     boom_u = _level(scenario, boom_fields + [pressure.field], presence, m * b, CAMPAIGN_BOOMS, [])
     out = NestedDesign()
     for field in pane_fields:
@@ -116,7 +116,7 @@ def pane_durations(scenario, design, pane):
     """Load durations (s) of the design's pane-boom pairs for a class's duration exponent (cached in ``design``)."""
     from boomrisk.study.model import load_durations
 
-    setting = scenario.config["glass"]["load_duration"]
+    setting = scenario.glass.load_duration
     key = ("duration", setting, pane.duration_exponent if setting == "equivalent" else None)
     if key not in design:
         m, b = design["dmf"].shape

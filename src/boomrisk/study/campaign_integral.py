@@ -54,8 +54,8 @@ def phase_parameter(scenario, phase):
     for key, factor in (("overpressure_pa", 1.0), ("overpressure_psf", PSF_PA)):
         if key in phase:
             return parse_parameter(f"boom.{key}", phase[key]), factor, 0.0
-    base, to_pa = scenario.overpressure
-    return base, to_pa, math.log(phase.get("overpressure_scale", 1.0))
+    base = scenario.overpressure
+    return base.parameter, base.to_pa, math.log(phase.get("overpressure_scale", 1.0))
 
 
 def pressure_table(parameter, to_pa, log_scale, points=32769):
@@ -117,7 +117,7 @@ def pair_terms(scenario, design, pane_index, facade):
     l = ln(DMF facade (t / t_ref)^(1/n)), v = 0, a weakened pane l - ln c.
     """
     pane = scenario.panes[pane_index]
-    factor = scenario.weakened["strength_factor"]
+    factor = scenario.weakened.strength_factor
     rows = design["pane_class"] == pane_index
     duration = pane_durations(scenario, design, pane)[rows]
     with np.errstate(divide="ignore"):
@@ -195,7 +195,7 @@ def campaign_probabilities(scenario, design, campaign, region, counts, tables=No
 
     counts = np.atleast_2d(np.asarray(counts, dtype=float))
     nz_start, nz_phase, nz_count = sparse_counts(counts)
-    share = scenario.weakened["share"]
+    share = scenario.weakened.share
     law = facade_parameters(scenario)[campaign["name"], region["name"]]
     m = design["pane_class"].size
     subset = np.ones(m, dtype=bool) if subset is None else subset

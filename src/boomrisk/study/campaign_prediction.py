@@ -13,15 +13,14 @@ from scipy import special
 from boomrisk.study.campaign_design import NestedDesign, first_panes, mean_by_class
 from boomrisk.study.campaign_integral import DEFAULT_STEP, campaign_probabilities, phase_parameter, pressure_table
 from boomrisk.study.parameter import parse_parameter
+from boomrisk.study.sections import CampaignDefaults
 from boomrisk.study.streams import CAMPAIGN_PREDICTION_KEY
 
-__all__ = ["prediction_interval", "binomial_counts", "COMMON_VARIANCE_SHARE", "BINOMIAL_MAX_PANES"]
+__all__ = ["prediction_interval", "binomial_counts", "BINOMIAL_MAX_PANES"]
 
 
 PREDICTION_METHOD = ("binomial counts of the region's panes given the booms (each pane breaks or not "
                      "independently), their probability drawn from the bootstrap")
-#: Share of the variance of ln p common to every pane under a boom (flight-to-flight variation, weather) [uncertain].
-COMMON_VARIANCE_SHARE = 0.5
 #: Draws of the booms' common parts, the panes of the design and sampled booms per pane they are computed on,
 #: the grid of the common factor, and binomial counts per draw, for the prediction interval. The draws set its
 #: precision: with 400 draws on 256 panes the UK campaign's upper end moved from 124 to 157 between seeds, and
@@ -148,7 +147,7 @@ def prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_
         The nested design the campaign is estimated on.
     campaign : dict
         The campaign (an entry of the scenario's ``campaigns``; its ``common_variance_share``, default
-        :data:`COMMON_VARIANCE_SHARE`).
+        :attr:`boomrisk.study.sections.CampaignDefaults.common_variance_share`, 0.5 [uncertain]).
     per_pane_by_region : list of ndarray, each of shape (M,)
         Per region, P(break at least once) of each design pane [-].
     boot_by_region : list of ndarray, each of shape (resamples,)
@@ -167,7 +166,7 @@ def prediction_interval(scenario, design, campaign, per_pane_by_region, boot_by_
     share : float
         The common variance share applied [-]; 0.0 where no region's draws used a common part.
     """
-    share = campaign.get("common_variance_share", COMMON_VARIANCE_SHARE)
+    share = campaign.get("common_variance_share", CampaignDefaults.common_variance_share)
     rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=CAMPAIGN_PREDICTION_KEY))
     total = np.zeros((COMMON_DRAWS, PREDICTION_BINOMIALS))
     common_used = approximated = False

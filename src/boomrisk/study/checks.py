@@ -11,6 +11,7 @@ import numpy as np
 
 from boomrisk._validation import PARAMETER_RANGES
 from boomrisk.study.parameter import ScenarioError, parse_parameter, short_number
+from boomrisk.study.sections import BREAKAGE_DEFAULTS, DEFAULT_REPLICATES, GLASS_DEFAULTS
 
 __all__ = ["check_name", "check_replicates", "check_breakage", "check_overpressure_median", "check_nu_range"]
 
@@ -67,8 +68,6 @@ def check_name(name, source):
                             f"runaway wildcard; choose another name")
 
 
-#: Default replicates of the randomised QMC designs (lhs, sobol); random takes 1.
-DEFAULT_REPLICATES = 16
 #: Fewest samples a replicate may have.
 MIN_PER_REPLICATE = 8
 #: Design version: 2 is the replicate design (analysis.replicates); replicates 1 is version 1's design.
@@ -113,16 +112,6 @@ def check_replicates(config, source):
     # (design: sobol has samples a power of two, so a divisor leaves a power of two per replicate)
 
 
-#: Defaults of the breakage analysis keys (added only to scenarios with glass, so that the hash
-#: and the tables of every other scenario stay as they were).
-BREAKAGE_ANALYSIS = {
-    "fragility": {"start_psf": 0.25, "stop_psf": 100.0, "num": 60, "at_psf": [1.0, 2.0, 5.0, 10.0, 20.0]},
-    "overpressure_bands_psf": [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 1e9],
-    "campaign_design": {"panes": 1024, "booms": 256, "bootstrap": 400},
-    "min_effective_samples": 100,
-}
-
-
 #: The long side of a pane may be at most this many times the short one.
 MAX_PANE_ASPECT = 20.0
 
@@ -140,7 +129,7 @@ def check_breakage(config, present, spectrum, source) -> tuple:
 
     With a ``glass:`` section, ``config`` is completed in place: ``glass`` with its defaults
     (``load_duration`` positive_phase, ``dynamic_stress`` true) and ``analysis`` with
-    :data:`BREAKAGE_ANALYSIS` (its ``fragility`` and ``campaign_design`` key by key).
+    :data:`boomrisk.study.sections.BREAKAGE_DEFAULTS` (its ``fragility`` and ``campaign_design`` key by key).
 
     Parameters
     ----------
@@ -207,14 +196,15 @@ def check_breakage(config, present, spectrum, source) -> tuple:
     panes = []
     for k, spec in enumerate(glass_section["panes"]):
         try:
-            panes.append(pane_class(spec, dynamic_stress=glass_section.get("dynamic_stress", True)))
+            panes.append(pane_class(spec, dynamic_stress=glass_section.get("dynamic_stress",
+                                                                           GLASS_DEFAULTS["dynamic_stress"])))
         except (ValueError, ArithmeticError) as exc:
             raise ScenarioError(f"{source}: glass.panes.{k} ({spec['name']}): {exc}") from None
-    config["glass"] = {"load_duration": "positive_phase", "dynamic_stress": True, **glass_section}
-    config["analysis"] = {**{k: copy.deepcopy(v) for k, v in BREAKAGE_ANALYSIS.items()}, **config["analysis"]}
+    config["glass"] = {**GLASS_DEFAULTS, **glass_section}
+    config["analysis"] = {**copy.deepcopy(BREAKAGE_DEFAULTS), **config["analysis"]}
     analysis = config["analysis"]
-    analysis["fragility"] = {**BREAKAGE_ANALYSIS["fragility"], **analysis["fragility"]}
-    analysis["campaign_design"] = {**BREAKAGE_ANALYSIS["campaign_design"], **analysis["campaign_design"]}
+    analysis["fragility"] = {**BREAKAGE_DEFAULTS["fragility"], **analysis["fragility"]}
+    analysis["campaign_design"] = {**BREAKAGE_DEFAULTS["campaign_design"], **analysis["campaign_design"]}
     fragility = analysis["fragility"]
     if not fragility["stop_psf"] > fragility["start_psf"]:
         raise ScenarioError(f"{source}: analysis.fragility.stop_psf must be greater than start_psf")

@@ -3,8 +3,8 @@
 Reproducibility: every random number is drawn from a stream keyed by the root
 seed and a fixed tag (numpy SeedSequence spawn keys, :mod:`boomrisk.study.streams`), in blocks of
 sample ids, never by shard. A shard [lo, hi) takes exactly the rows [lo, hi) of the one
-design of all ``samples`` rows, so the tables do not depend on how many shards
-or cores produce them.
+design of all ``samples`` rows (:func:`split_range` cuts them into contiguous parts), so the tables do not
+depend on how many shards or cores produce them.
 
 * random: uniforms from block streams ``(seed, spawn_key=(0, block))``.
 * lhs: x_ij = (pi_j(i) + U_ij) / n, a permutation per dimension from stream
@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from boomrisk.study.parameter import ScenarioError
 from boomrisk.study.streams import (
     LHS_JITTER,
     LHS_PERMUTATION,
@@ -39,7 +40,7 @@ from boomrisk.study.streams import (
     design_key,
 )
 
-__all__ = ["BLOCK", "unit_design"]
+__all__ = ["BLOCK", "unit_design", "split_range"]
 
 
 #: Samples per random block: the unit of the random streams.
@@ -152,3 +153,34 @@ def _sobol_rows(d, key, seed, lo, hi):
         # warns about the part's size, which does not matter for the whole.
         warnings.filterwarnings("ignore", message="The balance properties of Sobol")
         return engine.random(hi - lo)
+
+
+def split_range(total: int, parts: int, part: int) -> tuple[int, int]:
+    """Rows [lo, hi) of part ``part`` of ``total`` rows cut into ``parts`` contiguous parts differing by at most one.
+
+    The first ``total mod parts`` parts take one row more than the others.
+
+    Parameters
+    ----------
+    total : int
+        Rows to cut (a study's samples, the Saltelli design's rows).
+    parts : int
+        How many parts (shards), >= 1.
+    part : int
+        The part wanted, in [0, parts).
+
+    Returns
+    -------
+    lo, hi : int
+        The part's first row and one past its last.
+
+    Raises
+    ------
+    ScenarioError
+        ``part`` outside [0, parts) (the message names it as a shard).
+    """
+    if not 0 <= part < parts:
+        raise ScenarioError(f"shard = {part} is outside the allowed range [0, {parts - 1}]")
+    base, extra = divmod(total, parts)
+    lo = part * base + min(part, extra)
+    return lo, lo + base + (1 if part < extra else 0)

@@ -64,7 +64,7 @@ def _group_counts(data, analysis, lo=0, hi=None):
     exceeds = data["exceeds"][rows]
     out = [("overall", ["all"], np.array([exceeds.sum()]), np.array([exceeds.size]))]
     for name in ("nu", "damping"):
-        edges = analysis[f"{name}_bands"]
+        edges = getattr(analysis, f"{name}_bands")
         k, n = by_bins(data[name][rows], exceeds, edges)
         out.append((f"{name} band", _band_labels(edges, name), k, n))
     peaked, repeated = data["peaked"][rows], data["repeated"][rows]
@@ -92,7 +92,7 @@ def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
     data : dict of ndarray
         Per row, in sample order: ``exceeds`` (bool), ``nu`` [-], ``damping`` [-], ``peaked`` and
         ``repeated`` (bool).
-    analysis : dict
+    analysis : boomrisk.study.sections.Analysis
         The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson), and
         the band edges ``nu_bands`` and ``damping_bands``.
     replicates : int, default 1
@@ -135,9 +135,9 @@ def exceedance_groups(data, analysis, replicates=1) -> pd.DataFrame:
                 if k[kept[j]] < replicates:
                     low.append(table["ci_low"].iloc[j])
                     high.append(table["ci_high"].iloc[j])
-                    method.append(f"{analysis['interval']} (fewer events than replicates)")
+                    method.append(f"{analysis.interval} (fewer events than replicates)")
                     continue
-                interval = replicate_interval(k_r[:, j], n_r[:, j], confidence=analysis["confidence"])
+                interval = replicate_interval(k_r[:, j], n_r[:, j], confidence=analysis.confidence)
                 low.append(interval.ci_low)
                 high.append(interval.ci_high)
                 method.append(interval.method)
@@ -155,7 +155,7 @@ def exceedance_curve(values, levels, analysis, quantity) -> pd.DataFrame:
         The samples' values (the DMF, or DMF / envelope) [-].
     levels : array_like of float, shape (m,)
         The levels x [-].
-    analysis : dict
+    analysis : boomrisk.study.sections.Analysis
         The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson).
     quantity : str
         What the values are, written in the ``quantity`` column.
@@ -295,7 +295,7 @@ def drivers(column, names, exceeds, rank_dmf, rank_ratio, analysis, bins=10):
         Whether each row's DMF exceeds the envelope.
     rank_dmf, rank_ratio : ndarray of float, shape (r,)
         Average ranks of the DMF and of DMF / envelope over the first r rows (r <= :data:`RANK_ROWS`).
-    analysis : dict
+    analysis : boomrisk.study.sections.Analysis
         The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson).
     bins : int, default 10
         Quantile bins of each parameter (deciles), their edges from the first r rows where it is
@@ -366,7 +366,7 @@ def convergence(indicator, analysis) -> pd.DataFrame:
     ----------
     indicator : ndarray of bool, shape (n,)
         Each sample's event (it exceeds, or its curve crosses the envelope), in sample order.
-    analysis : dict
+    analysis : boomrisk.study.sections.Analysis
         The scenario's ``analysis``: its ``confidence`` and ``interval`` (wilson or clopper-pearson).
 
     Returns

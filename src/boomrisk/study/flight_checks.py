@@ -7,21 +7,11 @@ import math
 
 import numpy as np
 
-from boomrisk.constants import GROUND_REFLECTION_FACTOR
 from boomrisk.study.checks import OVERPRESSURE_MEDIAN_PSF, check_nu_range
 from boomrisk.study.parameter import ScenarioError
+from boomrisk.study.sections import FLIGHT_PARAMETER_DEFAULTS, FLIGHT_SETTINGS_DEFAULTS
 
-__all__ = ["FLIGHT_DEFAULTS", "check_flight", "check_flight_ranges", "flight_name"]
-
-
-#: Defaults of a flight's optional inputs (flight.md; the scatters are [uncertain] assumptions).
-FLIGHT_DEFAULTS = {
-    "flight.ground_elevation_m": {"value": 0.0},
-    "flight.flight_path_angle_deg": {"value": 0.0},
-    "flight.reflection_factor": {"value": GROUND_REFLECTION_FACTOR},
-    "flight.overpressure_scatter": {"dist": "lognorm", "s": 0.25, "scale": 1.0},
-    "flight.duration_scatter": {"dist": "lognorm", "s": 0.05, "scale": 1.0},
-}
+__all__ = ["check_flight", "check_flight_ranges", "flight_name"]
 
 
 def flight_name(exc) -> str:
@@ -48,7 +38,7 @@ def check_flight(config, present, spectrum, source) -> dict:
     """Check ``flight:`` against the rest of the scenario; its inputs as one flat section, defaults filled in.
 
     ``config["flight"]`` is completed in place with ``beyond_chart`` ("flag") and ``lateral_offset_m``
-    ("carpet") where not given.
+    ("carpet") where not given (:data:`boomrisk.study.sections.FLIGHT_SETTINGS_DEFAULTS`).
 
     Parameters
     ----------
@@ -65,7 +55,7 @@ def check_flight(config, present, spectrum, source) -> dict:
     -------
     dict
         The flight's and its aircraft's inputs by key (not ``aircraft``, ``beyond_chart`` or the
-        aircraft's ``class``), the missing ones of :data:`FLIGHT_DEFAULTS` filled in; a lateral offset
+        aircraft's ``class``), the missing ones of :data:`boomrisk.study.sections.FLIGHT_PARAMETER_DEFAULTS` filled in; a lateral offset
         of "carpet" (the default) replaced by ``carpet_position``, uniform on [-1, 1] across the carpet.
 
     Raises
@@ -94,12 +84,12 @@ def check_flight(config, present, spectrum, source) -> dict:
         raise ScenarioError(f"{source}: flight.aircraft: give class or shape_factor (exactly one)")
     flat = {key: value for key, value in flight.items() if key not in ("aircraft", "beyond_chart")}
     flat.update({key: value for key, value in aircraft.items() if key != "class"})
-    for field, default in FLIGHT_DEFAULTS.items():
+    for field, default in FLIGHT_PARAMETER_DEFAULTS.items():
         flat.setdefault(field.split(".")[1], default)
     if flat.get("lateral_offset_m", "carpet") == "carpet":
         flat.pop("lateral_offset_m", None)
         flat["carpet_position"] = {"dist": "uniform", "loc": -1.0, "scale": 2.0}
-    config["flight"] = {"beyond_chart": "flag", "lateral_offset_m": "carpet", **flight}
+    config["flight"] = {**FLIGHT_SETTINGS_DEFAULTS, **flight}
     return flat
 
 

@@ -125,7 +125,7 @@ def flight_study_entries(scenario: Scenario, paths) -> tuple[dict, list[str]]:
         "carpet_half_width_chart_valid_m": valid, "carpet_half_width_cutoff_m": cutoff,
         "carpet_note": "chart-valid: M_e >= 1.2; cutoff: M_e a_v = a_g (derived criterion, straight rays, wind ignored)",
         "samples": n, "heard": int(heard.sum()), "flag_counts": counts,
-        "beyond_chart": scenario.config["flight"]["beyond_chart"],
+        "beyond_chart": scenario.flight_settings.beyond_chart,
         "dropped": int(np.count_nonzero((flags & 1) & ~(flags & 2))) if scenario.config["flight"][
             "beyond_chart"] == "drop" else 0,
         "overpressure_nominal_psf_quantiles": {f"q{100 * q:g}": float(v) / PSF_PA for q, v in

@@ -155,8 +155,8 @@ def fragility_grid(analysis, median_psf) -> np.ndarray:
 
     Parameters
     ----------
-    analysis : dict
-        The scenario's analysis settings; its ``fragility`` entry holds ``start_psf``, ``stop_psf``
+    analysis : boomrisk.study.sections.Analysis
+        The scenario's analysis settings; its ``fragility`` section holds ``start_psf``, ``stop_psf``
         and ``num`` (the log-spaced points, ends included) and ``at_psf`` (a list). [psf]
     median_psf : float
         The median overpressure of the scenario. [psf]
@@ -166,9 +166,9 @@ def fragility_grid(analysis, median_psf) -> np.ndarray:
     ndarray
         The overpressures, sorted and without duplicates. [psf]
     """
-    grid = analysis["fragility"]
-    points = np.geomspace(grid["start_psf"], grid["stop_psf"], grid["num"])
-    return np.unique(np.concatenate([points, grid["at_psf"], [median_psf] if median_psf > 0 else []]))
+    grid = analysis.fragility
+    points = np.geomspace(grid.start_psf, grid.stop_psf, grid.num)
+    return np.unique(np.concatenate([points, grid.at_psf, [median_psf] if median_psf > 0 else []]))
 
 
 def estimate_from_replicates(moments, *, confidence=0.95, min_effective=100.0, replicates=1) -> Estimate:
@@ -242,14 +242,14 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
         (n / R per replicate); a flight's study also ``pressure_scale`` [-].
     panes : sequence of boomrisk.physics.breakage.PaneClass
         The scenario's pane classes.
-    weakened : dict
+    weakened : boomrisk.study.sections.Weakened
         ``share`` (f, the weakened panes' share) and ``strength_factor`` (c) [-]
         (:attr:`boomrisk.study.scenario.Scenario.weakened`).
-    overpressure : tuple (Parameter, float)
+    overpressure : boomrisk.study.sections.Overpressure
         The overpressure parameter and its factor to Pa
         (:attr:`boomrisk.study.scenario.Scenario.overpressure`); a flight's study gives its scatter
-        parameter and the median nominal overpressure [Pa].
-    analysis : dict
+        parameter with the median nominal overpressure [Pa] as the factor.
+    analysis : boomrisk.study.sections.Analysis
         The scenario's analysis settings: ``confidence``, ``min_effective_samples`` and ``fragility``
         (:func:`fragility_grid`).
     replicates : int, default 1
@@ -273,9 +273,9 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     from boomrisk.physics.quadrature import strength_integral
     from boomrisk.study._binning import fragility_moments, fragility_terms
 
-    share, factor = weakened["share"], weakened["strength_factor"]
-    confidence, min_effective = analysis["confidence"], analysis["min_effective_samples"]
-    pressure, to_pa = overpressure
+    share, factor = weakened.share, weakened.strength_factor
+    confidence, min_effective = analysis.confidence, analysis.min_effective_samples
+    pressure, to_pa = overpressure.parameter, overpressure.to_pa
     median_pa = float(pressure.ppf(np.array([0.5]))[0]) * to_pa
     grid_psf = fragility_grid(analysis, median_pa / PSF_PA)
     group = data["pane_class"]

@@ -18,6 +18,7 @@ import numpy as np
 
 from boomrisk._validation import PARAMETER_DEFAULTS
 from boomrisk.study.scenario import Scenario
+from boomrisk.study.sections import NOT_WEAKENED, Glass
 
 __all__ = ["SOLVER_INPUTS", "solve_samples", "load_durations", "breakage_columns"]
 
@@ -67,7 +68,7 @@ def solve_samples(scenario: Scenario, design: dict, stages: dict | None = None) 
     if scenario.flight:  # no boom, no response
         columns["exceeds"] &= columns["boom_heard"]
     if scenario.breakage:
-        columns.update(breakage_columns(scenario, columns))
+        columns.update(breakage_columns(scenario.glass, columns))
     return columns
 
 
@@ -110,7 +111,7 @@ def load_durations(setting, columns: dict, exponent) -> np.ndarray:
     return t_eq * columns["positive_duration_s"] / (1.0 + columns["r"])
 
 
-def breakage_columns(scenario: Scenario, columns: dict) -> dict:
+def breakage_columns(glass: Glass, columns: dict) -> dict:
     """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3).
 
     L = p DMF; p_break = (1 - f) F_R(L) + f F_R,weak(L), with f the weakened share and F_R the pane
@@ -119,11 +120,11 @@ def breakage_columns(scenario: Scenario, columns: dict) -> dict:
 
     Parameters
     ----------
-    scenario : Scenario
-        The study, with breakage (``glass:``): its pane classes, ``glass.load_duration`` and
-        ``glass.weakened``.
+    glass : boomrisk.study.sections.Glass
+        The study's ``glass:`` section (:attr:`Scenario.glass`): its pane classes, load duration and
+        weakened share.
     columns : dict of ndarray
-        Solved samples: ``overpressure_pa``, ``dmf``, ``pane_class`` (index into ``scenario.panes``),
+        Solved samples: ``overpressure_pa``, ``dmf``, ``pane_class`` (index into ``glass.panes``),
         ``broken_uniform``, and what :func:`load_durations` reads.
 
     Returns
@@ -137,12 +138,12 @@ def breakage_columns(scenario: Scenario, columns: dict) -> dict:
     from boomrisk.physics.breakage import sample_break_probability
 
     load = columns["overpressure_pa"] * columns["dmf"]
-    exponent = np.array([p.duration_exponent for p in scenario.panes])[columns["pane_class"]]
-    duration = load_durations(scenario.config["glass"]["load_duration"], columns, exponent)
-    weakened = scenario.weakened
-    log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], scenario.panes,
-                                                   weakened["share"], weakened["strength_factor"])
-    p_break = (1.0 - weakened["share"]) * normal + weakened["share"] * weak
+    exponent = np.array([p.duration_exponent for p in glass.panes])[columns["pane_class"]]
+    duration = load_durations(glass.load_duration, columns, exponent)
+    weakened = glass.weakened or NOT_WEAKENED
+    log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], glass.panes,
+                                                   weakened.share, weakened.strength_factor)
+    p_break = (1.0 - weakened.share) * normal + weakened.share * weak
     return {"load_pa": load, "load_duration_s": duration, "p_break_normal": normal,
             "p_break_weakened": weak, "p_break": p_break, "log_p_break": log_p,
             "broken": columns["broken_uniform"] < p_break}

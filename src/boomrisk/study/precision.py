@@ -369,7 +369,7 @@ def proportion_table(labels, k, n, analysis) -> pd.DataFrame:
         The group of each row (a name, a level, a nu).
     k, n : array_like of int, shape (G,)
         Events and samples per group, 0 <= k <= n.
-    analysis : dict
+    analysis : boomrisk.study.sections.Analysis
         The scenario's analysis settings: ``confidence`` (in (0, 1)) and ``interval``
         (``wilson`` or ``clopper-pearson``).
 
@@ -387,7 +387,7 @@ def proportion_table(labels, k, n, analysis) -> pd.DataFrame:
     k = np.asarray(k, dtype=np.int64)
     n = np.asarray(n, dtype=np.int64)
     keep = n > 0
-    low, high = binomial_interval(k[keep], n[keep], confidence=analysis["confidence"], method=analysis["interval"])
+    low, high = binomial_interval(k[keep], n[keep], confidence=analysis.confidence, method=analysis.interval)
     return pd.DataFrame({
         "label": np.asarray(labels, dtype=object)[keep],
         "n": n[keep],
@@ -395,6 +395,6 @@ def proportion_table(labels, k, n, analysis) -> pd.DataFrame:
         "p": k[keep] / n[keep],
         "ci_low": low,
         "ci_high": high,
-        "method": analysis["interval"],
-        "confidence": analysis["confidence"],
+        "method": analysis.interval,
+        "confidence": analysis.confidence,
     })

@@ -272,7 +272,7 @@ def apply_flight(scenario: Scenario, table: dict) -> dict:
                         flight_path_deg=table["flight_path_angle_deg"], reflection_factor=table["reflection_factor"],
                         distance=False)
     heard = boom.heard.copy()
-    if scenario.config["flight"]["beyond_chart"] == "drop":
+    if scenario.flight_settings.beyond_chart == "drop":
         heard &= (boom.flags & 1) == 0
     table["overpressure_nominal_pa"] = np.where(heard, boom.overpressure_pa, 0.0)
     table["boom_duration_s"] = boom.duration_s
@@ -310,7 +310,7 @@ def sample_breakage(scenario: Scenario, lo: int, hi: int, nominal_pa=None) -> di
     u = unit_design(scenario.design, scenario.seed, scenario.samples, len(dims), lo, hi, BREAKAGE,
                     scenario.replicates)
     column = {name: u[:, k] for k, name in enumerate(dims)}
-    pressure, to_pa = scenario.overpressure
+    pressure, to_pa = scenario.overpressure.parameter, scenario.overpressure.to_pa
     rows = hi - lo
     drawn = parameter_values(pressure, column.get(pressure.field), rows)
     if scenario.flight:

@@ -12,6 +12,7 @@ import copy
 import hashlib
 import json
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import jsonschema
@@ -27,6 +28,7 @@ from boomrisk.study.checks import (
     check_overpressure_median,
     check_replicates,
 )
+from boomrisk.study.designs import split_range
 from boomrisk.study.flight_checks import check_flight, check_flight_ranges, flight_name
 from boomrisk.study.parameter import (
     DEFAULTS,
@@ -42,10 +44,21 @@ from boomrisk.study.schema import (
     scenario_schema,
     schema_message,
 )
+from boomrisk.study.sections import (
+    ANALYSIS_DEFAULTS,
+    NOT_WEAKENED,
+    Analysis,
+    FlightSettings,
+    Glass,
+    NuGrid,
+    Overpressure,
+    Sensitivity,
+    Weakened,
+)
 from boomrisk.study.yaml_loader import ScenarioLoader
 
 # ScenarioError (boomrisk.study.parameter's) is the error every check of a scenario raises: it is caught from here.
-__all__ = ["Scenario", "ScenarioError", "load_scenario", "validate_config", "split_range"]
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "validate_config"]
 
 
 #: ``shards: auto`` gives each shard at most this many result rows; a shard job then stays
@@ -85,32 +98,38 @@ class Scenario:
         """Whether the scenario has a ``glass:`` section (and so an overpressure)."""
         return bool(self.panes)
 
-    @property
-    def overpressure(self):
-        """The overpressure :class:`Parameter` and its factor to Pa (1, or 47.880 for psf); with a flight,
-        the overpressure scatter (a factor on each sample's nominal overpressure) and None."""
-        from boomrisk.constants import PSF_PA
+    @cached_property
+    def glass(self) -> Glass | None:
+        """``glass:`` as a :class:`~boomrisk.study.sections.Glass` (its pane classes, load duration, dynamic
+        stress and weakened share), or None without breakage."""
+        return Glass.from_config(self.config["glass"], self.panes) if self.panes else None
 
-        if self.flight:
-            return self.parameters["flight.overpressure_scatter"], None
-        if "boom.overpressure_pa" in self.parameters:
-            return self.parameters["boom.overpressure_pa"], 1.0
-        return self.parameters["boom.overpressure_psf"], PSF_PA
+    @cached_property
+    def overpressure(self) -> Overpressure:
+        """The sampled overpressure (:class:`~boomrisk.study.sections.Overpressure`: a parameter and its factor to
+        Pa, 1 or 47.880 for psf; with a flight, the overpressure scatter, a factor on each sample's nominal)."""
+        return Overpressure.of(self.parameters, self.flight)
 
     @property
-    def weakened(self) -> dict:
-        """``glass.weakened`` ({share, strength_factor}: panes damaged beyond weathering), or none."""
-        return self.config["glass"].get("weakened", {"share": 0.0, "strength_factor": 1.0})
+    def weakened(self) -> Weakened:
+        """``glass.weakened`` (panes damaged beyond weathering); with none given, a share of 0 at a factor of 1."""
+        return self.glass.weakened or NOT_WEAKENED
 
     @property
     def flight(self) -> bool:
         """Whether the scenario starts from a flight (``flight:``; boomrisk.physics.flight fills p and tau')."""
         return "flight" in self.config
 
+    @cached_property
+    def flight_settings(self) -> FlightSettings | None:
+        """The settings of ``flight:`` that are not parameters (:class:`~boomrisk.study.sections.FlightSettings`),
+        or None without a flight."""
+        return FlightSettings.from_config(self.config["flight"]) if self.flight else None
+
     @property
     def aircraft_class(self):
         """The K_S chart class of the flight's aircraft (None with a user shape factor)."""
-        return self.config["flight"]["aircraft"].get("class")
+        return self.flight_settings.aircraft_class
 
     @property
     def frequency_from_pane(self) -> bool:
@@ -158,15 +177,15 @@ class Scenario:
         """``random``, ``lhs`` or ``sobol``."""
         return self.config["design"]
 
-    @property
-    def analysis(self) -> dict:
-        """The analysis settings, defaults filled in."""
-        return self.config["analysis"]
+    @cached_property
+    def analysis(self) -> Analysis:
+        """The analysis settings, defaults filled in (:class:`~boomrisk.study.sections.Analysis`)."""
+        return Analysis.from_config(self.config["analysis"])
 
     @property
     def replicates(self) -> int:
         """Independent replicates of the design (analysis.replicates)."""
-        return self.config["analysis"]["replicates"]
+        return self.analysis.replicates
 
     @property
     def design_version(self) -> int:
@@ -221,46 +240,6 @@ class Scenario:
         return load_envelope(self.config["envelope"])
 
 
-def split_range(total: int, parts: int, part: int) -> tuple[int, int]:
-    """Rows [lo, hi) of part ``part`` of ``total`` rows cut into ``parts`` contiguous parts differing by at most one.
-
-    The first ``total mod parts`` parts take one row more than the others.
-
-    Parameters
-    ----------
-    total : int
-        Rows to cut (a study's samples, the Saltelli design's rows).
-    parts : int
-        How many parts (shards), >= 1.
-    part : int
-        The part wanted, in [0, parts).
-
-    Returns
-    -------
-    lo, hi : int
-        The part's first row and one past its last.
-
-    Raises
-    ------
-    ScenarioError
-        ``part`` outside [0, parts) (the message names it as a shard).
-    """
-    if not 0 <= part < parts:
-        raise ScenarioError(f"shard = {part} is outside the allowed range [0, {parts - 1}]")
-    base, extra = divmod(total, parts)
-    lo = part * base + min(part, extra)
-    return lo, lo + base + (1 if part < extra else 0)
-
-
-DEFAULT_ANALYSIS = {
-    "interval": "wilson",
-    "confidence": 0.95,
-    "nu_bands": [0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 5.0, 1e9],
-    "damping_bands": [0.0, 0.01, 0.02, 0.05, 1.0],
-    "min_exceedances": 10,
-}
-
-
 def validate_config(config: dict, source: str = "scenario") -> Scenario:
     """Validate a scenario dict (schema, then physics and design) and build a :class:`Scenario`.
 
@@ -309,7 +288,7 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
     config = copy.deepcopy(config)
     config.setdefault("shards", "auto")
     config.setdefault("design", "random")
-    config["analysis"] = {**DEFAULT_ANALYSIS, **config.get("analysis", {})}
+    config["analysis"] = {**copy.deepcopy(ANALYSIS_DEFAULTS), **config.get("analysis", {})}
     for key in ("nu_bands", "damping_bands"):
         edges = config["analysis"][key]
         if any(b <= a for a, b in zip(edges, edges[1:])):
@@ -331,8 +310,7 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
         grid = config["nu_grid"]
         if not grid["stop"] > grid["start"]:
             raise ScenarioError(f"{source}: nu_grid.stop must be greater than nu_grid.start")
-        make = np.geomspace if grid.get("spacing", "linear") == "log" else np.linspace
-        nu_grid = make(grid["start"], grid["stop"], grid["num"])
+        nu_grid = NuGrid(**grid).points()
     else:
         missing = [f for f in POPULATION_ONLY if f not in present]
         if missing:
@@ -376,7 +354,7 @@ def validate_config(config: dict, source: str = "scenario") -> Scenario:
         check_nu_range(parameters, panes, source)
     if "sensitivity" in config["analysis"]:
         sensitivity = config["analysis"]["sensitivity"]
-        sensitivity.setdefault("bootstrap", 200)
+        sensitivity.setdefault("bootstrap", Sensitivity.bootstrap)
         if sensitivity["n"] & (sensitivity["n"] - 1):
             raise ScenarioError(f"{source}: analysis.sensitivity.n = {sensitivity['n']} is not a power of two "
                                 f"(nearest: {2 ** int(np.round(np.log2(sensitivity['n'])))})")

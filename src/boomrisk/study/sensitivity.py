@@ -95,12 +95,12 @@ def saltelli_rows(scenario: Scenario) -> int:
     .. [1] A. Saltelli et al., "Variance based sensitivity analysis of model output. Design and
        estimator for the total sensitivity index", Comput. Phys. Commun. 181, 259-270, 2010.
     """
-    return scenario.analysis["sensitivity"]["n"] * (len(sensitivity_inputs(scenario)) + 2)
+    return scenario.analysis.sensitivity.n * (len(sensitivity_inputs(scenario)) + 2)
 
 
 def _unit_rows(scenario, lo, hi):
     """Rows [lo, hi) of the design's uniforms (A, B, AB_0, ... in order), d columns."""
-    n = scenario.analysis["sensitivity"]["n"]
+    n = scenario.analysis.sensitivity.n
     d = len(sensitivity_inputs(scenario))
     base = unit_design("sobol", scenario.seed, n, 2 * d, 0, n, SENSITIVITY)
     a, b = base[:, :d], base[:, d:]
@@ -179,7 +179,7 @@ def inputs_from_uniforms(scenario: Scenario, u, first_row=0) -> dict:
 
         apply_flight(scenario, table)
     if scenario.breakage:
-        pressure, to_pa = scenario.overpressure
+        pressure, to_pa = scenario.overpressure.parameter, scenario.overpressure.to_pa
         scale = table["overpressure_nominal_pa"] if scenario.flight else to_pa
         table["overpressure_pa"] = _value(pressure.field, pressure, column.get(pressure.field), rows) * scale
         index = pane_classes(scenario.panes, column.get("pane_class"), rows)
@@ -243,9 +243,9 @@ def shard_rows(scenario: Scenario, shard: int) -> tuple[int, int]:
     Returns
     -------
     lo, hi : int
-        Its first row and one past its last (:func:`boomrisk.study.scenario.split_range`).
+        Its first row and one past its last (:func:`boomrisk.study.designs.split_range`).
     """
-    from boomrisk.study.scenario import split_range
+    from boomrisk.study.designs import split_range
 
     return split_range(saltelli_rows(scenario), sensitivity_shards(scenario), shard)
 
@@ -304,7 +304,7 @@ def write_shard(scenario: Scenario, shard: int, path) -> int:
     from boomrisk.io import write_parquet
     from boomrisk.study.shards import provenance
 
-    if "sensitivity" not in scenario.analysis:
+    if scenario.analysis.sensitivity is None:
         raise ValueError(f"{scenario.source}: the scenario has no analysis.sensitivity")
     lo, hi = shard_rows(scenario, shard)
     columns = solve_rows(scenario, lo, hi)
@@ -379,7 +379,7 @@ def write_sensitivity(scenario: Scenario, paths, table_path, summary_path) -> tu
     outputs = read_shards(scenario, paths)
     outputs.pop("row")
     inputs = sensitivity_inputs(scenario)
-    n = scenario.analysis["sensitivity"]["n"]
+    n = scenario.analysis.sensitivity.n
     table, notes = sobol_table(outputs, inputs, n, scenario.analysis, scenario.seed)
     meta = provenance(scenario)
     write_table(table, table_path, meta)

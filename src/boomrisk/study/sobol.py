@@ -139,7 +139,7 @@ def sobol_table(outputs: dict, inputs, n, analysis, seed) -> tuple[pd.DataFrame,
         The d inputs (:func:`boomrisk.study.sensitivity.sensitivity_inputs`), in design order.
     n : int
         Rows of each of A, B and AB_i.
-    analysis : dict
+    analysis : boomrisk.study.sections.Analysis
         The scenario's analysis settings: ``confidence`` and ``sensitivity.bootstrap`` (resamples).
     seed : int
         The scenario's root seed (for :func:`bootstrap_indices`).
@@ -165,8 +165,8 @@ def sobol_table(outputs: dict, inputs, n, analysis, seed) -> tuple[pd.DataFrame,
     from scipy.stats import sobol_indices
 
     d = len(inputs)
-    confidence = analysis["confidence"]
-    resamples = analysis["sensitivity"]["bootstrap"]
+    confidence = analysis.confidence
+    resamples = analysis.sensitivity.bootstrap
     rows, notes = [], {}
     for name, values in outputs.items():
         values = np.asarray(values, dtype=float)

@@ -232,7 +232,7 @@ def stale_outputs(folder, scenario) -> list:
              + ["campaign.json", "sensitivity.json"])
     candidates = [folder / output for output in owned if output not in produced]
     keep = set()
-    if "sensitivity" in scenario.analysis:
+    if scenario.analysis.sensitivity is not None:
         from boomrisk.study.sensitivity import sensitivity_shards
 
         keep = {shard_file(k) for k in range(sensitivity_shards(scenario))}
