@@ -32,12 +32,12 @@ API = [
     (lambda: br.dmf(0.5, damping=0.995), "damping = 0.995"),
     (lambda: br.dmf(0.5, damping=1 - 1e-12), "damping = 0.999999999999"),
     (lambda: br.dmf(1e19), "nu = 1e+19"),
-    (lambda: br.dmf(-0.0), "nu = -0.0"),
+    (lambda: br.dmf(-0.0), "nu = -0 is outside the allowed range (0, 1e+06]"),
     (lambda: br.dmf(np.array([0.5, np.inf])), "nu = inf"),
     (lambda: br.dmf(0.5, s=np.nan), "s = nan"),
     (lambda: br.dmf(0.5, delay=-np.inf), "delay = -inf"),
-    (lambda: br.dmf(0.5, amp=1001.0), "amp = 1001.0"),
-    (lambda: br.dmf(0.5, u=1.0), "u = 1.0"),
+    (lambda: br.dmf(0.5, amp=1001.0), "amp = 1001 is outside the allowed range [0, 1000]"),
+    (lambda: br.dmf(0.5, u=1.0), "u = 1 is outside the allowed range [0, 1)"),
     (lambda: br.dmf(0.5, h=-1e-300), "h = -1e-300"),
     (lambda: br.dmf(np.ones(3), damping=np.zeros(2)), "damping has shape (2,)"),
     (lambda: br.dmf(np.array([True])), "nu must be real numbers"),
@@ -47,7 +47,7 @@ API = [
     (lambda: br.dmf_signature(br.n_wave(), np.ones(2), damping=np.zeros(3)), "damping has shape (3,)"),
     (lambda: br.response_history(br.n_wave(), 0.5, 0.0, [0.1, np.nan]), "times = nan"),
     (lambda: br.response_history(br.n_wave(), np.array([0.5, 0.6]), 0.0, [0.1]), "nu must be a single number"),
-    (lambda: br.n_wave(s=2000.0), "s = 2000.0"),
+    (lambda: br.n_wave(s=2000.0), "s = 2000 is outside the allowed range [1, 1000]"),
     (lambda: br.from_breakpoints([0, 1], [1, np.nan]), "pressures = nan"),
 ]
 
@@ -196,7 +196,7 @@ SCENARIOS = [
     (("shards",), "many", "shards = 'many'"),
     (("seed",), 12345.0, "seed = 12345.0: must be a whole number"),
     (("seed",), True, "seed = true: must be of type integer"),
-    (("samples",), 0, "samples = 0: must be at least 1"),
+    (("samples",), 0, "samples = 0 is outside the allowed range [1, 1e+09]"),
     (("nu_grid",), {"start": 0.1, "stop": 2.0, "num": 10.0}, "nu_grid.num = 10.0: must be a whole number"),
     (("boom", "u", "probability"), float("nan"), "boom.u.probability = .nan: a finite number is needed"),
     (("analysis",), {"confidence": float("nan")}, "analysis.confidence = .nan: a finite number is needed"),
@@ -213,23 +213,23 @@ SCENARIOS = [
     (("name",), "comparison", "name = 'comparison' is reserved"),
     (("name",), "report.html", "name = 'report.html' is reserved"),
     (("name",), "logs", "name = 'logs' is reserved"),
-    (("window", "frequency_hz"), {"dist": "lognorm", "s": 3.0, "scale": 1000.0}, "reaches nu = "),
-    (("boom", "delay"), {"dist": "lognorm", "s": 1.0, "scale": 1.0}, "boom.delay: lognorm takes values in"),
+    (("window", "frequency_hz"), {"dist": "lognorm", "s": 3.0, "scale": 1000.0}, "nu (the window frequency x boom.positive_duration_s) reaches"),
+    (("boom", "delay"), {"dist": "lognorm", "s": 1.0, "scale": 1.0}, "boom.delay: lognorm reaches inf, outside the allowed range [0, 1e+06]"),
     (("window", "damping"), {"value": 0.995}, "window.damping.value = 0.995 is outside the allowed range [0, 0.99]"),
     (("design",), "halton", "design = 'halton': must be one of random, lhs, sobol"),
-    (("analysis",), {"replicates": 0}, "analysis.replicates = 0: must be at least 1"),
+    (("analysis",), {"replicates": 0}, "analysis.replicates = 0 is outside the allowed range [1, 4096]"),
     (("analysis",), {"replicates": 3}, "analysis.replicates = 3 does not divide samples = 1024"),
     (("analysis",), {"replicates": 256}, "analysis.replicates = 256 leaves 4 samples per replicate; at least 8"),
-    (("analysis",), {"replicates": 4097}, "analysis.replicates = 4097: must be at most 4096"),
+    (("analysis",), {"replicates": 4097}, "analysis.replicates = 4097 is outside the allowed range [1, 4096]"),
     (("analysis",), {"replicates": 2.0}, "analysis.replicates = 2.0: must be a whole number"),
-    (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0: must be at least 1e-06"),
-    (("analysis",), {"target_relative_error": 1e-300}, "analysis.target_relative_error = 1e-300: must be at least 1e-06"),
+    (("analysis",), {"target_relative_error": 0}, "analysis.target_relative_error = 0 is outside the allowed range [1e-06, 1)"),
+    (("analysis",), {"target_relative_error": 1e-300}, "analysis.target_relative_error = 1e-300 is outside the allowed range [1e-06, 1)"),
     (("analysis",), {"confidence": 0.9999999999999999},
-     "analysis.confidence = 0.9999999999999999: must be at most 0.999999999"),
-    (("analysis",), {"confidence": 1e-300}, "analysis.confidence = 1e-300: must be at least 0.5"),
-    (("analysis",), {"min_exceedances": 10**400}, "analysis.min_exceedances = an integer of 401 digits: must be at "
-                                                  "most 1e+09"),
-    (("seed",), 10**400, "seed = an integer of 401 digits: must be at most 9223372036854775807"),
+     "analysis.confidence = 0.9999999999999999 is outside the allowed range [0.5, 0.999999999]"),
+    (("analysis",), {"confidence": 1e-300}, "analysis.confidence = 1e-300 is outside the allowed range [0.5, 0.999999999]"),
+    (("analysis",), {"min_exceedances": 10**400}, "analysis.min_exceedances = an integer of 401 digits is outside "
+                                                  "the allowed range [0, 1e+09]"),
+    (("seed",), 10**400, "seed = an integer of 401 digits is outside the allowed range [0, 9223372036854775807]"),
     (("boom", "s", "loc"), 10**400, "boom.s.loc = an integer of 401 digits: too large; must be a number of "
                                     "magnitude at most 1.798e+308"),
     (("boom", "positive_duration_s"), -10**400, "boom.positive_duration_s = an integer of 401 digits: too large"),
@@ -242,10 +242,10 @@ SCENARIOS = [
                                    "(Snakemake) refuses"),
     (("name",), "s" + "ab" * 20, "ends in 'ab' repeated 20 times"),
     (("name",), "a-" * 32, "ends in 'a-' repeated 32 times"),
-    (("analysis",), {"target_relative_error": 1.0}, "analysis.target_relative_error = 1.0: must be less than 1"),
+    (("analysis",), {"target_relative_error": 1.0}, "analysis.target_relative_error = 1.0 is outside the allowed range [1e-06, 1)"),
     (("analysis",), {"target_relative_error": -0.1}, "analysis.target_relative_error = -0.1"),
     (("analysis",), {"sensitivity": {"n": 1000}}, "analysis.sensitivity.n = 1000 is not a power of two (nearest: 1024)"),
-    (("analysis",), {"sensitivity": {"n": 32}}, "analysis.sensitivity.n = 32: must be at least 64"),
+    (("analysis",), {"sensitivity": {"n": 32}}, "analysis.sensitivity.n = 32 is outside the allowed range [64, 65536]"),
     (("analysis",), {"sensitivity": {}}, "analysis.sensitivity"),
 ]
 
@@ -284,7 +284,7 @@ def _yaml_with(config, path, literal):
 
 
 @pytest.mark.parametrize("path,literal,message", [
-    (("seed",), "9" * 401, "seed = an integer of 401 digits: must be at most 9223372036854775807"),
+    (("seed",), "9" * 401, "seed = an integer of 401 digits is outside the allowed range [0, 9223372036854775807]"),
     (("seed",), "9" * 5000, "seed = an integer of 5000 digits: too large; must be at most 9223372036854775807"),
     (("boom", "positive_duration_s"), "9" * 5000, "boom.positive_duration_s = an integer of 5000 digits: too large"),
     (("boom", "s", "loc"), "9" * 401, "boom.s.loc = an integer of 401 digits: too large"),
@@ -323,23 +323,23 @@ def flight_base():
 
 
 GLASS_SCENARIOS = [
-    (("boom", "overpressure_psf"), 0, "boom.overpressure_psf.value = 0; the overpressure's median must lie in "
-                                      "[0.0001, 100000] psf"),
-    (("boom", "overpressure_psf"), 1e-300, "boom.overpressure_psf.value = 1e-300; the overpressure's median must lie"),
+    (("boom", "overpressure_psf"), 0, "boom.overpressure_psf.value = 0 is outside the allowed range [0.0001, 100000]; "
+                                      "the overpressure's median, in psf"),
+    (("boom", "overpressure_psf"), 1e-300, "boom.overpressure_psf.value = 1e-300 is outside the allowed range [0.0001, 100000]"),
     (("boom", "overpressure_psf"), {"dist": "lognorm", "s": 0.3, "scale": 1e6},
-     "boom.overpressure_psf: lognorm has median 1e+06; the overpressure's median must lie in [0.0001, 100000] psf"),
+     "boom.overpressure_psf = 1e+06 is outside the allowed range [0.0001, 100000]"),
     (("campaigns", 0, "regions", 0, "phases"), [{"booms": 10, "overpressure_scale": 1e300}],
-     "campaigns.0.regions.0.phases.0: overpressure_scale = 1e+300 times boom.overpressure_psf: lognorm has median 1.5"),
-    (("campaigns", 0, "regions", 0, "panes"), 1e300, "campaigns.0.regions.0.panes = 1e+300: must be at most 1e+12"),
-    (("glass", "panes", 0, "width_m"), 1e300, "glass.panes.0.width_m = 1e+300: must be at most 100"),
+     "campaigns.0.regions.0.phases.0: overpressure_scale 1e+300 times the median of boom.overpressure_psf = 1.5e+300 is outside the allowed range [0.0001, 100000]"),
+    (("campaigns", 0, "regions", 0, "panes"), 1e300, "campaigns.0.regions.0.panes = 1e+300 is outside the allowed range (0, 1e+12]"),
+    (("glass", "panes", 0, "width_m"), 1e300, "glass.panes.0.width_m = 1e+300 is outside the allowed range (0, 100]"),
     (("glass", "panes", 0, "width_m"), 100.0, "glass.panes.0 (small-3mm): 100 m x 0.6 m: the long side may be at most "
                                               "20 times the short one"),
     (("glass", "weakened"), {"share": 0.01, "strength_factor": 1e-300},
-     "glass.weakened.strength_factor = 1e-300: must be at least 0.01"),
-    (("analysis", "fragility"), {"start_psf": 1e-300}, "analysis.fragility.start_psf = 1e-300: must be at least 0.0001"),
-    (("analysis", "fragility"), {"at_psf": [1.0, 1e300]}, "analysis.fragility.at_psf.1 = 1e+300: must be at most 100000"),
+     "glass.weakened.strength_factor = 1e-300 is outside the allowed range [0.01, 1]"),
+    (("analysis", "fragility"), {"start_psf": 1e-300}, "analysis.fragility.start_psf = 1e-300 is outside the allowed range [0.0001, 100000]"),
+    (("analysis", "fragility"), {"at_psf": [1.0, 1e300]}, "analysis.fragility.at_psf.1 = 1e+300 is outside the allowed range [0.0001, 100000]"),
     (("campaigns", 0, "regions", 0, "phases"), [{"booms": 10, "overpressure_psf": 0.0}],
-     "campaigns.0.regions.0.phases.0: boom.overpressure_psf.value = 0; the overpressure's median must lie in"),
+     "campaigns.0.regions.0.phases.0: boom.overpressure_psf.value = 0 is outside the allowed range [0.0001, 100000]"),
     (("campaigns", 0, "regions"), [{"name": "town", "panes": 10, "phases": [{"booms": 1}]},
                                    {"name": "farm", "panes": 10, "phases": [{"booms": 1}]},
                                    {"name": "town", "panes": 5, "phases": [{"booms": 2}]}],
@@ -381,28 +381,28 @@ FLIGHTS = [
     ({"ground_elevation_m": -5000}, "flight.ground_elevation_m.value = -5000 is outside the allowed range "
                                     "[-4996.07, 85999.95]"),
     ({"altitude_m": {"dist": "uniform", "loc": 9000, "scale": 80000}},
-     "flight.altitude_m: uniform takes values in [9000, 89000], outside the allowed range [-4996.07, 85999.95]"),
+     "flight.altitude_m: uniform reaches 89000, outside the allowed range [-4996.07, 85999.95]"),
     ({"altitude_m": 30000, "flight_path_angle_deg": -10, "lateral_offset_m": 0},
-     "flight.altitude_m reaches 30000 m; a climbing or descending flight (flight_path_angle_deg not 0) needs K_d, "
-     "charted up to 28750 m"),
+     "flight.altitude_m reaches 30000, outside the allowed range [-4996.07, 28750]; a climbing or descending flight "
+     "(flight_path_angle_deg not 0) needs K_d"),
     ({"mach": 1.2, "flight_path_angle_deg": 10, "lateral_offset_m": 0},
      "flight.flight_path_angle_deg reaches 10 deg at flight.mach 1.2: the boom's effective Mach number is 1.09, "
      "below the charts' 1.2"),
     ({"mach": 50, "flight_path_angle_deg": -45, "lateral_offset_m": 0},
      "flight.flight_path_angle_deg reaches -45 deg with flight.mach up to 50: the on-track geometry of so steep and "
      "fast a descent gives no positive effective altitude"),
-    ({"aircraft__length_m": 1e300}, "the window frequency x the flight's positive-phase duration (bounded over the "
-                                    "flight inputs the design can draw) reaches nu = "),
-    ({"duration_scatter": 1e300}, "outside the solver's range (0, 1e+06]"),
-    ({"lateral_offset_m": 1e300}, "outside the solver's range (0, 1e+06]"),
+    ({"aircraft__length_m": 1e300}, "nu (the window frequency x the flight's positive-phase duration (bounded over "
+                                    "the flight inputs the design can draw)) reaches "),
+    ({"duration_scatter": 1e300}, "outside the allowed range (0, 1e+06]; the solver's range"),
+    ({"lateral_offset_m": 1e300}, "outside the allowed range (0, 1e+06]; the solver's range"),
     ({"aircraft": {"length_m": 17.1, "weight_kg": 15000, "shape_factor": 1e300}},
-     "outside the solver's range (0, 1e+06]"),
+     "outside the allowed range (0, 1e+06]; the solver's range"),
     # (these hung the aggregate: breakage tabulates the overpressure in ln p about its median)
-    ({"reflection_factor": 1e-300}, "the flight's median overpressure can reach 4.8e-301 psf (its nominal boom, "
-                                    "bounded over the flight inputs the design can draw, times the median of "
-                                    "flight.overpressure_scatter), outside [0.0001, 100000] psf"),
-    ({"overpressure_scatter": 1e300}, "the flight's median overpressure can reach 9.11e+299 psf"),
-    ({"aircraft__length_m": 1e-300}, "the flight's median overpressure can reach 1.08e-226 psf"),
+    ({"reflection_factor": 1e-300}, "the flight's median overpressure [psf] reaches 4.8e-301, outside the allowed "
+                                    "range [0.0001, 100000]; its nominal boom, bounded over the flight inputs the "
+                                    "design can draw, times the median of flight.overpressure_scatter"),
+    ({"overpressure_scatter": 1e300}, "the flight's median overpressure [psf] reaches 9.11e+299"),
+    ({"aircraft__length_m": 1e-300}, "the flight's median overpressure [psf] reaches 1.08e-226"),
 ]
 
 

@@ -78,7 +78,7 @@ def test_console_entry_point_runs(tmp_path):
         [sys.executable, "-m", "boomrisk.cli", "spectrum", "--damping", "2"], capture_output=True, text=True
     )
     assert result.returncode == 2
-    assert "--damping: damping = 2.0 is outside the allowed range [0, 0.99]" in result.stderr
+    assert "--damping: damping = 2 is outside the allowed range [0, 0.99]" in result.stderr
 
 
 def test_the_library_computes_what_the_commands_print(tmp_path):

@@ -187,7 +187,8 @@ def test_no_load_is_refused_with_the_median_range(tmp_path):
     config = constant_dmf_config(name="no-load")
     config["boom"]["overpressure_pa"] = 0.0
     del config["boom"]["overpressure_psf"]
-    with pytest.raises(ScenarioError, match=r"boom.overpressure_pa.value = 0; the overpressure's median must lie in"):
+    with pytest.raises(ScenarioError, match=r"boom.overpressure_pa.value = 0 is outside the allowed range \[0.004788, 4.788e\+06\]; the overpressure's "
+                                                 r"median, in Pa"):
         Study.from_dict(config)
 
 

@@ -1,6 +1,7 @@
 """Carlson's boom prediction and the standard atmosphere: identities, scaling laws, worked numbers, charts."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -47,7 +48,7 @@ def test_geopotential_conversion_and_the_top():
     top = atmosphere.TOP_GEOPOTENTIAL_M * atmosphere.EARTH_RADIUS_M / (atmosphere.EARTH_RADIUS_M -
                                                                         atmosphere.TOP_GEOPOTENTIAL_M)
     assert atmosphere.temperature(top) == pytest.approx(186.946, abs=1e-9)  # the standard's T_M at 84.852 km
-    with pytest.raises(ValueError, match="outside the standard atmosphere's range"):
+    with pytest.raises(ValueError, match="is outside the allowed range \\[-4996.07, 85999.95\\]; the standard atmosphere's"):
         atmosphere.pressure(top + 10.0)
 
 
@@ -200,10 +201,10 @@ def test_positive_phase_mapping():
     ({"weight_n": 0.0}, "weight_n = 0 is outside the allowed range"),
     ({"aircraft_class": "airliner"}, "aircraft class = 'airliner' is not one of large-fighter"),
     ({"flight_path_deg": 3.0, "lateral_offset_m": 100.0}, "off-track cases need level flight"),
-    ({"altitude_m": 1e6}, "outside the standard atmosphere's range"),
+    ({"altitude_m": 1e6}, "is outside the allowed range [-4996.07, 85999.95]; the standard atmosphere's"),
 ])
 def test_bad_flights_are_refused(change, message):
-    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+    with pytest.raises(ValueError, match=re.escape(message)):
         carlson_boom(**{**FIGHTER, **change})
 
 
@@ -273,7 +274,7 @@ def test_carpet_offsets_stay_on_the_charted_carpet(example_config, tmp_path):
 @pytest.mark.parametrize("change,message", [
     ({"boom": {"positive_duration_s": 0.15}}, "boom.positive_duration_s: the flight gives the overpressure"),
     ({"flight": {"mach": 1.0}}, "flight.mach.value = 1 is outside the allowed range (1, 50]"),
-    ({"flight": {"mach": 1.1}}, "flight.mach reaches 1.1; Carlson's charts start at M = 1.2"),
+    ({"flight": {"mach": 1.1}}, "flight.mach reaches 1.1, outside the allowed range [1.2, 50]"),
     ({"flight": {"altitude_m": -100.0}}, "flight.altitude_m reaches -100 m, not above flight.ground_elevation_m"),
     ({"flight": {"aircraft": {"length_m": -1.0, "weight_kg": 1.0, "class": "large-fighter"}}},
      "flight.aircraft.length_m.value = -1 is outside the allowed range"),
@@ -341,11 +342,11 @@ def test_boom_command_climb_and_descent_differ_on_the_track_only(capsys, tmp_pat
 @pytest.mark.parametrize("extra,message", [
     (["--weight-kg", "-5"], "weight_kg = -5 is outside the allowed range (0, "),
     (["--weight-kg", "0"], "weight_kg = 0 is outside the allowed range (0, "),
-    (["--weight-kg", "1e308"], "weight_kg = 1e+308 is outside the allowed range (0, 1.83e+307]"),
+    (["--weight-kg", "1e308"], "weight_kg = 1e+308 is outside the allowed range (0, 1.8331368355782207e+307]"),
     (["--weight-n", "-5"], "weight_n = -5 is outside the allowed range (0, inf)"),
-    (["--weight-kg", "15000", "--points", "1e9"], "--points = 1000000000: outside the allowed range [2, 100,000]"),
-    (["--weight-kg", "15000", "--points", "100001"], "--points = 100001: outside the allowed range [2, 100,000]"),
-    (["--weight-kg", "15000", "--points", "1"], "--points = 1: outside the allowed range [2, 100,000]"),
+    (["--weight-kg", "15000", "--points", "1e9"], "--points = 1e+09 is outside the allowed range [2, 100000]"),
+    (["--weight-kg", "15000", "--points", "100001"], "--points = 100001 is outside the allowed range [2, 100000]"),
+    (["--weight-kg", "15000", "--points", "1"], "--points = 1 is outside the allowed range [2, 100000]"),
     (["--weight-kg", "15000", "--flight-path-deg=-50"], "flight_path_deg = -50 is outside the allowed range [-45, 45]"),
 ])
 def test_boom_command_refuses_weights_in_their_unit_and_bounds_the_points(capsys, tmp_path, extra, message):

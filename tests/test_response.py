@@ -411,7 +411,7 @@ def test_one_bad_element_never_loses_a_batch_silently():
     nu = np.array([0.5, 1e-300, 1e6, 5e-324])
     res = br.dmf(nu, damping=np.array([0.0, 0.99, 0.5, 0.0]))
     assert np.all(np.isfinite(res.total))
-    with pytest.raises(br.ParameterError, match="nu = 2000000.0"):
+    with pytest.raises(br.ParameterError, match="nu = 2e\\+06 is outside"):
         br.dmf(np.array([0.5, 2e6]))
 
 

@@ -45,18 +45,18 @@ BAD = [
     (("boom", "s", "c"), DELETE, "boom.s: triang needs its shape parameter(s) c"),
     (("boom", "x"), {"value": 1}, "boom.x: unknown key (allowed here: amp, delay, h, overpressure_pa, overpressure_psf, positive_duration_s, r, s, u)"),
     (("window", "damping", "bounds"), [0.1, 0.05], "window.damping.bounds: need low < high"),
-    (("window", "damping", "bounds"), [0.05, 1.5], "window.damping: lognorm takes values in [0.05, 1.5], outside"),
-    (("window", "damping"), {"dist": "uniform", "loc": 0.5, "scale": 1.0}, "window.damping: uniform takes values"),
-    (("boom", "s"), {"dist": "norm", "loc": 2.0, "scale": 0.2}, "boom.s: norm takes values in [-inf, inf]"),
-    (("boom", "u", "probability"), 1.5, "boom.u.probability = 1.5: must be at most 1"),
+    (("window", "damping", "bounds"), [0.05, 1.5], "window.damping: lognorm reaches 1.5, outside the allowed range [0, 0.99]"),
+    (("window", "damping"), {"dist": "uniform", "loc": 0.5, "scale": 1.0}, "window.damping: uniform reaches 1.5, outside the allowed range [0, 0.99]"),
+    (("boom", "s"), {"dist": "norm", "loc": 2.0, "scale": 0.2}, "boom.s: norm reaches -inf, outside the allowed range [1, 1000]"),
+    (("boom", "u", "probability"), 1.5, "boom.u.probability = 1.5 is outside the allowed range [0, 1]"),
     (("boom", "s", "probability"), 0.5, "boom.s.probability: only the optional effects"),
     (("boom", "h"), {"value": 2.0}, "boom.h.value = 2 is outside the allowed range [0, 1]"),
     (("samples",), 1000, "samples = 1000 must be a power of two for design: sobol"),
     (("design",), "halton", "design = 'halton': must be one of random, lhs, sobol"),
     (("envelope",), "config/envelopes/missing.csv", "envelope: envelope file not found"),
     (("window", "frequency_hz"), DELETE, "window.frequency_hz is required (population mode)"),
-    (("shards",), 0, "shards = 0: must be at least 1 (or auto)"),
-    (("seed",), -1, "seed = -1: must be at least 0"),
+    (("shards",), 0, "shards = 0 is outside the allowed range [1, 100000]"),
+    (("seed",), -1, "seed = -1 is outside the allowed range [0, 9223372036854775807]"),
 ]
 
 
@@ -81,7 +81,7 @@ def test_cli_validate(tmp_path, capsys, example_config):
     assert "valid" in capsys.readouterr().out
     bad = write_yaml(tmp_path / "bad.yaml", edit(example_config, ("boom", "u", "probability"), -0.2))
     assert main(["validate", str(bad)]) == 2
-    assert "boom.u.probability = -0.2: must be at least 0" in capsys.readouterr().err
+    assert "boom.u.probability = -0.2 is outside the allowed range [0, 1]" in capsys.readouterr().err
     (tmp_path / "broken.yaml").write_text("name: [unclosed")
     assert main(["validate", str(tmp_path / "broken.yaml")]) == 2
     assert "not valid YAML" in capsys.readouterr().err

@@ -195,7 +195,7 @@ def test_invalid_scenario_stops_before_any_job(tmp_path, example_config):
     wd = workdir(tmp_path, bad)
     result = snakemake(wd, check=False)
     assert result.returncode != 0
-    assert "window.damping: uniform takes values in [0.5, 1.5], outside the allowed range [0, 0.99]" in (
+    assert "window.damping: uniform reaches 1.5, outside the allowed range [0, 0.99]" in (
         result.stdout + result.stderr)
     assert not (wd / "results").exists()
 
@@ -418,7 +418,7 @@ def test_missing_unreadable_or_invalid_scenario_file_is_one_line(tmp_path, examp
     cases = {"config/missing.yaml": "scenario file not found: config/missing.yaml",
              "config/empty.yaml": "config/empty.yaml: a scenario is a mapping",
              "config/binary.yaml": "config/binary.yaml: not a text file",
-             "config/bad.yaml": "config/bad.yaml: window.damping: uniform takes values in [0.5, 1.5]"}
+             "config/bad.yaml": "config/bad.yaml: window.damping: uniform reaches 1.5, outside the allowed range [0, 0.99]"}
     if Path("/proc/self/mem").is_file():  # a file that exists but cannot be read, even by root
         (wd / "config/unreadable.yaml").symlink_to("/proc/self/mem")
         cases["config/unreadable.yaml"] = "config/unreadable.yaml: cannot read the scenario file"

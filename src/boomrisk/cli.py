@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from boomrisk import __version__
-from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
+from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES, range_message
 from boomrisk.constants import GROUND_REFLECTION_FACTOR
 
 __all__ = ["main"]
@@ -78,7 +78,7 @@ def _cmd_spectrum(args):
     from boomrisk.io import all_or_nothing, check_output_path
 
     if args.num < 2:
-        raise CommandError(f"--num = {args.num} must be at least 2")
+        raise CommandError(range_message("--num", args.num, 2))
     if not (0 < args.nu_min < args.nu_max <= PARAMETER_RANGES["nu"][1]):
         raise CommandError(f"need 0 < --nu-min < --nu-max <= {PARAMETER_RANGES['nu'][1]:g} "
                            f"(got {args.nu_min:g}, {args.nu_max:g})")
@@ -368,8 +368,9 @@ def _cmd_boom(args):
     if args.output:
         check_output_path(args.output, *([args.flights] if args.flights else []))
     if not 2 <= args.points <= MAX_POINTS:
-        raise CommandError(f"--points = {args.points}: outside the allowed range [2, {MAX_POINTS:,}] (2: the track "
-                           f"and the carpet's edge; {MAX_POINTS:,}: under a metre apart across any carpet)")
+        raise CommandError(range_message("--points", args.points, 2, MAX_POINTS,
+                                         note=f"2: the track and the carpet's edge; {MAX_POINTS:,}: under a metre "
+                                              f"apart across any carpet"))
     if args.flights:
         given = [f for f in ("mach", "altitude_m", "length_m", "weight_kg", "weight_n", "aircraft_class",
                              "shape_factor") if getattr(args, f) is not None]

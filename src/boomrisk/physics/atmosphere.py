@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from boomrisk._validation import range_message
 from boomrisk.constants import STANDARD_GRAVITY
 
 __all__ = ["geopotential_altitude", "geometric_altitude", "temperature", "pressure", "speed_of_sound",
@@ -115,9 +116,8 @@ def _layers(z_m):
     h = geopotential_altitude(z_m)
     if np.any(~np.isfinite(h)) or np.any(h < BOTTOM_GEOPOTENTIAL_M) or np.any(h > TOP_GEOPOTENTIAL_M):
         bad = np.asarray(z_m, dtype=float)[~((h >= BOTTOM_GEOPOTENTIAL_M) & (h <= TOP_GEOPOTENTIAL_M))].ravel()
-        raise ValueError(f"altitude = {bad[0]:.10g} m is outside the standard atmosphere's range "
-                         f"[{ALTITUDE_RANGE_M[0]:.2f}, {ALTITUDE_RANGE_M[1]:.2f}] m (geometric; -5,000 to 84,852 m "
-                         f"geopotential)")
+        raise ValueError(range_message("altitude", float(bad[0]), *ALTITUDE_RANGE_M,
+                                       note="the standard atmosphere's, geometric m (-5,000 to 84,852 m geopotential)"))
     k = np.clip(np.searchsorted(_BASE_H, h, side="right") - 1, 0, len(_BASE_H) - 1)
     return h, k
 

@@ -50,6 +50,7 @@ from importlib import resources
 
 import numpy as np
 
+from boomrisk._validation import inside_range, range_message
 from boomrisk.constants import GROUND_REFLECTION_FACTOR, PSF_PA, STANDARD_GRAVITY
 from boomrisk.physics import atmosphere
 
@@ -382,10 +383,9 @@ def _once_if_constant(function, *arrays):
 
 def _check(name, values, low, low_open=True, high=math.inf):
     values = np.asarray(values, dtype=float)
-    bad = ~np.isfinite(values) | ((values <= low) if low_open else (values < low)) | (values > high)
+    bad = ~inside_range(values, low, high, low_open)
     if np.any(bad):
-        where = f"{'(' if low_open else '['}{low:g}, {high:g}{']' if math.isfinite(high) else ')'}"
-        raise ValueError(f"{name} = {values[bad].ravel()[0]:g} is outside the allowed range {where}")
+        raise ValueError(range_message(name, float(values[bad].ravel()[0]), low, high, low_open))
 
 
 def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None, ground_m=0.0,
@@ -602,7 +602,7 @@ def weight_newtons(flight: dict) -> float:
     kg = flight["weight_kg"]
     largest = sys.float_info.max / WEIGHT_KG_TO_N
     if not 0.0 < kg <= largest:
-        raise ValueError(f"weight_kg = {kg:g} is outside the allowed range (0, {largest:.3g}]")
+        raise ValueError(range_message("weight_kg", kg, 0.0, largest, True))
     return kg * WEIGHT_KG_TO_N
 
 

@@ -101,6 +101,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import linalg as sparse_linalg
 
+from boomrisk._validation import inside_range, range_message
 from boomrisk.constants import GLASS_POISSON, GLASS_YOUNG_MODULUS
 
 __all__ = [
@@ -186,9 +187,9 @@ def _pane(width_m, height_m, thickness_m):
 def _material(young, poisson):
     e, nu = float(young), float(poisson)
     if not (math.isfinite(e) and e > 0.0):
-        raise ValueError(f"young = {young!r}: must be finite and > 0 (Pa)")
+        raise ValueError(range_message("young", e, 0.0, math.inf, True, note="Young's modulus, Pa"))
     if not (math.isfinite(nu) and -1.0 < nu < 0.5):
-        raise ValueError(f"poisson = {poisson!r}: must lie in (-1, 0.5)")
+        raise ValueError(range_message("poisson", nu, -1.0, 0.5, True, True))
     return e, nu
 
 
@@ -197,8 +198,11 @@ def _exponents(exponents):
         ms = tuple(float(m) for m in np.atleast_1d(np.asarray(exponents, dtype=float)))
     except (TypeError, ValueError):
         raise ValueError(f"exponents = {exponents!r}: must be real numbers") from None
-    if not ms or not all(math.isfinite(m) and 1.0 <= m <= 50.0 for m in ms):
-        raise ValueError(f"exponents = {exponents!r}: each m must lie in [1, 50]")
+    if not ms:
+        raise ValueError("exponents: at least one GFPM exponent m is needed")
+    bad = [m for m in ms if not inside_range(m, 1.0, 50.0)]
+    if bad:
+        raise ValueError(range_message("exponents: m", bad[0], 1.0, 50.0))
     return ms
 
 
@@ -591,7 +595,7 @@ class _Continuation:
 def _check_solver(tolerance, max_iter, max_deflection):
     tol = float(tolerance)
     if not (math.isfinite(tol) and 1e-14 <= tol <= 1e-2):
-        raise ValueError(f"tolerance = {tolerance!r}: must lie in [1e-14, 1e-2]")
+        raise ValueError(range_message("tolerance", tol, 1e-14, 1e-2))
     if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
         raise ValueError(f"max_iter = {max_iter!r}: must be an integer >= 1")
     limit = float(max_deflection)
@@ -807,9 +811,9 @@ def risk_table(width_m, height_m, thickness_m, *, exponents=DEFAULT_EXPONENTS, t
     tol, iters, _ = _check_solver(tolerance, max_iter, MAX_DEFLECTION)
     step = float(log_step)
     if not (math.isfinite(step) and 1e-3 <= step <= MAX_LOG_STEP):
-        raise ValueError(f"log_step = {log_step!r}: must lie in [0.001, {MAX_LOG_STEP:g}]")
+        raise ValueError(range_message("log_step", step, 1e-3, MAX_LOG_STEP))
     if top_pa is not None and not (math.isfinite(float(top_pa)) and float(top_pa) > 0):
-        raise ValueError(f"top_pa = {top_pa!r}: must be finite and > 0 Pa")
+        raise ValueError(range_message("top_pa", float(top_pa), 0.0, math.inf, True, note="Pa"))
     all_ms = ms if 7.0 in ms else ms + (7.0,)
     row7 = all_ms.index(7.0)
     navier = _linear_coefficients(a, b, h, all_ms, poisson)

@@ -9,8 +9,8 @@ import re
 
 import numpy as np
 
-from boomrisk._validation import PARAMETER_RANGES
-from boomrisk.study.parameter import ScenarioError, parse_parameter, short_number
+from boomrisk._validation import PARAMETER_RANGES, number_text, range_message, reach_message
+from boomrisk.study.parameter import ScenarioError, parse_parameter
 from boomrisk.study.sections import BREAKAGE_DEFAULTS, DEFAULT_REPLICATES, GLASS_DEFAULTS
 
 __all__ = ["check_name", "check_replicates", "check_breakage", "check_overpressure_median", "check_nu_range"]
@@ -292,13 +292,13 @@ def check_overpressure_median(parameter, scale=1.0):
     psf = median * scale / PSF_PA if in_pa else median * scale
     low, high = OVERPRESSURE_MEDIAN_PSF
     if not low <= psf <= high:
-        edges = f"[{low * PSF_PA:.4g}, {high * PSF_PA:.4g}] Pa" if in_pa else f"[{low:g}, {high:g}] psf"
-        what = (f"{parameter.field}.value = {short_number(median)}" if not parameter.sampled else
-                f"{parameter.field}: {parameter.spec['dist']} has median {median:g}")
+        unit = PSF_PA if in_pa else 1.0
+        name = f"{parameter.field}.value" if not parameter.sampled else f"the median of {parameter.field}"
         if scale != 1.0:
-            what = f"overpressure_scale = {short_number(scale)} times {what}"
-        raise ScenarioError(f"{what}; the overpressure's median must lie in {edges} (breakage is integrated in "
-                            f"ln p about it; a boom of 0 breaks no pane)")
+            name = f"overpressure_scale {number_text(scale)} times {name}"
+        raise ScenarioError(range_message(name, median * scale, float(f"{low * unit:.6g}"), float(f"{high * unit:.6g}"),
+                                          note="the overpressure's median, in " + ("Pa" if in_pa else "psf") +
+                                          ": breakage is integrated in ln p about it; a boom of 0 breaks no pane"))
 
 
 def check_nu_range(parameters, panes, source, durations=None, duration_name="boom.positive_duration_s",
@@ -349,7 +349,6 @@ def check_nu_range(parameters, panes, source, durations=None, duration_name="boo
     d_hi = parameters["window.damping"].attainable()[1]
     nu_hi, nu_lo = f_hi * t_hi, f_lo * np.sqrt(1.0 - d_hi**2) * t_lo
     if not nu_hi <= high or not nu_lo > low:
-        raise ScenarioError(
-            f"{source}: the window frequency x {duration_name} reaches nu = "
-            f"{nu_hi if not nu_hi <= high else nu_lo:g}, outside the solver's range (0, {high:g}]; "
-            f"add or narrow 'bounds' {advice}")
+        raise ScenarioError(f"{source}: " + reach_message(
+            f"nu (the window frequency x {duration_name})", nu_hi if not nu_hi <= high else nu_lo, low, high, True,
+            note=f"the solver's range; add or narrow 'bounds' {advice}"))

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from boomrisk._validation import range_message
 from boomrisk.study.parameter import ScenarioError
 from boomrisk.study.streams import (
     LHS_JITTER,
@@ -180,7 +181,7 @@ def split_range(total: int, parts: int, part: int) -> tuple[int, int]:
         ``part`` outside [0, parts) (the message names it as a shard).
     """
     if not 0 <= part < parts:
-        raise ScenarioError(f"shard = {part} is outside the allowed range [0, {parts - 1}]")
+        raise ScenarioError(range_message("shard", part, 0, parts - 1))
     base, extra = divmod(total, parts)
     lo = part * base + min(part, extra)
     return lo, lo + base + (1 if part < extra else 0)

@@ -7,8 +7,9 @@ import math
 
 import numpy as np
 
+from boomrisk._validation import reach_message
 from boomrisk.study.checks import OVERPRESSURE_MEDIAN_PSF, check_nu_range
-from boomrisk.study.parameter import ScenarioError
+from boomrisk.study.parameter import PARAMETER_DOMAINS, ScenarioError
 from boomrisk.study.sections import FLIGHT_PARAMETER_DEFAULTS, FLIGHT_SETTINGS_DEFAULTS
 
 __all__ = ["check_flight", "check_flight_ranges", "flight_name"]
@@ -144,16 +145,18 @@ def check_flight_ranges(parameters, aircraft_class, panes, source):
                             f"the track only (Carlson's on-track geometry); set lateral_offset_m: 0, or level flight")
     mach_lo, mach_hi = parameters["flight.mach"].attainable()
     if mach_lo < MIN_EFFECTIVE_MACH:
-        raise ScenarioError(f"{source}: flight.mach reaches {mach_lo:g}; Carlson's "
-                            f"charts start at M = 1.2 (below it no part of the carpet is charted)")
+        raise ScenarioError(f"{source}: " + reach_message(
+            "flight.mach", mach_lo, MIN_EFFECTIVE_MACH, PARAMETER_DOMAINS["flight.mach"][1],
+            note="Carlson's charts start at M = 1.2 (below it no part of the carpet is charted)"))
     gamma_lo, gamma_hi = angle.attainable()
     if (gamma_lo, gamma_hi) != (0.0, 0.0):
         # The on-track geometry of a climb or descent reads K_d, charted to 28.75 km and from M_e = 1.2.
         distance = chart("kd")
         top_m = 1000.0 * min(distance.top(j) for j in range(distance.curves.size))
         if high_altitude > top_m:
-            raise ScenarioError(f"{source}: flight.altitude_m reaches {high_altitude:g} m; a climbing or descending "
-                                f"flight (flight_path_angle_deg not 0) needs K_d, charted up to {top_m:g} m")
+            raise ScenarioError(f"{source}: " + reach_message(
+                "flight.altitude_m", high_altitude, PARAMETER_DOMAINS["flight.altitude_m"][0], top_m,
+                note="a climbing or descending flight (flight_path_angle_deg not 0) needs K_d, charted up to there"))
         # M_e falls as the climb steepens and rises with M: its least value is at the slowest, steepest climb.
         if gamma_hi > 0 and not effective_mach(mach_lo, 0.0, math.radians(gamma_hi)) >= MIN_EFFECTIVE_MACH:
             raise ScenarioError(
@@ -277,8 +280,8 @@ def _check_flight_durations(parameters, aircraft_class, panes, source):
     low, high = OVERPRESSURE_MEDIAN_PSF
     reach = [v for v in (median * dp_lo / PSF_PA, median * dp_hi / PSF_PA) if not low <= v <= high]
     if reach:
-        raise ScenarioError(
-            f"{source}: the flight's median overpressure can reach {reach[0]:.3g} psf (its nominal boom, bounded over "
-            f"the flight inputs the design can draw, times the median of flight.overpressure_scatter), outside "
-            f"[{low:g}, {high:g}] psf (breakage is integrated in ln p about it); bound the flight's inputs or the "
-            f"scatter")
+        raise ScenarioError(f"{source}: " + reach_message(
+            "the flight's median overpressure [psf]", f"{reach[0]:.3g}", low, high,
+            note="its nominal boom, bounded over the flight inputs the design can draw, times the median of "
+                 "flight.overpressure_scatter; breakage is integrated in ln p about it: bound the flight's inputs "
+                 "or the scatter"))

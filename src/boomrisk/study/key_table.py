@@ -15,7 +15,7 @@ import json
 import math
 import re
 
-from boomrisk._validation import interval_text
+from boomrisk._validation import interval_text, number_text
 from boomrisk.study.parameter import DEFAULTS, PARAMETER_DOMAINS
 from boomrisk.study.schema import scenario_schema
 from boomrisk.study.sections import FLIGHT_PARAMETER_DEFAULTS
@@ -39,11 +39,6 @@ def _field(path: str) -> str | None:
     elif path.startswith("campaigns[].regions[]."):
         path = "region." + path.rsplit(".", 1)[1]
     return path if path in PARAMETER_DOMAINS else None
-
-
-def _number(value) -> str:
-    """A bound as written: whole numbers in full (9223372036854775807, 1048576), others as ``:g``."""
-    return str(int(value)) if float(value).is_integer() and abs(value) < 1e19 else f"{value:g}"
 
 
 def _spec_text(value) -> str:
@@ -81,7 +76,7 @@ def _allowed(path: str, spec: dict) -> str:
     kind = " or ".join(kind) if isinstance(kind, list) else kind
     if kind == "array" and "type" in spec.get("items", {}) and "properties" not in spec["items"]:
         kind = f"list of {_allowed(path, spec['items'])}"
-    bounds = [f"{sign} {_number(spec[key])}" for key, sign in (("minimum", ">="), ("exclusiveMinimum", ">"),
+    bounds = [f"{sign} {number_text(spec[key])}" for key, sign in (("minimum", ">="), ("exclusiveMinimum", ">"),
                                                         ("maximum", "<="), ("exclusiveMaximum", "<")) if key in spec]
     return kind + (f" ({', '.join(bounds)})" if bounds else "")
 

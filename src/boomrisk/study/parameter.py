@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES
+from boomrisk._validation import PARAMETER_DEFAULTS, PARAMETER_RANGES, inside_range, range_message, reach_message
 from boomrisk.physics.atmosphere import ALTITUDE_RANGE_M
 
 __all__ = ["ScenarioError", "Parameter", "parse_parameter", "PARAMETER_DOMAINS", "BREAKAGE_FIELDS", "DEFAULTS",
@@ -70,12 +70,6 @@ POPULATION_ONLY = ("boom.positive_duration_s", "window.frequency_hz")
 # Uniforms of the designs lie in [2^-53, 1 - 2^-53] (boomrisk.study.sampling); the values a
 # parameter can take are its inverse CDF there.
 UNIFORM_EDGE = 2.0**-53
-
-
-def short_number(number) -> str:
-    """A number as text: short (1e+09) where that is exact, else every digit (0.999999999, 85999.95)."""
-    short = f"{number:g}"
-    return short if float(short) == number else repr(number if isinstance(number, int) else float(number))
 
 
 def interval_mass(cdf_range, sf_range) -> float:
@@ -220,11 +214,10 @@ def parse_parameter(field, spec) -> Parameter:
     if ("value" in spec) == ("dist" in spec):
         raise ScenarioError(f"{field}: give either 'value' (a constant) or 'dist' (a scipy.stats distribution)")
     low, high, low_open, high_open = PARAMETER_DOMAINS[field]
-    interval = (f"{'(' if low_open else '['}{short_number(low)}, {short_number(high)}"
-                f"{')' if high_open or high == np.inf else ']'}")
+    domain = (low, high, low_open, high_open)
 
     def inside(x):
-        return (x > low if low_open else x >= low) and (x < high if high_open else x <= high)
+        return bool(inside_range(x, *domain))
 
     if "value" in spec:
         if len(spec) > 1 or bounds is not None:
@@ -232,7 +225,7 @@ def parse_parameter(field, spec) -> Parameter:
             raise ScenarioError(f"{field}: a constant takes no {extra[0]!r}")
         value = float(spec["value"])
         if not (np.isfinite(value) and inside(value)):
-            raise ScenarioError(f"{field}.value = {short_number(value)} is outside the allowed range {interval}")
+            raise ScenarioError(range_message(f"{field}.value", value, *domain))
         return Parameter(field, value, None, (0.0, 1.0), probability, spec)
 
     name = spec.pop("dist")
@@ -279,9 +272,7 @@ def parse_parameter(field, spec) -> Parameter:
             )
         b_lo, b_hi = max(b_lo, support[0]), min(b_hi, support[1])
     if not (inside(b_lo) or (b_lo == low and low_open and lo_cdf == 0.0 and dist.pdf(low) == 0)) or not inside(b_hi):
-        raise ScenarioError(
-            f"{field}: {name} takes values in [{b_lo:g}, {b_hi:g}], outside the allowed range {interval}; "
-            f"add or narrow 'bounds'"
-        )
+        beyond = b_hi if inside(b_lo) else b_lo
+        raise ScenarioError(reach_message(f"{field}: {name}", beyond, *domain, note="add or narrow 'bounds'"))
     return Parameter(field, None, dist, (lo_cdf, hi_cdf), probability, {"dist": name, **spec}, (lo_sf, hi_sf),
                      None if bounds is None else (b_lo, b_hi))

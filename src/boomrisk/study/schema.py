@@ -12,7 +12,7 @@ from importlib import resources
 import jsonschema
 import numpy as np
 
-from boomrisk.study.parameter import short_number
+from boomrisk._validation import number_text, range_message
 
 __all__ = ["scenario_schema", "schema_path", "StrictValidator", "schema_message", "OversizedInteger", "plain_values"]
 
@@ -174,7 +174,8 @@ def schema_message(error, schema, config=None) -> str:
     -------
     str
         One line, the dotted path of the key first (``(top level)`` at the root), e.g.
-        ``"<path> = <value>: must be at least 0"`` or ``"<path>: unknown key; did you mean ...?"``;
+        ``"<path> = <value> is outside the allowed range [0, 1]"`` (:func:`boomrisk._validation.range_message`) or
+        ``"<path>: unknown key; did you mean ...?"``;
         values as :func:`describe_value` writes them.
     """
     if error.validator == "oneOf" and error.context:  # e.g. shards: an integer or auto; explain the first
@@ -187,7 +188,7 @@ def schema_message(error, schema, config=None) -> str:
         wanted = wanted if isinstance(wanted, list) else [wanted]
         if _beyond_floats(value):
             limit = error.schema.get("maximum")
-            allowed = (f"at most {short_number(limit)}" if limit is not None and "integer" in wanted else
+            allowed = (f"at most {number_text(limit)}" if limit is not None and "integer" in wanted else
                        f"a number of magnitude at most {sys.float_info.max:.4g}")
             return f"{where} = {describe_value(value)}: too large; must be {allowed}"
         parent = path[:-1]
@@ -223,10 +224,12 @@ def schema_message(error, schema, config=None) -> str:
                     f" (allowed here: {', '.join(known)})")
     if error.validator == "enum":
         return f"{where} = {describe_value(value)}: must be one of {', '.join(map(str, error.validator_value))}"
-    bound = {"minimum": "at least", "maximum": "at most", "exclusiveMinimum": "greater than",
-             "exclusiveMaximum": "less than"}.get(error.validator)
-    if bound:
-        return f"{where} = {describe_value(value)}: must be {bound} {short_number(error.validator_value)}"
+    if error.validator in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+        bounds = error.schema
+        low_open, high_open = "exclusiveMinimum" in bounds, "exclusiveMaximum" in bounds
+        low = bounds.get("exclusiveMinimum", bounds.get("minimum", -math.inf))
+        high = bounds.get("exclusiveMaximum", bounds.get("maximum", math.inf))
+        return range_message(where, describe_value(value), low, high, low_open, high_open)
     if error.validator == "required":
         return f"{where}: {error.message}"
     return f"{where} = {describe_value(value)}: {error.message}"
