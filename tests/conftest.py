@@ -10,6 +10,10 @@ os.chdir(REPO)  # scenario files name the envelope relative to the repository ro
 
 EXAMPLE = REPO / "config" / "scenarios" / "sst-residential.yaml"
 
+#: More bytes than a figure without content takes: the package's PNGs are indexed at 100 dpi (a blank 7 x 3 in
+#: figure with its axes is about 3 KB), so a file above this holds what was drawn.
+DRAWN_PNG_BYTES = 3500
+
 
 @pytest.fixture
 def example_config():

@@ -10,6 +10,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
+from conftest import DRAWN_PNG_BYTES
 
 from boomrisk.api import Study
 from boomrisk.layout import BREAKAGE_FIGURES, BREAKAGE_TABLES, FIGURES, TABLES
@@ -47,7 +48,7 @@ def check_outputs(result, breakage=False):
     for name in TABLES + (BREAKAGE_TABLES if breakage else ()):
         assert name in result.tables, name
     for name in FIGURES + (BREAKAGE_FIGURES if breakage else ()):
-        assert result.figures[name].stat().st_size > 5000, name
+        assert result.figures[name].stat().st_size > DRAWN_PNG_BYTES, name
 
 
 def test_every_dmf_input_constant_writes_empty_drivers_with_a_note(tmp_path):
@@ -71,7 +72,7 @@ def test_every_dmf_input_constant_writes_empty_drivers_with_a_note(tmp_path):
     sensitivity = summary["sensitivity"]
     assert "dmf" in sensitivity["notes"] and "constant" in sensitivity["notes"]["dmf"]
     assert summary["sensitivity_top"]["log p_break"][0]["total_order"] == 1.0
-    assert result.figures["sensitivity"].stat().st_size > 5000
+    assert result.figures["sensitivity"].stat().st_size > DRAWN_PNG_BYTES
 
 
 def test_every_input_constant_without_glass(tmp_path):
@@ -114,7 +115,7 @@ def test_only_breakage_inputs_random(tmp_path):
     assert result.tables["drivers"].empty
     shift = result.tables["failure_shift"]
     assert set(shift["parameter"]) == {"overpressure_pa"}  # the only input that varies and acts
-    assert result.summary["p_break"]["p"] > 0 and result.figures["campaign"].stat().st_size > 5000
+    assert result.summary["p_break"]["p"] > 0 and result.figures["campaign"].stat().st_size > DRAWN_PNG_BYTES
 
 
 def test_a_single_varying_input_with_sensitivity(tmp_path):
@@ -147,7 +148,7 @@ def test_one_sample_one_replicate_one_pane_class(tmp_path, monkeypatch, samples)
     check_outputs(result, breakage=True)
     summary = result.summary
     assert summary["p_exceed"]["n"] == samples and 0 <= summary["p_break"]["ci_low"] <= summary["p_break"]["ci_high"] <= 1
-    assert result.figures["campaign"].stat().st_size > 5000
+    assert result.figures["campaign"].stat().st_size > DRAWN_PNG_BYTES
 
 
 def no_boom_config():
@@ -175,7 +176,7 @@ def test_a_flight_whose_boom_reaches_no_house(tmp_path):
     assert summary["overpressure_median_pa"] is None  # no boom heard: no median overpressure
     shift = result.tables["failure_shift"]
     assert shift.empty and "effective_n" in shift.columns and "no sample hears a boom" in summary["notes"]["failure_shift"]
-    assert result.figures["carpet"].stat().st_size > 5000
+    assert result.figures["carpet"].stat().st_size > DRAWN_PNG_BYTES
 
 
 def test_no_load_is_refused_with_the_median_range(tmp_path):
@@ -208,7 +209,7 @@ def test_a_region_of_1e300_panes_is_refused_and_the_largest_allowed_runs(tmp_pat
     values = [c[k] for k in ("expected_broken", "ci_low", "ci_high", "prediction_low", "prediction_high")]
     assert all(np.isfinite(values)) and c["ci_low"] <= c["expected_broken"] <= c["ci_high"] <= 1e12
     assert c["prediction_low"] <= c["expected_broken"] <= c["prediction_high"]
-    assert result.figures["campaign"].stat().st_size > 5000
+    assert result.figures["campaign"].stat().st_size > DRAWN_PNG_BYTES
 
 
 def null_interval_study(tmp_path):
@@ -253,14 +254,14 @@ def test_null_intervals_are_drawn_without_their_band(tmp_path, capsys):
                  "--precision", str(tmp_path / "precision.csv")]) == 0
     assert main(["plot", scenario, "--breakage", "--tables", str(folder / "tables"), "--figures", str(figures)]) == 0
     for name in FIGURES + BREAKAGE_FIGURES:
-        assert (figures / f"{name}.png").stat().st_size > 5000, name
+        assert (figures / f"{name}.png").stat().st_size > DRAWN_PNG_BYTES, name
     from boomrisk.report.plots import plot_campaign
 
     campaign = json.loads((folder / "campaign.json").read_text())["campaigns"]
     plot_campaign(pd.read_parquet(folder / "tables" / "campaign_curve.parquet"), campaign, "null", figures / "c.png")
-    assert (figures / "c.png").stat().st_size > 5000
+    assert (figures / "c.png").stat().st_size > DRAWN_PNG_BYTES
     summary = str(folder / "summary.json")
     assert main(["compare", summary, summary, "--table", str(tmp_path / "cmp.csv"), "--figure",
                  str(tmp_path / "cmp.png")]) == 0, capsys.readouterr().err
     assert pd.read_csv(tmp_path / "cmp.csv")["p_exceed_ci_low"].isna().all()
-    assert (tmp_path / "cmp.png").stat().st_size > 5000
+    assert (tmp_path / "cmp.png").stat().st_size > DRAWN_PNG_BYTES

@@ -5,6 +5,7 @@ import re
 
 import numpy as np
 import pytest
+from conftest import DRAWN_PNG_BYTES
 
 from boomrisk.physics import atmosphere
 from boomrisk.physics.flight import (
@@ -317,7 +318,7 @@ def test_boom_command_prints_the_carpet(capsys, tmp_path):
 
     table = pd.read_csv(tmp_path / "c.csv")
     assert len(table) == 5 and table["lateral_offset_m"].iloc[-1] == pytest.approx(10815.42, abs=0.1)
-    assert (tmp_path / "c.png").stat().st_size > 5000
+    assert (tmp_path / "c.png").stat().st_size > DRAWN_PNG_BYTES
 
 
 BOOM_FLAGS = ["boom", "--mach", "1.4", "--altitude-m", "9754", "--length-m", "17.1", "--class", "large-fighter"]

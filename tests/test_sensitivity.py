@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import DRAWN_PNG_BYTES
 
 from boomrisk.study.designs import unit_design
 from boomrisk.study.scenario import validate_config
@@ -197,4 +198,4 @@ def test_study_with_one_sampled_input(example_config, tmp_path):
     entries, table = write_sensitivity(scenario, [tmp_path / "s.parquet"], tmp_path / "t.parquet", tmp_path / "s.json")
     assert set(table["output"]) == {"dmf", "dmf / envelope"} and np.all(table["total_order"] == 1.0)
     plot_sensitivity(table, entries["sensitivity"]["notes"], "one input", tmp_path / "s.png")
-    assert (tmp_path / "s.png").stat().st_size > 5000
+    assert (tmp_path / "s.png").stat().st_size > DRAWN_PNG_BYTES

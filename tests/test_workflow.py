@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
-from conftest import REPO, write_yaml
+from conftest import DRAWN_PNG_BYTES, REPO, write_yaml
 
 from boomrisk.io import read_parquet_metadata
 from boomrisk.layout import FIGURES, TABLES
@@ -74,7 +74,7 @@ def test_tiny_scenario_end_to_end(tmp_path, example_config, monkeypatch):
     for name in TABLES:
         assert (out / "tables" / f"{name}.parquet").is_file()
     for fig in FIGURES:
-        assert (out / "figures" / f"{fig}.png").stat().st_size > 5000
+        assert (out / "figures" / f"{fig}.png").stat().st_size > DRAWN_PNG_BYTES
     shard = out / "samples" / "shard-0001.parquet"
     meta = read_parquet_metadata(shard)
     assert meta["boomrisk_version"] and meta["scenario_sha256"] == summary["provenance"]["scenario_sha256"]
@@ -246,7 +246,7 @@ def test_dot_test_flight_counts_booms_past_the_cutoff_as_none(dot_test_run):
     # A study that starts from a flight: its carpet figure, and booms past the cutoff count as no boom.
     _, out, _ = dot_test_run
     flight = json.loads((out / "tiny-flight/summary.json").read_text())
-    assert (out / "tiny-flight/figures/carpet.png").stat().st_size > 5000
+    assert (out / "tiny-flight/figures/carpet.png").stat().st_size > DRAWN_PNG_BYTES
     assert 0 < flight["flight"]["heard"] < 1024 and flight["p_break_per_boom_heard"]["p"] > flight["p_break"]["p"]
 
 
@@ -259,7 +259,7 @@ def test_dot_test_breakage_study_writes_its_tables_figures_and_sensitivity(dot_t
                  "sensitivity"):
         assert (out / f"tiny-breakage/tables/{name}.parquet").is_file(), name
     for name in ("fragility", "breakage_shares", "failure_shift", "sensitivity", "campaign", "dmf_density"):
-        assert (out / f"tiny-breakage/figures/{name}.png").stat().st_size > 5000, name
+        assert (out / f"tiny-breakage/figures/{name}.png").stat().st_size > DRAWN_PNG_BYTES, name
     # The sensitivity step ran through its own shard job, and its top inputs are in the summary.
     assert (out / "tiny-breakage/sensitivity/shard-0000.parquet").is_file()
     assert set(summary["sensitivity_top"]) >= {"dmf", "dmf / envelope", "log p_break"}

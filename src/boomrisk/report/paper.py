@@ -374,7 +374,9 @@ def reproduce(out_dir, quick=False, envelope_path=None, progress=None, recompute
 
     envelope = load_envelope(fig20_path() if envelope_path is None else envelope_path)
     with all_or_nothing():
-        return _reproduce(Path(out_dir), quick, envelope, progress or (lambda label: None), recompute)
+        from boomrisk.report.plots import styled
+
+        return styled(_reproduce)(Path(out_dir), quick, envelope, progress or (lambda label: None), recompute)
 
 
 def _bound(quick, recompute):

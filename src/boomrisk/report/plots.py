@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+import io
 import math
 from pathlib import Path
 
@@ -24,16 +26,56 @@ CURVE_STYLE = {
 }
 
 
+#: The colour cycle C0, C1, ... of every figure: Okabe & Ito's palette, told apart under the common colour-vision
+#: deficiencies (blue, orange, bluish green, vermilion, reddish purple, sky blue, yellow, grey).
+#: M. Okabe and K. Ito, "Color Universal Design: how to make figures and presentations that are friendly to
+#: colorblind people", 2008.
+COLOUR_CYCLE = ("#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#56B4E9", "#F0E442", "#999999")
+#: What every figure of the package is drawn with (set for the drawing only, not for the caller's session).
+FIGURE_STYLE = {"axes.prop_cycle": matplotlib.cycler(color=COLOUR_CYCLE)}
+
+
+def styled(draw):
+    """``draw`` (a function that makes figures) run with :data:`FIGURE_STYLE`."""
+    @functools.wraps(draw)
+    def drawn_with_style(*args, **kwargs):
+        with matplotlib.rc_context(FIGURE_STYLE):
+            return draw(*args, **kwargs)
+    return drawn_with_style
+
+
+#: Resolution of the PNG figures [dots per inch]: the 7-11 in wide figures come out 700-1100 px across, the width
+#: of the report and of a docs page.
+PNG_DPI = 100
+#: Colours of a PNG figure: 256 (an indexed PNG) keep the figures' lines, bands and grey scales as drawn at
+#: report width, in about a third of the bytes of the full-colour file (benchmarks/bench_figures.py).
+PNG_COLOURS = 256
+
+
 def save_figure(fig, path, formats=()):
-    """Save ``fig`` to ``path`` (format from its extension) and to each extra format, atomically."""
+    """Save ``fig`` to ``path`` (format from its extension) and to each extra format, atomically.
+
+    A PNG is drawn at :data:`PNG_DPI` and stored with :data:`PNG_COLOURS` colours (Pillow's fast octree
+    quantisation, no dithering; Pillow is matplotlib's own image library); a vector format (svg, pdf) as drawn.
+    """
+    from PIL import Image
+
     path = Path(path)
     targets = [path] + [path.with_suffix(f".{fmt}") for fmt in formats]
     for target in targets:
         with atomic_path(target) as tmp:
-            fig.savefig(tmp, format=target.suffix[1:], dpi=150, bbox_inches="tight")
+            if target.suffix == ".png":
+                drawn = io.BytesIO()
+                fig.savefig(drawn, format="png", dpi=PNG_DPI, bbox_inches="tight")
+                image = Image.open(drawn).convert("RGB")
+                image.quantize(PNG_COLOURS, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE).save(
+                    tmp, format="png")
+            else:
+                fig.savefig(tmp, format=target.suffix[1:], bbox_inches="tight")
     plt.close(fig)
 
 
+@styled
 def plot_spectrum(table, params, path, title=None, ax=None, xlabel=NU_LABEL):
     """The paper's three DMF curves against nu (Figures 3-19 style)."""
     own = ax is None
@@ -90,6 +132,7 @@ def _say_missing_bands(ax, *bounds) -> bool:
     return missing
 
 
+@styled
 def plot_dmf_density(nu_edges, dmf_edges, counts, quantiles, envelope, title, path):
     """DMF against nu as a 2-D histogram (counts per cell), with the envelope and the quantile curves."""
     import numpy as np
@@ -128,6 +171,7 @@ def density_grid(table, grid):
     return nu_edges, dmf_edges, counts
 
 
+@styled
 def plot_exceedance_vs_nu(table, title, path):
     """P(DMF > envelope) against nu, with its interval band."""
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -143,6 +187,7 @@ def plot_exceedance_vs_nu(table, title, path):
     save_figure(fig, path)
 
 
+@styled
 def plot_exceedance_curve(table, title, path):
     """P(DMF > x) and P(DMF / envelope > x) with intervals, log scale."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
@@ -174,6 +219,7 @@ def _message_figure(title, message, path, figsize=(7, 3)):
     save_figure(fig, path)
 
 
+@styled
 def plot_drivers(conditional, ranks, title, path, note=None):
     """Exceedance probability by decile of each parameter, and rank correlations.
 
@@ -208,6 +254,7 @@ def plot_drivers(conditional, ranks, title, path, note=None):
     save_figure(fig, path)
 
 
+@styled
 def plot_convergence(table, title, path, warnings=()):
     """Running estimate of P(exceed) with its interval against the number of samples."""
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -227,6 +274,7 @@ def plot_convergence(table, title, path, warnings=()):
     save_figure(fig, path)
 
 
+@styled
 def plot_fragility(table, summary, title, path):
     """Both fragility curves, per pane class and for the mix, log-log, with interval bands.
 
@@ -298,6 +346,7 @@ def _strength_line(summary):
             if pre["share"] else f"{classes}; load duration {duration}")
 
 
+@styled
 def plot_breakage_shares(table, title, path):
     """Where the risk comes from: each pane class's and effect group's share of P_b, beside its share of samples."""
     import numpy as np
@@ -320,6 +369,7 @@ def plot_breakage_shares(table, title, path):
     save_figure(fig, path)
 
 
+@styled
 def plot_failure_shift(table, title, path, note=None):
     """How the inputs of broken panes differ: the shift of each input's mean given a break, in its standard deviations.
 
@@ -344,6 +394,7 @@ def plot_failure_shift(table, title, path, note=None):
     save_figure(fig, path)
 
 
+@styled
 def plot_sensitivity(table, notes, title, path):
     """First-order and total Sobol indices with their intervals, one panel per output.
 
@@ -387,6 +438,7 @@ def plot_sensitivity(table, notes, title, path):
     save_figure(fig, path)
 
 
+@styled
 def plot_carpet(tables, edges, path, title=None):
     """Overpressure and positive-phase duration against lateral offset, per flight, with the carpet's edges."""
     fig, (ax_p, ax_t) = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -413,6 +465,7 @@ def plot_carpet(tables, edges, path, title=None):
     save_figure(fig, path)
 
 
+@styled
 def plot_campaign(curve, summary, title, path):
     """Expected broken panes against the number of booms, per campaign, with the campaign's own point and interval.
 
@@ -449,6 +502,7 @@ def plot_campaign(curve, summary, title, path):
     save_figure(fig, path)
 
 
+@styled
 def plot_comparison(summaries, path):
     """Headline exceedance probabilities of several scenarios, with intervals."""
     import numpy as np
@@ -475,6 +529,7 @@ def plot_comparison(summaries, path):
 
 
 
+@styled
 def plot_flight(scenario, figures_dir):
     """The carpet figure of a study that starts from a flight: its nominal flight from the track to the cutoff."""
     import json
@@ -511,6 +566,7 @@ def _describe(parameter) -> str:
     return f"{parameter:g}"
 
 
+@styled
 def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None):
     """The figures of a study from its tables and summary (no shard is read): the common five, or
     with ``breakage`` the fragility, risk-share and failure-shift figures. ``precision``: also write
