@@ -1,8 +1,8 @@
 """Rare breakage probabilities: solver calls to a coefficient of variation of 0.1, boomrisk against the alternatives.
 
 The limit state is the project's own: a pane breaks when its duration-normalised load
-p DMF (t / t_ref)^(1/n) exceeds its strength R (breakage.md 3), with the inputs of the default
-breakage study (``config/scenarios/residential-breakage.yaml``: signature, window, three pane
+p DMF (t / t_ref)^(1/n) exceeds its strength R (docs/sources.md, Breakage probability), with the inputs
+of the default breakage study (``config/scenarios/residential-breakage.yaml``: signature, window, three pane
 classes, 1% weakened panes; strength a shape-7 Weibull per class, a closed form for the alternatives) and its overpressure scatter about a nominal median chosen so
 that P_b is about 1e-4, 1e-6 and 1e-8. One solver call is one exact DMF of one case.
 

@@ -2,8 +2,8 @@
 
 Over 1000 seeds each, the share of 95% intervals that contain the exact value:
 
-1. the all-log-normal closed form (breakage.md 3) at P_b = 1e-4, 1e-7 and 1e-10, estimated as a study
-   does (p integrated out by quadrature, strength by the conditional estimator, ln DMF normal over
+1. the all-log-normal closed form (docs/sources.md, Breakage probability) at P_b = 1e-4, 1e-7 and 1e-10,
+   estimated as a study does (p integrated out by quadrature, strength by the conditional estimator, ln DMF normal over
    four inputs): 16 scrambled-Sobol replicates of 4,096 points, 32 of 2,048, 64 of 1,024, and 16 random
    batches;
 2. a discontinuous 10-dimensional integrand with a known mean near 1e-3: the indicator that the sum

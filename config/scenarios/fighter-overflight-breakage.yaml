@@ -1,8 +1,10 @@
 # A study that starts from a flight: a fighter-class aircraft in level flight at M 1.4 over a residential
 # area, Carlson's simplified prediction (NASA TP-1122) giving each sample's nominal ground boom, and the
-# default breakage study's panes. Labels as in the data sheets (shared/docs/flight.md, breakage.md):
-#   aircraft: ILLUSTRATIVE inputs of a large-fighter-class aircraft (flight.md 4's second row: length 17.1 m,
-#     15 t), not a particular aircraft's data; M 1.4 at 9,754 m (32,000 ft) over ground at sea level
+# default breakage study's panes. Labels and sources as in docs/sources.md (Boom prediction; Defaults and
+# their labels):
+#   aircraft: ILLUSTRATIVE inputs of a large-fighter-class aircraft (the second worked example of
+#     docs/sources.md, Boom prediction: length 17.1 m, 15 t), not a particular aircraft's data; M 1.4 at
+#     9,754 m (32,000 ft) over ground at sea level
 #   reflection factor 1.9 [uncertain: common practice, not verified; 2.0 for rigid ground]
 #   lateral offset: uniform over the chart-valid carpet (M_e >= 1.2) on both sides [assumed: houses
 #     spread evenly across the carpet]

@@ -1,6 +1,6 @@
 # Fighter-type boom: total duration about 0.1 s (C&H p.454, small aircraft; USAF ~100 ms for
-# fighters: literature.md section 2), so tau' ~ 0.05 s [stated, typical]; its spread is assumed.
-# Windows as in the envelope study (sst-residential.yaml) (literature.md, recommended defaults 8-9).
+# fighters, at second hand), so tau' ~ 0.05 s [stated, typical]; its spread is assumed.
+# Windows as in the envelope study (sst-residential.yaml). Sources: docs/sources.md, Defaults and their labels.
 name: fighter-short-boom
 description: Fighter-type short boom (tau' ~ 0.05 s) over annealed residential windows
 samples: 131072

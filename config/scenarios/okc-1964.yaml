@@ -1,6 +1,7 @@
 # Oklahoma City sonic-boom tests, 3 Feb - 29 Jul 1964 (F-104, B-58): the model's expected broken panes
-# beside the stated counts (breakage.md 4). Claims are not broken panes, not every person was under every
-# boom, and the overpressure distributions are in no reachable source: an order-of-magnitude comparison.
+# beside the stated counts (Time, 1965; docs/sources.md, Field records). Claims are not broken panes, not
+# every person was under every boom, and the overpressure distributions are in no reachable source: an
+# order-of-magnitude comparison.
 #   exposure [stated]: 1,253 booms, 8 a day; nominal 1.0-1.5 psf for 12 weeks, then 1.5-2.0 psf for 14 weeks;
 #     750,000 inhabitants. Booms per phase in proportion to the weeks: 578 and 675 [derived]
 #   overpressure in each phase: log-normal about the middle of its stated range (1.25, 1.75 psf),
@@ -51,6 +52,6 @@ campaigns:
           - {name: 1.5-2.0 psf, booms: 675, overpressure_psf: {dist: lognorm, s: 0.3, scale: 1.75}}
     observed:
       counts: {damage complaints: 9594, formal claims: 4629, paid claims: 229}
-      source: "final tally (Time, 1965), shared/docs/breakage.md section 4 [stated]"
+      source: "final tally (Time magazine, 1965) [stated]; docs/sources.md, Field records"
       caveat: claims are not broken panes; paid claims were mostly for broken glass and cracked plaster
 envelope: config/envelopes/crocker_hudson_1969_fig20.csv

@@ -1,5 +1,5 @@
 # Every boom carries reflection spikes (C&H section 6, Figure 1c): u up to C&H's upper value 0.2.
-# The incidence of peaked booms is unknown (literature.md section 2, not found); this scenario
+# The incidence of peaked booms is unknown (no source found: docs/sources.md, Not available); this scenario
 # is the all-peaked bound. Other inputs as the envelope study (sst-residential.yaml).
 name: peaked-booms
 description: SST-type boom, every boom peaked by reflection spikes (u in [0.05, 0.2], h = 0.5)

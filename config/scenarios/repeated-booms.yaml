@@ -1,6 +1,6 @@
 # Every boom is followed by a second one (C&H section 7: ground reflection, acceleration, a boom
 # diffracted through a doorway onto the inside face). No incidence, delay or amplitude statistics
-# were found (literature.md section 2): delay uniform over 0-4 tau, amplitude 0.2-1.0 [uncertain].
+# were found (docs/sources.md, Not available): delay uniform over 0-4 tau, amplitude 0.2-1.0 [uncertain].
 name: repeated-booms
 description: SST-type boom, always followed by a second wave (delay 0-4 tau, amplitude 0.2-1)
 samples: 131072

@@ -1,6 +1,6 @@
 # Default breakage study: the SST default (sst-residential.yaml, the same boom and window inputs and
-# seed) plus an overpressure at the pane and a residential pane mix. Labels as in the data sheets
-# (shared/docs/literature.md, breakage.md): [stated], [derived], [uncertain] (an assumption).
+# seed) plus an overpressure at the pane and a residential pane mix. Labels as in docs/sources.md (the
+# sources of each value: Defaults and their labels): [stated], [derived], [uncertain] (an assumption).
 #   overpressure: SST-type boom in normal operation 1-3 psf (C&H's examples 2-3 psf [stated]);
 #     log-normal, median 1.5 psf, sigma_ln 0.3 [uncertain: skewed per Willshire 1992, no sourced sigma]
 #   panes: a residential mix of three annealed classes [uncertain: shares, sizes]; thicknesses are

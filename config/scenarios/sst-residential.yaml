@@ -6,7 +6,7 @@
 #   positive_duration_s: SST, C&H total durations 0.1-0.3 s [stated]; median 0.15 s, spread [uncertain]
 #   damping: C&H representative 0.02 [stated]; log-normal spread [uncertain]
 #   frequency_hz: plate estimates 9-30 Hz [derived], window band 15-30 Hz (Lovholt 2017) [stated]
-# (literature: shared/docs/literature.md, "Recommended default distributions")
+# (sources: docs/sources.md, "Defaults and their labels")
 name: sst-residential
 description: SST-type overflight over annealed residential windows (assumed distributions)
 samples: 262144

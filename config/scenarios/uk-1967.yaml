@@ -1,5 +1,6 @@
 # UK Lightning tests, 6-21 July 1967: the model's expected broken panes beside the stated claims
-# (breakage.md 4). Claims are not broken panes and the overpressures are in no reachable source.
+# (Hansard, 17 Dec 1968; docs/sources.md, Field records). Claims are not broken panes and the overpressures are
+# in no reachable source.
 #   exposure [stated]: 11 booms: 2 over Dorset (250,000 people), 5 over the Bristol Channel area (1.5 M),
 #     4 over the London area (11 M); a Lightning in level flight at 30,000 ft "would not normally exceed 2 psf"
 #   overpressure: log-normal, median 1.2 psf, sigma_ln 0.3 (its 97.5% point 2.2 psf) [uncertain]
@@ -47,6 +48,6 @@ campaigns:
       - {name: london, panes: 88000000, phases: [{booms: 4}]}          # 11 M [stated] x 8
     observed:
       counts: {claims: 788, glass claims: 338, paid glass claims: 246}
-      source: "Hansard written answer, 17 Dec 1968, shared/docs/breakage.md section 4 [stated]"
+      source: "Hansard written answer, HC Deb 17 Dec 1968 vol 775 cc370-3W [stated]; docs/sources.md, Field records"
       caveat: claims are not broken panes; not every person was under every boom
 envelope: config/envelopes/crocker_hudson_1969_fig20.csv

@@ -2,16 +2,17 @@
 
 References
 ----------
-.. [1] The project's breakage data sheet (docs/user-guide/breakage.md), sections 1 and 2.1; the literature data
-   sheet, section 3.1 (glass constants of the plate formula).
-.. [2] The flight data sheet (Carlson, NASA TP-1122, 1978): the ground reflection factor.
+.. [1] ASTM E1300-09a and the GFPM of Beason & Morgan 1984 (Young's modulus of glass); docs/sources.md, Load on
+   a pane (the psf) and Plate stress and frequency (Poisson's ratio and density: the project's values).
+.. [2] H. W. Carlson, NASA TP-1122, 1978, as transcribed (K_R = 2.0 for rigid ground); docs/sources.md, Ground
+   reflection factor (the default 1.9 is an assumption).
 .. [3] CGPM 1901, the standard acceleration of gravity (also that of the US Standard Atmosphere 1976).
 """
 
 __all__ = ["PSF_PA", "STANDARD_GRAVITY", "GROUND_REFLECTION_FACTOR", "GLASS_YOUNG_MODULUS", "GLASS_POISSON",
            "GLASS_DENSITY"]
 
-#: One pound per square foot in Pa, as the breakage data sheet states it (section 1). [Pa]
+#: One pound-force per square foot in Pa, rounded (47.8803; docs/sources.md, Load on a pane). [Pa]
 PSF_PA = 47.880
 
 #: Standard acceleration of gravity, g_0 (a kilogram-force in newtons). [m/s^2]

@@ -1,17 +1,17 @@
 """The US 1976 standard atmosphere up to 84.852 km geopotential: temperature, pressure, speed of sound.
 
-Seven layers of constant lapse rate in geopotential altitude H (flight.md section 3; ISO 2533):
+Seven layers of constant lapse rate in geopotential altitude H (U.S. Standard Atmosphere 1976; ISO 2533):
 base altitudes 0, 11, 20, 32, 47, 51 and 71 km, lapse rates -6.5, 0, +1, +2.8, 0, -2.8 and
 -2.0 K/km, sea level 288.15 K and 101,325 Pa. Each layer's base pressure is derived from the layer
-below (hydrostatic equation, ideal gas), so the profile is continuous to rounding; the data
-sheet's rounded base pressures (22,632.06, 5,474.889 and 868.019 Pa) are reproduced to 4e-7.
+below (hydrostatic equation, ideal gas), so the profile is continuous to rounding; the usual
+rounded base pressures (22,632.06, 5,474.889 and 868.019 Pa) are reproduced to 4e-7.
 A geometric altitude z above mean sea level is converted with H = r0 z / (r0 + z),
 r0 = 6,356,766 m.
 
 References
 ----------
 .. [1] U.S. Standard Atmosphere, 1976 (NOAA, NASA, USAF), section 1.2.
-.. [2] ``shared/docs/flight.md``, section 3.
+.. [2] docs/sources.md, Standard atmosphere (the constants and the check values).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ __all__ = ["geopotential_altitude", "geometric_altitude", "temperature", "pressu
 #: Standard gravity, m/s^2 (:data:`boomrisk.constants.STANDARD_GRAVITY`).
 G0 = STANDARD_GRAVITY
 #: Specific gas constant of dry air, J/(kg K): the standard's R* = 8.31432 J/(mol K) over its molar mass
-#: M0 = 28.9644 g/mol (flight.md section 3 writes it rounded, 287.053).
+#: M0 = 28.9644 g/mol (287.053 rounded; docs/sources.md, Standard atmosphere).
 R_AIR = 8.31432 / 0.0289644
 #: Ratio of specific heats of air.
 GAMMA_AIR = 1.4

@@ -3,9 +3,9 @@
 A pane class (:class:`PaneClass`) is a glass type, size, thickness and strength model. For a
 sample (one boom on one pane) the load is L = p DMF and, strength R being independent of the
 load, the probability that this boom breaks this pane is F_R(L) (conditional Monte Carlo,
-breakage.md 3); with a weakened share f of panes whose surface strength is c times a sound
-pane's it is the mixture (1 - f) F_R(L) + f F_R,weak(L). Everything is kept in logs as well, so
-that probabilities far below the smallest double stay exact.
+docs/sources.md, Breakage probability); with a weakened share f of panes whose surface strength
+is c times a sound pane's it is the mixture (1 - f) F_R(L) + f F_R,weak(L). Everything is kept in
+logs as well, so that probabilities far below the smallest double stay exact.
 
 Every model is a risk B: F_R = 1 - exp(-B). The default, ``gfpm``, is the glass failure
 prediction model evaluated as itself (:class:`boomrisk.physics.glass.GfpmLaw`): B(q, t) =
@@ -18,14 +18,16 @@ GFPM is fitted to in-service glass): cracked, edge-damaged, bound in its frame.
 
 The user models are written in terms of the duration-normalised load L* = L (t / t_ref)^(1/n):
 a load L of duration t does what L* does at the reference duration t_ref (3 s for the
-E1300 load resistance), since strength scales as t^(-1/n) (breakage.md 2.2, 2.3). A pane's
+E1300 load resistance), since strength scales as t^(-1/n) (ASTM E1300; NCSEA; docs/sources.md, Static
+fatigue and load duration). A pane's
 strength is then one number R at t_ref, which a campaign keeps fixed across its booms.
 
 References
 ----------
 .. [1] W. L. Beason and J. R. Morgan, "Glass failure prediction model", J. Struct. Eng. 110(2),
    197-212, 1984; ASTM E1300 (load resistance, glass type factors, minimum thicknesses).
-.. [2] The project's data sheet on glass strength (docs/user-guide/breakage.md), sections 2 and 3.
+.. [2] docs/sources.md, Glass strength, Glass types, Weathering and weakened panes and Breakage probability (the
+   values and their sources); docs/user-guide/breakage.md (the models as used).
 """
 
 from __future__ import annotations
@@ -58,7 +60,7 @@ class PaneClass:
         Share of the pane population.
     width_m, height_m, thickness_mm, min_thickness_m : float
     frequency_hz : float
-        Plate frequency f11 of the pane at its minimum thickness (literature.md 3.1). [Hz]
+        Plate frequency f11 of the pane at its minimum thickness (docs/sources.md, Plate stress and frequency). [Hz]
     reference_s : float
         Duration the strength parameters refer to (3 s for a load resistance, 60 s for the GFPM). [s]
     duration_exponent : float
@@ -199,7 +201,7 @@ def normalised_load(load_pa, duration_s, pane: PaneClass):
 
 
 def log_strength_cdf(normalised_pa, pane: PaneClass):
-    """ln F_R(L*) for a user model's strength at its reference duration (breakage.md 2.2; log-normal 3).
+    """ln F_R(L*) for a user model's strength at its reference duration (docs/sources.md, Glass strength).
 
     The GFPM is not a law in the duration-normalised load: use :func:`log_risk`.
 

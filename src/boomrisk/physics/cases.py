@@ -1,14 +1,14 @@
 """The DMF of a table of cases: ``boomrisk dmf``'s computation, one row per signature and window.
 
-Each row gives the dimensionless inputs of :func:`boomrisk.physics.response.dmf` (spec sections
-2-5): ``nu`` (required), and any of ``s, r, u, h, delay, amp, damping``, the others at
+Each row gives the dimensionless inputs of :func:`boomrisk.physics.response.dmf` (docs/sources.md,
+Structural model): ``nu`` (required), and any of ``s, r, u, h, delay, amp, damping``, the others at
 :data:`boomrisk._validation.PARAMETER_DEFAULTS` (an empty ``delay``: no second wave). The solver
 runs in chunks of :data:`boomrisk.physics.response.CHUNK` rows, so that memory stays bounded.
 
 References
 ----------
 .. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms", J. Sound Vib. 9 (3),
-   454-468, 1969 (the DMF of an N wave and its variants; restated in ``spec/model.md``).
+   454-468, 1969 (the DMF of an N wave and its variants; docs/sources.md, Structural model).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ References
 ----------
 .. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms",
    J. Sound Vib. 9(3), 454-468, 1969, section 8 and Figure 20.
-.. [2] boomrisk model spec, ``shared/spec/model.md``, section 6.
+.. [2] docs/sources.md, Figure 20 envelope (what the paper states, and the reconstruction).
 """
 
 from __future__ import annotations
@@ -187,7 +187,7 @@ def reconstruct_fig20(knot_step=0.01, fine_step=0.0005):
     """A reproducible reconstruction of Figure 20 from what the paper states.
 
     The printed curve is not available in machine-readable form, so it is rebuilt
-    from its stated properties (section 8 of the paper, spec section 6):
+    from its stated properties (section 8 of the paper; docs/sources.md, Figure 20 envelope):
 
     * E0(nu): the upper envelope of the single-effect DMF curves it was drawn
       from (s = 2.2, r = 0.5, u = 0.2, each at damping 0.02), on a fine grid.

@@ -1,7 +1,8 @@
 """From a flight to its nominal ground boom: Carlson's simplified sonic-boom prediction (NASA TP-1122).
 
 For a supersonic aircraft in steady level (or, on the track, moderately climbing or descending)
-flight, the peak overpressure and total duration of the nominal ground N wave (flight.md 1):
+flight, the peak overpressure and total duration of the nominal ground N wave (Carlson 1978; docs/sources.md,
+Boom prediction):
 
     K_L = sqrt(M^2 - 1) W cos(gamma) cos(theta) / (1.4 p_v M^2 l^2)
     dp  = K_p K_R sqrt(p_v p_g) (M^2 - 1)^(1/8) h_e^(-3/4) l^(3/4) K_S
@@ -13,15 +14,15 @@ altitude, per effective Mach number M_e), K_t (against the vehicle altitude, per
 number) and K_d come from the report's charts as digitised in ``data/carlson_tp1122/``
 (reading error about 0.005 on K_p, K_t, K_d and 0.003 on K_S), interpolated linearly in
 altitude and in 1 / M^2 between the curves, as the data's README says. K_p is read at the
-vehicle altitude h_v, as in flight.md's worked example with a raised ground.
+vehicle altitude h_v, as in the worked F-15 example over ground at 760 m (docs/sources.md, Boom prediction).
 
 Geometry. Level flight (gamma = 0), straight rays: a point at lateral offset y from the ground
 track is reached by the ray of azimuth theta = atan(y / h), h = h_v - h_g, with
 M_e^2 = 1 + beta^2 cos^2(theta) / (1 + beta^2 sin^2(theta)), beta = sqrt(M^2 - 1), and
 h_e = sqrt(h^2 + y^2). Climbing or descending (gamma != 0): on the track only, with the general
-M_e of flight.md and h_e = h cos(gamma) + d sin(gamma), d = K_d h / sqrt(M_e^2 - 1) (the
-transcription's on-track geometry, which needs K_d's chart); off-track cases with gamma != 0
-are refused. Accelerations and turns (focused booms) are outside the method.
+M_e of the method's transcription (docs/sources.md, Boom prediction) and h_e = h cos(gamma) + d sin(gamma),
+d = K_d h / sqrt(M_e^2 - 1) (the transcription's on-track geometry, which needs K_d's chart); off-track cases
+with gamma != 0 are refused. Accelerations and turns (focused booms) are outside the method.
 
 The carpet. Chart-valid half-width: the largest abs(y) with M_e >= 1.2 (the charts stop there).
 Cutoff half-width: the largest abs(y) whose ray reaches the ground, M_e a_v > a_g (derived from
@@ -29,14 +30,14 @@ Snell's law for a windless, stratified atmosphere with straight-ray geometry; an
 wind ignored). Between the two the boom is computed with the M_e = 1.2 curve of K_p and flagged
 ``uncharted``; beyond the cutoff there is no boom (``heard`` false, overpressure 0).
 
-Durations. dt is the wave's total length; the spec's signature has total (s + 2r) tau with
-tau' = (1 + r) tau, so a study's positive phase is tau' = (1 + r) dt / (s + 2r) per sample
+Durations. dt is the wave's total length; the signature of Crocker & Hudson's eq 4 and 16 has total
+(s + 2r) tau with tau' = (1 + r) tau, so a study's positive phase is tau' = (1 + r) dt / (s + 2r) per sample
 (:func:`positive_phase_duration`); for the symmetric nominal wave (s = 2, r = 0) it is dt / 2.
 
 References
 ----------
 .. [1] H. W. Carlson, "Simplified Sonic-Boom Prediction", NASA TP-1122, 1978.
-.. [2] ``shared/docs/flight.md`` (equations, atmosphere, checks, worked numbers) and
+.. [2] docs/sources.md, Boom prediction and Standard atmosphere (equations, checks, worked numbers) and
    ``data/carlson_tp1122/README.md`` (the charts' provenance and reading error).
 """
 
@@ -264,7 +265,7 @@ def shape_factor(lift, aircraft_class):
 
 
 def effective_mach(mach, azimuth_rad=0.0, flight_path_rad=0.0):
-    """M_e of a ray: level flight by azimuth theta; climbing or descending (gamma) on the track (flight.md 1)."""
+    """M_e of a ray: level flight by azimuth theta; climbing or descending (gamma) on the track (Carlson 1978)."""
     m = np.asarray(mach, dtype=float)
     theta = np.asarray(azimuth_rad, dtype=float)
     gamma = np.asarray(flight_path_rad, dtype=float)
@@ -552,7 +553,7 @@ def carpet(mach, altitude_m, length_m, weight_n, aircraft_class=None, shape=None
 
 
 def positive_phase_duration(total_duration_s, s, r):
-    """tau' = (1 + r) dt / (s + 2r): the positive phase of the spec's signature with total duration dt.
+    """tau' = (1 + r) dt / (s + 2r): the positive phase of the load signature with total duration dt.
 
     The signature has total duration (s + 2r) tau and positive phase tau' = (1 + r) tau (Crocker &
     Hudson 1969, eq 4 and 16; docs/user-guide/flights.md).

@@ -9,9 +9,10 @@ for the log-normal), and each has a log form for probabilities below the smalles
 
 References
 ----------
-.. [1] ``shared/docs/breakage.md``, sections 2.1-2.5 (ASTM E1300 / GFPM as written out in the
-   Drasil GlassBR requirements; NCSEA design-guide values; small-deflection plate theory).
-.. [2] ``shared/docs/literature.md``, section 3.1 (the plate frequency formula and its constants).
+.. [1] W. L. Beason and J. R. Morgan, "Glass failure prediction model", J. Struct. Eng. 110(2), 197-212,
+   1984, and ASTM E1300-09a (as written out in the Drasil GlassBR requirements); the NCSEA Structural Glass
+   Design Guide values; docs/sources.md, Glass strength, Glass types, Plate stress and frequency.
+.. [2] docs/sources.md, Plate stress and frequency (the plate frequency formula and its constants).
 .. [3] S. Timoshenko and S. Woinowsky-Krieger, *Theory of Plates and Shells*, 2nd ed., 1959,
    section 30 (Navier's solution for the simply supported rectangular plate).
 """
@@ -46,25 +47,26 @@ __all__ = [
     "gfpm_load_resistance",
 ]
 
-#: ASTM E1300 nominal -> minimum thickness, mm (breakage.md 2.1) [stated].
+#: ASTM E1300 nominal -> minimum thickness, mm (docs/sources.md, Glass strength) [stated].
 MINIMUM_THICKNESS_MM = {2.5: 2.16, 2.7: 2.59, 3.0: 2.92, 4.0: 3.78, 5.0: 4.57, 6.0: 5.56, 8.0: 7.42, 10.0: 9.02,
                         12.0: 11.91, 16.0: 15.09, 19.0: 18.26, 22.0: 21.44}
 
-#: Per glass type (breakage.md 2.3, NCSEA) [stated]: surface stress at 3 s for 8 breaks in 1000 (Pa),
-#: the static-fatigue duration exponent n, the strength COV; and the GFPM glass type factor (2.1).
+#: Per glass type (NCSEA; docs/sources.md, Glass types) [stated]: surface stress at 3 s for 8 breaks in 1000 (Pa),
+#: the static-fatigue duration exponent n, the strength COV; and the GFPM glass type factor (ASTM E1300).
 GLASS_TYPES = {
     "annealed": {"surface_stress_pa": 23.3e6, "duration_exponent": 16.0, "cov": 0.22, "type_factor": 1.0},
     "heat-strengthened": {"surface_stress_pa": 46.6e6, "duration_exponent": 31.7, "cov": 0.15, "type_factor": 2.0},
     "fully-tempered": {"surface_stress_pa": 93.1e6, "duration_exponent": 47.5, "cov": 0.10, "type_factor": 4.0},
 }
 
-#: E1300's load resistance is the uniform 3-s load at which 8 panes in 1000 break (breakage.md 2.1).
+#: E1300's load resistance is the uniform 3-s load at which 8 panes in 1000 break (Blanchet, Norville & Morse
+#: 2018; docs/sources.md, Glass strength).
 BREAKS_AT_LOAD_RESISTANCE = 0.008
 LOAD_RESISTANCE_DURATION_S = 3.0
 
 
 def minimum_thickness(nominal_mm) -> float:
-    """Minimum thickness (m) of a nominal thickness in mm, from the E1300 table (breakage.md 2.1).
+    """Minimum thickness (m) of a nominal thickness in mm, from the E1300 table (docs/sources.md, Glass strength).
 
     Parameters
     ----------
@@ -89,9 +91,10 @@ def minimum_thickness(nominal_mm) -> float:
 
 
 def plate_frequency(width_m, height_m, thickness_m, young=GLASS_YOUNG_MODULUS, poisson=GLASS_POISSON, density=GLASS_DENSITY):
-    """Fundamental frequency f11 (Hz) of a simply supported rectangular plate (literature.md 3.1).
+    """Fundamental frequency f11 (Hz) of a simply supported rectangular plate.
 
-    f11 = (pi / 2) (1/a^2 + 1/b^2) sqrt(D / (rho h)), D = E h^3 / (12 (1 - nu^2)).
+    f11 = (pi / 2) (1/a^2 + 1/b^2) sqrt(D / (rho h)), D = E h^3 / (12 (1 - nu^2)) (standard plate theory;
+    docs/sources.md, Plate stress and frequency).
 
     Parameters
     ----------
@@ -119,12 +122,12 @@ def plate_frequency(width_m, height_m, thickness_m, young=GLASS_YOUNG_MODULUS, p
 def plate_stress_coefficient(aspect, poisson=GLASS_POISSON, terms=101) -> float:
     """beta_p of sigma_max = beta_p q b^2 / h^2 at the centre of a simply supported plate, a/b = ``aspect`` >= 1.
 
-    Navier's double sine series (breakage.md 2.4; Timoshenko & Woinowsky-Krieger section 30)
+    Navier's double sine series (Timoshenko & Woinowsky-Krieger section 30; docs/sources.md, Plate stress and frequency)
     for the bending moments at the centre,
     M_x = 16 q / pi^4 sum_{m,n odd} (-1)^((m+n)/2 - 1) (m^2/a^2 + nu n^2/b^2) / (m n (m^2/a^2 + n^2/b^2)^2)
     and M_y alike, summed over ``terms`` odd m and n; sigma_max = 6 max(M_x, M_y) / h^2.
     With 101 x 101 terms: 0.2873, 0.3761, 0.6101, 0.7477, 0.7500 at a/b = 1, 1.2, 2, 5, 50 for
-    nu = 0.3 (the handbook values), as the data sheet gives.
+    nu = 0.3 (the handbook table's values).
 
     Parameters
     ----------
@@ -162,7 +165,7 @@ def plate_load_resistance(width_m, height_m, thickness_m, glass_type="annealed",
     """A 3-s load resistance (Pa) from small-deflection plate stress: LR = sigma_3s h^2 / (beta_p b^2).
 
     sigma_3s is the NCSEA surface stress at 3 s for 8 breaks in 1000 of the glass type
-    (breakage.md 2.3), beta_p from :func:`plate_stress_coefficient` (2.4), b the shorter side.
+    (NCSEA; docs/sources.md, Glass types), beta_p from :func:`plate_stress_coefficient`, b the shorter side.
     Membrane action at large deflection lowers the real stress, so this is a **lower bound** on
     the load resistance (conservative), and at it the deflection is many thicknesses.
 
@@ -188,7 +191,7 @@ def plate_load_resistance(width_m, height_m, thickness_m, glass_type="annealed",
 
 
 def weibull_scale(load_resistance_pa, duration_s, shape, duration_exponent=16.0):
-    """Scale q0 (Pa) of the Weibull strength at load duration t (breakage.md 2.2).
+    """Scale q0 (Pa) of the Weibull strength at load duration t (docs/sources.md, Glass strength).
 
     q0 = LR (3 s / t)^(1/n) / (-ln(1 - 0.008))^(1/beta): F_R(LR) = 0.008 at t = 3 s, and
     strength grows as t^(-1/n) for shorter loads (n = 16 for annealed glass).
@@ -215,7 +218,7 @@ def weibull_scale(load_resistance_pa, duration_s, shape, duration_exponent=16.0)
 
 
 def weibull_log_cdf(load, scale, shape):
-    """ln F_R(q) of the Weibull strength, F_R(q) = 1 - exp(-(q / q0)^beta) (breakage.md 2.2).
+    """ln F_R(q) of the Weibull strength, F_R(q) = 1 - exp(-(q / q0)^beta) (docs/sources.md, Glass strength).
 
     Exact to rounding for every q >= 0: z = (q/q0)^beta is formed in logs, ln F = ln(-expm1(-z))
     for z >= 1e-8 and beta ln(q/q0) + ln1p(-z/2 + z^2/6) below (the series of (1 - e^-z) / z,

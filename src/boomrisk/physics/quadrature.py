@@ -5,10 +5,10 @@ drawn independently of them (its own design, outside flight mode), so
 
     P_b = E[ F_R(p L1) ] = E[ G(L1) ],   G(L1) = ∫ F_R(x L1) f_p(x) dx,
 
-with L1 = DMF (t / t_ref)^(1/n) the duration-normalised load per pascal (breakage.md 3,
-fragility.py). G needs no extra solver call and no weights: the far tail of p, which
-carries P_b at low overpressure, is integrated rather than sampled, so P_b of 1e-10 and below
-is as precise as the DMF sample allows.
+with L1 = DMF (t / t_ref)^(1/n) the duration-normalised load per pascal (docs/sources.md,
+Breakage probability; fragility.py). G needs no extra solver call and no weights: the far
+tail of p, which carries P_b at low overpressure, is integrated rather than sampled, so P_b of
+1e-10 and below is as precise as the DMF sample allows.
 
 G depends on a sample through one number: for a Weibull strength F_R(x L1) = 1 - exp(-w y^beta)
 with w = (L1 x_m / q0)^beta and y = p / x_m (x_m the median of p), and for a log-normal
@@ -29,8 +29,8 @@ Below the table's start the Weibull G is linear in w (G = w E[y^beta], relative 
 
 References
 ----------
-.. [1] ``shared/docs/breakage.md``, section 3 (conditional Monte Carlo, the all-log-normal
-   closed form used to check this).
+.. [1] docs/sources.md, Breakage probability (conditional Monte Carlo, the all-log-normal
+   closed form used to check this; the project's derivations).
 .. [2] L. N. Trefethen and J. A. C. Weideman, "The exponentially convergent trapezoidal rule",
    SIAM Review 56, 385-458, 2014 (section 5: integrals over the real line).
 """

@@ -130,7 +130,8 @@ def checks_table(envelope_path=None, computed=None) -> pd.DataFrame:
     nu = np.linspace(0.001, FIG20["nu_max"], 3001)
     curves = fig20_single_effect_curves(nu).drop(columns="nu").to_numpy().max(axis=1)
     add("Figure 20 reconstruction encloses s = 2.2, r = 0.5, u = 0.2 at damping 0.02 (least margin)", 0.0,
-        float((env(nu) - curves).min()), np.nan, "section 8; spec section 6 (margin must be >= 0)", at_least=True)
+        float((env(nu) - curves).min()), np.nan,
+        "section 8; docs/sources.md, Figure 20 envelope (margin must be >= 0)", at_least=True)
     if computed is not None:
         at = computed.iloc[int(np.argmin(np.abs(computed["nu"] - FIG20["peak_nu"])))]
         add(f"computed envelope at nu = {at['nu']:.3f} (s, r, u combined, damping 0.02)", FIG20["peak_dmf"],
@@ -283,7 +284,7 @@ class StaleBoundError(RuntimeError):
 
 def bound_inputs_sha256(search=None) -> str:
     """SHA-256 of what the computed bound depends on: the text of :data:`BOUND_CODE` (a whole module, or one
-    function of it), the search, the box and the damping (spec section 6; Figure 20's box,
+    function of it), the search, the box and the damping (docs/sources.md, Figure 20 envelope; Figure 20's box,
     :data:`boomrisk.physics.envelope.FIG20`)."""
     import hashlib
     import inspect

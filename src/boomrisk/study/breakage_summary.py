@@ -1,6 +1,6 @@
 """The breakage statistics of a study: P_b per boom (conditional and plain) with its precision, the fragility
-curves, the breakage table, and their summary entries (spec section 9; the estimators are
-:mod:`boomrisk.study.fragility`'s)."""
+curves, the breakage table, and their summary entries (``docs/user-guide/breakage.md``, per boom and fragility
+curves; the estimators are :mod:`boomrisk.study.fragility`'s)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """Campaigns of booms on fixed panes: P(a pane breaks at least once) and expected broken panes.
 
-A pane's strength is not redrawn between booms (breakage.md 3), and neither are its frequency,
-damping, frequency factor, weakened state or facade factor, so a campaign is estimated on a
+A pane's strength is not redrawn between booms (docs/sources.md, Breakage probability), and neither are
+its frequency, damping, frequency factor, weakened state or facade factor, so a campaign is estimated on a
 **nested design**: M panes (pane-level inputs from one design), each under B booms (boom-level
 inputs from another), both of the scenario's design type with their own seed tags.
 
@@ -35,7 +35,7 @@ References
 ----------
 .. [1] W. L. Beason and J. R. Morgan, "Glass failure prediction model", J. Struct. Eng. 110(2),
    197-212, 1984 (the risk B and its flaw-state reading).
-.. [2] The project's breakage data sheet (docs/user-guide/breakage.md), sections 2.2 and 3.
+.. [2] docs/sources.md, Glass strength and Breakage probability; docs/user-guide/breakage.md, Campaigns.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """The nested design of a campaign: M panes (pane-level inputs from one design), each under B booms (boom-level
 inputs from another), both of the scenario's design type with their own seed streams; the DMF of every pane and
-boom solved (breakage.md 3: a pane's strength, frequency, damping, frequency factor, weakened state and facade
-factor are not redrawn between booms)."""
+boom solved (docs/sources.md, Breakage probability: a pane's strength, frequency, damping, frequency factor,
+weakened state and facade factor are not redrawn between booms)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
-"""The checks of a scenario's ``flight:`` section: its inputs filled in with their defaults (flight.md) and the
-ranges of Carlson's method and of the solver over every value the design can draw."""
+"""The checks of a scenario's ``flight:`` section: its inputs filled in with their defaults (docs/sources.md,
+Defaults and their labels) and the ranges of Carlson's method and of the solver over every value the design can
+draw."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """Breakage statistics of a study: P_b per boom with its precision, fragility curves, where the risk comes from.
 
 The per-boom breakage probability is a mean over the samples (conditional Monte Carlo,
-breakage.md 3): of ``p_break`` = F_R(p L), or, the headline number, of G(L1) with the
+docs/sources.md, Breakage probability): of ``p_break`` = F_R(p L), or, the headline number, of G(L1) with the
 overpressure integrated out by quadrature (:mod:`boomrisk.physics.quadrature`), exact in the far tail
 of p. Each carries its interval: the Student-t one over the design's R independent replicate
 means (valid for every design, :mod:`boomrisk.study.precision`), or with R = 1 the normal one on the
@@ -19,7 +19,7 @@ integrated out ("nominal").
 
 References
 ----------
-.. [1] ``shared/docs/breakage.md``, section 3.
+.. [1] docs/sources.md, Breakage probability.
 """
 
 from __future__ import annotations
@@ -338,11 +338,12 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
 
 
 class _GfpmSamples:
-    """The GFPM classes' per-sample variables of the fragility integrand: s offset ln L1 and v (breakage.md 2.2).
+    """The GFPM classes' per-sample variables of the fragility integrand: s offset ln L1 and v.
 
-    ln B = Lambda(ln x + ln L1) + v, L1 = DMF (times a flight's nominal-overpressure scale),
-    v = (m / n) ln(t / t_ref); the weakened share adds -m ln c to v. With the overpressure integrated
-    out, G(ln x_m + ln L1, v) is read from a :class:`boomrisk.physics.quadrature.RiskIntegral` per class.
+    The GFPM in pressure (docs/sources.md, Glass strength): ln B = Lambda(ln x + ln L1) + v, L1 = DMF (times a
+    flight's nominal-overpressure scale), v = (m / n) ln(t / t_ref); the weakened share adds -m ln c to v. With
+    the overpressure integrated out, G(ln x_m + ln L1, v) is read from a
+    :class:`boomrisk.physics.quadrature.RiskIntegral` per class.
     """
 
     def __init__(self, data, panes, classes, scale, share, factor, pressure, to_pa, grid_pa, median_pa, replicates):

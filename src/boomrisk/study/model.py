@@ -3,12 +3,13 @@
 The one place the study turns inputs into outputs, whichever design the inputs come from: the study's
 shards (:mod:`boomrisk.study.shards`), the sensitivity design (:mod:`boomrisk.study.sensitivity`) and
 the campaigns' nested design (:mod:`boomrisk.study.campaign_design`, through
-:func:`load_durations`). The DMF is the exact solver's (spec section 4); the load, its duration and
-P(break) are those of the breakage guide (``docs/user-guide/breakage.md``).
+:func:`load_durations`). The DMF is the exact solver's (docs/sources.md, Structural model); the load, its
+duration and P(break) are those of the breakage guide (``docs/user-guide/breakage.md``).
 
 References
 ----------
-.. [1] ``spec/model.md``, sections 3-5 (nu, the DMF, the envelope).
+.. [1] M. J. Crocker and R. R. Hudson, J. Sound Vib. 9(3), 454-468, 1969 (nu, the DMF, Figure 20);
+   docs/sources.md, Structural model and Figure 20 envelope.
 .. [2] ``docs/user-guide/breakage.md`` (the load L = p DMF, its duration, P(break) of a pane class).
 """
 
@@ -43,7 +44,7 @@ def solve_samples(scenario: Scenario, design: dict, stages: dict | None = None) 
     Returns
     -------
     dict of ndarray
-        The design's columns, then ``dmf_forced``, ``dmf_free``, ``dmf`` (spec section 4),
+        The design's columns, then ``dmf_forced``, ``dmf_free``, ``dmf`` (docs/sources.md, Structural model),
         ``envelope`` (the Figure 20 bound at each nu), ``exceeds`` (dmf > envelope, and a boom heard
         for a flight), and the breakage columns.
     """
@@ -112,11 +113,12 @@ def load_durations(setting, columns: dict, exponent) -> np.ndarray:
 
 
 def breakage_columns(glass: Glass, columns: dict) -> dict:
-    """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples (breakage.md 3).
+    """Load, load duration, p_break (and its parts and log) and ``broken`` of solved samples.
 
-    L = p DMF; p_break = (1 - f) F_R(L) + f F_R,weak(L), with f the weakened share and F_R the pane
-    class's strength law at the load duration (:func:`boomrisk.physics.breakage.sample_break_probability`);
-    ``broken`` is U < p_break with U the breakage design's uniform (``docs/user-guide/breakage.md``).
+    Conditional Monte Carlo (docs/sources.md, Breakage probability): L = p DMF; p_break = (1 - f) F_R(L)
+    + f F_R,weak(L), with f the weakened share and F_R the pane class's strength law at the load duration
+    (:func:`boomrisk.physics.breakage.sample_break_probability`); ``broken`` is U < p_break with U the breakage
+    design's uniform (``docs/user-guide/breakage.md``).
 
     Parameters
     ----------

@@ -1,9 +1,9 @@
 """A scenario parameter: a constant or a (truncated) scipy.stats distribution, and the domain each field may take.
 
 Every parameter of a scenario file is a number, ``{value: x}``, or ``{dist: <scipy.stats name>, <its shape
-parameters>, loc, scale, bounds: [low, high]}``; an optional effect also takes ``probability`` (spec section 8;
-``config/README.md``). :func:`parse_parameter` checks one against its field's domain and builds the
-:class:`Parameter` the designs draw from.
+parameters>, loc, scale, bounds: [low, high]}``; an optional effect also takes ``probability``
+(``docs/user-guide/scenarios.md``; ``config/README.md``). :func:`parse_parameter` checks one against its
+field's domain and builds the :class:`Parameter` the designs draw from.
 """
 
 from __future__ import annotations

@@ -146,7 +146,7 @@ def pane_frequency_hz(panes, index, factor) -> np.ndarray:
 
 
 def damped_frequency_hz(frequency_hz, damping) -> np.ndarray:
-    """f_d = f_n sqrt(1 - delta^2), Hz (spec section 3: nu = f_d tau').
+    """f_d = f_n sqrt(1 - delta^2), Hz (docs/sources.md, Structural model: nu = f_d tau').
 
     The damped natural frequency of the window's viscously damped oscillator (Crocker and Hudson 1969,
     J. Sound Vib. 9(3), 454-468; ``docs/user-guide/physics.md`` and ``docs/user-guide/scenarios.md``).
@@ -234,7 +234,7 @@ def apply_flight(scenario: Scenario, table: dict) -> dict:
     ``table`` holds the flight's inputs (and s, r) as columns; the carpet position (in [-1, 1])
     becomes a lateral offset over the sample's chart-valid half-width. Fills
     ``positive_duration_s`` = (1 + r) dt eta / (s + 2r), with dt the flight's total duration
-    and eta the duration scatter (flight.md 1), and the :data:`FLIGHT_COLUMNS`. With
+    and eta the duration scatter (docs/sources.md, Boom prediction), and the :data:`FLIGHT_COLUMNS`. With
     ``beyond_chart: drop`` an uncharted boom counts as not heard.
     (``docs/user-guide/flights.md``; the boom is :func:`boomrisk.physics.flight.carlson_boom`'s.)
 
@@ -332,7 +332,7 @@ def sample_shard(scenario: Scenario, shard: int) -> dict:
 
     Columns: ``sample`` (global id), one per signature/window parameter,
     ``peaked`` and ``repeated`` (effect present), and in population mode
-    ``nu = f_n sqrt(1 - delta^2) tau'`` (spec section 3). With breakage, from the breakage
+    ``nu = f_n sqrt(1 - delta^2) tau'`` (docs/sources.md, Structural model). With breakage, from the breakage
     design: ``overpressure_pa``, ``pane_class`` (index into the scenario's panes), the uniform
     behind ``broken``, and, when the frequency comes from the pane, ``frequency_factor`` and
     ``frequency_hz`` = f11 of the class times the factor.

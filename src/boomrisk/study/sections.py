@@ -145,8 +145,8 @@ BREAKAGE_DEFAULTS = {
 @dataclass(frozen=True)
 class Weakened:
     """``glass.weakened``: a ``share`` of every class's panes weakened beyond weathering, their surface
-    strength scaled by ``strength_factor`` (both [uncertain]; breakage.md 2.2). Without it,
-    :data:`NOT_WEAKENED`."""
+    strength scaled by ``strength_factor`` (both [uncertain]; docs/sources.md, Weathering and weakened panes).
+    Without it, :data:`NOT_WEAKENED`."""
 
     share: float
     strength_factor: float
@@ -198,7 +198,8 @@ class FlightSettings:
 #: The flight settings a scenario with ``flight:`` gets when it does not give them.
 FLIGHT_SETTINGS_DEFAULTS = config_defaults(FlightSettings, ("beyond_chart", "lateral_offset_m"))
 
-#: Defaults of a flight's optional inputs, parameters (flight.md; K_R and the scatters are [uncertain] assumptions).
+#: Defaults of a flight's optional inputs, parameters (docs/sources.md, Defaults and their labels; K_R and the
+#: scatters are [uncertain] assumptions).
 FLIGHT_PARAMETER_DEFAULTS = {
     "flight.ground_elevation_m": {"value": 0.0},
     "flight.flight_path_angle_deg": {"value": 0.0},
