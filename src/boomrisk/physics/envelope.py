@@ -283,7 +283,7 @@ FIG20_HEADER = [
 def computed_envelope(nu, box=None, damping=FIG20["damping"], levels=(5, 9, 17, 33), polish_starts=4):
     """The true upper bound of DMF over a parameter box, at each nu, with its convergence.
 
-    Effects are combined (spec 2.2-2.3; h = 1/2). At each nu the maximum is
+    Effects are combined (eq 16 and 23; docs/sources.md, Structural model; h = 1/2). At each nu the maximum is
     searched on tensor grids of ``levels`` points per axis (u = 0, the plain
     wave, included), then polished by a bounded Powell search from the best
     ``polish_starts`` grid points of the finest level.

@@ -3,7 +3,7 @@
 The window obeys X'' + 2 delta omega X' + omega^2 X = omega^2 p(t), X(0) = X'(0) = 0
 (eq 1, normalised by the static displacement x_s = p0 / K). The load is linear
 between breakpoints, so the state is propagated across each segment in closed form
-(spec section 7) and the extrema of X inside each segment are found without
+(the project's derivation: docs/sources.md, Exact solver) and the extrema of X inside each segment are found without
 sampling:
 
 * on a segment p = a + b t, X(t) = q + b t + R e^(-alpha t) cos(omega_d t - psi)
@@ -24,7 +24,7 @@ References
 ----------
 .. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms",
    J. Sound Vib. 9(3), 454-468, 1969, eq 1-3.
-.. [2] boomrisk model spec, ``shared/spec/model.md``, sections 1, 3, 4 and 7.
+.. [2] docs/sources.md, Structural model (the window, nu, the DMF) and Exact solver.
 """
 
 from __future__ import annotations
@@ -68,7 +68,7 @@ _TINY_PHASE = 1e-20
 
 @njit(cache=True, inline="always")
 def _coefficients(x0, v0, a, b, om, omd, alpha):
-    """q, C, D of X(t) = q + b t + e^(-alpha t) (C cos omd t + D sin omd t) (spec 7)."""
+    """q, C, D of X(t) = q + b t + e^(-alpha t) (C cos omd t + D sin omd t) (docs/sources.md, Exact solver)."""
     q = a - 2.0 * alpha / (om * om) * b  # off the impulsive path om > 1e-27: om^2 does not underflow
     C = x0 - q
     D = (v0 - b + alpha * C) * (1.0 / omd)
@@ -184,7 +184,7 @@ def _update(fmax, fmin, x, signed):
 
 @njit(cache=True, inline="always")
 def _propagate(x0, v0, a, b, L, c, sn, om, omd, alpha):
-    """Across a segment p = a + b t of length L from the state (x0, v0) (spec 7).
+    """Across a segment p = a + b t of length L from the state (x0, v0) (docs/sources.md, Exact solver).
 
     ``c, sn`` are cos(omd L) and sin(omd L). Returns (X(L), X'(L), e^(-alpha L),
     bound), where bound >= max abs(X) on the segment: abs(X) <= abs(q + b t) + R e^(-alpha t),
@@ -258,7 +258,7 @@ def _search(x0, v0, a, b, L, xL, vL, e_L, om, omd, alpha, beta, cos_b, sin_b, rh
     """Update the running extremes with the stationary points of X inside a segment.
 
     ``signed``: track max X and min X; otherwise ``fmax`` is the running max abs(X).
-    Seeds must already hold the segment's end values. Spec section 7.
+    Seeds must already hold the segment's end values. docs/sources.md, Exact solver.
     """
     q, C, D = _coefficients(x0, v0, a, b, om, omd, alpha)
     R = math.sqrt(C * C + D * D)  # no overflow (see _propagate)
@@ -382,7 +382,7 @@ def _apex_beats(tA, xA, vA, tB, xB, vB, fmax, fmin):
 
 @njit(cache=True, inline="always")
 def _free_supremum(x, w, damping, sin_b, beta):
-    """sup abs(X(t)) of free motion from X = x, X' = omega w (w = X' / omega), spec 7.
+    """sup abs(X(t)) of free motion from X = x, X' = omega w (w = X' / omega), docs/sources.md, Exact solver.
 
     Written in w rather than X' so that it depends on the frequency only through
     the state: the free motion's extrema are at fixed phases, and successive ones
@@ -438,7 +438,7 @@ _MAX_MERGED = 2 * MAX_SEGMENTS
 
 @njit(cache=True, inline="always")
 def _first_pass(seg_t, seg_p, seg_b, n1, delay, amp, om, omd, alpha, impulsive, signed, rows, cis):
-    """The first pass of :func:`_extremes`: the state across every merged segment (spec 7).
+    """The first pass of :func:`_extremes`: the state across every merged segment (docs/sources.md, Exact solver).
 
     Walks the segments of the load and of its delayed copy side by side, writes each merged
     segment's (x0, v0, value, slope, L, xL, vL, e^(-alpha L), bound) into ``rows`` and seeds the
@@ -509,12 +509,12 @@ def _extremes(seg_t, seg_p, seg_b, n1, delay, amp, omd, damping, signed, rows, c
 
     The load is the segments (seg_t, seg_p, seg_b)[:n1] (start, value, slope)
     plus, unless ``delay`` is NaN or ``amp`` is 0, the same load delayed by
-    ``delay`` and scaled by ``amp`` (spec 2.4). Returns (max X, min X) during
+    ``delay`` and scaled by ``amp`` (docs/sources.md, Structural model: repeated waves). Returns (max X, min X) during
     forcing if ``signed``, else (max abs(X), -max abs(X)), and sup abs(X) after the
     load. ``rows`` (one per merged segment, 9 columns) and ``cis`` (n1 rows,
     2 columns) are scratch space.
 
-    Two passes: the first propagates the state across every segment (spec 7)
+    Two passes: the first propagates the state across every segment (docs/sources.md, Exact solver)
     and seeds the running extremes with all segment ends; the second searches
     inside the segments whose bound on abs(X) can still beat the running max.
     The rotation of each segment, (cos, sin)(omd L), is the ratio of the unit
@@ -602,7 +602,7 @@ def _load_kernel(seg_t, seg_p, seg_b, omd, damping, signed, out_max, out_min, ou
 
 @njit(cache=True)
 def _history(seg_t, seg_p, seg_b, omd, damping, times, out):
-    """X at sorted ``times`` for one load and one (omd, damping), exactly (spec 7, eq 2)."""
+    """X at sorted ``times`` for one load and one (omd, damping), exactly (docs/sources.md, Exact solver; eq 2)."""
     om = omd / math.sqrt(1.0 - damping * damping)
     alpha = damping * om
     x = 0.0
@@ -622,7 +622,7 @@ def _history(seg_t, seg_p, seg_b, omd, damping, times, out):
 
 @dataclass(frozen=True)
 class DMF:
-    """Dynamic magnification factors (spec section 4), arrays of one broadcast shape.
+    """Dynamic magnification factors (docs/sources.md, Structural model), arrays of one broadcast shape.
 
     Attributes
     ----------
@@ -697,7 +697,7 @@ def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, e
     Parameters
     ----------
     nu : array_like
-        Non-dimensional frequency f_d * tau', tau' = (1 + r) tau, 0 < nu <= 1e6 (spec 3).
+        Non-dimensional frequency f_d * tau', tau' = (1 + r) tau, 0 < nu <= 1e6 (docs/sources.md, Structural model).
         Below omega_d * (load duration) = 1e-20 the impulsive limit X = omega^2 P2(t) is
         used (P2 the double integral of the load), exact there in double precision. [-]
     s : array_like
@@ -707,7 +707,7 @@ def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, e
     u : array_like
         Reflection spike duration over tau, 0 <= u < 1; 0 means no spikes (eq 23). [-]
     h : array_like
-        Share of the peak in the spikes, 0 <= h <= 1 (spec 2.2; the paper's 0.5). [-]
+        Share of the peak in the spikes, 0 <= h <= 1 (docs/sources.md, Structural model; the paper's 0.5). [-]
     delay : array_like
         Start of the repeated wave after the first, 0 <= delay <= 1e6; NaN means none
         (section 7). [tau]
@@ -733,7 +733,7 @@ def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, e
 
     References
     ----------
-    .. [1] Crocker & Hudson 1969, eq 1-4, 16, 23, section 7; spec sections 2-4, 7.
+    .. [1] Crocker & Hudson 1969, eq 1-4, 16, 23, section 7; docs/sources.md, Structural model and Exact solver.
     """
     params = {"nu": nu, "s": s, "r": r, "u": u, "h": h, "delay": delay, "amp": amp, "damping": damping}
     arrays = {name: check_parameter(name, value) for name, value in params.items()}
@@ -784,7 +784,7 @@ def dmf_signature(signature: Signature, nu, damping=0.0, *, extremes=False) -> D
 
     References
     ----------
-    .. [1] spec sections 1, 3, 4 and 7.
+    .. [1] docs/sources.md, Structural model (the window, nu, the DMF) and Exact solver.
     """
     arrays = {"nu": check_parameter("nu", nu), "damping": check_parameter("damping", damping)}
     _broadcast_shape(arrays)
@@ -825,7 +825,7 @@ def response_history(signature: Signature, nu: float, damping: float, times) -> 
 
     References
     ----------
-    .. [1] eq 1-2 of Crocker & Hudson 1969, in the closed form of spec section 7.
+    .. [1] eq 1-2 of Crocker & Hudson 1969, in the closed form of docs/sources.md, Exact solver.
     """
     for name, value in (("nu", nu), ("damping", damping)):
         if np.ndim(value) != 0:
@@ -911,8 +911,8 @@ def equivalent_duration(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0
     """Static-fatigue-equivalent duration t_eq = integral of (abs(X(t)) / X_max)^n dt over the response, in tau.
 
     The duration of a constant load at the response's peak that does the same static-fatigue
-    damage (breakage.md 2.2): with strength scaling as t^(-1/n), a load history X(t) acts like
-    its peak held for t_eq. X is the exact response of :func:`dmf` (spec 7), X_max its DMF.
+    damage (docs/sources.md, Static fatigue and load duration): with strength scaling as t^(-1/n), a load
+    history X(t) acts like its peak held for t_eq. X is the exact response of :func:`dmf`, X_max its DMF.
 
     Accuracy: 8-point Gauss-Legendre on eight pieces per damped period (pieces whose bound on
     abs(X) is below 0.3 X_max skipped); the free decay exactly, as a geometric series over periods

@@ -15,13 +15,13 @@ A signature is stored two ways:
 
 Times of the built-in N-wave family are in units of tau, the positive-phase
 parameter of the sharp wave, and pressures in units of p0, the peak
-overpressure of the first wave (model spec, section 2).
+overpressure of the first wave (Crocker & Hudson section 3; docs/sources.md, Structural model).
 
 References
 ----------
 .. [1] M. J. Crocker and R. R. Hudson, "Structural response to sonic booms",
    J. Sound Vib. 9(3), 454-468, 1969.
-.. [2] boomrisk model spec, ``shared/spec/model.md``, section 2.
+.. [2] docs/sources.md, Structural model (the load signature and the project's generalisations).
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ __all__ = [
     "MAX_SEGMENTS",
 ]
 
-#: Upper bound on the number of segments of one N-wave signature (spec 2.1-2.3:
+#: Upper bound on the number of segments of one N-wave signature (eq 4, 16, 23; docs/sources.md, Structural model:
 #: four sharp breakpoints, each jump split into two by a rise time, is six).
 MAX_SEGMENTS = 8
 
@@ -53,7 +53,7 @@ NEGLIGIBLE_DURATION = 1e-100
 
 @njit(cache=True)
 def nwave_segments(s, r, u, h, out_t, out_p, out_b):
-    """Segments of the N wave with spikes and rise time (spec 2.1-2.3; eq 4, 16, 23).
+    """Segments of the N wave with spikes and rise time (eq 4, 16, 23; docs/sources.md, Structural model).
 
     Writes ``n <= MAX_SEGMENTS`` segments (start time, value, slope) into the
     output arrays and returns n. Allocates nothing, so the solver can call it
@@ -169,10 +169,10 @@ class Signature:
         Pressure at each breakpoint, left value first at a jump. [p0]
     positive_duration : float, optional
         The duration tau' that defines the non-dimensional frequency
-        nu = f_d * tau' (spec section 3). Default: from the first rise to the
+        nu = f_d * tau' (docs/sources.md, Structural model). Default: from the first rise to the
         first zero crossing of the load. [same unit as times]
     peak : float, optional
-        The static reference pressure p0 of the DMF (spec section 1). Default:
+        The static reference pressure p0 of the DMF (docs/sources.md, Structural model). Default:
         the largest abs(pressure). [same unit as pressures]
     label : str
         A name for legends and tables.
@@ -214,7 +214,7 @@ class Signature:
 
     @property
     def end_time(self) -> float:
-        """Time of the last breakpoint: forced motion ends here (spec section 4)."""
+        """Time of the last breakpoint: forced motion ends here (docs/sources.md, Structural model)."""
         return float(self.times[-1])
 
     def pressure(self, t):
@@ -244,7 +244,7 @@ class Signature:
         return Signature(t, p, self.positive_duration, self.peak, f"{self.label}+{other.label}")
 
     def shifted(self, delay: float, amp: float = 1.0) -> "Signature":
-        """The same load delayed by ``delay`` and scaled by ``amp`` (spec 2.4)."""
+        """The same load delayed by ``delay`` and scaled by ``amp`` (C&H section 7; docs/sources.md, Structural model)."""
         return Signature(
             self.times + delay, amp * self.pressures, self.positive_duration, self.peak, self.label
         )
@@ -282,7 +282,7 @@ def _positive_phase(times, pressures) -> float:
 
 
 def n_wave(s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0) -> Signature:
-    """The combined boom signature of the spec (2.1 N wave, 2.2 spikes, 2.3 rise, 2.4 repeat).
+    """The combined boom signature (docs/sources.md, Structural model: N wave, spikes, rise, repeat).
 
     Parameters
     ----------
@@ -293,7 +293,7 @@ def n_wave(s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0) -> Signature:
     u : float
         Reflection spike duration over tau, 0 <= u < 1 (eq 23). [-]
     h : float
-        Share of the peak carried by the spikes, 0 <= h <= 1 (spec 2.2). [-]
+        Share of the peak carried by the spikes, 0 <= h <= 1 (docs/sources.md, Structural model). [-]
     delay : float
         Delay of the repeated wave, >= 0, or NaN for none (section 7). [tau]
     amp : float
@@ -306,7 +306,7 @@ def n_wave(s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0) -> Signature:
 
     References
     ----------
-    .. [1] Crocker & Hudson 1969, eq 4, 16, 23 and section 7; spec section 2.
+    .. [1] Crocker & Hudson 1969, eq 4, 16, 23 and section 7; docs/sources.md, Structural model.
     """
     for name, value in (("s", s), ("r", r), ("u", u), ("h", h), ("delay", delay), ("amp", amp)):
         check_parameter(name, value)
