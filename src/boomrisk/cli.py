@@ -325,7 +325,13 @@ def _cmd_compare(args):
         write_table(comparison_table(summaries), args.table)
         plot_comparison(summaries, args.figure)
         if args.field:
-            write_table(field_table(summaries, campaigns), args.field)
+            from boomrisk.report.tables import html_beside, write_html_table
+
+            field = field_table(summaries, campaigns)
+            write_table(field, args.field)
+            write_html_table(field, html_beside(args.field), "Field comparison: the model's counts beside the stated ones",
+                             note="Stated counts are claims or reports, not broken panes; each campaign's source "
+                                  "and caveat are in its row. Full precision: " + Path(args.field).name + ".")
 
 
 def _cmd_envelope(args):

@@ -53,7 +53,7 @@ def study_outputs(scenario, *, figures=True) -> tuple:
     :class:`boomrisk.api.Study` (which checks it wrote them) and by ``boomrisk validate --outputs``:
     ``summary.json``; ``campaign.json`` with campaigns; ``sensitivity.json`` with
     ``analysis.sensitivity``; :func:`study_tables` under ``tables/``; and, with ``figures``,
-    ``precision.csv`` and :func:`study_figures` under ``figures/``. The samples' shards (the
+    ``precision.csv`` (and its HTML rendering, the report's table) and :func:`study_figures` under ``figures/``. The samples' shards (the
     steps' intermediate files) are not results.
     """
     out = ["summary.json"]
@@ -63,18 +63,18 @@ def study_outputs(scenario, *, figures=True) -> tuple:
         out.append("sensitivity.json")
     out += [f"tables/{name}.parquet" for name in study_tables(scenario)]
     if figures:
-        out.append("precision.csv")
+        out += ["precision.csv", "precision.html"]
         out += [f"figures/{name}.png" for name in study_figures(scenario)]
     return tuple(out)
 
 
 def drawn_from(scenario) -> dict:
-    """Each figure of a scenario, and ``precision.csv``, with the tables and summaries it is drawn from
+    """Each figure of a scenario, and ``precision.csv`` and ``.html``, with the tables and summaries it is drawn from
     (paths relative to ``results/<name>/``): without one of them it is not a figure of the current results."""
     summary = ("summary.json",)
     tables = lambda names: tuple(f"tables/{t}.parquet" for t in names)  # noqa: E731
     out = {f"figures/{f}.png": tables(TABLES) + summary for f in FIGURES}
-    out["precision.csv"] = summary
+    out["precision.csv"] = out["precision.html"] = summary
     if scenario.breakage:
         out.update({f"figures/{f}.png": tables(BREAKAGE_TABLES) + summary for f in BREAKAGE_FIGURES})
     if scenario.config.get("campaigns"):

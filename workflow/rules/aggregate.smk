@@ -67,8 +67,9 @@ rule compare:
             caption="../report/comparison.rst",
             category="Scenario comparison",
         ),
-        field=report(
-            "results/comparison/field_comparison.csv",
+        field="results/comparison/field_comparison.csv",
+        field_html=report(
+            "results/comparison/field_comparison.html",
             caption="../report/field_comparison.rst",
             category="Field comparison",
         ),

@@ -3,8 +3,9 @@ rule paper:
     input:
         envelope=FIG20,
     output:
-        checks=report(
-            "results/paper/checks.csv",
+        checks="results/paper/checks.csv",
+        checks_html=report(
+            "results/paper/checks.html",
             caption="../report/paper_checks.rst",
             category="Paper reproduction",
         ),

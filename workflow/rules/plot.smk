@@ -14,8 +14,9 @@ rule plot:
             )
             for fig in STUDY_FIGURES
         },
-        precision=report(
-            "results/{scenario}/precision.csv",
+        precision="results/{scenario}/precision.csv",
+        precision_html=report(
+            "results/{scenario}/precision.html",
             caption="../report/precision.rst",
             category="{scenario}",
             labels={"scenario": "{scenario}", "figure": "precision"},

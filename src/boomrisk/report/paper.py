@@ -2,7 +2,8 @@
 
 :func:`reproduce` writes ``figures/*.png`` (and ``.svg``), ``checks.csv`` (every
 number the paper states that can be recomputed: the paper's value, ours, the
-difference and the tolerance it is held to) and ``computed_envelope.csv``
+difference and the tolerance it is held to; ``checks.html``, the same at three significant
+figures, is the report's table) and ``computed_envelope.csv``
 (the true upper bound of DMF over the paper's own parameter box).
 
 References
@@ -395,6 +396,8 @@ def _bound(quick, recompute):
 
 
 def _reproduce(out_dir, quick, envelope, progress, recompute=False):
+    from boomrisk.report.tables import write_html_table
+
     figures_dir = out_dir / "figures"
     nu = np.linspace(0.005, 2.5, 80 if quick else 600)
     for key in FIGURES:
@@ -417,5 +420,8 @@ def _reproduce(out_dir, quick, envelope, progress, recompute=False):
     progress("Figure 20")
     checks = checks_table(envelope.source, computed)
     write_table(checks, out_dir / "checks.csv")
+    write_html_table(checks, out_dir / "checks.html", "The paper's checks: every number it states, against ours",
+                     note="Crocker & Hudson (1969), the value it states, ours and the tolerance; full precision: "
+                          "checks.csv.")
     progress("checks")
     return checks[checks["kind"] == "check"].assign(agrees=lambda t: t["agrees"].astype(bool))

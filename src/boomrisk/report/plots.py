@@ -571,7 +571,7 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None
     """The figures of a study from its tables and summary (no shard is read): the common five, or
     with ``breakage`` the fragility, risk-share and failure-shift figures. ``precision``: also write
     the summary's probabilities with their intervals and precision as CSV
-    (:func:`boomrisk.study.precision.precision_rows`)."""
+    (:func:`boomrisk.study.precision.precision_rows`), and as HTML beside it (the report's table)."""
     import json
 
     import pandas as pd
@@ -592,9 +592,14 @@ def plot_study(scenario, tables_dir, figures_dir, breakage=False, precision=None
             f"P(DMF > envelope) = {p['p']:.3g} {_interval_text(p)}")
     if precision:
         from boomrisk.io import write_table
+        from boomrisk.report.tables import html_beside, write_html_table
         from boomrisk.study.precision import precision_rows
 
-        write_table(precision_rows(summary), precision)
+        rows = precision_rows(summary)
+        write_table(rows, precision)
+        write_html_table(rows, html_beside(precision), f"{scenario.name}: every probability with its precision",
+                         note=f"From summary.json; each interval's method is in its row. Full precision: "
+                              f"{Path(precision).name}.")
     if breakage:
         plot_fragility(table("fragility"), summary, head, figures_dir / "fragility.png")
         plot_breakage_shares(table("breakage"), head, figures_dir / "breakage_shares.png")
