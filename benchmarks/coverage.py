@@ -10,7 +10,7 @@ Over 1000 seeds each, the share of 95% intervals that contain the exact value:
    of ten uniforms exceeds 7.8 (Irwin-Hall tail, exact), 16 Sobol replicates of 16,384 points.
 
 A coverage is good if within [0.93, 0.97] (1000 seeds: binomial sd 0.7%). The suite runs a
-200-seed version of case 1 at 1e-4 (tests/test_precision.py); this script runs the rest.
+200-seed version of case 1 at 1e-4 (tests/study/test_precision.py); this script runs the rest.
 Usage: python benchmarks/coverage.py [--seeds 1000] [--json benchmarks/records/coverage.json]
 """
 
@@ -28,7 +28,8 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
-sys.path.insert(0, str(REPO / "tests"))
+sys.path.insert(0, str(REPO / "tests"))  # helpers.py, which the tests import
+sys.path.insert(0, str(REPO / "tests" / "study"))
 
 from test_precision import _all_lognormal  # noqa: E402  (the tests' own estimator-level case)
 

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from helpers import PANE
 
 REPO = Path(__file__).resolve().parents[1]
 os.chdir(REPO)  # scenario files name the envelope relative to the repository root
@@ -15,6 +16,20 @@ EXAMPLE = REPO / "config" / "scenarios" / "sst-residential.yaml"
 def example_config():
     """The issue's example scenario as a dict (a fresh copy each time)."""
     return copy.deepcopy(yaml.safe_load(EXAMPLE.read_text()))
+
+
+@pytest.fixture
+def breakage_config(example_config):
+    """A breakage study of the example: two pane classes (Weibull, plate), a weakened share, one campaign."""
+    config = copy.deepcopy(example_config)
+    config.update(name="brk", samples=4096)
+    config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
+    config["glass"] = {"panes": [{**PANE, "share": 0.6}, {**PANE, "name": "q", "share": 0.4, "thickness_mm": 5,
+                                                          "strength": {"model": "plate"}}],
+                       "weakened": {"share": 0.02, "strength_factor": 0.3}}
+    config["campaigns"] = [{"name": "c", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 10}]}]}]
+    config["analysis"] = {"campaign_design": {"panes": 64, "booms": 32, "bootstrap": 50}}
+    return config
 
 
 def write_yaml(path, data):

@@ -1,4 +1,4 @@
-"""The command line: boomrisk dmf and boomrisk spectrum, including bad input."""
+"""The command line: boomrisk dmf, boomrisk spectrum and boomrisk boom, including bad input."""
 
 import subprocess
 import sys
@@ -133,3 +133,87 @@ def test_validate_lists_the_outputs_the_study_writes(tmp_path, capsys, example_c
                for p in (tmp_path / "results" / "outputs").rglob("*")
                if p.is_file() and p.parent.name != "samples" and p.name != "scenario.json"}
     assert written == set(listed)
+
+
+def test_boom_command_prints_the_carpet(capsys, tmp_path):
+    from boomrisk.cli import main
+
+    args = ["boom", "--mach", "1.4", "--altitude-m", "9754", "--length-m", "17.1", "--weight-kg", "15000", "--class",
+            "large-fighter", "--reflection-factor", "2.0"]
+    assert main(args) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert "7,574 m chart-valid" in out[0] and "10,815 m to the cutoff" in out[0]
+    first = out[2].split()
+    assert first[0] == "0" and first[3] == "1.843" and first[4] == "0.1137"  # the track: 1.84 psf, 114 ms
+    assert main(args + ["-o", str(tmp_path / "c.csv"), "--plot", str(tmp_path / "c.png"), "--points", "5"]) == 0
+    import pandas as pd
+
+    table = pd.read_csv(tmp_path / "c.csv")
+    assert len(table) == 5 and table["lateral_offset_m"].iloc[-1] == pytest.approx(10815.42, abs=0.1)
+    assert (tmp_path / "c.png").stat().st_size > 5000
+
+
+BOOM_FLAGS = ["boom", "--mach", "1.4", "--altitude-m", "9754", "--length-m", "17.1", "--class", "large-fighter"]
+
+
+def test_boom_command_climb_and_descent_differ_on_the_track_only(capsys, tmp_path):
+    from boomrisk.cli import main
+
+    rows = {}
+    for angle in ("3", "-3"):
+        out = tmp_path / f"b{angle}.csv"
+        assert main(BOOM_FLAGS + ["--weight-kg", "15000", f"--flight-path-deg={angle}", "-o", str(out)]) == 0
+        assert "on the track only" in capsys.readouterr().out
+        import pandas as pd
+
+        rows[angle] = pd.read_csv(out)
+    assert len(rows["3"]) == len(rows["-3"]) == 1
+    assert rows["-3"]["overpressure_pa"][0] > rows["3"]["overpressure_pa"][0]  # a descent booms louder
+    assert rows["-3"]["effective_mach"][0] > 1.4 > rows["3"]["effective_mach"][0]
+
+
+@pytest.mark.parametrize("extra,message", [
+    (["--weight-kg", "-5"], "weight_kg = -5 is outside the allowed range (0, "),
+    (["--weight-kg", "0"], "weight_kg = 0 is outside the allowed range (0, "),
+    (["--weight-kg", "1e308"], "weight_kg = 1e+308 is outside the allowed range (0, 1.8331368355782207e+307]"),
+    (["--weight-n", "-5"], "weight_n = -5 is outside the allowed range (0, inf)"),
+    (["--weight-kg", "15000", "--points", "1e9"], "--points = 1e+09 is outside the allowed range [2, 100000]"),
+    (["--weight-kg", "15000", "--points", "100001"], "--points = 100001 is outside the allowed range [2, 100000]"),
+    (["--weight-kg", "15000", "--points", "1"], "--points = 1 is outside the allowed range [2, 100000]"),
+    (["--weight-kg", "15000", "--flight-path-deg=-50"], "flight_path_deg = -50 is outside the allowed range [-45, 45]"),
+])
+def test_boom_command_refuses_weights_in_their_unit_and_bounds_the_points(capsys, tmp_path, extra, message):
+    from boomrisk.cli import main
+
+    assert main(BOOM_FLAGS + extra + ["-o", str(tmp_path / "c.csv")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_boom_command_bounds_the_rows_of_a_flights_file(capsys, tmp_path):
+    from boomrisk.cli import main
+
+    (tmp_path / "f.csv").write_text("mach,altitude_m,length_m,weight_kg,class\n" +
+                                    "1.4,9754,17.1,15000,large-fighter\n" * 11)
+    assert main(["boom", "--flights", str(tmp_path / "f.csv"), "--points", "100000"]) == 2
+    err = capsys.readouterr().err
+    assert "11 flights of --points 100,000 make 1,100,000 rows, more than the 1,000,000 allowed" in err, err
+
+
+@pytest.mark.parametrize("text,message", [
+    ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,17.1,15000,jumbo\n", "row 1 (line 2), column 'class': 'jumbo' is not one of"),
+    ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,x,15000,large-fighter\n", "row 1 (line 2), column 'length_m': 'x' is not a number"),
+    ("mach,altitude_m,length_m,class\n1.4,9754,17.1,large-fighter\n", "row 1 (line 2): give weight_kg or weight_n"),
+    ("mach,altitude_m,length_m,weight_kg,class,speed\n1.4,9754,17,1,large-fighter,3\n", "unknown column 'speed'"),
+    ("mach,altitude_m,length_m,weight_kg,class\n1.4,9754,17.1,15000,large-fighter\n0.9,9754,17.1,15000,"
+     "large-fighter\n", "f.csv, row 2 (line 3): mach = 0.9 is outside the allowed range (1, inf)"),
+])
+def test_boom_command_refuses_bad_flight_files(tmp_path, capsys, text, message):
+    from boomrisk.cli import main
+
+    (tmp_path / "f.csv").write_text(text)
+    assert main(["boom", "--flights", str(tmp_path / "f.csv"), "-o", str(tmp_path / "out.csv")]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "out.csv").exists()

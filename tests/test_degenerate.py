@@ -23,7 +23,7 @@ SMALL_ANALYSIS = {"campaign_design": {"panes": 64, "booms": 16, "bootstrap": 10}
 
 def constant_dmf_config(**changes):
     """Every input of the DMF a constant, the overpressure log-normal: the all-log-normal closed-form check's
-    study (tests/test_breakage.py), with the default GFPM panes."""
+    study (tests/study/test_breakage_summary.py), with the default GFPM panes."""
     config = {"name": "constant-dmf", "samples": 1024, "seed": 11, "design": "sobol",
               "boom": {"s": 2.0, "positive_duration_s": 0.15,
                        "overpressure_psf": {"dist": "lognorm", "s": 0.3, "scale": 1.5}},
@@ -194,7 +194,7 @@ def test_no_load_is_refused_with_the_median_range(tmp_path):
 
 def test_a_region_of_1e300_panes_is_refused_and_the_largest_allowed_runs(tmp_path):
     # Before: OverflowError (a Python int of 1e300 panes into numpy's binomial). Validation bounds a region's panes
-    # (1e12); the binomial's limits beyond 2^62 panes are tested on the function (test_campaign).
+    # (1e12); the binomial's limits beyond 2^62 panes are tested on the function (tests/study/test_campaign.py).
     from boomrisk.study.scenario import ScenarioError
 
     config = constant_dmf_config(name="huge-region")

@@ -17,7 +17,7 @@ PARAMETER_DEFAULTS = {"s": 2.0, "r": 0.0, "u": 0.0, "h": 0.5, "delay": np.nan, "
 #:
 #: The upper bounds lie far beyond any boom or window (s, r, amp of order 1, nu of order 10,
 #: damping below 0.1) and are where the solver is verified against independent references
-#: (tests/test_response.py): beyond nu = 1e6 the phase omega_d t of a double carries less than
+#: (tests/physics/test_response.py): beyond nu = 1e6 the phase omega_d t of a double carries less than
 #: 1e-9 rad (at 1e19 none at all), beyond delay = 1e6 the delayed wave's breakpoints lose their
 #: spacing to rounding, and above damping 0.99 the underdamped closed forms lose digits
 #: (8e-9 at 0.999 against 2e-11 at 0.99). Small nu has no bound: nu -> 0 is the impulsive limit.

@@ -40,7 +40,7 @@ bending stresses grow as w, and with the edges free in-plane the central zone, w
 stress peaks, is in biaxial tension (the edge zone in compression). So ln(I_m / I_m,lin) first
 rises, as about kappa_m w_c / h with kappa_5, kappa_7, kappa_9 = 0.09-0.13, 0.17-0.25, 0.28-0.40
 for the three panes of the tests (a/b = 1.33-1.6; an independent Galerkin solution for F from
-Navier's w agrees to 0.2%, tests/test_plate.py), up to about +1.5% for m = 7 near w_c = 0.1 h, and falls below zero beyond w_c = 0.2-0.3 h, as the
+Navier's w agrees to 0.2%, tests/physics/test_plate.py), up to about +1.5% for m = 7 near w_c = 0.1 h, and falls below zero beyond w_c = 0.2-0.3 h, as the
 stiffening membrane reduces the deflection. The table therefore starts at w_c = 0.001 h, where the
 ratio is below 1e-3 for m <= 9.
 
@@ -73,7 +73,7 @@ refreshes beyond 25 h and stops converging near 33 h, where the Jacobian becomes
 At convergence the chord iterations contract the change by a factor 4 or more (a slower one
 refreshes the Jacobian), so the error left is of the order of tolerance / 3 or less.
 
-**Accuracy** (tests/test_plate.py). The m = 7 large-deflection 3-s load resistance of the E1300
+**Accuracy** (tests/physics/test_plate.py). The m = 7 large-deflection 3-s load resistance of the E1300
 panes 0.9 x 0.6 x 2.92 mm, 1.2 x 0.9 x 3.78 mm and 2.4 x 1.5 x 5.56 mm changes by at most 0.25%,
 0.09%, 0.04%, 0.02% from grid 16 to 24, 24 to 32, 32 to 40 and 40 to 48; the default grid 24 is
 within 0.16% of grid 48 (0.2% of the Richardson extrapolation). The table step 0.05 in ln q interpolates ln(I_m / I_m,lin) linearly

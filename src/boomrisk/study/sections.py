@@ -2,7 +2,7 @@
 
 A scenario's ``config`` stays the file as written with these defaults filled in (its hash and
 ``results/<name>/scenario.json`` are of that mapping, and the schema states the same defaults:
-``tests/test_schema_defaults.py`` checks that they are these). The steps of a study read the typed
+``tests/study/test_sections.py`` checks that they are these). The steps of a study read the typed
 sections (:attr:`boomrisk.study.scenario.Scenario.analysis`, ``.glass``, ``.flight_settings``,
 ``.overpressure``) rather than the mapping, and each takes the section it needs.
 """

@@ -7,6 +7,7 @@ scipy.integrate.quad), and a brute force on the same panes, each under N fully s
 (N larger than the B booms the estimator resamples), in which a pane breaks iff its largest
 risk exceeds its flaw state: P_j = 1 - exp(-max_b B_jb). Tolerances: 1e-5 on the closed form
 (the kernel's p tables and rule; measured 5e-6), two combined standard errors on the paired brute force.
+Also: the campaign integral of given loads in closed form, the campaign table and curve against a formula.
 """
 
 import copy
@@ -19,8 +20,10 @@ from scipy import integrate, special, stats
 
 from boomrisk import dmf
 from boomrisk.constants import PSF_PA
+from boomrisk.physics import glass
 from boomrisk.study import campaign as cp
 from boomrisk.study import campaign_prediction as cpp
+from boomrisk.study.campaign import campaign_curve, campaign_table, nested_design, pane_campaign_probability
 from boomrisk.study.scenario import validate_config
 
 BOOM = {"s": {"dist": "uniform", "loc": 1.6, "scale": 0.6}, "r": {"dist": "uniform", "loc": 0.0, "scale": 0.1},
@@ -213,7 +216,7 @@ def test_large_region_counts_follow_the_binomial_limits():
 
 def test_the_one_at_a_time_table_holds_the_campaigns_that_ask_for_it(example_config):
     # One of two campaigns sets one_at_a_time: the table has its rows only (it had both campaigns').
-    from test_breakage import PANE
+    from helpers import PANE
 
     from boomrisk.study.campaign import one_at_a_time
     from boomrisk.study.scenario import validate_config
@@ -228,3 +231,62 @@ def test_the_one_at_a_time_table_holds_the_campaigns_that_ask_for_it(example_con
     config["analysis"] = {"campaign_design": {"panes": 32, "booms": 8, "bootstrap": 10}}
     table = one_at_a_time(validate_config(config))
     assert set(table["campaign"]) == {"asked"} and len(table) > 4
+
+
+def test_campaign_integral_has_its_closed_forms():
+    # Two loads L1 < L2 of one pane, each half the booms, N booms: P = F(L1) + (F(L2) - F(L1)) (1 - 2^-N).
+    log_cdf = lambda v: glass.weibull_log_cdf(v, 1.0, 5.0)  # noqa: E731
+    F = lambda v: math.exp(log_cdf(v))  # noqa: E731
+    loads = np.array([[[0.6, 0.9, 0.6, 0.9]]])
+    for n in (1, 2, 7, 100):
+        got = pane_campaign_probability(loads, [n], log_cdf)[0]
+        assert got == pytest.approx(F(0.6) + (F(0.9) - F(0.6)) * (1 - 2.0**-n), rel=1e-12)
+    same = np.full((1, 2, 8), 0.8)
+    assert pane_campaign_probability(same, [3, 50], log_cdf)[0] == pytest.approx(F(0.8), rel=1e-12)
+    rng = np.random.default_rng(3)
+    loads = rng.lognormal(-0.5, 0.4, size=(5, 1, 64))
+    one = pane_campaign_probability(loads, [1], log_cdf)
+    np.testing.assert_allclose(one, np.exp(log_cdf(loads)).mean(axis=(1, 2)), rtol=1e-12)
+    values = [pane_campaign_probability(loads, [n], log_cdf) for n in (1, 5, 25, 125)]
+    assert all(np.all(b >= a) for a, b in zip(values, values[1:]))
+    per_boom = np.exp(log_cdf(loads)).mean(axis=(1, 2))
+    assert np.all(values[2] <= 1 - (1 - per_boom) ** 25 + 1e-15)
+
+
+def _weibull_break(load_pa, duration_s, load_resistance_pa, beta=7.0, n=16.0, weak_share=0.02, factor=0.3):
+    """P(break) of a Weibull class, written out (breakage guide; ASTM E1300's 8/1000 at the load resistance
+    over 3 s): q0 = LR / (-ln 0.992)^(1/beta), L* = L (t / 3 s)^(1/n), F(L*) = 1 - exp(-(L* / q0)^beta), a share
+    of panes at strength factor c breaking at F(L* / c)."""
+    q0 = load_resistance_pa / (-math.log(1.0 - 0.008)) ** (1.0 / beta)
+    star = load_pa * (duration_s / 3.0) ** (1.0 / n)
+    strength = lambda x: -np.expm1(-((x / q0) ** beta))  # noqa: E731
+    return (1.0 - weak_share) * strength(star) + weak_share * strength(star / factor)
+
+
+def test_campaign_table_and_curve(breakage_config):
+    config = copy.deepcopy(breakage_config)  # two Weibull classes, so that the check below is a formula
+    config["glass"]["panes"][1]["strength"] = {"model": "weibull", "load_resistance_pa": 3000.0, "shape": 7.0}
+    scenario = validate_config(config)
+    design = nested_design(scenario)
+    table, summary = campaign_table(scenario, design)
+    mix = table[table["pane_class"] == "all"].iloc[0]
+    assert 0 < mix["p_break_campaign"] < 1
+    c = summary["c"]
+    assert c["ci_low"] <= c["expected_broken"] <= c["ci_high"] and c["prediction_low"] <= c["prediction_high"]
+    curve = campaign_curve(scenario, design)
+    assert np.all(np.diff(curve["expected_broken"]) >= 0) and curve["booms"].iloc[-1] == 10
+    one = copy.deepcopy(config)
+    one["campaigns"][0]["regions"][0]["phases"] = [{"booms": 1}]
+    one_table, _ = campaign_table(validate_config(one), design)
+    # N = 1: the mean over the design's pane-boom pairs of P(break) with the overpressure (log-normal, median
+    # 1.5 psf, log-sd 0.3) integrated out by Gauss-Hermite quadrature in ln p, weighted by the class shares
+    z, w = np.polynomial.hermite_e.hermegauss(120)
+    w = w / w.sum()
+    p = 1.5 * 47.880 * np.exp(0.3 * z)
+    expected = 0.0
+    for k, (share, resistance) in enumerate([(0.6, 2000.0), (0.4, 3000.0)]):
+        rows = design["pane_class"] == k
+        load = design["dmf"][rows][..., None] * p
+        expected += share * (_weibull_break(load, design["positive_duration_s"][rows][..., None], resistance) @ w).mean()
+    assert one_table[one_table["pane_class"] == "all"]["p_break_campaign"].iloc[0] == pytest.approx(expected,
+                                                                                                    rel=1e-5)

@@ -1,53 +1,11 @@
-"""Designs: marginals against their distributions (KS), stratification, shard invariance."""
+"""The unit designs (boomrisk.study.designs): independent of the sharding, the scrambled Sobol sequence, one
+point per Latin hypercube stratum, independent replicates."""
 
 import numpy as np
-import pandas as pd
 import pytest
-from scipy import stats
 from scipy.stats import qmc
 
 from boomrisk.study.designs import BLOCK, unit_design
-from boomrisk.study.sampling import sample_shard
-from boomrisk.study.scenario import validate_config
-
-
-def scenario(config, design, samples, shards=1):
-    config = dict(config, design=design, samples=samples, shards=shards)
-    return validate_config(config)
-
-
-def truncated_cdf(parameter):
-    lo, hi = parameter.cdf_range
-    return lambda x: (parameter.dist.cdf(x) - lo) / (hi - lo)
-
-
-@pytest.mark.parametrize("design,samples,threshold", [("random", 20000, 0.001), ("lhs", 20000, None),
-                                                      ("sobol", 16384, None)])
-def test_marginals_follow_their_distributions(example_config, design, samples, threshold):
-    sc = scenario(example_config, design, samples)
-    table = pd.DataFrame(sample_shard(sc, 0))
-    for field, column in (("boom.s", "s"), ("window.damping", "damping"), ("window.frequency_hz", "frequency_hz"),
-                          ("boom.positive_duration_s", "positive_duration_s"), ("boom.amp", "amp")):
-        result = stats.kstest(table[column], truncated_cdf(sc.parameters[field]))
-        if threshold is None:
-            # Stratified designs: the empirical CDF is far closer than iid sampling's ~1/sqrt(n).
-            assert result.statistic < 2.0 / samples**0.75, (field, result.statistic)
-        else:
-            assert result.pvalue > threshold, (field, result.pvalue)
-    # Optional effects: present with their probability (binomial 5-sigma band), absent as u = 0 / no delay.
-    for column, p in (("peaked", 0.3), ("repeated", 0.05)):
-        rate = table[column].mean()
-        assert abs(rate - p) < 5 * np.sqrt(p * (1 - p) / samples), (column, rate)
-    assert np.all(table.loc[~table["peaked"], "u"] == 0)
-    assert np.all(np.isnan(table.loc[~table["repeated"], "delay"]))
-    present = table.loc[table["peaked"], "u"]
-    assert stats.kstest(present, stats.uniform(0.05, 0.15).cdf).pvalue > 1e-4 or threshold is None
-
-
-def test_nu_is_damped_frequency_times_positive_duration(example_config):
-    table = pd.DataFrame(sample_shard(scenario(example_config, "random", 1000), 0))
-    expected = table["frequency_hz"] * np.sqrt(1 - table["damping"] ** 2) * table["positive_duration_s"]
-    assert np.array_equal(table["nu"], expected)
 
 
 @pytest.mark.parametrize("design", ["random", "lhs", "sobol"])
@@ -71,15 +29,6 @@ def test_lhs_has_one_point_per_stratum():
     u = unit_design("lhs", 99, n, 4, 0, n)
     for j in range(4):
         assert np.array_equal(np.sort(np.floor(u[:, j] * n)), np.arange(n))
-
-
-def test_shard_tables_concatenate_to_the_one_design(example_config):
-    import pandas as pd
-
-    one = pd.DataFrame(sample_shard(scenario(example_config, "lhs", 3200, shards=1), 0))
-    parts = scenario(example_config, "lhs", 3200, shards=7)
-    many = pd.concat([pd.DataFrame(sample_shard(parts, k)) for k in range(7)], ignore_index=True)
-    pd.testing.assert_frame_equal(one, many, check_exact=True)
 
 
 @pytest.mark.parametrize("design", ["lhs", "sobol"])

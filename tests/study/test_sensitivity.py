@@ -1,81 +1,23 @@
-"""Sobol indices: the index code on the Ishigami function, SALib's estimators, the study's Saltelli design."""
+"""The study's Saltelli design and its Sobol indices (boomrisk.study.sensitivity), a flight study's among them."""
 
 import copy
 import math
 
 import numpy as np
-import pytest
+from helpers import _flight_config
 
-from boomrisk.study.designs import unit_design
 from boomrisk.study.scenario import validate_config
-from boomrisk.study.sections import Analysis, Sensitivity
 from boomrisk.study.sensitivity import (
     saltelli_rows,
     sample_rows,
     sensitivity_inputs,
     solve_rows,
 )
-from boomrisk.study.sobol import bootstrap_indices, ishigami, ishigami_indices, sobol_table
-from boomrisk.study.streams import SENSITIVITY
-
-ANALYSIS = Analysis(confidence=0.95, sensitivity=Sensitivity(n=2**14, bootstrap=100))
-
-
-def _ishigami_sample(n=2**14, seed=1):
-    base = unit_design("sobol", seed, n, 6, 0, n, SENSITIVITY)
-    a, b = (base[:, :3] * 2 - 1) * math.pi, (base[:, 3:] * 2 - 1) * math.pi
-    ab = np.stack([np.where(np.arange(3) == i, b, a) for i in range(3)])
-    return ishigami(a), ishigami(b), ishigami(ab)
-
-
-def test_ishigami_indices_are_reproduced():
-    # Fixed seed, n = 2^14: the analytic indices (S1 = 0.314, 0.442, 0; ST = 0.558, 0.442, 0.244) to an
-    # absolute 0.02 (the bootstrap standard errors are about 0.007), each inside its 95% interval or
-    # within 0.02 of it.
-    f_a, f_b, f_ab = _ishigami_sample()
-    values = np.concatenate([f_a, f_b, f_ab.ravel()])
-    table, notes = sobol_table({"ishigami": values}, ["x1", "x2", "x3"], 2**14, ANALYSIS, seed=1)
-    first, total = ishigami_indices()
-    np.testing.assert_allclose(table["first_order"], first, atol=0.02)
-    np.testing.assert_allclose(table["total_order"], total, atol=0.02)
-    assert np.all(table["first_low"] - 0.02 <= first) and np.all(first <= table["first_high"] + 0.02)
-    assert np.all(table["total_low"] <= table["total_order"]) and np.all(table["total_order"] <= table["total_high"])
-    assert not notes
-
-
-def test_salib_estimators_agree_on_the_same_sample():
-    # SALib (a test dependency only) on the same A, B, AB_i: its Saltelli 2010 first-order and Jansen total
-    # estimators standardise Y over every row, scipy centres by the mean over A and B. They agree to well
-    # within Monte Carlo error (measured: below 1e-9 absolute here; bootstrap standard errors about 7e-3).
-    from SALib.analyze import sobol
-    from scipy.stats import sobol_indices
-
-    f_a, f_b, f_ab = _ishigami_sample()
-    n, d = f_a.size, 3
-    ours = sobol_indices(func={"f_A": f_a[None], "f_B": f_b[None], "f_AB": f_ab[:, None, :]}, n=n)
-    y = np.empty((n, d + 2))
-    y[:, 0], y[:, 1:d + 1], y[:, d + 1] = f_a, f_ab.T, f_b
-    problem = {"num_vars": d, "names": ["x1", "x2", "x3"], "bounds": [[-math.pi, math.pi]] * d}
-    theirs = sobol.analyze(problem, y.ravel(), calc_second_order=False, print_to_console=False, seed=1)
-    _, (first_se, total_se) = bootstrap_indices(f_a, f_b, f_ab, 100, 0.95, seed=1)
-    assert np.all(np.abs(theirs["S1"] - ours.first_order) < first_se)
-    assert np.all(np.abs(theirs["ST"] - ours.total_order) < total_se)
-
-
-def test_our_point_estimates_are_scipys():
-    from scipy.stats import sobol_indices
-
-    from boomrisk.study.sobol import _saltelli
-
-    f_a, f_b, f_ab = _ishigami_sample(n=2**10, seed=4)
-    ours = _saltelli(f_a, f_b, f_ab)
-    theirs = sobol_indices(func={"f_A": f_a[None], "f_B": f_b[None], "f_AB": f_ab[:, None, :]}, n=2**10)
-    np.testing.assert_allclose(ours[0], theirs.first_order, rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(ours[1], theirs.total_order, rtol=1e-12, atol=1e-15)
+from boomrisk.study.sobol import sobol_table
 
 
 def _breakage_config(example_config, n=256):
-    from test_breakage import PANE
+    from helpers import PANE
 
     config = copy.deepcopy(example_config)
     config.update(name="sens", samples=1024)
@@ -150,38 +92,6 @@ def test_study_indices_of_log_p_break_equal_their_closed_form(example_config):
         assert r["total_low"] <= value <= r["total_high"], (name, r, value)
 
 
-def test_one_input_indices_are_one_by_definition():
-    # One input: the output is a function of it alone, so S_1 = S_T = Var(E[Y | X]) / Var(Y) = 1 by definition.
-    # scipy's sobol_indices raises a TypeError for d = 1; the table reports the definition, and Saltelli's
-    # estimators on the same design (AB_0 = B) agree with it within their bootstrap error.
-    from boomrisk.study.sobol import SINGLE_INPUT_METHOD, _saltelli
-
-    n = 2**10
-    base = unit_design("sobol", 2, n, 2, 0, n, SENSITIVITY)
-    f_a, f_b = np.exp(3.0 * base[:, 0]), np.exp(3.0 * base[:, 1])
-    f_ab = f_b[None, :]
-    table, notes = sobol_table({"y": np.concatenate([f_a, f_b, f_ab.ravel()])}, ["x"], n, ANALYSIS, seed=1)
-    assert len(table) == 1 and not notes
-    row = table.iloc[0]
-    for key in ("first_order", "first_low", "first_high", "total_order", "total_low", "total_high"):
-        assert row[key] == 1.0, key
-    assert row["method"] == SINGLE_INPUT_METHOD and row["variance"] == pytest.approx(np.var(np.r_[f_a, f_b]))
-    first, total = _saltelli(f_a, f_b, f_ab)
-    _, (first_se, total_se) = bootstrap_indices(f_a, f_b, f_ab, 100, 0.95, seed=1)
-    assert abs(first[0] - 1.0) < 4 * first_se[0] and abs(total[0] - 1.0) < 4 * total_se[0]
-
-
-def test_a_constant_output_has_no_index():
-    # Var(Y) = 0: no index is defined (scipy reports 0, which reads as "no influence"); the output is left out
-    # with a note, and with every output left out the table keeps its columns.
-    from boomrisk.study.sobol import TABLE_COLUMNS
-
-    n = 64
-    table, notes = sobol_table({"dmf": np.full(n * 4, 1.7)}, ["x1", "x2"], n, ANALYSIS, seed=1)
-    assert table.empty and list(table.columns) == list(TABLE_COLUMNS)
-    assert "constant" in notes["dmf"]
-
-
 def test_study_with_one_sampled_input(example_config, tmp_path):
     from boomrisk.report.plots import plot_sensitivity
     from boomrisk.study.sensitivity import write_sensitivity, write_shard
@@ -198,3 +108,19 @@ def test_study_with_one_sampled_input(example_config, tmp_path):
     assert set(table["output"]) == {"dmf", "dmf / envelope"} and np.all(table["total_order"] == 1.0)
     plot_sensitivity(table, entries["sensitivity"]["notes"], "one input", tmp_path / "s.png")
     assert (tmp_path / "s.png").stat().st_size > 5000
+
+
+def test_sensitivity_of_a_flight_study(example_config, tmp_path):
+    # The Saltelli design applies the flight to every row: the carpet position and the overpressure
+    # scatter are inputs, and the scatter drives log p_break (it does not touch the DMF).
+    from boomrisk import Study
+
+    config = _flight_config(example_config)
+    config.update(samples=256)
+    config["analysis"] = {"sensitivity": {"n": 128, "bootstrap": 30}}
+    result = Study.from_dict(config).run(folder=tmp_path, progress=False, figures=False)
+    table = result.tables["sensitivity"]
+    assert {"flight.carpet_position", "flight.overpressure_scatter"} <= set(table["input"])
+    row = lambda o, i: table[(table["output"] == o) & (table["input"] == i)].iloc[0]  # noqa: E731
+    assert row("dmf", "flight.overpressure_scatter")["total_order"] == 0.0
+    assert row("log p_break", "flight.overpressure_scatter")["total_order"] > 0.2

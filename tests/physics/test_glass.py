@@ -1,21 +1,25 @@
-"""The glass failure prediction model evaluated as itself (boomrisk.physics.glass.gfpm_*).
+"""The glass of boomrisk.physics.glass: the glass failure prediction model evaluated as itself (gfpm_*), and the
+pane's closed forms (plate stress coefficient and frequency, Weibull and log-normal strength).
 
 Checks: the small-deflection limit (centre deflection below 0.05 h) against Navier's series written
 here (no code shared with the package's plate solver), E1300-type load resistances of the large-deflection plate against
-independent values, monotonicity, glass type factors, the in-service record, bad input.
+independent values, monotonicity, glass type factors, the in-service record, bad input; the plate coefficients against
+the data sheet, the strength CDFs in their tails.
 Tolerances: 1% where the deflection is below 0.05 h (near 0.1 h membrane tension at the centre adds 1.2-1.5%), 5% on
-the large-deflection load resistances (independent values at their own discretisation).
+the large-deflection load resistances (independent values at their own discretisation); plate coefficients 1e-4 (the
+data sheet's four digits); strength CDFs 1e-12 (double rounding of a few operations).
 """
 
 import math
 
 import numpy as np
 import pytest
+from scipy import special
 
-from boomrisk.constants import PSF_PA
 from boomrisk.physics import glass
 
 K, M = 2.86e-53, 7.0
+
 PANES = [  # sides (m), nominal thickness (mm), independent linear and large-deflection LRs (Pa)
     (0.9, 0.6, 3, 1406.0, 2358.0),
     (1.2, 0.9, 4, 1063.0, 1940.0),
@@ -134,30 +138,6 @@ def test_bad_gfpm_input(kw, message):
         glass.gfpm_probability(1.0, width_m=0.9, height_m=0.6, thickness_mm=3, duration_s=0.0)
 
 
-def test_overpressure_integrated_out_against_quad():
-    # G(s, v) = E_p[1 - exp(-exp(Lambda(ln p + l) + v))], s = ln(x_m L1): the table read bilinearly against
-    # scipy's adaptive quadrature over the log-normal p, in the linear and the large-deflection regime.
-    from scipy import integrate, stats
-
-    from boomrisk.physics.quadrature import risk_integral
-    from boomrisk.study.parameter import parse_parameter
-
-    law = glass.gfpm_law(width_m=2.4, height_m=1.5, thickness_mm=6)
-    sigma, median = 0.3, 1.5
-    parameter = parse_parameter("boom.overpressure_psf", {"dist": "lognorm", "s": sigma, "scale": median})
-    table = risk_integral(law, parameter, PSF_PA, (math.log(20.0), math.log(5000.0)), (-6.0, 6.0))
-    assert table.error < 5e-3
-    for load, v in ((40.0, -3.0), (150.0, -1.7), (600.0, -1.0), (1500.0, 0.5), (3000.0, 4.0)):
-        s = math.log(load)
-        def integrand(z):
-            log_b = law.log_risk_60(s + sigma * z) + v
-            return -math.expm1(-math.exp(min(log_b, 700.0))) * stats.norm.pdf(z)
-        exact = integrate.quad(integrand, -38, 38, points=[-5, 0, 5], limit=500, epsabs=0, epsrel=1e-9)[0]
-        got = float(table.read(s, v))
-        assert got == pytest.approx(exact, rel=table.error + 1e-6), (load, v, got, exact)
-    assert float(table.read(-math.inf, 0.0)) == 0.0
-
-
 def test_plate_tables_from_the_disk_cache_are_the_solved_ones(tmp_path, monkeypatch):
     monkeypatch.setenv(glass.CACHE_VARIABLE, str(tmp_path))
     glass._plate_table.cache_clear()
@@ -172,38 +152,36 @@ def test_plate_tables_from_the_disk_cache_are_the_solved_ones(tmp_path, monkeypa
     glass._plate_table.cache_clear()
 
 
-def test_a_pane_the_plate_solve_cannot_cover_is_refused(tmp_path, capsys, example_config):
-    import copy
-
-    from conftest import write_yaml
-
-    from boomrisk.cli import main
-
-    config = copy.deepcopy(example_config)
-    config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
-    config["glass"] = {"panes": [{"name": "huge", "share": 1.0, "width_m": 60.0, "height_m": 40.0, "thickness_mm": 2.5,
-                                  "type": "annealed"}]}
-    path = write_yaml(tmp_path / "s.yaml", config)
-    assert main(["validate", str(path)]) == 2
-    err = capsys.readouterr().err
-    assert "glass.panes.0 (huge): plate solution out of range" in err and err.count("\n") == 1, err
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.yaml"]
+@pytest.mark.parametrize("poisson,values", [(0.3, (0.2873, 0.3761, 0.6101, 0.7477, 0.7500)),
+                                             (0.22, (0.2696, 0.3596, 0.6017, 0.7476, 0.7500))])
+def test_plate_stress_coefficient_matches_the_data_sheet(poisson, values):
+    got = [glass.plate_stress_coefficient(r, poisson) for r in (1, 1.2, 2, 5, 50)]
+    np.testing.assert_allclose(got, values, atol=1e-4)
 
 
-def test_risk_g_against_the_sum_term_by_term():
-    # The GFPM table's inner sum takes 1 - exp(-B) as B below B = e^-32 and as 1 above B = 40; against the sum
-    # written out term by term, over rows wholly in either range, across both ends and between.
-    from boomrisk.physics.quadrature import _risk_g
+def test_plate_frequency_is_the_formula():
+    # Independently: omega = pi^2 (1/a^2 + 1/b^2) sqrt(D / (rho h)) (Kirchhoff plate, mode (1, 1)).
+    a, b, h = 0.9, 0.6, glass.minimum_thickness(3)
+    rigidity = 71.7e9 * h**3 / (12 * (1 - 0.22**2))
+    omega = math.pi**2 * (1 / a**2 + 1 / b**2) * math.sqrt(rigidity / (2500 * h))
+    assert glass.plate_frequency(a, b, h) == pytest.approx(omega / (2 * math.pi), rel=1e-14)
+    assert glass.minimum_thickness(3) == 2.92e-3 and glass.minimum_thickness(22) == 21.44e-3
 
-    rng = np.random.default_rng(5)
-    lam = np.sort(rng.uniform(-80.0, 20.0, size=(40, 300)), axis=1)
-    lam[0] = np.linspace(-90.0, -60.0, 300)  # every term linear
-    lam[1] = np.linspace(10.0, 30.0, 300)  # every term 1
-    weight = rng.uniform(0.0, 1.0, 300)
-    weight /= weight.sum()
-    v = np.linspace(-40.0, 40.0, 33)
-    got = _risk_g(lam, v, weight)
-    for j, vj in enumerate(v):
-        expected = np.array([math.fsum(w * -math.expm1(-math.exp(min(x + vj, 700.0))) for x, w in zip(row, weight))
-                             for row in lam])
-        np.testing.assert_allclose(got[:, j], expected, rtol=1e-13, atol=0.0)
+
+def test_weibull_strength_at_the_load_resistance_and_its_duration_gain():
+    lr, beta = 2000.0, 7.0
+    q0 = glass.weibull_scale(lr, 3.0, beta)
+    assert abs(math.exp(glass.weibull_log_cdf(lr, q0, beta)) - 0.008) < 1e-12
+    # breakage.md 2.2: x1.24 at 0.1 s, x1.43 at 0.01 s (n = 16)
+    assert glass.weibull_scale(lr, 0.1, beta) / q0 == pytest.approx(30 ** (1 / 16), rel=1e-14)
+    assert round(30 ** (1 / 16), 2) == 1.24 and round(300 ** (1 / 16), 2) == 1.43
+
+
+@pytest.mark.parametrize("q", [1e-300, 1e-200, 1e-40, 1e-5, 0.3, 3.0, 30.0])
+def test_strength_cdfs_keep_their_precision_in_the_tail(q):
+    # ln F against its exact expressions: beta ln q (q0 = 1) where F is below double precision, ln(1 - e^-z) else.
+    beta = 7.0
+    z = q**beta
+    exact = beta * math.log(q) if z < 1e-200 else math.log(-math.expm1(-z)) if z > 0 else beta * math.log(q)
+    assert glass.weibull_log_cdf(q, 1.0, beta) == pytest.approx(exact, rel=1e-12)
+    assert glass.lognormal_log_cdf(q, 1.0, 0.5) == pytest.approx(special.log_ndtr(math.log(q) / 0.5), rel=1e-12)

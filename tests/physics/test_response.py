@@ -10,6 +10,7 @@ Tolerances:
   accuracy target of the solver over its whole domain.
 * the ODE cross-check (DOP853, rtol 1e-12, atol 1e-13): 1e-8, set by the
   integrator's global error over up to ~100 periods.
+* the static-fatigue-equivalent load duration against a dense trapezoid rule: 1e-6 relative.
 """
 
 import numpy as np
@@ -430,3 +431,24 @@ def test_non_numeric_values_are_refused(value):
 def test_response_history_refuses_non_finite_times(times):
     with pytest.raises(br.ParameterError, match="times"):
         br.response_history(n_wave(), 0.5, 0.02, times)
+
+
+@pytest.mark.parametrize("kw,nu", [(dict(s=1.8, r=0.05, damping=0.02), 1.5), (dict(s=2.0, damping=0.01), 0.45),
+                                   (dict(s=2.2, r=0.1, u=0.1, delay=1.5, amp=0.7, damping=0.05), 3.0)])
+def test_equivalent_duration_against_a_dense_trapezoid(kw, nu):
+    # t_eq = int (|X| / X_max)^16 dt: the kernel (Gauss-Legendre, pruned pieces, exact geometric free decay)
+    # against the trapezoid rule on 4000 points per period of the exact history, run until the free
+    # decay has fallen below 1e-13 of its start. Tolerance 1e-6 relative (measured: 5e-12 to 3e-10).
+    import boomrisk as br
+    from boomrisk.physics.response import equivalent_duration
+    from boomrisk.physics.signatures import n_wave
+
+    sig = n_wave(**{k: v for k, v in kw.items() if k != "damping"})
+    period = 2 * np.pi / (2 * np.pi * nu / (1 + kw.get("r", 0.0)))
+    decay = 30.0 / (16 * kw["damping"] * 2 * np.pi / period)  # 16 alpha t = 30
+    t = np.linspace(sig.times[0], sig.end_time + decay, int((sig.end_time + decay) / period * 4000))
+    x = br.response_history(sig, nu, kw["damping"], t)
+    reference = np.trapezoid((np.abs(x) / br.dmf(nu, **kw).total) ** 16, t)
+    assert equivalent_duration(nu, **kw) == pytest.approx(reference, rel=1e-6)
+    with pytest.raises(Exception, match="infinite"):
+        equivalent_duration(nu, **{**kw, "damping": 0.0})

@@ -1,54 +1,13 @@
-"""Binomial intervals against exact coverage and scipy, and the aggregate tables."""
+"""The exceedance tables (boomrisk.study.exceedance): the exceedance curve, convergence, quantiles, drivers."""
 
 import numpy as np
 import pytest
 from scipy import stats
 
 from boomrisk.study.exceedance import convergence, exceedance_curve, quantile_curves
-from boomrisk.study.precision import binomial_interval
 from boomrisk.study.sections import Analysis
 
 ANALYSIS = Analysis(confidence=0.95, interval="wilson")
-
-
-def coverage(n, method):
-    k = np.arange(n + 1)
-    low, high = binomial_interval(k, np.full(n + 1, n), confidence=0.95, method=method)
-    ps = np.linspace(0.001, 0.999, 999)
-    return np.array([stats.binom.pmf(k, n, p)[(low <= p) & (p <= high)].sum() for p in ps])
-
-
-@pytest.mark.parametrize("n", [20, 100, 1000])
-def test_clopper_pearson_covers_at_least_nominal(n):
-    assert coverage(n, "clopper-pearson").min() >= 0.95 - 1e-9
-
-
-@pytest.mark.parametrize("n", [20, 100, 1000])
-def test_wilson_covers_nominal_on_average(n):
-    # Wilson's interval is not conservative everywhere, but its coverage averaged over p is
-    # within half a percent of nominal (Brown, Cai & DasGupta 2001).
-    assert abs(coverage(n, "wilson").mean() - 0.95) < 0.005
-
-
-@pytest.mark.parametrize("k,n", [(0, 10), (0, 1000000), (3, 50), (50, 50), (1234, 262144)])
-@pytest.mark.parametrize("method,scipy_name", [("wilson", "wilson"), ("clopper-pearson", "exact")])
-def test_intervals_match_scipy(k, n, method, scipy_name):
-    expected = stats.binomtest(k, n).proportion_ci(0.95, method=scipy_name)
-    low, high = binomial_interval(k, n, confidence=0.95, method=method)
-    assert low == pytest.approx(expected.low, abs=1e-12)
-    assert high == pytest.approx(expected.high, rel=1e-9)
-
-
-def test_zero_exceedances_give_a_finite_upper_bound():
-    low, high = binomial_interval(0, 3000, confidence=0.95, method="clopper-pearson")
-    assert low == 0.0 and high == pytest.approx(1 - 0.025 ** (1 / 3000))  # about 3.7 / n
-    low, high = binomial_interval(0, 3000)
-    assert low == 0.0 and 0 < high < 2e-3
-
-
-def test_bad_counts_are_refused():
-    with pytest.raises(ValueError):
-        binomial_interval(5, 3)
 
 
 def test_exceedance_curve_counts_strictly_greater():
