@@ -917,7 +917,7 @@ def equivalent_duration(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0
     Accuracy: 8-point Gauss-Legendre on eight pieces per damped period (pieces whose bound on
     abs(X) is below 0.3 X_max skipped); the free decay exactly, as a geometric series over periods
     (so damping must be > 0: undamped, t_eq is infinite). Against a dense trapezoid rule on the
-    exact history the relative error is below 1e-6 (tests/test_breakage.py). Multiply by
+    exact history the relative error is below 1e-6 (tests/physics/test_response.py). Multiply by
     tau = tau' / (1 + r) for seconds.
 
     Parameters
