@@ -42,6 +42,7 @@ glass:
 campaigns:
   - name: town-year
     description: two booms a day for a year over a town of 100,000 panes (illustrative)
+    one_at_a_time: true   # tables/one_at_a_time.parquet and figures/assumptions.png: what the count rests on
     regions:
       - {name: town, panes: 100000, phases: [{booms: 730}]}
 analysis:

@@ -172,6 +172,8 @@ class Study:
         if campaign is not None:
             entries, tables = campaign
             plots.plot_campaign(tables["campaign_curve"], entries["campaigns"], sc.name, out / "figures/campaign.png")
+            plots.plot_assumptions(tables["one_at_a_time"], entries["campaigns"], sc.name,
+                                   out / "figures/assumptions.png")
         if sensitivity is not None:
             info = _read_json(out / "sensitivity.json")["sensitivity"]
             plots.plot_sensitivity(sensitivity, info["notes"],

@@ -243,6 +243,10 @@ def _cmd_campaign(args):
         from boomrisk.report.plots import plot_campaign
 
         plot_campaign(tables["campaign_curve"], entries["campaigns"], scenario.name, args.figure)
+    if args.assumptions:
+        from boomrisk.report.plots import plot_assumptions
+
+        plot_assumptions(tables["one_at_a_time"], entries["campaigns"], scenario.name, args.assumptions)
     for name, c in entries["campaigns"].items():
         print(f"{name}: expected broken panes {c['expected_broken']:.4g} [{c['ci_low']:.4g}, {c['ci_high']:.4g}] "
               f"({c['interval']}); realised count in [{c['prediction_low']}, {c['prediction_high']}]")
@@ -541,6 +545,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tables", required=True, help="output folder of the tables")
     p.add_argument("--summary", required=True, help="output JSON of the campaign entries")
     p.add_argument("--figure", help="figure of expected broken panes against the number of booms")
+    p.add_argument("--assumptions", help="figure of what the expected counts rest on (the one-at-a-time table)")
     p.set_defaults(func=_cmd_campaign)
 
     p = sub.add_parser("sensitivity-shard", help="solve one shard of a scenario's Saltelli (sensitivity) design")
@@ -641,7 +646,7 @@ OUTPUTS = {
     "solve": (("output",), ()),
     "aggregate": (("summary",), ("tables",)),
     "breakage": (("summary",), ("tables",)),
-    "campaign": (("summary", "figure"), ("tables",)),
+    "campaign": (("summary", "figure", "assumptions"), ("tables",)),
     "sensitivity-shard": (("output",), ()),
     "sensitivity": (("table", "summary", "figure"), ()),
     "plot": (("precision",), ("figures",)),

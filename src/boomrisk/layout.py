@@ -20,7 +20,7 @@ CAMPAIGN_TABLES = ("campaign", "campaign_curve", "one_at_a_time")
 
 #: Figures of a study with breakage, and with campaigns.
 BREAKAGE_FIGURES = ("fragility", "breakage_shares", "failure_shift")
-CAMPAIGN_FIGURES = ("campaign",)
+CAMPAIGN_FIGURES = ("campaign", "assumptions")
 
 
 #: Figures of a study that starts from a flight.

@@ -13,6 +13,12 @@ rule campaign:
             category="{scenario}",
             labels={"scenario": "{scenario}", "figure": "campaign"},
         ),
+        assumptions=report(
+            "results/{scenario}/figures/assumptions.png",
+            caption="../report/assumptions.rst",
+            category="{scenario}",
+            labels={"scenario": "{scenario}", "figure": "assumptions"},
+        ),
     log:
         "logs/{scenario}/campaign.log",
     benchmark:
@@ -27,7 +33,7 @@ rule campaign:
         tables=tables_folder,
     shell:
         "boomrisk campaign {input.scenario:q} --tables {params.tables:q} --summary {output.summary:q} "
-        "--figure {output.figure:q} > {log:q} 2>&1"
+        "--figure {output.figure:q} --assumptions {output.assumptions:q} > {log:q} 2>&1"
 
 
 rule plot_breakage:

@@ -503,6 +503,72 @@ def plot_campaign(curve, summary, title, path):
 
 
 @styled
+def plot_assumptions(table, summary, title, path):
+    """What each campaign's expected count rests on: a tornado chart of the one-at-a-time table.
+
+    Per campaign, one row per assumption (the widest at the top) with a bar from the baseline to each of its
+    settings, as the ratio of the expected broken panes to the scenario's own (1), on a log axis: blue where
+    the count rises, orange where it falls, each bar labelled with its setting. The Monte Carlo interval of the baseline count is shown beside it for scale.
+    A campaign without the table (``one_at_a_time`` not set) says so.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        ``tables/one_at_a_time.parquet``: campaign, assumption, value, expected_broken, baseline, ratio.
+    summary : dict
+        ``campaign.json``'s ``campaigns`` (each campaign's ``expected_broken``, ``ci_low``, ``ci_high``).
+    title : str
+        The study's name.
+    path : str or os.PathLike
+        The PNG file.
+
+    Returns
+    -------
+    None
+    """
+    import numpy as np
+
+    rated = table[np.isfinite(table["ratio"]) & (table["ratio"] > 0)] if len(table) else table
+    if not len(rated):
+        why = ("no campaign of this scenario sets one_at_a_time: true" if not len(table) else
+               "every expected count is 0: no ratio to the baseline")
+        _message_figure(f"{title}: what the expected broken panes rest on",
+                        f"No one-at-a-time table to draw ({why}). It moves each uncertain assumption over a stated "
+                        f"range and shows how the expected count follows.", path)
+        return
+    campaigns = list(dict.fromkeys(rated["campaign"]))
+    sizes = [rated[rated["campaign"] == c]["assumption"].nunique() for c in campaigns]
+    fig, axes = plt.subplots(len(campaigns), 1, figsize=(8, 1.2 + 0.42 * sum(sizes) + 0.6 * len(campaigns)),
+                             squeeze=False, height_ratios=sizes, layout="constrained")
+    for ax, name in zip(axes[:, 0], campaigns):
+        part = rated[rated["campaign"] == name]
+        spans = part.groupby("assumption", sort=False).agg(low=("ratio", "min"), high=("ratio", "max"))
+        spans = spans.assign(width=np.log(spans["high"] / spans["low"])).sort_values("width")
+        for y, assumption in enumerate(spans.index):
+            for row in part[part["assumption"] == assumption].itertuples():  # a bar from the baseline to each setting
+                up = row.ratio >= 1.0
+                ax.barh(y, row.ratio - 1.0, left=1.0, height=0.6, color="C0" if up else "C1", alpha=0.85)
+                ax.text(row.ratio, y, f" {row.value} " , ha="left" if up else "right", va="center", fontsize=7)
+        c = summary.get(name, {})
+        base = c.get("expected_broken")
+        if base:
+            low, high = _bound(c.get("ci_low")) / base, _bound(c.get("ci_high")) / base
+            if np.isfinite(low) and np.isfinite(high):
+                ax.axvspan(low, high, color="0.85", zorder=0, label="Monte Carlo 95% interval of the baseline")
+        ax.axvline(1.0, color="k", lw=1, label=f"baseline: {base:.3g} expected broken panes" if base else "baseline")
+        ax.set_yticks(range(len(spans)), spans.index, fontsize=8)
+        ax.set_xscale("log")
+        lows, highs = spans["low"].min(), spans["high"].max()
+        ax.set_xlim(min(lows, 1.0) / 3, max(highs, 1.0) * 3)
+        ax.set_xlabel("expected broken panes, relative to the baseline (log scale)")
+        ax.set_title(f"campaign {name}", fontsize=9)
+        ax.grid(alpha=0.3, axis="x", which="both")
+        ax.legend(fontsize=7, loc="lower right")
+    fig.suptitle(f"{title}: what the expected broken panes rest on (one assumption moved at a time)", fontsize=9)
+    save_figure(fig, path)
+
+
+@styled
 def plot_comparison(summaries, path):
     """Headline exceedance probabilities of several scenarios, with intervals."""
     import numpy as np
