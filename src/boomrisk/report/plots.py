@@ -75,6 +75,19 @@ def save_figure(fig, path, formats=()):
     plt.close(fig)
 
 
+def pascals(ax, axis):
+    """A secondary axis in Pa beside an axis in psf (1 psf = 47.880 Pa), on the side opposite the psf one."""
+    to_pa, to_psf = (lambda psf: psf * PSF_PA), (lambda pa: pa / PSF_PA)
+    if axis == "x":
+        secondary = ax.secondary_xaxis("top", functions=(to_pa, to_psf))
+        secondary.set_xlabel("[Pa]", fontsize=8)
+    else:
+        secondary = ax.secondary_yaxis("right", functions=(to_pa, to_psf))
+        secondary.set_ylabel("[Pa]", fontsize=8)
+    secondary.tick_params(labelsize=7)
+    return secondary
+
+
 @styled
 def plot_spectrum(table, params, path, title=None, ax=None, xlabel=NU_LABEL):
     """The paper's three DMF curves against nu (Figures 3-19 style)."""
@@ -288,7 +301,7 @@ def plot_fragility(table, summary, title, path):
 
     anything = bool((table["p"] > 0).any())
     nothing = summary.get("notes", {}).get("p_break", "P(break) is 0 at every overpressure")
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), sharey=True, layout="constrained")
     for ax, curve, label in ((axes[0], "fixed", "at fixed overpressure p = x"),
                              (axes[1], "nominal", "at median overpressure x (the scenario's scatter integrated)")):
         rows = table[table["curve"] == curve]
@@ -316,6 +329,7 @@ def plot_fragility(table, summary, title, path):
         else:
             ax.set_ylim(-0.05, 1.05)
         ax.set_xlabel("overpressure x [psf]")
+        pascals(ax, "x")
         ax.set_title(label, fontsize=9)
         ax.grid(alpha=0.3, which="both")
     axes[0].set_ylabel("P(pane breaks | one boom)")
@@ -324,7 +338,6 @@ def plot_fragility(table, summary, title, path):
     error = float(table["quadrature_error"].max()) if "quadrature_error" in table else 0.0
     fig.suptitle(f"{title}\n{_strength_line(summary)}\nbands: {method}; nominal curve: p integrated out by "
                  f"quadrature (error {error:.1g}, in the band)", fontsize=8)
-    fig.subplots_adjust(top=0.80)
     save_figure(fig, path)
 
 
@@ -441,21 +454,22 @@ def plot_sensitivity(table, notes, title, path):
 @styled
 def plot_carpet(tables, edges, path, title=None):
     """Overpressure and positive-phase duration against lateral offset, per flight, with the carpet's edges."""
-    fig, (ax_p, ax_t) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, (ax_p, ax_t) = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
     for k, (table, (valid, cutoff)) in enumerate(zip(tables, edges)):
         color = f"C{k}"
         heard = table["overpressure_pa"] > 0
-        for ax, column in ((ax_p, "overpressure_psf"), (ax_t, "positive_duration_s")):
+        for ax, column, scale in ((ax_p, "overpressure_psf", 1.0), (ax_t, "positive_duration_s", 1000.0)):
             charted = table["valid"]
-            ax.plot(table["lateral_offset_m"][charted] / 1000, table[column][charted], color=color,
+            ax.plot(table["lateral_offset_m"][charted] / 1000, table[column][charted] * scale, color=color,
                     label=f"flight {k + 1}" if len(tables) > 1 else "charted (M_e >= 1.2)")
             band = ~charted & heard
-            ax.plot(table["lateral_offset_m"][band] / 1000, table[column][band], color=color, ls="--",
+            ax.plot(table["lateral_offset_m"][band] / 1000, table[column][band] * scale, color=color, ls="--",
                     label="uncharted (K_p at M_e = 1.2)" if k == 0 else None)
             ax.axvline(valid / 1000, color=color, ls=":", lw=1)
             ax.axvline(cutoff / 1000, color=color, ls="-.", lw=1)
     ax_p.set_ylabel("nominal peak overpressure [psf]")
-    ax_t.set_ylabel("positive phase dt / 2 [s]")
+    pascals(ax_p, "y")
+    ax_t.set_ylabel("positive phase dt / 2 [ms]")
     for ax in (ax_p, ax_t):
         ax.set_xlabel("lateral offset from the track [km]")
         ax.grid(alpha=0.3)
