@@ -17,7 +17,7 @@ import pandas as pd
 
 from boomrisk.physics.envelope import FIG20, computed_envelope, fig20_path, fig20_single_effect_curves, load_envelope
 
-ROOT = next(p for p in (Path.cwd(), *Path.cwd().parents) if (p / "config/config.yaml").is_file())  # the repository
+ROOT = Path(__file__).resolve().parents[2]  # the repository (this file is docs/examples/): runs from any folder
 
 precomputed = ROOT / "results/paper/computed_envelope.csv"
 if precomputed.is_file():

@@ -15,7 +15,7 @@ import yaml
 
 import boomrisk as br
 
-ROOT = next(p for p in (Path.cwd(), *Path.cwd().parents) if (p / "config/config.yaml").is_file())  # the repository
+ROOT = Path(__file__).resolve().parents[2]  # the repository (this file is docs/examples/): runs from any folder
 
 config = yaml.safe_load(open(ROOT / "config/scenarios/sst-residential.yaml"))
 config.update(name="gallery-sst", samples=4096)
