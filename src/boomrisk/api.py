@@ -59,9 +59,15 @@ class Study:
 
     Examples
     --------
-    >>> study = Study.from_yaml("config/scenarios/sst-residential.yaml")  # doctest: +SKIP
-    >>> result = study.run(folder="results", cores=2)                      # doctest: +SKIP
-    >>> result.tables["exceedance"].head()                                 # doctest: +SKIP
+    The default study, run from the repository's folder (about a minute on 2 cores); the result holds its
+    summary, tables and figures:
+
+    >>> study = Study.from_yaml("config/scenarios/residential-breakage.yaml")  # doctest: +SKIP
+    >>> result = study.run(folder="results", cores=2)                           # doctest: +SKIP
+    >>> result.summary["p_break"]["p"], result.summary["p_break"]["method"]    # doctest: +SKIP
+    >>> result.tables["exceedance"].head()                                      # doctest: +SKIP
+
+    A scenario built in Python (``Study.from_dict``) is validated the same way as its YAML file.
     """
 
     def __init__(self, scenario: Scenario):

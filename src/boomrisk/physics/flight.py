@@ -420,6 +420,10 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
     Returns
     -------
     CarlsonBoom
+        By case: the peak overpressure ``overpressure_pa`` [Pa] (0 where no boom reaches the ground), the
+        N wave's ``duration_s`` and its positive phase ``positive_duration_s`` [s], the chart factors,
+        the effective Mach number and altitude, the ray's azimuth, ``heard`` and the ``flags`` of
+        :data:`FLAGS` (see :class:`CarlsonBoom`).
 
     Raises
     ------
@@ -427,6 +431,15 @@ def carlson_boom(mach, altitude_m, length_m, weight_n, aircraft_class=None, shap
         M <= 1, the aircraft at or below the ground, a non-positive length or weight, an unknown
         class, neither or both of class and shape, off-track cases with gamma != 0, or an altitude
         outside the standard atmosphere.
+
+    Examples
+    --------
+    A 15-tonne large fighter, 17.1 m long, in level flight at Mach 1.4 and 12 km, on the track:
+
+    >>> from boomrisk.physics.flight import carlson_boom
+    >>> boom = carlson_boom(1.4, 12000.0, 17.1, 15000 * 9.80665, aircraft_class="large-fighter")
+    >>> round(float(boom.overpressure_pa), 1), round(1000 * float(boom.positive_duration_s), 1)
+    (65.6, 62.9)
     """
     if (aircraft_class is None) == (shape is None):
         raise ValueError("give an aircraft class or a shape factor K_S, not both and not neither")

@@ -723,13 +723,25 @@ def dmf(nu, *, s=2.0, r=0.0, u=0.0, h=0.5, delay=np.nan, amp=1.0, damping=0.0, e
     Returns
     -------
     DMF
-        ``forced``, ``free``, ``total`` (and the signed ``forced_max``, ``forced_min``).
+        Arrays of the broadcast shape [-]: ``forced`` (max abs X while the load acts), ``free``
+        (sup abs X after it), ``total`` (the larger of the two: the DMF the paper plots) and, with
+        ``extremes``, the signed ``forced_max`` and ``forced_min`` (the paper's two forced curves).
 
     Raises
     ------
     ParameterError
         A value outside its range (the table ``boomrisk._validation.PARAMETER_RANGES``),
         a non-numeric value, or shapes that do not broadcast, naming the parameter.
+
+    Examples
+    --------
+    An undamped window under the symmetric N wave (s = 2): at nu = 0.25 the free motion after the
+    wave sets the DMF; from nu = 0.5 on, the forced motion does, at 2.
+
+    >>> import boomrisk as br
+    >>> result = br.dmf([0.25, 0.5, 1.0], s=2.0)
+    >>> result.total.round(4).tolist(), result.free.round(4).tolist()
+    ([1.2732, 2.0, 2.0], [1.2732, 2.0, 2.0])
 
     References
     ----------
@@ -822,6 +834,15 @@ def response_history(signature: Signature, nu: float, damping: float, times) -> 
     ------
     ParameterError
         ``nu`` or ``damping`` not a single number or outside its range, or a time that is not finite.
+
+    Examples
+    --------
+    An undamped window with nu = 1 (one natural period per positive phase) under the symmetric N wave, which
+    ends at t = 2 (times in units of the positive phase): X is -2 at the wave's end and again one period later.
+
+    >>> import boomrisk as br
+    >>> br.response_history(br.n_wave(s=2.0), nu=1.0, damping=0.0, times=[0.25, 1.0, 2.0, 3.0]).round(4).tolist()
+    [0.9092, -1.0, -2.0, -2.0]
 
     References
     ----------
