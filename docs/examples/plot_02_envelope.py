@@ -17,7 +17,8 @@ import pandas as pd
 
 from boomrisk.physics.envelope import FIG20, computed_envelope, fig20_path, fig20_single_effect_curves, load_envelope
 
-ROOT = Path(__file__).resolve().parents[2]  # the repository (this file is docs/examples/): runs from any folder
+# The repository, from this file's folder (docs/examples/; sphinx-gallery runs the example there, without __file__).
+ROOT = (Path(__file__).parent if "__file__" in globals() else Path.cwd()).resolve().parents[1]
 
 precomputed = ROOT / "results/paper/computed_envelope.csv"
 if precomputed.is_file():

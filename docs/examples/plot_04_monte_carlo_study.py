@@ -15,7 +15,8 @@ import yaml
 
 import boomrisk as br
 
-ROOT = Path(__file__).resolve().parents[2]  # the repository (this file is docs/examples/): runs from any folder
+# The repository, from this file's folder (docs/examples/; sphinx-gallery runs the example there, without __file__).
+ROOT = (Path(__file__).parent if "__file__" in globals() else Path.cwd()).resolve().parents[1]
 
 config = yaml.safe_load(open(ROOT / "config/scenarios/sst-residential.yaml"))
 config.update(name="gallery-sst", samples=4096)
