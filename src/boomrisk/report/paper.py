@@ -396,7 +396,7 @@ def _bound(quick, recompute):
 
 
 def _reproduce(out_dir, quick, envelope, progress, recompute=False):
-    from boomrisk.report.tables import write_html_table
+    from boomrisk.report.tables import html_beside, write_html_table
 
     figures_dir = out_dir / "figures"
     nu = np.linspace(0.005, 2.5, 80 if quick else 600)
@@ -420,7 +420,7 @@ def _reproduce(out_dir, quick, envelope, progress, recompute=False):
     progress("Figure 20")
     checks = checks_table(envelope.source, computed)
     write_table(checks, out_dir / "checks.csv")
-    write_html_table(checks, out_dir / "checks.html", "The paper's checks: every number it states, against ours",
+    write_html_table(checks, html_beside(out_dir / "checks.csv"), "The paper's checks: every number it states, against ours",
                      note="Crocker & Hudson (1969), the value it states, ours and the tolerance; full precision: "
                           "checks.csv.")
     progress("checks")

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from boomrisk.io import InputError, read_json
+from boomrisk.report.tables import FIGURES, plain_figures, power_figures
 
 __all__ = ["Headline", "study_headlines", "start_here", "format_value", "start_here_html", "start_here_markdown",
            "start_here_text", "MONTE_CARLO", "PREDICTION"]
@@ -28,8 +29,6 @@ __all__ = ["Headline", "study_headlines", "start_here", "format_value", "start_h
 #: The kinds of interval a headline carries.
 MONTE_CARLO = "Monte Carlo precision"
 PREDICTION = "prediction interval of the count"
-#: Significant figures of every number shown.
-FIGURES = 3
 
 
 @dataclass(frozen=True)
@@ -89,16 +88,10 @@ def format_value(x, unit="probability") -> str:
         return "0"
     if unit == "panes":
         rounded = _significant(x)
-        return f"{rounded:,.0f}" if abs(rounded) >= 100 else _figures(rounded)
+        return f"{rounded:,.0f}" if abs(rounded) >= 100 else plain_figures(rounded)
     if 1e-3 <= abs(x) <= 1:
-        return _figures(100 * x) + "%"
-    mantissa, exponent = f"{x:.{FIGURES - 1}e}".split("e")
-    return f"{mantissa}e{int(exponent)}"
-
-
-def _figures(x: float) -> str:
-    """x at :data:`FIGURES` significant figures, trailing zeros kept (0.920, 5.00), in plain notation."""
-    return f"{x:#.{FIGURES}g}".rstrip(".")
+        return plain_figures(100 * x) + "%"
+    return power_figures(x)
 
 
 def _interval_text(h: Headline) -> str:

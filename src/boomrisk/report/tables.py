@@ -9,10 +9,21 @@ from pathlib import Path
 
 import pandas as pd
 
-__all__ = ["cell_text", "table_html", "write_html_table", "html_beside"]
+__all__ = ["cell_text", "table_html", "write_html_table", "html_beside", "plain_figures", "power_figures", "FIGURES"]
 
-#: Significant figures of a number in an HTML table (the CSV beside it keeps 17).
+#: Significant figures of every number the report and the start-here table show (a CSV beside them keeps 17).
 FIGURES = 3
+
+
+def plain_figures(x: float) -> str:
+    """x at :data:`FIGURES` significant figures in plain notation, trailing zeros kept (0.920, 5.00)."""
+    return f"{x:#.{FIGURES}g}".rstrip(".")
+
+
+def power_figures(x: float) -> str:
+    """x at :data:`FIGURES` significant figures in powers of ten (9.03e-7, 1.23e7)."""
+    mantissa, exponent = f"{x:.{FIGURES - 1}e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
 
 
 def cell_text(value) -> str:
@@ -27,10 +38,7 @@ def cell_text(value) -> str:
     if isinstance(value, float):
         if value == 0 or not math.isfinite(value):
             return f"{value:g}"
-        if 1e-3 <= abs(value) < 1e6:
-            return f"{value:#.{FIGURES}g}".rstrip(".")
-        mantissa, exponent = f"{value:.{FIGURES - 1}e}".split("e")
-        return f"{mantissa}e{int(exponent)}"
+        return plain_figures(value) if 1e-3 <= abs(value) < 1e6 else power_figures(value)
     return str(value)
 
 

@@ -26,8 +26,10 @@ __all__ = ["key_rows", "key_table", "replace_generated", "BEGIN", "END"]
 BEGIN = "<!-- scenario keys: generated from the schema by `make config-readme`; do not edit by hand -->"
 END = "<!-- end of the generated scenario keys -->"
 
-#: Parameter defaults the code fills in that neither table above holds (a multiplier of 1 is no change).
-_OTHER_DEFAULTS = {"window.frequency_factor": 1.0, "region.facade_factor": 1.0}
+#: Every parameter default the code fills in, as a spec by field: the solver's, the flight's, and two multipliers
+#: whose default 1 is no change.
+_PARAMETER_DEFAULTS = {**{field: {"value": value} for field, value in DEFAULTS.items()}, **FLIGHT_PARAMETER_DEFAULTS,
+                       "window.frequency_factor": {"value": 1.0}, "region.facade_factor": {"value": 1.0}}
 
 
 def _field(path: str) -> str | None:
@@ -53,10 +55,8 @@ def _default(path: str, spec: dict, required: bool) -> str:
         value = spec["default"]
         return f"`{json.dumps(value)}`" if isinstance(value, (list, dict, bool)) else f"`{value}`"
     field = _field(path)
-    code = {**{k: {"value": v} for k, v in DEFAULTS.items()}, **FLIGHT_PARAMETER_DEFAULTS,
-            **{k: {"value": v} for k, v in _OTHER_DEFAULTS.items()}}
-    if field in code:
-        return _spec_text(code[field])
+    if field in _PARAMETER_DEFAULTS:
+        return _spec_text(_PARAMETER_DEFAULTS[field])
     return "required" if required else ""
 
 
@@ -67,7 +67,7 @@ def _allowed(path: str, spec: dict) -> str:
         others = [_allowed(path, s) for s in spec.get("oneOf", []) if "$ref" not in s]
         return " or ".join([f"parameter{domain}"] + others)
     if "enum" in spec:
-        return " \\| ".join(f"`{v}`" for v in spec["enum"])
+        return " | ".join(f"`{v}`" for v in spec["enum"])
     if "oneOf" in spec:
         return " or ".join(_allowed(path, s) for s in spec["oneOf"])
     if "const" in spec:
@@ -124,7 +124,7 @@ def key_table(schema: dict | None = None) -> str:
     str
         ``| key | allowed | default | meaning |`` and a row per key, ending in a newline.
     """
-    cell = lambda text: text.replace("|", "\\|") if "\\|" not in text else text  # noqa: E731
+    cell = lambda text: text.replace("|", "\\|")  # noqa: E731 (a table cell's own bars, escaped)
     lines = ["| key | allowed | default | meaning |", "|---|---|---|---|"]
     lines += [f"| `{key}` | {cell(allowed)} | {cell(default)} | {cell(meaning)} |"
               for key, allowed, default, meaning in key_rows(schema)]

@@ -19,7 +19,7 @@ import numpy as np
 
 from boomrisk._validation import PARAMETER_DEFAULTS
 from boomrisk.study.scenario import Scenario
-from boomrisk.study.sections import NOT_WEAKENED, Glass
+from boomrisk.study.sections import Glass
 
 __all__ = ["SOLVER_INPUTS", "solve_samples", "load_durations", "breakage_columns"]
 
@@ -142,7 +142,7 @@ def breakage_columns(glass: Glass, columns: dict) -> dict:
     load = columns["overpressure_pa"] * columns["dmf"]
     exponent = np.array([p.duration_exponent for p in glass.panes])[columns["pane_class"]]
     duration = load_durations(glass.load_duration, columns, exponent)
-    weakened = glass.weakened or NOT_WEAKENED
+    weakened = glass.weakening
     log_p, normal, weak = sample_break_probability(load, duration, columns["pane_class"], glass.panes,
                                                    weakened.share, weakened.strength_factor)
     p_break = (1.0 - weakened.share) * normal + weakened.share * weak

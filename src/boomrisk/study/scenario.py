@@ -46,7 +46,6 @@ from boomrisk.study.schema import (
 )
 from boomrisk.study.sections import (
     ANALYSIS_DEFAULTS,
-    NOT_WEAKENED,
     Analysis,
     FlightSettings,
     Glass,
@@ -113,7 +112,7 @@ class Scenario:
     @property
     def weakened(self) -> Weakened:
         """``glass.weakened`` (panes damaged beyond weathering); with none given, a share of 0 at a factor of 1."""
-        return self.glass.weakened or NOT_WEAKENED
+        return self.glass.weakening
 
     @property
     def flight(self) -> bool:

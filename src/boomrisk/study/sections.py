@@ -23,12 +23,8 @@ DEFAULT_REPLICATES = 16
 
 
 def _plain(value):
-    """A default as a scenario mapping holds it (lists, not tuples; sections as mappings)."""
-    if isinstance(value, tuple):
-        return [_plain(v) for v in value]
-    if hasattr(value, "__dataclass_fields__"):
-        return {f.name: _plain(getattr(value, f.name)) for f in fields(value)}
-    return value
+    """A default as a scenario mapping holds it (a list, not a tuple)."""
+    return list(value) if isinstance(value, tuple) else value
 
 
 def config_defaults(section, keys=None) -> dict:
@@ -44,7 +40,7 @@ def config_defaults(section, keys=None) -> dict:
     Returns
     -------
     dict
-        ``{key: default}``, tuples as lists and nested sections as mappings.
+        ``{key: default}``, tuples as lists.
     """
     chosen = [f for f in fields(section) if keys is None or f.name in keys]
     return {f.name: _plain(f.default) for f in chosen if f.default is not MISSING and f.default is not None}
@@ -173,6 +169,11 @@ class Glass:
         return cls(panes, glass["load_duration"], glass["dynamic_stress"],
                    Weakened(**weakened) if weakened is not None else None)
 
+    @property
+    def weakening(self) -> Weakened:
+        """The weakened share and factor in force: ``weakened``, or :data:`NOT_WEAKENED` when not given."""
+        return self.weakened or NOT_WEAKENED
+
 
 #: The glass keys a scenario with ``glass:`` gets when it does not give them.
 GLASS_DEFAULTS = config_defaults(Glass, ("load_duration", "dynamic_stress"))
@@ -243,8 +244,3 @@ class Overpressure:
         if "boom.overpressure_pa" in parameters:
             return cls(parameters["boom.overpressure_pa"], 1.0)
         return cls(parameters["boom.overpressure_psf"], PSF_PA)
-
-    @property
-    def relative(self) -> bool:
-        """Whether it is a factor on a nominal overpressure (a flight's scatter) rather than a pressure."""
-        return self.to_pa is None
