@@ -9,3 +9,4 @@ scenarios:
   - config/scenarios/uk-1967.yaml              # field comparison: UK 1967
   - config/scenarios/fighter-overflight-breakage.yaml  # a flight: Carlson boom over the carpet, breakage
 paper: true          # also reproduce the paper (results/paper/)
+calibration: config/field/records.yaml  # calibrate the weakened panes on the field records (results/calibration/)

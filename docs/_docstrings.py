@@ -12,7 +12,7 @@ import inspect
 import pkgutil
 
 #: The layers whose public functions the rule covers.
-PACKAGES = ("boomrisk.physics", "boomrisk.study")
+PACKAGES = ("boomrisk.physics", "boomrisk.study", "boomrisk.calibration")
 
 
 def public_functions():

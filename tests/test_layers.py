@@ -11,7 +11,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "boomrisk"
 
 #: Each module's layer, by its first name under boomrisk (the package's __init__ re-exports the public API and
 #: _warmup runs tiny studies at install: both sit above the study layer).
-LAYERS = {"io": 0, "_validation": 0, "layout": 0, "constants": 0, "api": 4, "physics": 1, "study": 2, "report": 3, "cli": 4, "__init__": 4,
+LAYERS = {"io": 0, "_validation": 0, "layout": 0, "constants": 0, "api": 4, "physics": 1, "study": 2, "calibration": 2,
+          "report": 3, "cli": 4, "__init__": 4,
           "_warmup": 4, "__main__": 4}
 
 

@@ -119,11 +119,25 @@ def _campaign_kernel(config):
     campaign.campaign_probabilities(scenario, design, plan, region, counts_of(region)[None, :])
 
 
+def _calibration_kernel():
+    """The calibration's break-share kernel on a hand-made table (both its paths: a stated overpressure, one point
+    of ln theta; and a grid of ln theta)."""
+    import numpy as np
+
+    from boomrisk.calibration.forward import GRID_Y, RegionTable, break_share
+
+    for points in (1, 3):
+        table = RegionTable("warmup", "warmup", np.full((2, points, GRID_Y.size), 1e-6), np.linspace(-1, 1, points),
+                            7.0)
+        break_share(table, np.zeros(2), np.full(2, 0.01), np.array([0.3, 0.3]), np.array([0.0, 0.5]))
+
+
 #: The two groups of work run side by side, one process each: the solver's entry points with the envelope and
 #: flight studies; and the campaign kernel (the costliest to compile after the solver's), then the breakage
 #: studies, which by then find the solver's kernels in the cache (a kernel both groups reach first is compiled
 #: in both, and cached by whichever finishes first: numba writes its cache files whole).
-GROUPS = ((None, "warmup-envelope", "warmup-flight"), ("campaign", "warmup-breakage", "warmup-equivalent"))
+GROUPS = ((None, "warmup-envelope", "warmup-flight", "calibration"),
+          ("campaign", "warmup-breakage", "warmup-equivalent"))
 
 
 def _run_group(names) -> list[tuple[str, float]]:
@@ -140,6 +154,8 @@ def _run_group(names) -> list[tuple[str, float]]:
                 _solver_entry_points()
             elif name == "campaign":
                 _campaign_kernel(configs["warmup-breakage"])
+            elif name == "calibration":
+                _calibration_kernel()
             else:
                 Study.from_dict(configs[name], source=f"<{name}>").run(folder=folder, progress=False, figures=False)
             done.append((name or "the solver's entry points", time.perf_counter() - start))

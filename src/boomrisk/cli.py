@@ -252,6 +252,56 @@ def _cmd_campaign(args):
               f"({c['interval']}); realised count in [{c['prediction_low']}, {c['prediction_high']}]")
 
 
+def _cmd_calibrate(args):
+    from boomrisk.calibration.output import write_results
+    from boomrisk.calibration.records import load_records
+    from boomrisk.calibration.run import Settings, calibrate
+    from boomrisk.io import atomic_path
+    from boomrisk.report.calibration_plots import calibration_markdown, calibration_page, plot_calibration
+
+    records = load_records(args.records)
+    settings = Settings.from_mapping(records.sampler, f"{args.records}: sampler")
+    changes = {k: v for k, v in (("sbc_datasets", args.sbc_datasets), ("workers", args.workers)) if v is not None}
+    settings = Settings(**{**settings.__dict__, **changes})
+    result = calibrate(records, settings)
+    paths = write_results(result, args.output)
+    plot_calibration(result, Path(args.output) / "figures")
+    with atomic_path(Path(args.output) / "calibration.html") as tmp:
+        tmp.write_text(calibration_page(result.summary))
+    if args.fragility_study:
+        from boomrisk.calibration.model import PRIMARY_FORM, PRODUCTION
+        from boomrisk.calibration.predict import fragility_band
+        from boomrisk.io import write_table
+        from boomrisk.report.calibration_plots import plot_calibrated_fragility
+        from boomrisk.study.scenario import load_scenario
+
+        study = load_scenario(args.fragility_study)
+        posterior = result.posteriors[PRIMARY_FORM, PRODUCTION, 1.0]
+        band = fragility_band(study, posterior.draws, posterior.names, study.weakened)
+        write_table(band, Path(args.output) / "tables" / "fragility.csv")
+        plot_calibrated_fragility(band, Path(args.output) / "figures" / "fragility.png",
+                                  f"{study.name}: fragility, physics only and calibrated on the field records")
+        result.summary["fragility"] = {"study": study.name, "table": "tables/fragility.csv", "credible": "5%-95%"}
+    with atomic_path(Path(args.output) / "calibration.md") as tmp:
+        tmp.write_text(calibration_markdown(result.summary))
+    summary = result.summary
+    for name in ("weak_share", "weak_median", "weak_spread"):
+        p = summary["parameters"][name]
+        print(f"{name}: {p['median']:.3g} [{p['q05']:.3g}, {p['q95']:.3g}] (90% credible, production posterior; "
+              f"R-hat {p['rhat']:.3f}, ESS {p['ess']:.0f})")
+    for name, record in summary["records"].items():
+        if record["role"] != "validation":
+            continue
+        for label, p in record["predictive"].items():
+            print(f"{name} (held out) {label}: observed {p['observed']}, predicted {p['median']:.3g} "
+                  f"[{p['q05']:.3g}, {p['q95']:.3g}] (90% posterior predictive)")
+    if "sbc" in summary:
+        s = summary["sbc"]
+        print(f"SBC: {s['datasets']} data sets, 90% coverage {s['coverage_90']:.3f}, "
+              f"{'passed' if s['passed'] else 'failed'}")
+    print(f"calibration: {summary['wall_time_s']:.0f} s -> {paths['summary'].parent}")
+
+
 def _cmd_sensitivity_shard(args):
     from boomrisk.study.scenario import load_scenario
     from boomrisk.study.sensitivity import write_shard
@@ -548,6 +598,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--assumptions", help="figure of what the expected counts rest on (the one-at-a-time table)")
     p.set_defaults(func=_cmd_campaign)
 
+    p = sub.add_parser("calibrate", help="calibrate the weakened panes on the field records (posterior, "
+                                         "model comparison, held-out predictions, SBC)")
+    p.add_argument("records", help="the field records file (config/field/records.yaml)")
+    p.add_argument("-o", "--output", required=True, help="output folder (results/calibration)")
+    p.add_argument("--sbc-datasets", type=int, help="data sets of the simulation-based calibration (0: none)")
+    p.add_argument("--workers", type=int, help="processes (default the records file's sampler.workers, 2)")
+    p.add_argument("--fragility-study", help="a breakage study whose fragility curve gets the calibrated band "
+                                             "(tables/fragility.csv, figures/fragility.png)")
+    p.set_defaults(func=_cmd_calibrate)
+
     p = sub.add_parser("sensitivity-shard", help="solve one shard of a scenario's Saltelli (sensitivity) design")
     p.add_argument("scenario")
     p.add_argument("--shard", type=int, required=True)
@@ -647,6 +707,7 @@ OUTPUTS = {
     "aggregate": (("summary",), ("tables",)),
     "breakage": (("summary",), ("tables",)),
     "campaign": (("summary", "figure", "assumptions"), ("tables",)),
+    "calibrate": ((), ("output",)),
     "sensitivity-shard": (("output",), ()),
     "sensitivity": (("table", "summary", "figure"), ()),
     "plot": (("precision",), ("figures",)),

@@ -161,6 +161,21 @@ STUDY_TABLES = list(TABLES)
 STUDY_FIGURES = list(FIGURES)
 
 
+def calibration_physics():
+    """The scenario files the field records take their booms, windows and panes from."""
+    import yaml
+
+    with open(config["calibration"]) as f:
+        records = yaml.safe_load(f) or {}
+    return sorted(
+        {
+            r["physics"]
+            for r in records.get("records", [])
+            if isinstance(r, dict) and "physics" in r
+        }
+    )
+
+
 def final_targets():
     # Every shard (of the samples and of the sensitivity design) is a target, so that a deleted
     # shard is rebuilt (Snakemake does not rebuild a missing intermediate whose consumers are newer).
@@ -175,6 +190,8 @@ def final_targets():
         targets.append("results/comparison/comparison.png")
     if config.get("paper", False):
         targets.append("results/paper/checks.csv")
+    if config.get("calibration"):
+        targets.append("results/calibration/summary.json")
     return targets
 
 

@@ -16,4 +16,7 @@ properties:
     type: boolean
     default: false
     description: Coarse grids for the paper reproduction (tests).
+  calibration:
+    type: string
+    description: The field records file to calibrate the weakened panes on (results/calibration/); none by default.
 required: [scenarios]
