@@ -179,7 +179,7 @@ class Study:
             entries, tables = campaign
             plots.plot_campaign(tables["campaign_curve"], entries["campaigns"], sc.name, out / "figures/campaign.png")
             plots.plot_assumptions(tables["one_at_a_time"], entries["campaigns"], sc.name,
-                                   out / "figures/assumptions.png")
+                                   out / "figures/assumptions.png", entries.get("one_at_a_time", {}).get("p_break"))
         if sensitivity is not None:
             info = _read_json(out / "sensitivity.json")["sensitivity"]
             plots.plot_sensitivity(sensitivity, info["notes"],

@@ -246,7 +246,8 @@ def _cmd_campaign(args):
     if args.assumptions:
         from boomrisk.report.plots import plot_assumptions
 
-        plot_assumptions(tables["one_at_a_time"], entries["campaigns"], scenario.name, args.assumptions)
+        plot_assumptions(tables["one_at_a_time"], entries["campaigns"], scenario.name, args.assumptions,
+                         entries.get("one_at_a_time", {}).get("p_break"))
     for name, c in entries["campaigns"].items():
         print(f"{name}: expected broken panes {c['expected_broken']:.4g} [{c['ci_low']:.4g}, {c['ci_high']:.4g}] "
               f"({c['interval']}); realised count in [{c['prediction_low']}, {c['prediction_high']}]")

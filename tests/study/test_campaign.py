@@ -233,6 +233,60 @@ def test_the_one_at_a_time_table_holds_the_campaigns_that_ask_for_it(example_con
     assert set(table["campaign"]) == {"asked"} and len(table) > 4
 
 
+def _gfpm_campaign_scenario(example_config, campaigns):
+    # The default strength (the GFPM, two classes) with a weakened share; a small nested design.
+    config = copy.deepcopy(example_config)
+    config.update(name="oat-pb", samples=1024)
+    config["boom"] = copy.deepcopy(BOOM)
+    config["glass"] = {"panes": [
+        {"name": "small", "share": 0.7, "width_m": 0.9, "height_m": 0.6, "thickness_mm": 3, "type": "annealed"},
+        {"name": "large", "share": 0.3, "width_m": 1.8, "height_m": 1.2, "thickness_mm": 5, "type": "annealed"}],
+        "weakened": {"share": 0.02, "strength_factor": 0.3}}
+    config["campaigns"] = campaigns
+    config["analysis"] = {"campaign_design": {"panes": 32, "booms": 16, "bootstrap": 20}}
+    return validate_config(config)
+
+
+def test_per_boom_probability_is_the_campaign_of_one_boom(example_config):
+    # Two estimators of P(a boom breaks a pane) on the same pane-boom pairs: the breakage summary's (the
+    # fragility quadrature at the median, per pair) and the campaign integral at N = 1 (the flaw state and the
+    # overpressure integrated by the campaign kernel), equal within the summary quadrature's stated error bound
+    # (its quadrature_error, 1.3e-3 here; measured 2.4e-4 from a 200-point Gauss-Hermite sum over the same pairs,
+    # the kernel's 2e-5).
+    scenario = _gfpm_campaign_scenario(example_config, [
+        {"name": "one", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 1}]}]}])
+    design = nested_design(scenario)
+    per_pane = cp.per_boom_probability(scenario, design)
+    assert per_pane.shape == (32,) and np.all(per_pane > 0)
+    table, _ = campaign_table(scenario, design, prediction=False, step=1 / 16)
+    one = table[table["pane_class"] == "all"]["p_break_campaign"].iloc[0]
+    assert cp.mean_by_class(scenario, design, per_pane)[1] == pytest.approx(one, rel=1e-3)
+
+
+def test_the_one_at_a_time_table_moves_p_b_per_boom(example_config):
+    scenario = _gfpm_campaign_scenario(example_config, [
+        {"name": "a", "one_at_a_time": True, "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 5}]}]},
+        {"name": "b", "one_at_a_time": True, "regions": [{"name": "r", "panes": 50, "phases": [{"booms": 40}]}]}])
+    design = nested_design(scenario)
+    table, entry = cp._one_at_a_time(scenario, design)
+    assert list(table.columns) == cp.ONE_AT_A_TIME_COLUMNS
+    base = cp.mean_by_class(scenario, design, cp.per_boom_probability(scenario, design))[1]
+    assert np.all(table["p_break_baseline"] == base) and entry["p"] == base
+    assert entry["ci_low"] < base < entry["ci_high"] and entry["panes"] == 32 and entry["booms_per_pane"] == 16
+    np.testing.assert_allclose(table["p_break_ratio"], table["p_break"] / base, rtol=1e-15)
+    # P_b is per boom: the same in every campaign's rows, and not moved by what belongs to a campaign's region
+    by_setting = table.groupby(["assumption", "value"])["p_break"].nunique()
+    assert by_setting.max() == 1 and len(by_setting) == len(table) // 2
+    regional = table["assumption"].isin(["panes per region", "facade factor"])
+    assert np.all(table.loc[regional, "p_break_ratio"] == 1.0) and np.all(table.loc[~regional, "p_break_ratio"] != 1.0)
+    # the weakened share enters as the mixture (1 - f) P(sound) + f P(weak): linear in f, so that the changes
+    # from x0.5 to x1 and from x1 to x2 are 1 : 2
+    share = table[(table["assumption"] == "weakened share") & (table["campaign"] == "a")].set_index("value")["p_break"]
+    assert share["x2"] - base == pytest.approx(2 * (base - share["x0.5"]), rel=1e-9)
+    weaker = table[(table["assumption"] == "weakened strength factor") & (table["campaign"] == "a")]
+    assert weaker.set_index("value")["p_break_ratio"]["x0.75"] > 1 > weaker.set_index("value")["p_break_ratio"]["x1.25"]
+
+
 def test_campaign_integral_has_its_closed_forms():
     # Two loads L1 < L2 of one pane, each half the booms, N booms: P = F(L1) + (F(L2) - F(L1)) (1 - 2^-N).
     log_cdf = lambda v: glass.weibull_log_cdf(v, 1.0, 5.0)  # noqa: E731

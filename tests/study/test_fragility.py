@@ -4,6 +4,7 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy import special, stats
 
@@ -38,3 +39,35 @@ def test_mean_intervals_stay_in_the_unit_interval_brute_force(replicates):
         covered += est.ci_low <= truth <= est.ci_high
         covered_before += p - half <= truth <= p + half
     assert outside > 0 and covered == covered_before  # (the brute force met untruncated limits outside [0, 1])
+
+
+def test_strength_tables_are_kept_across_calls_that_share_the_law(breakage_config, monkeypatch):
+    # fragility_table's strength_tables: a user model's table depends on its model, shape and the overpressure's
+    # law only, so that a second call with another weakened share builds none and gives what a call without
+    # the dict gives; another overpressure law builds its own.
+    import dataclasses
+
+    import boomrisk.physics.quadrature as quadrature
+    from boomrisk.study.fragility import fragility_table
+    from boomrisk.study.scenario import validate_config
+
+    scenario = validate_config(breakage_config)
+    rng = np.random.default_rng(5)
+    data = {"dmf": rng.uniform(1.0, 2.0, 600), "load_duration_s": rng.uniform(0.1, 0.2, 600),
+            "pane_class": rng.integers(0, 2, 600)}
+    built = []
+    original = quadrature.strength_integral
+    monkeypatch.setattr(quadrature, "strength_integral", lambda *a, **k: built.append(a) or original(*a, **k))
+    kept = {}
+    args = (data, scenario.panes)
+    fragility_table(*args, scenario.weakened, scenario.overpressure, scenario.analysis, strength_tables=kept)
+    assert len(built) == len(kept) == 1  # a Weibull class and the plate preset: both of shape 7, one table
+    weaker = dataclasses.replace(scenario.weakened, share=0.1)
+    table = fragility_table(*args, weaker, scenario.overpressure, scenario.analysis, strength_tables=kept)
+    assert len(built) == 1
+    pd.testing.assert_frame_equal(table, fragility_table(*args, weaker, scenario.overpressure, scenario.analysis))
+    assert len(built) == 2
+    wider = validate_config({**breakage_config, "boom": {**breakage_config["boom"], "overpressure_psf": {
+        "dist": "lognorm", "s": 0.4, "scale": 1.5}}})
+    fragility_table(*args, weaker, wider.overpressure, scenario.analysis, strength_tables=kept)
+    assert len(built) == 3 and len(kept) == 2

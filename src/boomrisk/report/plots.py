@@ -516,25 +516,61 @@ def plot_campaign(curve, summary, title, path):
     save_figure(fig, path)
 
 
-@styled
-def plot_assumptions(table, summary, title, path):
-    """What each campaign's expected count rests on: a tornado chart of the one-at-a-time table.
+def _tornado(ax, part, ratio, label, band, baseline):
+    """One panel of :func:`plot_assumptions`: per assumption (the widest at the top) a bar from 1 to each setting's
+    ``ratio`` column, labelled with its setting, on a log axis; ``band`` (low, high, label) the baseline's interval
+    relative to it (or None); ``baseline`` the legend text of the line at 1."""
+    import numpy as np
 
-    Per campaign, one row per assumption (the widest at the top) with a bar from the baseline to each of its
-    settings, as the ratio of the expected broken panes to the scenario's own (1), on a log axis: blue where
-    the count rises, orange where it falls, each bar labelled with its setting. The Monte Carlo interval of the baseline count is shown beside it for scale.
-    A campaign without the table (``one_at_a_time`` not set) says so.
+    spans = part.groupby("assumption", sort=False).agg(low=(ratio, "min"), high=(ratio, "max"))
+    # the width of the span from the baseline (1): an assumption with one setting has its bar's length
+    spans = spans.assign(width=np.log(np.maximum(spans["high"], 1.0) / np.minimum(spans["low"], 1.0)))
+    spans = spans.sort_values("width", kind="stable")
+    for y, assumption in enumerate(spans.index):
+        for row in part[part["assumption"] == assumption].itertuples():  # a bar from the baseline to each setting
+            value = getattr(row, ratio)
+            up = value >= 1.0
+            ax.barh(y, value - 1.0, left=1.0, height=0.6, color="C0" if up else "C1", alpha=0.85)
+            ax.text(value, y, f" {row.value} ", ha="left" if up else "right", va="center", fontsize=7)
+    if band is not None and np.isfinite(band[0]) and np.isfinite(band[1]):
+        ax.axvspan(band[0], band[1], color="0.85", zorder=0, label=band[2])
+    ax.axvline(1.0, color="k", lw=1, label=baseline)
+    ax.set_yticks(range(len(spans)), spans.index, fontsize=8)
+    ax.set_xscale("log")
+    ax.set_xlim(min(spans["low"].min(), 1.0) / 3, max(spans["high"].max(), 1.0) * 3)
+    ax.set_xlabel(label)
+    ax.grid(alpha=0.3, axis="x", which="both")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.5 / max(len(spans), 1) - 0.12),
+              frameon=False)  # below the axis label, over no bar
+    return len(spans)
+
+
+@styled
+def plot_assumptions(table, summary, title, path, p_break=None):
+    """What P_b per boom and each campaign's expected count rest on: a tornado chart of the one-at-a-time table.
+
+    One panel for P_b per boom (the assumptions that move it), then one per campaign: one row per assumption (the
+    widest at the top) with a bar from the baseline to each of its settings, as the ratio to the scenario's own
+    value (1), on a log axis: blue where the number rises, orange where it falls, each bar labelled with its
+    setting. The Monte Carlo interval of each baseline is shown beside it for scale. The assumptions that leave
+    P_b unchanged (those of a campaign's region: the panes per region, the facade factor) are named in its panel's
+    title. A table without P_b's columns (written before they were) has the campaigns' panels only; a campaign
+    without the table (``one_at_a_time`` not set) says so.
 
     Parameters
     ----------
     table : pandas.DataFrame
-        ``tables/one_at_a_time.parquet``: campaign, assumption, value, expected_broken, baseline, ratio.
+        ``tables/one_at_a_time.parquet``: campaign, assumption, value, expected_broken, baseline, ratio, p_break,
+        p_break_baseline, p_break_ratio (:func:`boomrisk.study.campaign.one_at_a_time`).
     summary : dict
         ``campaign.json``'s ``campaigns`` (each campaign's ``expected_broken``, ``ci_low``, ``ci_high``).
     title : str
         The study's name.
     path : str or os.PathLike
         The PNG file.
+    p_break : dict, optional
+        ``campaign.json``'s ``one_at_a_time.p_break``: the baseline P_b per boom of the table (``p``, ``ci_low``,
+        ``ci_high``, ``panes``, ``booms_per_pane``); without it P_b's panel has no interval band.
 
     Returns
     -------
@@ -550,35 +586,42 @@ def plot_assumptions(table, summary, title, path):
                         f"No one-at-a-time table to draw ({why}). It moves each uncertain assumption over a stated "
                         f"range and shows how the expected count follows.", path)
         return
-    campaigns = list(dict.fromkeys(rated["campaign"]))
-    sizes = [rated[rated["campaign"] == c]["assumption"].nunique() for c in campaigns]
-    fig, axes = plt.subplots(len(campaigns), 1, figsize=(8, 1.2 + 0.42 * sum(sizes) + 0.6 * len(campaigns)),
-                             squeeze=False, height_ratios=sizes, layout="constrained")
-    for ax, name in zip(axes[:, 0], campaigns):
-        part = rated[rated["campaign"] == name]
-        spans = part.groupby("assumption", sort=False).agg(low=("ratio", "min"), high=("ratio", "max"))
-        spans = spans.assign(width=np.log(spans["high"] / spans["low"])).sort_values("width")
-        for y, assumption in enumerate(spans.index):
-            for row in part[part["assumption"] == assumption].itertuples():  # a bar from the baseline to each setting
-                up = row.ratio >= 1.0
-                ax.barh(y, row.ratio - 1.0, left=1.0, height=0.6, color="C0" if up else "C1", alpha=0.85)
-                ax.text(row.ratio, y, f" {row.value} " , ha="left" if up else "right", va="center", fontsize=7)
+    panels = []  # (rows of the panel, ratio column, axis label, band, baseline text, panel title)
+    if "p_break_ratio" in table.columns:
+        first = table[table["campaign"] == table["campaign"].iloc[0]]  # P_b is the same in every campaign's rows
+        moved = first.groupby("assumption", sort=False)["p_break_ratio"].agg(lambda r: bool((r != 1.0).any()))
+        rows = first[first["assumption"].map(moved) & np.isfinite(first["p_break_ratio"]) &
+                     (first["p_break_ratio"] > 0)]
+        if len(rows):
+            base = float(rows["p_break_baseline"].iloc[0])
+            band, where = None, ""
+            if p_break and p_break.get("p"):
+                band = (_bound(p_break.get("ci_low")) / p_break["p"], _bound(p_break.get("ci_high")) / p_break["p"],
+                        "bootstrap 95% interval of the baseline (over the table's panes)")
+                where = f" on {p_break['panes']:,} panes x {p_break['booms_per_pane']:,} booms"
+            unmoved = [a for a, m in moved.items() if not m]
+            panels.append((rows, "p_break_ratio", "P_b per boom, relative to the baseline (log scale)", band,
+                           f"baseline: P_b = {base:.3g} per boom{where}",
+                           "P_b per boom (the probability that one boom breaks a pane)" +
+                           (f"\nnot moved (not in P_b): {', '.join(unmoved)}" if unmoved else "")))
+    for name in dict.fromkeys(rated["campaign"]):
         c = summary.get(name, {})
         base = c.get("expected_broken")
+        band = None
         if base:
-            low, high = _bound(c.get("ci_low")) / base, _bound(c.get("ci_high")) / base
-            if np.isfinite(low) and np.isfinite(high):
-                ax.axvspan(low, high, color="0.85", zorder=0, label="Monte Carlo 95% interval of the baseline")
-        ax.axvline(1.0, color="k", lw=1, label=f"baseline: {base:.3g} expected broken panes" if base else "baseline")
-        ax.set_yticks(range(len(spans)), spans.index, fontsize=8)
-        ax.set_xscale("log")
-        lows, highs = spans["low"].min(), spans["high"].max()
-        ax.set_xlim(min(lows, 1.0) / 3, max(highs, 1.0) * 3)
-        ax.set_xlabel("expected broken panes, relative to the baseline (log scale)")
-        ax.set_title(f"campaign {name}", fontsize=9)
-        ax.grid(alpha=0.3, axis="x", which="both")
-        ax.legend(fontsize=7, loc="lower right")
-    fig.suptitle(f"{title}: what the expected broken panes rest on (one assumption moved at a time)", fontsize=9)
+            band = (_bound(c.get("ci_low")) / base, _bound(c.get("ci_high")) / base,
+                    "Monte Carlo 95% interval of the baseline")
+        panels.append((rated[rated["campaign"] == name], "ratio",
+                       "expected broken panes, relative to the baseline (log scale)", band,
+                       f"baseline: {base:.3g} expected broken panes" if base else "baseline", f"campaign {name}"))
+    sizes = [part["assumption"].nunique() for part, *_ in panels]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 1.2 + 0.42 * sum(sizes) + 1.2 * len(panels)),
+                             squeeze=False, height_ratios=sizes, layout="constrained")
+    for ax, (part, ratio, label, band, baseline, heading) in zip(axes[:, 0], panels):
+        _tornado(ax, part, ratio, label, band, baseline)
+        ax.set_title(heading, fontsize=9)
+    fig.suptitle(f"{title}: what P_b and the expected broken panes rest on (one assumption moved at a time)",
+                 fontsize=9)
     save_figure(fig, path)
 
 

@@ -46,7 +46,15 @@ import math
 import numpy as np
 import pandas as pd
 
-from boomrisk.study.campaign_design import MAX_PANES, NestedDesign, first_panes, mean_by_class, nested_design
+from boomrisk.constants import PSF_PA
+from boomrisk.study.campaign_design import (
+    MAX_PANES,
+    NestedDesign,
+    first_panes,
+    mean_by_class,
+    nested_design,
+    pane_durations,
+)
 from boomrisk.study.campaign_integral import (
     LOWER_BOUND,
     SMOOTH,
@@ -62,7 +70,7 @@ from boomrisk.study.sections import CampaignDefaults
 from boomrisk.study.streams import CAMPAIGN_BOOTSTRAP_KEY
 
 __all__ = ["NestedDesign", "nested_design", "pane_campaign_probability", "campaign_probabilities", "campaign_table",
-           "grown_design", "campaign_curve", "one_at_a_time", "write_campaigns", "MAX_PANES"]
+           "grown_design", "campaign_curve", "one_at_a_time", "per_boom_probability", "write_campaigns", "MAX_PANES"]
 
 
 BOOTSTRAP_METHOD = "percentile bootstrap over the nested design's panes"
@@ -290,8 +298,62 @@ def _variant(config, change):
     return config
 
 
+#: The columns of the one-at-a-time table (:func:`one_at_a_time`).
+ONE_AT_A_TIME_COLUMNS = ["campaign", "assumption", "value", "expected_broken", "baseline", "ratio", "p_break",
+                         "p_break_baseline", "p_break_ratio"]
+P_BREAK_METHOD = "percentile bootstrap over the one-at-a-time table's panes (each with its booms)"
+
+
+def per_boom_probability(scenario: Scenario, design: NestedDesign, strength_tables=None) -> np.ndarray:
+    """P_b per boom on the nested design: for each pane, the mean over its booms of P(a boom breaks it), the
+    overpressure integrated out at the study's median, as the breakage summary's P_b.
+
+    The design's pane-boom pairs are samples of the study's inputs (a pane's and a boom's inputs drawn
+    independently), so that each pair's probability is the breakage summary's per-sample one
+    (:func:`boomrisk.study.fragility.fragility_table` at the study's median overpressure: the weakened
+    share as a mixture, the load duration the study's; no facade factor, which belongs to a campaign's
+    region) and their class-share-weighted mean (:func:`boomrisk.study.campaign_design.mean_by_class`) is
+    P_b. The load durations are read from the design's cache (the campaign's own).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario, with ``glass:``.
+    design : NestedDesign
+        The nested design (:func:`nested_design`).
+    strength_tables : dict, optional
+        Keeps the user models' strength tables across calls (the variants of :func:`one_at_a_time`;
+        :func:`boomrisk.study.fragility.fragility_table`).
+
+    Returns
+    -------
+    ndarray of float, shape (M,)
+        Per pane, the mean over its B booms of P(break) per boom [-].
+    """
+    import dataclasses
+
+    from boomrisk.study.fragility import fragility_table
+    from boomrisk.study.sections import Fragility
+
+    m, b = design["dmf"].shape
+    classes = design["pane_class"]
+    duration = np.empty((m, b))
+    for k, pane in enumerate(scenario.panes):
+        rows = classes == k
+        if rows.any():
+            duration[rows] = pane_durations(scenario, design, pane)[rows]
+    data = {"dmf": design["dmf"].ravel(), "load_duration_s": duration.ravel(), "pane_class": np.repeat(classes, b)}
+    overpressure = scenario.overpressure
+    median_psf = float(overpressure.parameter.ppf(np.array([0.5]))[0]) * overpressure.to_pa / PSF_PA
+    # the curves' grid cut to the one point the per-pair probabilities are read at (the median)
+    analysis = dataclasses.replace(scenario.analysis, fragility=Fragility(median_psf, median_psf, 1, ()))
+    _, pairs = fragility_table(data, scenario.panes, scenario.weakened, overpressure, analysis, per_sample=True,
+                               dtype=np.float64, strength_tables=strength_tables)
+    return pairs.reshape(m, b).mean(axis=1)
+
+
 def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.DataFrame:
-    """Expected broken panes of each campaign as each uncertain assumption moves over a stated range.
+    """Expected broken panes of each campaign, and P_b per boom, as each uncertain assumption moves over a stated range.
 
     The assumptions and ranges: panes per region x0.5 and x2; the overpressure spread (sigma of a
     log-normal ``s``) -0.1 and +0.1; the weakened share x0.5 and x2 and its strength factor x0.75
@@ -302,6 +364,8 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     (or the reverse). One nested design serves every variant, since none changes a pane's or a
     boom's inputs. The table is computed on the design's first ONE_AT_A_TIME_PANES panes, the baseline
     on the same panes, so that each ratio is paired (its ``baseline`` column is that of those panes).
+    P_b per boom (:func:`per_boom_probability`) is computed on the same panes and booms under each
+    setting; the panes per region and the facade factor do not enter it (its ratio is exactly 1 there).
 
     Only the assumptions that apply are moved: the overpressure spread with a log-normal
     overpressure, the weakened share and strength factor with ``glass.weakened``, the dynamic-stress
@@ -320,11 +384,19 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     -------
     pandas.DataFrame
         One row per assumption, value and campaign (those that set ``one_at_a_time``; every campaign
-        when none does): columns
+        when none does): columns (:data:`ONE_AT_A_TIME_COLUMNS`)
         campaign, assumption, value (the setting, as text), expected_broken (the campaign's
-        expected broken panes under it), baseline (the same at the scenario's own assumptions) and
-        ratio (expected_broken / baseline; NaN where the baseline is 0).
+        expected broken panes under it), baseline (the same at the scenario's own assumptions),
+        ratio (expected_broken / baseline; NaN where the baseline is 0), p_break (P_b per boom under
+        the setting, the same in every campaign's row), p_break_baseline (at the scenario's own
+        assumptions) and p_break_ratio (p_break / p_break_baseline; NaN where the baseline is 0).
     """
+    return _one_at_a_time(scenario, design)[0]
+
+
+def _one_at_a_time(scenario, design=None):
+    """:func:`one_at_a_time`'s table, and the summary entry of its baseline P_b with a bootstrap interval over
+    the table's panes."""
     base_config = {k: v for k, v in scenario.config.items()}
     flagged = [c for c in base_config.get("campaigns", []) if c.get("one_at_a_time", CampaignDefaults.one_at_a_time)]
     if flagged and len(flagged) < len(base_config["campaigns"]):  # the campaigns that ask for the table only
@@ -335,11 +407,21 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
     baseline, summary = campaign_table(scenario, design, prediction=False)
     step = min(s["rule_step"] for s in summary.values())  # the baseline's step serves every variant
     base = baseline[baseline["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
+    kept = {}  # the user models' strength tables, built once for the variants that keep them
+    per_pane = per_boom_probability(scenario, design, kept)
+    base_p = mean_by_class(scenario, design, per_pane)[1]
+
+    def ratio(value, of):
+        return float(value / of) if of > 0 else math.nan
+
+    def row(name, assumption, value, moved, moved_p):
+        return {"campaign": name, "assumption": assumption, "value": value, "expected_broken": float(moved),
+                "baseline": float(base[name]), "ratio": ratio(moved, base[name]), "p_break": float(moved_p),
+                "p_break_baseline": float(base_p), "p_break_ratio": ratio(moved_p, base_p)}
+
     # The panes per region scale every region's count and leave each pane's P alone: the count moves in
-    # proportion (x0.5 and x2 are exact in doubles), with no campaign to integrate again.
-    rows = [{"campaign": name, "assumption": "panes per region", "value": f"x{factor:g}",
-             "expected_broken": float(base[name] * factor), "baseline": float(base[name]),
-             "ratio": float(base[name] * factor / base[name]) if base[name] > 0 else math.nan}
+    # proportion (x0.5 and x2 are exact in doubles), with no campaign to integrate again; P_b is the baseline's.
+    rows = [row(name, "panes per region", f"x{factor:g}", base[name] * factor, base_p)
             for factor in (0.5, 2.0) for name in base.index]
     variants = []
     pressure = scenario.overpressure.parameter
@@ -392,11 +474,17 @@ def one_at_a_time(scenario: Scenario, design: NestedDesign | None = None) -> pd.
         variant = validate_config(_variant(base_config, change), scenario.source)
         table, _ = campaign_table(variant, design, prediction=False, step=step)
         moved = table[table["pane_class"] == "all"].groupby("campaign")["expected_broken"].sum()
-        for name in base.index:
-            rows.append({"campaign": name, "assumption": assumption, "value": value,
-                         "expected_broken": float(moved[name]), "baseline": float(base[name]),
-                         "ratio": float(moved[name] / base[name]) if base[name] > 0 else math.nan})
-    return pd.DataFrame(rows)
+        # the facade factor is a campaign region's: P_b per boom is the baseline's
+        moved_p = base_p if assumption == "facade factor" else mean_by_class(
+            variant, design, per_boom_probability(variant, design, kept))[1]
+        rows += [row(name, assumption, value, moved[name], moved_p) for name in base.index]
+    resample = _resample(scenario, per_pane.size)
+    low, high = np.quantile(_bootstrap_mix(scenario, design["pane_class"][resample], per_pane[resample]),
+                            [(1 - scenario.analysis.confidence) / 2, (1 + scenario.analysis.confidence) / 2])
+    entry = Estimate(value=float(base_p), ci_low=float(low), ci_high=float(high), half_width=float((high - low) / 2),
+                     method=P_BREAK_METHOD, details={"panes": int(per_pane.size), "booms_per_pane":
+                                                     int(design["dmf"].shape[1])})
+    return pd.DataFrame(rows, columns=ONE_AT_A_TIME_COLUMNS), entry.to_dict()
 
 
 def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict, dict]:
@@ -404,7 +492,8 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
     summary entries and the tables (the figure is drawn from them by :func:`boomrisk.report.plots.plot_campaign`).
 
     The tables are computed on :func:`grown_design`; the one-at-a-time table only when a campaign
-    sets ``one_at_a_time`` (else it is written empty, with its columns).
+    sets ``one_at_a_time`` (else it is written empty, with its columns), and then also its baseline P_b
+    per boom with a bootstrap interval over the table's panes.
 
     Parameters
     ----------
@@ -419,7 +508,9 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
     -------
     entries : dict
         As written: ``campaigns`` (the summary of :func:`campaign_table`), ``campaign_design``
-        (panes, panes_requested, panes_cap, booms_per_pane, bootstrap, strength) and
+        (panes, panes_requested, panes_cap, booms_per_pane, bootstrap, strength), with the
+        one-at-a-time table ``one_at_a_time`` (``p_break``: its baseline P_b per boom, an
+        :meth:`boomrisk.study.estimate.Estimate.to_dict` entry with ``panes`` and ``booms_per_pane``) and
         ``provenance``.
     tables : dict
         pandas.DataFrame by name: ``campaign`` (:func:`campaign_table`), ``campaign_curve``
@@ -432,9 +523,9 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
     design = grown_design(scenario)
     table, summary = campaign_table(scenario, design)
     oat = [c for c in scenario.config.get("campaigns", []) if c.get("one_at_a_time", CampaignDefaults.one_at_a_time)]
-    tables = {"campaign": table, "campaign_curve": campaign_curve(scenario, design),
-              "one_at_a_time": one_at_a_time(scenario, design) if oat else pd.DataFrame(
-                  columns=["campaign", "assumption", "value", "expected_broken", "baseline", "ratio"])}
+    oat_table, oat_p_break = _one_at_a_time(scenario, design) if oat else (
+        pd.DataFrame(columns=ONE_AT_A_TIME_COLUMNS), None)
+    tables = {"campaign": table, "campaign_curve": campaign_curve(scenario, design), "one_at_a_time": oat_table}
     meta = provenance(scenario)
     for name, frame in tables.items():
         write_table(frame, f"{tables_dir}/{name}.parquet", meta)
@@ -444,6 +535,7 @@ def write_campaigns(scenario: Scenario, tables_dir, summary_path) -> tuple[dict,
                                    "panes_cap": MAX_PANES, "booms_per_pane": sizes.booms,
                                    "bootstrap": sizes.bootstrap,
                                    "strength": "flaw state per pane integrated by quadrature in ln E; " + SMOOTH},
+               **({"one_at_a_time": {"p_break": oat_p_break}} if oat_p_break is not None else {}),
                "provenance": meta}
     write_json(entries, summary_path)
     return entries, tables

@@ -215,7 +215,8 @@ def _with_replicate_interval(estimate, interval, replicates, min_effective):
                             details={"flagged": bool(estimate.effective_n / replicates < min_effective)})
 
 
-def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1, per_sample=False):
+def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1, per_sample=False, dtype=np.float32,
+                    strength_tables=None):
     """Both fragility curves per pane class and for the mix, with intervals, over :func:`fragility_grid`.
 
     ``data`` holds per-sample ``dmf``, ``load_duration_s`` and ``pane_class`` (index), in sample
@@ -232,7 +233,8 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     point (:func:`boomrisk.study._binning.fragility_moments`): the memory of one column, and the same
     numbers whatever the number of threads. With ``per_sample``, also each sample's probability
     of breaking with the overpressure integrated out at the scenario's median (float32; the
-    weights of :func:`boomrisk.study.breakage_drivers.failure_shift`; all 0 for a constant overpressure of 0).
+    weights of :func:`boomrisk.study.breakage_drivers.failure_shift`; all 0 for a constant overpressure of 0; ``dtype``
+    float64 keeps every digit and the values below float32's range).
     (``docs/user-guide/breakage.md``, fragility curves; ``docs/user-guide/precision.md``, the far tail.)
 
     Parameters
@@ -256,6 +258,12 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
         R, the design's independent replicates.
     per_sample : bool, default False
         Return the per-sample probabilities too.
+    dtype : numpy dtype, default numpy.float32
+        The type of the per-sample probabilities (float32 holds a 10-million-sample study in 40 MB).
+    strength_tables : dict, optional
+        Keeps the user models' strength tables (:func:`boomrisk.physics.quadrature.strength_integral`, which
+        depend on the model, its shape and the overpressure's law only) across calls: calls that differ in
+        other inputs (the samples, the weakened share, the load duration) build each table once.
 
     Returns
     -------
@@ -266,7 +274,7 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
         ``relative_half_width``, ``effective_n``, ``flagged``, ``method``, and ``replicates`` when
         R > 1) and ``quadrature_error`` [-] (0 on the fixed curve; on the nominal one the interval is
         widened by p times it).
-    probabilities : ndarray of float32, shape (n,)
+    probabilities : ndarray of ``dtype``, shape (n,)
         Only with ``per_sample``, which returns ``(table, probabilities)``: each sample's P(break)
         with the overpressure integrated out at the scenario's median. [-]
     """
@@ -281,10 +289,15 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
     group = data["pane_class"]
     classes = [(p.model == "weibull", p.shape) for p in panes]
     gfpm = [k for k, p in enumerate(panes) if p.model == "gfpm"]
+    kept = {} if strength_tables is None else strength_tables
+    law = (pressure.field, sorted(pressure.spec.items()), pressure.bounds, to_pa)
     integrals = {}
     for k, c in enumerate(classes):  # one table per strength model and shape (user models)
         if c not in integrals and k not in gfpm:
-            integrals[c] = strength_integral(c[0], c[1], pressure, to_pa)
+            key = repr((c, law))
+            if key not in kept:
+                kept[key] = strength_integral(c[0], c[1], pressure, to_pa)
+            integrals[c] = kept[key]
     tables = [integrals.get(c) for c in classes]
     scale = data.get("pressure_scale")  # a flight: each sample's nominal overpressure over their median
     loaded = median_pa > 0  # (a constant overpressure of 0: no load, no break)
@@ -326,11 +339,11 @@ def fragility_table(data, panes, weakened, overpressure, analysis, replicates=1,
                              "quadrature_error": quadrature_error if curve == "nominal" else 0.0})
     if not per_sample:
         return pd.DataFrame(rows)
-    out = np.zeros(group.size, dtype=np.float32)
+    out = np.zeros(group.size, dtype=dtype)
     if not loaded:
         return pd.DataFrame(rows), out
     if user:
-        out[:] = _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor)
+        out[:] = _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor, dtype)
     for k in gfpm:
         rows_k = group == k
         out[rows_k] = risk.values(k, median_pa, True)
@@ -402,11 +415,11 @@ class _GfpmSamples:
         return out
 
 
-def _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor):
+def _integrated_per_sample(terms, group, panes, tables, median_pa, share, factor, dtype=np.float32):
     """(1 - f) G(L1) + f G_weak(L1) per sample at the median overpressure (user models; boomrisk.physics.quadrature)."""
     from boomrisk.physics.quadrature import integrated_break_probability
 
-    out = np.zeros(terms.size, dtype=np.float32)
+    out = np.zeros(terms.size, dtype=dtype)
     log_x = math.log(median_pa)
     for k, (pane, table) in enumerate(zip(panes, tables)):
         if table is None:  # a GFPM class (fragility_table fills it)
