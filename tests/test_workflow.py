@@ -13,7 +13,7 @@ import pytest
 from conftest import DRAWN_PNG_BYTES, REPO, write_yaml
 
 from boomrisk.io import read_parquet_metadata
-from boomrisk.layout import FIGURES, TABLES
+from boomrisk.layout import FIGURES, NOT_IN_REPORT, TABLES
 
 BIN = Path(sys.executable).parent
 
@@ -238,7 +238,12 @@ def test_dot_test_writes_every_study_the_comparison_the_paper_and_the_report(dot
         assert json.loads((out / name / "summary.json").read_text())["scenario"] == name
     assert (out / "comparison/comparison.csv").is_file() and (out / "paper/checks.csv").is_file()
     assert (out / "start_here.html").is_file()
-    assert (out / "report.html").stat().st_size > 100_000, stderr[-2000:]
+    report = (out / "report.html").read_text()
+    assert len(report) > 100_000, stderr[-2000:]
+    # The figures left out of the report are drawn all the same, as files under results/.
+    for name in NOT_IN_REPORT:
+        assert f'"{name}.png"' not in report and (out / f"tiny/figures/{name}.png").stat().st_size > DRAWN_PNG_BYTES
+    assert '"convergence.png"' in report
 
 
 @one_dot_test_run

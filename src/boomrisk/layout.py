@@ -7,6 +7,11 @@ TABLES = ("exceedance", "exceedance_nu", "exceedance_curve", "quantiles", "drive
 #: Figures, ``results/<scenario>/figures/<name>.png``.
 FIGURES = ("dmf_density", "exceedance_vs_nu", "exceedance_curve", "drivers", "convergence")
 
+#: Figures drawn under ``results/<scenario>/figures/`` but left out of the workflow's report (it stays under
+#: 5 MB): the drivers figure (conditional exceedance by decile of every input, about 50 kB a study) answers what
+#: the sensitivity figure and ``tables/drivers.parquet`` answer too.
+NOT_IN_REPORT = ("drivers",)
+
 
 def shard_file(shard: int) -> str:
     """File name of shard ``shard`` (design and samples folders alike)."""

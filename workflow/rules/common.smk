@@ -17,6 +17,7 @@ from boomrisk.layout import (
     BREAKAGE_TABLES,
     CAMPAIGN_TABLES,
     FIGURES,
+    NOT_IN_REPORT,
     TABLES,
     shard_file,
     study_outputs,

@@ -6,11 +6,15 @@ rule plot:
         summary="results/{scenario}/summary.json",
     output:
         **{
-            fig: report(
-                f"results/{{scenario}}/figures/{fig}.png",
-                caption=f"../report/{fig}.rst",
-                category="{scenario}",
-                labels={"scenario": "{scenario}", "figure": fig},
+            fig: (
+                f"results/{{scenario}}/figures/{fig}.png"
+                if fig in NOT_IN_REPORT
+                else report(
+                    f"results/{{scenario}}/figures/{fig}.png",
+                    caption=f"../report/{fig}.rst",
+                    category="{scenario}",
+                    labels={"scenario": "{scenario}", "figure": fig},
+                )
             )
             for fig in STUDY_FIGURES
         },
