@@ -71,3 +71,32 @@ def test_the_paper_job_reads_the_shipped_bound_and_says_so(tmp_path):
 
     bound, origin = _bound(quick=False, recompute=False)
     assert origin.startswith("shipped with the package") and len(bound) == 150
+
+
+def test_the_parameter_studies_are_legible_at_report_width(monkeypatch, tmp_path):
+    # Each parameter study's panels in rows of at most three (two for four panels), the figure at most 11.2 in
+    # wide (about 1,100 px at the PNGs' 100 dpi, the report's width: shown near its own size, not shrunk), every
+    # text at 7 pt or more, and the three curves' legend once (it was in every panel, over the peaks).
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    import boomrisk.report.plots as plots
+    from boomrisk.report import paper
+
+    assert [paper.panel_grid(n) for n in (2, 3, 4, 5, 6, 7)] == [(1, 2), (2, 2), (2, 2), (2, 3), (2, 3), (3, 3)]
+    drawn = []
+    monkeypatch.setattr(plots, "save_figure", lambda fig, path, formats=(): drawn.append(fig))
+    for key, (_, panels) in paper.FIGURES.items():
+        plots.styled(paper._plot_study)(key, np.linspace(0.01, 2.5, 40), tmp_path)
+        fig = drawn[-1]
+        width, _ = fig.get_size_inches()
+        assert width <= 11.2, key
+        shown = [ax for ax in fig.axes if ax.axison]
+        assert len(shown) == len(panels) + 1, key
+        assert len({round(ax.get_position().x0, 3) for ax in shown}) <= 3, key
+        texts = [t for t in fig.findobj(plt.Text) if t.get_text().strip() and t.get_visible()]
+        assert min(t.get_fontsize() for t in texts) >= 7, key
+        legends = [ax.get_legend() for ax in fig.axes if ax.get_legend()] + fig.legends
+        curve_legends = [lg for lg in legends if "free motion" in [t.get_text() for t in lg.get_texts()]]
+        assert len(curve_legends) == 1, key
+        plt.close(fig)

@@ -143,25 +143,62 @@ def checks_table(envelope_path=None, computed=None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+#: The parameter studies' figures at report width (about 1,100 px at the PNGs' 100 dpi): panels in rows of at most
+#: three (two for four panels), so that their text is read at its size, not shrunk to a few pixels as one row of
+#: five 4-inch panels was.
+PANEL_WIDTH_IN, PANEL_HEIGHT_IN = 3.7, 3.1
+
+
+def panel_grid(count: int) -> tuple[int, int]:
+    """(rows, columns) of a parameter-study figure of ``count`` panels: rows of three, or of two up to four panels.
+
+    Parameters
+    ----------
+    count : int
+        The panels (each signature of a study, and the comparison).
+
+    Returns
+    -------
+    tuple of int
+        Rows and columns; ``rows * columns`` is at least ``count`` (a spare cell holds the curves' legend).
+    """
+    columns = min(count, 2 if count <= 4 else 3)
+    return -(-count // columns), columns
+
+
 def _plot_study(key, nu, figures_dir):
     import matplotlib.pyplot as plt
 
     from boomrisk.report.plots import NU_SHORT, plot_spectrum, save_figure
 
     title, panels = FIGURES[key]
-    fig, axes = plt.subplots(1, len(panels) + 1, figsize=(4.2 * (len(panels) + 1), 3.8), squeeze=False)
-    for ax, (label, kwargs) in zip(axes[0], panels):
+    rows, columns = panel_grid(len(panels) + 1)
+    fig, axes = plt.subplots(rows, columns, figsize=(PANEL_WIDTH_IN * columns, PANEL_HEIGHT_IN * rows + 0.6),
+                             squeeze=False, layout="constrained")
+    cells = list(axes.flat)
+    for ax, (label, kwargs) in zip(cells, panels):
         plot_spectrum(spectrum(nu, **kwargs), kwargs, None, title=label, ax=ax, xlabel=NU_SHORT)
-    ax = axes[0, -1]
+        ax.get_legend().remove()  # one legend of the three curves for the figure (below)
+        ax.title.set_fontsize(10)
+    ax = cells[len(panels)]
     for label, kwargs in panels:
         ax.plot(nu, dmf(nu, **kwargs).total, label=label, lw=1.2)
-    ax.set_title("comparison: overall DMF", fontsize=9)
+    ax.set_title("comparison: overall DMF", fontsize=10)
+    ax.set_xlim(0, nu.max())
     ax.set_xlabel(NU_SHORT)
+    ax.set_ylabel("dynamic magnification factor")
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
+    ax.legend(fontsize=8, loc="lower right")
+    handles, labels = cells[0].get_legend_handles_labels()
+    spare = cells[len(panels) + 1:]
+    if spare:  # the curves' legend in the first spare cell, the others left blank
+        for blank in spare:
+            blank.axis("off")
+        spare[0].legend(handles, labels, loc="center", fontsize=9, title="each signature's panel")
+    else:
+        fig.legend(handles, labels, loc="outside lower center", ncols=len(labels), fontsize=9)
+    fig.suptitle(title, fontsize=12)
     save_figure(fig, figures_dir / f"{key}.png", formats=("svg",))
 
 
