@@ -244,6 +244,27 @@ def test_dot_test_writes_every_study_the_comparison_the_paper_and_the_report(dot
     for name in NOT_IN_REPORT:
         assert f'"{name}.png"' not in report and (out / f"tiny/figures/{name}.png").stat().st_size > DRAWN_PNG_BYTES
     assert '"convergence.png"' in report
+    # The landing page's description: its layout rules, then the start-here table, the default study first.
+    description = report[report.index("var workflow_desc"):]
+    assert description.index("align-items: flex-start") < description.index('table class=\\"start-here\\"') \
+        < description.index("tiny (default: start here)")
+
+
+def test_the_landing_page_styles_name_the_report_templates_classes():
+    # workflow/report/workflow.rst restyles Snakemake's landing pane (the description from its top, as wide as the
+    # start-here table needs): each selector's classes are those of one element of the installed Snakemake's report
+    # template, so that a Snakemake whose template renames them fails here, not by cutting off the table's top.
+    import re
+
+    import snakemake as snakemake_package
+
+    template = Path(snakemake_package.__file__).parent / "report/html_reporter/template/components/content.js"
+    elements = [set(names.split()) for names in re.findall(r'className: "([^"]+)"', template.read_text())]
+    css = re.search(r"<style>(.*?)</style>", (REPO / "workflow/report/workflow.rst").read_text(), re.S).group(1)
+    selectors = re.findall(r"^\s*div((?:\.[\w-]+)+)\s*\{", css, re.M)
+    assert len(selectors) == 3
+    for selector in selectors:
+        assert any(set(selector.strip(".").split(".")) <= names for names in elements), selector
 
 
 @one_dot_test_run
