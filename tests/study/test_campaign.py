@@ -224,7 +224,8 @@ def test_the_one_at_a_time_table_holds_the_campaigns_that_ask_for_it(example_con
     config = copy.deepcopy(example_config)
     config.update(name="oat", samples=1024)
     config["boom"]["overpressure_psf"] = {"dist": "lognorm", "s": 0.3, "scale": 1.5}
-    config["glass"] = {"panes": [PANE]}
+    # the default strength (the GFPM): a user model's strength tables, one per variant of P_b, take a second each
+    config["glass"] = {"panes": [{k: v for k, v in PANE.items() if k != "strength"}]}
     config["campaigns"] = [
         {"name": "asked", "one_at_a_time": True, "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 5}]}]},
         {"name": "not-asked", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 5}]}]}]

@@ -50,8 +50,10 @@ def test_strength_tables_are_kept_across_calls_that_share_the_law(breakage_confi
     import boomrisk.physics.quadrature as quadrature
     from boomrisk.study.fragility import fragility_table
     from boomrisk.study.scenario import validate_config
+    from boomrisk.study.sections import Fragility
 
     scenario = validate_config(breakage_config)
+    analysis = dataclasses.replace(scenario.analysis, fragility=Fragility(1.0, 2.0, 2, ()))  # two points suffice
     rng = np.random.default_rng(5)
     data = {"dmf": rng.uniform(1.0, 2.0, 600), "load_duration_s": rng.uniform(0.1, 0.2, 600),
             "pane_class": rng.integers(0, 2, 600)}
@@ -60,14 +62,14 @@ def test_strength_tables_are_kept_across_calls_that_share_the_law(breakage_confi
     monkeypatch.setattr(quadrature, "strength_integral", lambda *a, **k: built.append(a) or original(*a, **k))
     kept = {}
     args = (data, scenario.panes)
-    fragility_table(*args, scenario.weakened, scenario.overpressure, scenario.analysis, strength_tables=kept)
+    fragility_table(*args, scenario.weakened, scenario.overpressure, analysis, strength_tables=kept)
     assert len(built) == len(kept) == 1  # a Weibull class and the plate preset: both of shape 7, one table
     weaker = dataclasses.replace(scenario.weakened, share=0.1)
-    table = fragility_table(*args, weaker, scenario.overpressure, scenario.analysis, strength_tables=kept)
+    table = fragility_table(*args, weaker, scenario.overpressure, analysis, strength_tables=kept)
     assert len(built) == 1
-    pd.testing.assert_frame_equal(table, fragility_table(*args, weaker, scenario.overpressure, scenario.analysis))
+    pd.testing.assert_frame_equal(table, fragility_table(*args, weaker, scenario.overpressure, analysis))
     assert len(built) == 2
     wider = validate_config({**breakage_config, "boom": {**breakage_config["boom"], "overpressure_psf": {
         "dist": "lognorm", "s": 0.4, "scale": 1.5}}})
-    fragility_table(*args, weaker, wider.overpressure, scenario.analysis, strength_tables=kept)
+    fragility_table(*args, weaker, wider.overpressure, analysis, strength_tables=kept)
     assert len(built) == 3 and len(kept) == 2
