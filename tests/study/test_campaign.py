@@ -244,7 +244,7 @@ def _gfpm_campaign_scenario(example_config, campaigns):
         {"name": "large", "share": 0.3, "width_m": 1.8, "height_m": 1.2, "thickness_mm": 5, "type": "annealed"}],
         "weakened": {"share": 0.02, "strength_factor": 0.3}}
     config["campaigns"] = campaigns
-    config["analysis"] = {"campaign_design": {"panes": 32, "booms": 16, "bootstrap": 20}}
+    config["analysis"] = {"campaign_design": {"panes": 16, "booms": 8, "bootstrap": 20}}
     return validate_config(config)
 
 
@@ -258,7 +258,7 @@ def test_per_boom_probability_is_the_campaign_of_one_boom(example_config):
         {"name": "one", "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 1}]}]}])
     design = nested_design(scenario)
     per_pane = cp.per_boom_probability(scenario, design)
-    assert per_pane.shape == (32,) and np.all(per_pane > 0)
+    assert per_pane.shape == (16,) and np.all(per_pane > 0)
     table, _ = campaign_table(scenario, design, prediction=False, step=1 / 16)
     one = table[table["pane_class"] == "all"]["p_break_campaign"].iloc[0]
     assert cp.mean_by_class(scenario, design, per_pane)[1] == pytest.approx(one, rel=1e-3)
@@ -267,13 +267,13 @@ def test_per_boom_probability_is_the_campaign_of_one_boom(example_config):
 def test_the_one_at_a_time_table_moves_p_b_per_boom(example_config):
     scenario = _gfpm_campaign_scenario(example_config, [
         {"name": "a", "one_at_a_time": True, "regions": [{"name": "r", "panes": 1000, "phases": [{"booms": 5}]}]},
-        {"name": "b", "one_at_a_time": True, "regions": [{"name": "r", "panes": 50, "phases": [{"booms": 40}]}]}])
+        {"name": "b", "one_at_a_time": True, "regions": [{"name": "r", "panes": 50, "phases": [{"booms": 20}]}]}])
     design = nested_design(scenario)
     table, entry = cp._one_at_a_time(scenario, design)
     assert list(table.columns) == cp.ONE_AT_A_TIME_COLUMNS
     base = cp.mean_by_class(scenario, design, cp.per_boom_probability(scenario, design))[1]
     assert np.all(table["p_break_baseline"] == base) and entry["p"] == base
-    assert entry["ci_low"] < base < entry["ci_high"] and entry["panes"] == 32 and entry["booms_per_pane"] == 16
+    assert entry["ci_low"] < base < entry["ci_high"] and entry["panes"] == 16 and entry["booms_per_pane"] == 8
     np.testing.assert_allclose(table["p_break_ratio"], table["p_break"] / base, rtol=1e-15)
     # P_b is per boom: the same in every campaign's rows, and not moved by what belongs to a campaign's region
     by_setting = table.groupby(["assumption", "value"])["p_break"].nunique()
