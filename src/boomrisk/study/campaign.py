@@ -41,6 +41,7 @@ References
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 
 import numpy as np
@@ -58,8 +59,9 @@ from boomrisk.study.campaign_design import (
 from boomrisk.study.campaign_estimate import _bootstrap_mix, _region_table, _resample, campaign_table
 from boomrisk.study.campaign_integral import SMOOTH, campaign_probabilities, pane_campaign_probability
 from boomrisk.study.estimate import Estimate
+from boomrisk.study.fragility import fragility_table
 from boomrisk.study.scenario import Scenario, validate_config
-from boomrisk.study.sections import CampaignDefaults
+from boomrisk.study.sections import CampaignDefaults, Fragility
 
 __all__ = ["NestedDesign", "nested_design", "pane_campaign_probability", "campaign_probabilities", "campaign_table",
            "grown_design", "campaign_curve", "one_at_a_time", "per_boom_probability", "write_campaigns", "MAX_PANES"]
@@ -174,11 +176,6 @@ def per_boom_probability(scenario: Scenario, design: NestedDesign, strength_tabl
     ndarray of float, shape (M,)
         Per pane, the mean over its B booms of P(break) per boom [-].
     """
-    import dataclasses
-
-    from boomrisk.study.fragility import fragility_table
-    from boomrisk.study.sections import Fragility
-
     m, b = design["dmf"].shape
     classes = design["pane_class"]
     duration = np.empty((m, b))
