@@ -47,6 +47,9 @@ $(STAMP): $(DEPS)
 # SCENARIO=path/to/file.yaml runs that scenario instead of those in the configuration, and
 # writes its report to results/<name>/report.html (the main report is left alone).
 CONFIG ?= config/config.yaml
+# The report's style sheet: every view from its top (Snakemake centres a figure taller than the window and cuts
+# off its top); the landing page's own rules are in workflow/report/workflow.rst, which every report gets.
+REPORT_CSS := workflow/report/report.css
 SMK_CONFIG := --configfile $(CONFIG) $(if $(SCENARIO),--config 'scenarios=["$(SCENARIO)"]' paper=False)
 
 run: install
@@ -55,7 +58,7 @@ run: install
 	  name=$$($(BIN)/boomrisk validate --name-only "$(SCENARIO)") || exit 2; \
 	  report=results/$$name/report.html; \
 	fi; \
-	$(SMK) --cores $(CORES) $(SMK_CONFIG) --report $$report --report-after-run \
+	$(SMK) --cores $(CORES) $(SMK_CONFIG) --report $$report --report-stylesheet $(REPORT_CSS) --report-after-run \
 	  || { echo "make run failed: see the log named above. If an earlier run was killed, 'make unlock' first."; exit 1; }; \
 	echo "results: results/<scenario>/{summary.json,tables,figures}, results/paper, report: $$report"
 

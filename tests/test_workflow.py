@@ -250,21 +250,26 @@ def test_dot_test_writes_every_study_the_comparison_the_paper_and_the_report(dot
         < description.index("tiny (default: start here)")
 
 
-def test_the_landing_page_styles_name_the_report_templates_classes():
+@pytest.mark.parametrize("source, rules", [("workflow/report/workflow.rst", 3), ("workflow/report/report.css", 1)])
+def test_the_report_styles_name_the_report_templates_classes(source, rules):
     # workflow/report/workflow.rst restyles Snakemake's landing pane (the description from its top, as wide as the
-    # start-here table needs): each selector's classes are those of one element of the installed Snakemake's report
-    # template, so that a Snakemake whose template renames them fails here, not by cutting off the table's top.
+    # start-here table needs), report.css (make run's --report-stylesheet) every view: each selector's classes are
+    # those of one element of the installed Snakemake's report template, so that a Snakemake whose template renames
+    # them fails here, not by cutting off the top of the start-here table or of a tall figure.
     import re
 
     import snakemake as snakemake_package
 
     template = Path(snakemake_package.__file__).parent / "report/html_reporter/template/components/content.js"
     elements = [set(names.split()) for names in re.findall(r'className: "([^"]+)"', template.read_text())]
-    css = re.search(r"<style>(.*?)</style>", (REPO / "workflow/report/workflow.rst").read_text(), re.S).group(1)
+    text = (REPO / source).read_text()
+    css = re.search(r"<style>(.*?)</style>", text, re.S).group(1) if source.endswith(".rst") else text
     selectors = re.findall(r"^\s*div((?:\.[\w-]+)+)\s*\{", css, re.M)
-    assert len(selectors) == 3
+    assert len(selectors) == rules
     for selector in selectors:
         assert any(set(selector.strip(".").split(".")) <= names for names in elements), selector
+    makefile = (REPO / "Makefile").read_text()
+    assert "REPORT_CSS := workflow/report/report.css" in makefile and "--report-stylesheet $(REPORT_CSS)" in makefile
 
 
 @one_dot_test_run
