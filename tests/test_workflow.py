@@ -13,7 +13,7 @@ import pytest
 from conftest import DRAWN_PNG_BYTES, REPO, write_yaml
 
 from boomrisk.io import read_parquet_metadata
-from boomrisk.layout import FIGURES, TABLES
+from boomrisk.layout import FIGURES, NOT_IN_REPORT, TABLES
 
 BIN = Path(sys.executable).parent
 
@@ -238,7 +238,38 @@ def test_dot_test_writes_every_study_the_comparison_the_paper_and_the_report(dot
         assert json.loads((out / name / "summary.json").read_text())["scenario"] == name
     assert (out / "comparison/comparison.csv").is_file() and (out / "paper/checks.csv").is_file()
     assert (out / "start_here.html").is_file()
-    assert (out / "report.html").stat().st_size > 100_000, stderr[-2000:]
+    report = (out / "report.html").read_text()
+    assert len(report) > 100_000, stderr[-2000:]
+    # The figures left out of the report are drawn all the same, as files under results/.
+    for name in NOT_IN_REPORT:
+        assert f'"{name}.png"' not in report and (out / f"tiny/figures/{name}.png").stat().st_size > DRAWN_PNG_BYTES
+    assert '"convergence.png"' in report
+    # The landing page's description: its layout rules, then the start-here table, the default study first.
+    description = report[report.index("var workflow_desc"):]
+    assert description.index("align-items: flex-start") < description.index('table class=\\"start-here\\"') \
+        < description.index("tiny (default: start here)")
+
+
+@pytest.mark.parametrize("source, rules", [("workflow/report/workflow.rst", 3), ("workflow/report/report.css", 1)])
+def test_the_report_styles_name_the_report_templates_classes(source, rules):
+    # workflow/report/workflow.rst restyles Snakemake's landing pane (the description from its top, as wide as the
+    # start-here table needs), report.css (make run's --report-stylesheet) every view: each selector's classes are
+    # those of one element of the installed Snakemake's report template, so that a Snakemake whose template renames
+    # them fails here, not by cutting off the top of the start-here table or of a tall figure.
+    import re
+
+    import snakemake as snakemake_package
+
+    template = Path(snakemake_package.__file__).parent / "report/html_reporter/template/components/content.js"
+    elements = [set(names.split()) for names in re.findall(r'className: "([^"]+)"', template.read_text())]
+    text = (REPO / source).read_text()
+    css = re.search(r"<style>(.*?)</style>", text, re.S).group(1) if source.endswith(".rst") else text
+    selectors = re.findall(r"^\s*div((?:\.[\w-]+)+)\s*\{", css, re.M)
+    assert len(selectors) == rules
+    for selector in selectors:
+        assert any(set(selector.strip(".").split(".")) <= names for names in elements), selector
+    makefile = (REPO / "Makefile").read_text()
+    assert "REPORT_CSS := workflow/report/report.css" in makefile and "--report-stylesheet $(REPORT_CSS)" in makefile
 
 
 @one_dot_test_run
