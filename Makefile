@@ -9,7 +9,7 @@ SCENARIO ?=
 # report; the filter applies to its own process only, not to the jobs.
 SMK := PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/python -W "ignore:coroutine:RuntimeWarning" -m snakemake
 
-.PHONY: install run run-all test test-slow bench docs paper paper-data config-readme unlock clean
+.PHONY: install run run-all calibrate test test-slow bench docs paper paper-data config-readme unlock clean
 
 install: $(STAMP)
 
@@ -50,7 +50,7 @@ CONFIG ?= config/config.yaml
 # The report's style sheet: every view from its top (Snakemake centres a figure taller than the window and cuts
 # off its top); the landing page's own rules are in workflow/report/workflow.rst, which every report gets.
 REPORT_CSS := workflow/report/report.css
-SMK_CONFIG := --configfile $(CONFIG) $(if $(SCENARIO),--config 'scenarios=["$(SCENARIO)"]' paper=False)
+SMK_CONFIG := --configfile $(CONFIG) $(if $(SCENARIO),--config 'scenarios=["$(SCENARIO)"]' paper=False 'calibration=""')
 
 run: install
 	@report=results/report.html; \
@@ -64,6 +64,11 @@ run: install
 
 run-all:
 	$(MAKE) run CONFIG=config/all.yaml
+
+# The calibration alone (what make run's calibrate rule runs): results/calibration/.
+calibrate: install
+	$(BIN)/boomrisk calibrate config/field/records.yaml -o results/calibration \
+	  --fragility-study config/scenarios/residential-breakage.yaml
 
 # The linter (ruff, configured in pyproject.toml), then the suite on both cores (pytest-xdist); the slow
 # statistical checks (marked slow) are left to `make test-slow`, which CI runs too.

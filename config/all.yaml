@@ -12,4 +12,5 @@ scenarios:
   - config/scenarios/uk-1967.yaml              # field comparison: UK 1967
   - config/scenarios/fighter-overflight-breakage.yaml  # a flight: Carlson boom over the carpet, breakage
 paper: true          # also reproduce the paper (results/paper/)
-calibration: config/field/records.yaml  # calibrate the weakened panes on the field records (results/calibration/)
+# calibration: config/field/records.yaml  # the calibrate rule (results/calibration/): off until its samplers meet
+#   their limits on the shipped records in make run's time (`make calibrate` runs it alone; docs, Calibration)

@@ -12,7 +12,7 @@ seed: 20261217
 # The samplers' sizes (boomrisk.calibration.run.Settings; every key optional): four emcee ensembles, run until
 # every chain is longer than 50 autocorrelation times with at least 1,000 effective draws; two nested-sampling
 # runs per model form; 100 data sets of the simulation-based calibration.
-sampler: {ensembles: 4, max_steps: 16000, live_points: 250, evidence_runs: 2, sbc_datasets: 100, workers: 2}
+sampler: {ensembles: 4, max_steps: 40000, live_points: 250, evidence_runs: 2, sbc_datasets: 100, workers: 2}
 
 priors:
   # The pane condition: a share w of panes weakened, their strength factor c log-normal (median, sigma_c),

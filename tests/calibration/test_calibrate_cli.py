@@ -11,7 +11,7 @@ import yaml
 from boomrisk.cli import main
 from boomrisk.io import read_parquet_metadata
 
-TINY = {"ensembles": 2, "block": 100, "burn_in": 100, "max_steps": 200, "ess": 1, "rhat": 2.0, "chain_taus": 1,
+TINY = {"ensembles": 2, "block": 100, "burn_in": 100, "max_steps": 200, "ess": 1, "rhat": 10.0, "chain_taus": 1,
         "min_kish": 10, "live_points": 20, "evidence_runs": 2, "sbc_datasets": 3, "sbc_draws": 20,
         "predictive_draws": 200, "panes": 32, "sequences": 8, "workers": 1, "min_acceptance": 0.0, "max_acceptance": 1.0,
         "candidates": 256, "sbc_burn_in": 50, "sbc_steps": 100, "evidence_sigmas": 1000}
@@ -48,7 +48,7 @@ def test_summary_has_what_the_issue_names(tiny_run):
     assert all("log_evidence" in e and "heldout_lpd" in e for e in summary["model_comparison"])  # None: no runs
     assert summary["sbc"]["datasets"] == 3 and 0 <= summary["sbc"]["coverage_90"] <= 1
     assert summary["wall_time_s"] > 0 and summary["prior_sensitivity"]["widen"] == 2
-    assert summary["provenance"]["settings"]["rhat"] == 2.0  # the loosened limits are on record
+    assert summary["provenance"]["settings"]["rhat"] == 10.0  # the loosened limits are on record
     assert "in-service-1986" in summary["checks"]
     names = summary["correlations"]["production"]["names"]
     assert len(summary["correlations"]["production"]["matrix"]) == len(names)

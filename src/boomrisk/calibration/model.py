@@ -111,6 +111,7 @@ class Model:
     tables: dict
     references: dict
     ridge: object = None
+    ridge_region: tuple = ()
 
     @property
     def exponent(self) -> float:
@@ -138,16 +139,24 @@ class Model:
         return sum(p.logpdf(x[:, i]) for i, p in enumerate(self.priors))
 
     def _ridge(self, values) -> np.ndarray:
-        """phi(c_50, sigma_c) = ln of the share of a weakened pane's break probability in the ridge region (the
-        likelihood region with the most people), averaged over its common sequences: the combination
-        ln w + phi is what few-boom records constrain (the count is about w e^phi in that region)."""
+        """phi = ln of the expected genuine claims per person of the ridge region (the likelihood region with the
+        most people) from its weakened panes, per unit w: the share of a weakened pane broken at the record's
+        overpressure, averaged over the common sequences, times the share of people exposed, panes per person and
+        the share claimed. Few-boom records constrain about ln w + phi; sampling w as a shift of phi makes that
+        ridge run along an axis."""
+        record, region = self.ridge_region
         w = values["weak_median"].size
         weights = values.get("_weights")
         if weights is None:
             weights = values["_weights"] = weak_weights(values["weak_median"], values["weak_spread"], self.exponent)
-        share = break_share(self.ridge, np.zeros(w), np.ones(w), values["weak_median"], values["weak_spread"],
+        log_theta = (np.log(values[f"{record}.median_psf"] / self.references[record])
+                     if f"{record}.median_psf" in values else np.zeros(w))
+        share = break_share(self.ridge, log_theta, np.ones(w), values["weak_median"], values["weak_spread"],
                             weights)
-        return np.log(share.mean(axis=1))
+        out = np.log(share.mean(axis=1)) + np.log(values["reporting"]) + np.log(values["panes_per_person"])
+        if f"{record}.exposure_share" in values:
+            out = out + np.log(values[f"{record}.exposure_share"])
+        return out
 
     def to_real(self, x):
         """The parameter sets on the real line, where the sampler walks: each prior's map
@@ -199,14 +208,15 @@ class Model:
 
     def log_posterior_real(self, z) -> np.ndarray:
         """ln of the posterior density on the real line (up to a constant), for emcee's walkers (W, D)."""
-        x, log_jacobian, values = self._from_real(z)
-        lp = self.log_prior(x) + log_jacobian
-        ok = np.isfinite(lp)
-        out = np.full(x.shape[0], -np.inf)
-        if ok.all():
-            out = lp + self.log_likelihood(x, values=values)
-        elif ok.any():
-            out[ok] = lp[ok] + self.log_likelihood(x[ok])
+        with np.errstate(all="ignore"):  # a proposal far out (sigma_c = e^800, say) is refused, not warned of
+            x, log_jacobian, values = self._from_real(z)
+            lp = self.log_prior(x) + log_jacobian
+            ok = np.isfinite(lp)
+            out = np.full(x.shape[0], -np.inf)
+            if ok.all():
+                out = lp + self.log_likelihood(x, values=values)
+            elif ok.any():
+                out[ok] = lp[ok] + self.log_likelihood(x[ok])
         out[~np.isfinite(out)] = -np.inf
         return out
 
@@ -365,5 +375,6 @@ def build_model(records: FieldRecords, form: str, likelihood_roles, tables, wide
     region_tables = {k: v for k, v in tables.items() if k != "references"}
     people = [(r.people.value if r.people.value is not None else float(r.people.prior.ppf(0.5)), (c.name, r.name))
               for c in chosen for r in c.regions if r.people is not None]
-    ridge = region_tables[max(people)[1]] if people else region_tables[chosen[0].name, chosen[0].regions[0].name]
-    return Model(form, chosen, list(priors), list(priors.values()), region_tables, tables["references"], ridge)
+    where = max(people)[1] if people else (chosen[0].name, chosen[0].regions[0].name)
+    return Model(form, chosen, list(priors), list(priors.values()), region_tables, tables["references"],
+                 region_tables[where], where)

@@ -100,20 +100,26 @@ class Prior:
         return self.ppf(rng.random(size))
 
     def to_real(self, x):
-        """The parameter on the real line: ln x for a law on (0, inf), the logit of its position in a bounded
-        support (in ln x for the log-uniform)."""
+        """The parameter on the real line: ln x for the log-normal, x itself for the half-normal (the sampler walks
+        on z with x = |z|, the half-normal reflected into a normal: no wall at 0 and no long tail of ln x there),
+        the logit of its position in a bounded support (in ln x for the log-uniform)."""
         x = np.asarray(x, dtype=float)
         with np.errstate(all="ignore"):
-            if self.law in ("lognorm", "halfnorm"):
+            if self.law == "halfnorm":
+                return x.copy()
+            if self.law == "lognorm":
                 return np.log(x)
             lo, hi = self.support
             t = (np.log(x / lo) / math.log(hi / lo)) if self.law == "loguniform" else (x - lo) / (hi - lo)
             return special.logit(t)
 
     def from_real(self, z):
-        """(x, ln |dx/dz|): the inverse of :meth:`to_real` and its Jacobian, for the density on the real line."""
+        """(x, ln |dx/dz|): the inverse of :meth:`to_real` and its Jacobian, for the density on the real line (the
+        half-normal's x = |z|: each x has two z, and the density of z is half the prior's, a constant)."""
         z = np.asarray(z, dtype=float)
-        if self.law in ("lognorm", "halfnorm"):
+        if self.law == "halfnorm":
+            return np.abs(z), np.zeros_like(z)
+        if self.law == "lognorm":
             x = np.exp(z)
             return x, z
         lo, hi = self.support
