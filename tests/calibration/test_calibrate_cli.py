@@ -11,6 +11,9 @@ import yaml
 from boomrisk.cli import main
 from boomrisk.io import read_parquet_metadata
 
+# the tiny run's 20 live points are fewer than dynesty likes (2 D); its results are not used
+pytestmark = pytest.mark.filterwarnings("ignore:Beware! Having `nlive <= 2 \\* ndim`:UserWarning")
+
 TINY = {"ensembles": 2, "block": 100, "burn_in": 100, "max_steps": 200, "ess": 1, "rhat": 10.0, "chain_taus": 1,
         "min_kish": 10, "live_points": 20, "evidence_runs": 2, "sbc_datasets": 3, "sbc_draws": 20,
         "predictive_draws": 200, "panes": 32, "sequences": 8, "workers": 1, "min_acceptance": 0.0, "max_acceptance": 1.0,

@@ -123,7 +123,7 @@ def _rhat_classic(chains):
 
 def split_rhat(chains) -> float:
     """The rank-normalised split-R-hat of chains (m, n) (ref. [2]): each chain split in halves, the draws
-    rank-normalised, R-hat of the bulk and of the folded draws (|x - median|), the larger of the two. A chain may
+    rank-normalised, R-hat of the bulk and of the folded draws (abs(x - median)), the larger of the two. A chain may
     be an ensemble's draws in time order (the walkers' at each step in turn): its halves are then its first and
     second halves of steps.
 

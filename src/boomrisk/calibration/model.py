@@ -171,7 +171,7 @@ class Model:
         return z
 
     def from_real(self, z):
-        """(x, ln |dx/dz|) of real-line sets ``z`` (W, D): the inverse of :meth:`to_real` and its Jacobian (the
+        """(x, ln abs(dx/dz)) of real-line sets ``z`` (W, D): the inverse of :meth:`to_real` and its Jacobian (the
         map of w given c_50 and sigma_c is a shift of the prior's own, so its factor is the prior map's at the
         shifted point)."""
         x, log_jacobian, _ = self._from_real(z)

@@ -101,7 +101,7 @@ class Prior:
 
     def to_real(self, x):
         """The parameter on the real line: ln x for the log-normal, x itself for the half-normal (the sampler walks
-        on z with x = |z|, the half-normal reflected into a normal: no wall at 0 and no long tail of ln x there),
+        on z with x = abs(z), the half-normal reflected into a normal: no wall at 0 and no long tail of ln x there),
         the logit of its position in a bounded support (in ln x for the log-uniform)."""
         x = np.asarray(x, dtype=float)
         with np.errstate(all="ignore"):
@@ -114,8 +114,8 @@ class Prior:
             return special.logit(t)
 
     def from_real(self, z):
-        """(x, ln |dx/dz|): the inverse of :meth:`to_real` and its Jacobian, for the density on the real line (the
-        half-normal's x = |z|: each x has two z, and the density of z is half the prior's, a constant)."""
+        """(x, ln abs(dx/dz)): the inverse of :meth:`to_real` and its Jacobian, for the density on the real line (the
+        half-normal's x = abs(z): each x has two z, and the density of z is half the prior's, a constant)."""
         z = np.asarray(z, dtype=float)
         if self.law == "halfnorm":
             return np.abs(z), np.zeros_like(z)

@@ -245,8 +245,8 @@ def calibration_markdown(summary) -> str:
 
 @styled
 def plot_calibrated_fragility(table, path, title):
-    """The calibrated fragility band beside the physics-only curves (:func:`boomrisk.calibration.predict.
-    fragility_band`'s table): P(a pane breaks under one boom) against the overpressure, log axes, a Pa axis.
+    """The calibrated fragility band beside the physics-only curves (the table of
+    :func:`boomrisk.calibration.predict.fragility_band`): P(a pane breaks under one boom) against the overpressure, log axes, a Pa axis.
 
     Parameters
     ----------
