@@ -9,6 +9,7 @@ calibrated by the same sampler, the ranks of the true values. Appends benchmarks
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import platform
 import subprocess
@@ -28,7 +29,7 @@ def main(argv=None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args(argv)
     records = load_records(RECORDS)
-    settings = Settings(**{**Settings.from_mapping(records.sampler, "sampler").__dict__, "workers": args.workers})
+    settings = dataclasses.replace(Settings.from_mapping(records.sampler, "sampler"), workers=args.workers)
     start = time.perf_counter()
     result = simulation_based_calibration(records, settings, args.datasets)
     total = time.perf_counter() - start

@@ -254,36 +254,43 @@ def _cmd_campaign(args):
 
 
 def _cmd_calibrate(args):
+    import dataclasses
+
+    from boomrisk.calibration.model import PRIMARY_FORM, PRODUCTION
     from boomrisk.calibration.output import write_results
+    from boomrisk.calibration.predict import fragility_band
     from boomrisk.calibration.records import load_records
     from boomrisk.calibration.run import Settings, calibrate
-    from boomrisk.io import atomic_path
-    from boomrisk.report.calibration_plots import calibration_markdown, calibration_page, plot_calibration
+    from boomrisk.io import atomic_path, write_table
+    from boomrisk.report.calibration_plots import (
+        calibration_markdown,
+        calibration_page,
+        plot_calibrated_fragility,
+        plot_calibration,
+    )
+    from boomrisk.study.scenario import load_scenario
 
     records = load_records(args.records)
     settings = Settings.from_mapping(records.sampler, f"{args.records}: sampler")
     changes = {k: v for k, v in (("sbc_datasets", args.sbc_datasets), ("workers", args.workers)) if v is not None}
-    settings = Settings(**{**settings.__dict__, **changes})
+    settings = dataclasses.replace(settings, **changes)
+    study = load_scenario(args.fragility_study) if args.fragility_study else None  # refused before the long run
     result = calibrate(records, settings)
-    paths = write_results(result, args.output)
-    plot_calibration(result, Path(args.output) / "figures")
-    with atomic_path(Path(args.output) / "calibration.html") as tmp:
-        tmp.write_text(calibration_page(result.summary))
-    if args.fragility_study:
-        from boomrisk.calibration.model import PRIMARY_FORM, PRODUCTION
-        from boomrisk.calibration.predict import fragility_band
-        from boomrisk.io import write_table
-        from boomrisk.report.calibration_plots import plot_calibrated_fragility
-        from boomrisk.study.scenario import load_scenario
-
-        study = load_scenario(args.fragility_study)
+    out = Path(args.output)
+    band = None
+    if study is not None:
         posterior = result.posteriors[PRIMARY_FORM, PRODUCTION, 1.0]
         band = fragility_band(study, posterior.draws, posterior.names, study.weakened)
-        write_table(band, Path(args.output) / "tables" / "fragility.csv")
-        plot_calibrated_fragility(band, Path(args.output) / "figures" / "fragility.png",
-                                  f"{study.name}: fragility, physics only and calibrated on the field records")
         result.summary["fragility"] = {"study": study.name, "table": "tables/fragility.csv", "credible": "5%-95%"}
-    with atomic_path(Path(args.output) / "calibration.md") as tmp:
+    paths = write_results(result, out)
+    plot_calibration(result, out / "figures")
+    if band is not None:
+        write_table(band, out / "tables" / "fragility.csv")
+        plot_calibrated_fragility(band, out / "figures" / "fragility.png",
+                                  f"{study.name}: fragility, physics only and calibrated on the field records")
+    with atomic_path(out / "calibration.html") as tmp:
+        tmp.write_text(calibration_page(result.summary))
+    with atomic_path(out / "calibration.md") as tmp:
         tmp.write_text(calibration_markdown(result.summary))
     summary = result.summary
     for name in ("weak_share", "weak_median", "weak_spread"):

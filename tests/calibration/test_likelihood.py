@@ -108,7 +108,7 @@ def test_simulated_counts_match_their_means(setup):
     uk = records.record("uk-1967")
     simulated = model.simulate(uk, values, rng)
     means = {}
-    for counts, broken, people in model._scopes(uk, values):
+    for _, counts, broken, people in model._scopes(uk, values):
         means = model.means(counts, broken, people, values)
     paid = means["paid glass claims"][0].mean()
     glass = paid + means["unpaid glass claims"][0].mean()

@@ -24,6 +24,7 @@ to c <= 1) exact for F read linearly on the grid of y (:func:`weak_weights`). Th
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -34,16 +35,16 @@ from scipy import special
 from boomrisk.constants import PSF_PA
 
 __all__ = ["RegionTable", "region_table", "record_tables", "TABLE_PANES", "TABLE_SEQUENCES", "weak_weights", "break_share", "GRID_Y",
-           "THETA_POINTS", "THETA_HALF_WIDTH"]
+           "THETA_POINTS"]
 
 #: The grid of y = -m ln c: 0 (sound) to 60 (c = 1.9e-4 at m = 7) in steps of 0.25; beyond it F is held. F is
 #: read linearly between points: where F ~ e^y (the panes far from breaking) that overstates it by at most
 #: h^2 / 8 = 0.8%, by about h^2 / 12 = 0.5% averaged over a cell; a fifth of the statistical precision of the
 #: largest count (338 UK glass claims, +-5%), at half the cost of a step of 0.125.
 GRID_Y = np.linspace(0.0, 60.0, 241)
-#: Points of the grid of ln theta for a record whose overpressure has a prior, over +-THETA_HALF_WIDTH prior
-#: standard deviations of ln p (the widened prior's 1e-4 quantiles lie at +-7.4).
-THETA_POINTS, THETA_HALF_WIDTH = 33, 8.0
+#: Points of the grid of ln theta for a record whose overpressure has a prior (between the 1e-6 and 1 - 1e-6
+#: quantiles of the widened prior, :func:`record_tables`).
+THETA_POINTS = 33
 #: The step of the grid of ln M the panes' maxima are binned on: the break probability is e^t (1 + O(e^t)) in
 #: t = y + ln M, so linear interpolation between points 0.02 apart errs by at most 0.02^2 / 8 = 5e-5 of it.
 BIN_STEP = 0.02
@@ -283,12 +284,12 @@ def break_share(table: RegionTable, log_theta, share, median, spread, weights=No
 TABLE_PANES, TABLE_SEQUENCES = 256, 16
 
 
-def record_tables(records, panes=TABLE_PANES, sequences=TABLE_SEQUENCES) -> dict:
+def record_tables(records, panes=TABLE_PANES, sequences=TABLE_SEQUENCES, widen=2.0) -> dict:
     """Every region's :class:`RegionTable`, for every record of a records file but its checks.
 
-    A record whose overpressure has a prior is tabulated over ln theta from its widened prior's 1e-6 to
-    1 - 1e-6 quantiles (:data:`THETA_POINTS` points; theta = median / the prior's median); a stated one at
-    theta = 1 only. Each region draws from its own stream of the file's seed.
+    A record whose overpressure has a prior is tabulated over ln theta between the 1e-6 and 1 - 1e-6 quantiles of
+    that prior made ``widen`` times as wide (:data:`THETA_POINTS` points; theta = median / the prior's median); a
+    stated one at theta = 1 only. Each region draws from its own stream of the file's seed.
 
     Parameters
     ----------
@@ -296,6 +297,8 @@ def record_tables(records, panes=TABLE_PANES, sequences=TABLE_SEQUENCES) -> dict
         The records file.
     panes, sequences : int
         J and S.
+    widen : float
+        The widest prior the tables must serve (the prior-sensitivity row's, x ``widen`` as wide).
 
     Returns
     -------
@@ -319,7 +322,7 @@ def record_tables(records, panes=TABLE_PANES, sequences=TABLE_SEQUENCES) -> dict
         prior = record.median_psf.prior if record.median_psf is not None else None
         if prior is not None:
             reference = float(prior.ppf(0.5))
-            wide = prior.widened(2.0)
+            wide = prior.widened(widen)
             ends = np.log(np.array([wide.ppf(1e-6), wide.ppf(1 - 1e-6)], dtype=float) / reference)
             log_theta = np.linspace(ends[0], ends[1], THETA_POINTS)
         else:
@@ -331,7 +334,6 @@ def record_tables(records, panes=TABLE_PANES, sequences=TABLE_SEQUENCES) -> dict
             rng = np.random.default_rng([records.seed, i, r])
             table = region_table(scenario, design, region, medians, record.spread_ln.value, log_theta, sequences,
                                  rng, CampaignDefaults.common_variance_share)
-            out[record.name, region.name] = RegionTable(record.name, region.name, table.f, table.log_theta,
-                                                        table.exponent)
+            out[record.name, region.name] = dataclasses.replace(table, record=record.name)
     out["references"] = references
     return out

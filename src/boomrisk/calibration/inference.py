@@ -264,9 +264,10 @@ def combine_ensembles(chains, acceptances, names, to_values, limits=Limits()) ->
                      discard, failures, keep * thin)
 
 
-def sample_posterior(log_density, initial, names, to_values, seed, limits=Limits(), map_function=map) -> Posterior:
-    """Run ``limits.ensembles`` emcee ensembles (:func:`run_ensemble`) from over-dispersed starts and check them
-    (:func:`combine_ensembles`).
+def sample_posterior(log_density, initial, names, to_values, seed, limits=Limits()) -> Posterior:
+    """Run ``limits.ensembles`` emcee ensembles (:func:`run_ensemble`) one after the other from over-dispersed
+    starts and check them (:func:`combine_ensembles`); :func:`boomrisk.calibration.run.calibrate` runs its
+    ensembles as separate tasks instead.
 
     Parameters
     ----------
@@ -282,8 +283,6 @@ def sample_posterior(log_density, initial, names, to_values, seed, limits=Limits
         The seed of every ensemble's starting points and moves (ensemble i uses [seed, i]).
     limits : Limits
         The limits and sizes.
-    map_function : callable
-        ``map_function(function, arguments)`` runs the ensembles (``map``: one after the other).
 
     Returns
     -------
@@ -292,8 +291,7 @@ def sample_posterior(log_density, initial, names, to_values, seed, limits=Limits
     """
     walkers = limits.walkers or 2 * len(names) + 2
     starts = [initial(np.random.default_rng([seed, i]), walkers) for i in range(limits.ensembles)]
-    runs = list(map_function(lambda i: run_ensemble(log_density, starts[i], [seed, i, 1], limits),
-                             range(limits.ensembles)))
+    runs = [run_ensemble(log_density, starts[i], [seed, i, 1], limits) for i in range(limits.ensembles)]
     return combine_ensembles([c for c, _ in runs], [a for _, a in runs], names, to_values, limits)
 
 

@@ -29,9 +29,9 @@ from scipy import special
 
 from boomrisk.calibration.forward import break_share, weak_weights
 from boomrisk.calibration.priors import Prior
-from boomrisk.calibration.records import GLOBAL_PARAMETERS, FieldRecords, Record
+from boomrisk.calibration.records import FieldRecords, Record
 
-__all__ = ["Model", "FORMS", "build_model", "parameter_priors", "PRIMARY_FORM", "WIDEN", "VALIDATION", "PRODUCTION"]
+__all__ = ["Model", "FORMS", "build_model", "parameter_priors", "record_quantities", "PRIMARY_FORM", "WIDEN", "VALIDATION", "PRODUCTION"]
 
 #: The model forms compared: no weakened pane; one strength factor; a log-normal distribution of factors.
 FORMS = {
@@ -52,8 +52,19 @@ _OBSERVATION = ("reporting", "spurious_rate", "genuine_paid", "spurious_paid", "
                 "panes_per_person")
 
 
-def _record_quantities(record: Record):
-    """(key, Quantity) of every prior of a record, keys ``<record>.<key>`` or ``<record>.<region>.<key>``."""
+def record_quantities(record: Record):
+    """(key, Quantity) of every prior of a record, keys ``<record>.<key>`` or ``<record>.<region>.<key>``.
+
+    Parameters
+    ----------
+    record : Record
+        The record.
+
+    Returns
+    -------
+    list of tuple
+        Its overpressure's, exposure share's, and each region's people or panes per building, where a prior.
+    """
     out = []
     if record.median_psf is not None and record.median_psf.prior is not None:
         out.append((f"{record.name}.median_psf", record.median_psf))
@@ -88,7 +99,7 @@ def parameter_priors(records: FieldRecords, form: str, names_of=(), widen=1.0) -
     priors = {k: records.priors[k] for k in _WEAK[form] + _OBSERVATION}
     for record in records.records:
         if record.name in names_of:
-            for key, quantity in _record_quantities(record):
+            for key, quantity in record_quantities(record):
                 priors[key] = Prior(key, quantity.prior.law, quantity.prior.values)
     if widen != 1.0:
         priors = {k: p.widened(widen) for k, p in priors.items()}
@@ -230,7 +241,8 @@ class Model:
         return total
 
     def _scopes(self, record, values):
-        """Per scope of counts (the record, or each region), (counts, broken mean (W, S), people (W, 1))."""
+        """Per scope of counts (the record, or each region), (label prefix, counts, broken mean (W, S),
+        people (W, 1)): the prefix ``<region>: `` for counts by region, empty for the record's."""
         share, median, spread = values["weak_share"], values["weak_median"], values["weak_spread"]
         log_theta = (np.log(values[f"{record.name}.median_psf"] / self.references[record.name])
                      if f"{record.name}.median_psf" in values else np.zeros(share.size))
@@ -250,9 +262,9 @@ class Model:
                          * self._value(record, region, "panes_per_building", values, region.panes_per_building))
             per_region.append((region.name, pi * panes[:, None], people[:, None]))
         if record.region_counts:
-            return [(record.region_counts[name], broken, people) for name, broken, people in per_region
+            return [(f"{name}: ", record.region_counts[name], broken, people) for name, broken, people in per_region
                     if name in record.region_counts]
-        return [(record.counts, sum(b for _, b, _ in per_region), sum(p for _, _, p in per_region))]
+        return [("", record.counts, sum(b for _, b, _ in per_region), sum(p for _, _, p in per_region))]
 
     @staticmethod
     def _value(record, region, key, values, quantity, default=None):
@@ -303,7 +315,7 @@ class Model:
     def record_log_likelihood(self, record, values) -> np.ndarray:
         """ln p(the record's counts | parameters) per set (W,): the mean over common sequences."""
         total = 0.0
-        for counts, broken, people in self._scopes(record, values):
+        for _, counts, broken, people in self._scopes(record, values):
             for label, mean in self.means(counts, broken, people, values).items():
                 k = self.observed(counts, label)
                 with np.errstate(divide="ignore"):
@@ -317,9 +329,7 @@ class Model:
         """One draw of each of the record's counts per parameter set: {scope label: (W,) int array}, the scope
         label ``<region>: <count>`` for counts by region."""
         out = {}
-        for counts, broken, people in self._scopes(record, values):
-            prefix = "" if not record.region_counts else next(
-                f"{n}: " for n, c in record.region_counts.items() if c is counts)
+        for prefix, counts, broken, people in self._scopes(record, values):
             w, s = broken.shape
             pick = rng.integers(0, s, size=w)
             b = broken[np.arange(w), pick]
@@ -345,7 +355,7 @@ class Model:
 
 def build_model(records: FieldRecords, form: str, likelihood_roles, tables, widen=1.0) -> Model:
     """The model form over the records of ``likelihood_roles``, on prebuilt ``tables``
-    (:func:`boomrisk.calibration.tables.record_tables`).
+    (:func:`boomrisk.calibration.forward.record_tables`).
 
     Parameters
     ----------
@@ -370,8 +380,6 @@ def build_model(records: FieldRecords, form: str, likelihood_roles, tables, wide
         raise ValueError(f"model form {form!r}; allowed: {', '.join(FORMS)}")
     chosen = records.by_role(*likelihood_roles)
     priors = parameter_priors(records, form, {r.name for r in chosen}, widen)
-    missing = set(GLOBAL_PARAMETERS) - set(records.priors)
-    assert not missing, missing
     region_tables = {k: v for k, v in tables.items() if k != "references"}
     people = [(r.people.value if r.people.value is not None else float(r.people.prior.ppf(0.5)), (c.name, r.name))
               for c in chosen for r in c.regions if r.people is not None]

@@ -10,14 +10,27 @@ import pandas as pd
 from boomrisk.calibration.model import PRIMARY_FORM, PRODUCTION, VALIDATION
 from boomrisk.calibration.run import Calibration
 
-__all__ = ["write_results", "POSTERIOR_FILES", "read_posterior"]
+__all__ = ["write_results", "comparison_table", "POSTERIOR_FILES", "read_posterior"]
 
 #: The posterior draws a study may use: the production posterior (every record but the checks), which
 #: ``glass.condition: calibrated`` reads, and the validation one (calibration records only).
 POSTERIOR_FILES = {"production": "posterior.parquet", "validation": "posterior_validation.parquet"}
 
 
-def _comparison_table(summary) -> pd.DataFrame:
+def comparison_table(summary) -> pd.DataFrame:
+    """The model comparison as a table: a row per model form, and the prior-sensitivity row (every prior twice as
+    wide); ln evidence with its error and the held-out log predictive density of the held-out records.
+
+    Parameters
+    ----------
+    summary : dict
+        The calibration's summary.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``form``, ``description``, ``ln_evidence``, ``ln_evidence_error``, ``heldout_lpd``, ``priors``.
+    """
     rows = []
     for entry in summary["model_comparison"]:
         rows.append({"form": entry["form"], "description": entry["description"],
@@ -58,7 +71,7 @@ def write_results(calibration: Calibration, out) -> dict:
         write_table(frame, paths[name], {**metadata, "boomrisk.posterior": {
             "name": name, "records": summary["posteriors"][name]["records"], "form": PRIMARY_FORM,
             "stored_every_steps": posterior.stored_every, "tau_max": float(posterior.tau.max())}})
-    write_table(_comparison_table(summary), paths["comparison"])
+    write_table(comparison_table(summary), paths["comparison"])
     write_json(summary, paths["summary"])
     return paths
 

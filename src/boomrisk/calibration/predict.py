@@ -8,17 +8,33 @@ import math
 import numpy as np
 from scipy import special
 
-from boomrisk.calibration.forward import weak_weights
-from boomrisk.calibration.model import Model, _record_quantities
-from boomrisk.calibration.records import FieldRecords, Record
+from boomrisk.calibration.forward import GRID_Y, weak_weights
+from boomrisk.calibration.model import Model, record_quantities
+from boomrisk.calibration.records import Record
 
-__all__ = ["with_record_priors", "predictive", "log_predictive_density", "in_service_check", "fragility_band", "PREDICTIVE_METHOD",
+__all__ = ["band", "with_record_priors", "predictive", "log_predictive_density", "in_service_check", "fragility_band", "PREDICTIVE_METHOD",
            "LPD_METHOD"]
 
 PREDICTIVE_METHOD = ("posterior predictive: one simulated count per posterior draw (a common sequence, broken "
                      "panes, genuine and spurious claims drawn), its 5%, 50% and 95% points")
 LPD_METHOD = ("held-out log predictive density ln mean_draws p(counts | draw), each draw with the held-out "
               "record's own parameters drawn from their priors")
+
+
+def band(x) -> dict:
+    """{median, q05, q95} of draws.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Draws.
+
+    Returns
+    -------
+    dict
+    """
+    q05, q50, q95 = np.quantile(np.asarray(x, dtype=float), [0.05, 0.5, 0.95])
+    return {"median": float(q50), "q05": float(q05), "q95": float(q95)}
 
 
 def with_record_priors(model: Model, draws, record: Record, rng) -> dict:
@@ -43,7 +59,7 @@ def with_record_priors(model: Model, draws, record: Record, rng) -> dict:
     """
     values = model.values(draws)
     n = np.atleast_2d(draws).shape[0]
-    for key, quantity in _record_quantities(record):
+    for key, quantity in record_quantities(record):
         if key not in values:
             values[key] = quantity.prior.rvs(rng, n)
     values.pop("_weights", None)
@@ -67,15 +83,9 @@ def predictive(model: Model, draws, record: Record, rng) -> dict:
     """
     values = with_record_priors(model, draws, record, rng)
     simulated = model.simulate(record, values, rng)
-    observed = dict(record.counts)
-    for region, counts in record.region_counts.items():
-        observed.update({f"{region}: {k}": v for k, v in counts.items()})
-    out = {}
-    for label, counts in simulated.items():
-        q05, q50, q95 = np.quantile(counts, [0.05, 0.5, 0.95])
-        out[label] = {"median": float(q50), "q05": float(q05), "q95": float(q95), "observed": int(observed[label]),
-                      "p_at_most": float(np.mean(counts <= observed[label]))}
-    return out
+    observed = record.observed
+    return {label: {**band(counts), "observed": int(observed[label]),
+                    "p_at_most": float(np.mean(counts <= observed[label]))} for label, counts in simulated.items()}
 
 
 def log_predictive_density(model: Model, draws, record: Record, rng) -> float:
@@ -122,8 +132,6 @@ def in_service_check(model: Model, draws, record: Record) -> dict:
     m = model.exponent
     b0 = -math.log1p(-0.008)
     weights = weak_weights(values["weak_median"], values["weak_spread"], m)
-    from boomrisk.calibration.forward import GRID_Y
-
     weak_below = weights @ (-np.expm1(-np.exp(GRID_Y) * b0))
     c_mean = weights @ np.exp(-GRID_Y / m)
     w = values["weak_share"]
@@ -131,22 +139,12 @@ def in_service_check(model: Model, draws, record: Record) -> dict:
     n = int(record.check["windows"])
     p_none = (1 - q) ** n if record.check["below_prediction"] == 0 else None
     ratio = math.gamma(1 + 1 / m) * b0 ** (-1 / m) * ((1 - w) + w * c_mean)
-
-    def band(x):
-        q05, q50, q95 = np.quantile(x, [0.05, 0.5, 0.95])
-        return {"median": float(q50), "q05": float(q05), "q95": float(q95)}
-
     out = {"windows": n, "below_prediction": int(record.check["below_prediction"]), "mean_ratio_stated":
            record.check.get("mean_ratio"), "mean_ratio": band(ratio),
            "method": "the GFPM's 8/1000 at the load resistance, small-deflection load ratios (m fixed)"}
     if p_none is not None:
         out["p_none_below"] = band(p_none)
     return out
-
-
-def record_roles(records: FieldRecords) -> dict:
-    """{record: role} in file order."""
-    return {r.name: r.role for r in records.records}
 
 
 #: The overpressures of the calibrated fragility curve [psf].

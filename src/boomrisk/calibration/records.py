@@ -95,6 +95,14 @@ class Record:
     region_counts: dict
     check: dict
 
+    @property
+    def observed(self) -> dict:
+        """Every count of the record by label, those by region labelled ``<region>: <count>``."""
+        out = dict(self.counts)
+        for region, counts in self.region_counts.items():
+            out.update({f"{region}: {k}": v for k, v in counts.items()})
+        return out
+
 
 @dataclass(frozen=True)
 class FieldRecords:

@@ -20,12 +20,11 @@ from boomrisk.calibration.inference import (
     run_ensemble,
 )
 from boomrisk.calibration.model import FORMS, PRIMARY_FORM, PRODUCTION, VALIDATION, WIDEN, build_model
-from boomrisk.calibration.predict import in_service_check, log_predictive_density, predictive
 from boomrisk.calibration.records import FieldRecords
 from boomrisk.calibration.sbc import sbc_dataset, sbc_summary
+from boomrisk.calibration.summary import build_summary
 
 __all__ = ["Settings", "Calibration", "calibrate", "simulation_based_calibration"]
-
 
 
 @dataclass(frozen=True)
@@ -62,12 +61,11 @@ class Settings:
     @classmethod
     def from_mapping(cls, spec, where) -> Settings:
         """The settings from a mapping, each key a known field and a positive number."""
-        known = {f.name: f.type for f in fields(cls)}
+        known = {f.name: f.type for f in fields(cls)}  # the types as written: "int" or "float"
         for key, value in (spec or {}).items():
             if key not in known:
                 raise ValueError(f"{where}: unknown key {key!r}; allowed: {', '.join(known)}")
-            whole = key not in ("ess", "rhat", "chain_taus", "min_kish", "min_acceptance", "max_acceptance",
-                                "evidence_sigmas")
+            whole = known[key] == "int"
             if (isinstance(value, bool) or not isinstance(value, (int, float)) or (whole and value != int(value))
                     or value < (1 if whole and key not in _ZERO_ALLOWED else 0)):
                 raise ValueError(f"{where}.{key} = {value!r}: a {'whole ' if whole else ''}number >= "
@@ -165,7 +163,7 @@ def simulation_based_calibration(records: FieldRecords, settings: Settings = Set
         _CONTEXT.update(records=records, tables=tables, settings=settings)
     else:
         _CONTEXT.clear()
-        _CONTEXT.update(records=records, tables=record_tables(records, settings.panes, settings.sequences),
+        _CONTEXT.update(records=records, tables=record_tables(records, settings.panes, settings.sequences, WIDEN),
                         settings=settings)
     start = time.perf_counter()
     pool = _pool(settings.workers)
@@ -224,10 +222,8 @@ def calibrate(records: FieldRecords, settings: Settings = Settings(), sbc: bool 
         When a posterior misses a limit (its message names the parameter and the diagnostic), or the two
         nested-sampling runs of a form disagree.
     """
-    from boomrisk.calibration.summary import build_summary
-
     start = time.perf_counter()
-    tables = record_tables(records, settings.panes, settings.sequences)
+    tables = record_tables(records, settings.panes, settings.sequences, WIDEN)
     _CONTEXT.clear()
     _CONTEXT.update(records=records, tables=tables, settings=settings)
     seed = records.seed
@@ -246,7 +242,7 @@ def calibrate(records: FieldRecords, settings: Settings = Settings(), sbc: bool 
                 raise ConvergenceError(f"the {name} posterior did not converge: {failures[0]}"
                                        + (f" (and {len(failures) - 1} more)" if len(failures) > 1 else ""))
         for (form, roles, widen), spent in seconds.items():
-            timings[f"posterior {form} {'+'.join(roles)}{' widened' if widen != 1 else ''} (CPU)"] = spent
+            timings[f"posterior {form} {'+'.join(roles)} (CPU)"] = spent
         evidences = {}
         for _, (form, widen, _), result, spent in _map(pool, _task, evidence_tasks):
             evidences.setdefault((form, widen), []).append(result)
@@ -259,8 +255,7 @@ def calibrate(records: FieldRecords, settings: Settings = Settings(), sbc: bool 
     sbc_result = (simulation_based_calibration(records, settings, tables=tables)
                   if sbc and settings.sbc_datasets > 0 else None)
     rng = np.random.default_rng([seed, 6])
-    summary = build_summary(records, tables, posteriors, evidences, sbc_result, settings, rng,
-                            predictive, log_predictive_density, in_service_check)
+    summary = build_summary(records, tables, posteriors, evidences, sbc_result, settings, rng)
     summary["timings_s"] = timings
     summary["wall_time_s"] = time.perf_counter() - start
     return Calibration(records, posteriors, evidences, summary)

@@ -10,28 +10,19 @@ import numpy as np
 
 from boomrisk.calibration.inference import ConvergenceError, Evidence
 from boomrisk.calibration.model import FORMS, PRIMARY_FORM, PRODUCTION, VALIDATION, WIDEN, build_model
-from boomrisk.calibration.predict import LPD_METHOD, PREDICTIVE_METHOD
+from boomrisk.calibration.predict import (
+    LPD_METHOD,
+    PREDICTIVE_METHOD,
+    band,
+    in_service_check,
+    log_predictive_density,
+    predictive,
+)
 
-__all__ = ["build_summary", "band", "MIN_KISH"]
+__all__ = ["build_summary", "MIN_KISH"]
 
 #: The nested samplers' smallest Kish effective size of the weights (issue 17's limit).
 MIN_KISH = 1000.0
-
-
-def band(x) -> dict:
-    """{median, q05, q95} of draws.
-
-    Parameters
-    ----------
-    x : array_like of float
-        Draws.
-
-    Returns
-    -------
-    dict
-    """
-    q05, q50, q95 = np.quantile(np.asarray(x, dtype=float), [0.05, 0.5, 0.95])
-    return {"median": float(q50), "q05": float(q05), "q95": float(q95)}
 
 
 def _parameters(model, posterior):
@@ -87,7 +78,7 @@ def _evidence_entry(evidence: Evidence | None, form, widen, min_kish=MIN_KISH, s
             "dlogz": evidence.dlogz}
 
 
-def build_summary(records, tables, posteriors, evidences, sbc, settings, rng, predictive, lpd, in_service) -> dict:
+def build_summary(records, tables, posteriors, evidences, sbc, settings, rng) -> dict:
     """The summary (module docstring) from :func:`boomrisk.calibration.run.calibrate`'s results.
 
     Parameters
@@ -106,8 +97,6 @@ def build_summary(records, tables, posteriors, evidences, sbc, settings, rng, pr
         The sizes.
     rng : numpy.random.Generator
         Draws the predictive simulations.
-    predictive, lpd, in_service : callable
-        :mod:`boomrisk.calibration.predict`'s functions.
 
     Returns
     -------
@@ -149,14 +138,11 @@ def build_summary(records, tables, posteriors, evidences, sbc, settings, rng, pr
     for record in records.records:
         if record.role == "check":
             summary["checks"][record.name] = {
-                "role": "check", "validation": in_service(validation_model, v_draws, record),
-                "production": in_service(production_model, p_draws, record)}
+                "role": "check", "validation": in_service_check(validation_model, v_draws, record),
+                "production": in_service_check(production_model, p_draws, record)}
             continue
-        observed = dict(record.counts)
-        for region, counts in record.region_counts.items():
-            observed.update({f"{region}: {k}": v for k, v in counts.items()})
         summary["records"][record.name] = {
-            "role": record.role, "description": record.description, "observed": observed,
+            "role": record.role, "description": record.description, "observed": record.observed,
             "predictive": predictive(validation_model, v_draws, record, rng),
             "predictive_posterior": ("validation (calibration records only): held out" if record.role == "validation"
                                      else "validation (calibration records only): fitted"),
@@ -173,12 +159,12 @@ def build_summary(records, tables, posteriors, evidences, sbc, settings, rng, pr
                  "heldout_method": LPD_METHOD + "; the draws: the nested sampler's weighted draws, resampled"}
         if evidence is not None:
             draws = evidence.draws(settings.predictive_draws, rng)
-            entry["heldout_lpd"] = {r.name: lpd(model, draws, r, rng) for r in held_out}
+            entry["heldout_lpd"] = {r.name: log_predictive_density(model, draws, r, rng) for r in held_out}
             entry["heldout_lpd_total"] = float(sum(entry["heldout_lpd"].values()))
         else:
             entry["heldout_lpd"], entry["heldout_lpd_total"] = {}, None
         if form == PRIMARY_FORM:
-            entry["heldout_lpd_emcee"] = {r.name: lpd(model, v_draws, r, rng) for r in held_out}
+            entry["heldout_lpd_emcee"] = {r.name: log_predictive_density(model, v_draws, r, rng) for r in held_out}
         summary["model_comparison"].append(entry)
     wide_model = build_model(records, PRIMARY_FORM, VALIDATION, tables, WIDEN)
     wide = nested.get((PRIMARY_FORM, WIDEN))
@@ -189,7 +175,7 @@ def build_summary(records, tables, posteriors, evidences, sbc, settings, rng, pr
     if wide is not None:
         wide_draws = wide.draws(settings.predictive_draws, rng)
         summary["prior_sensitivity"].update(
-            heldout_lpd={r.name: lpd(wide_model, wide_draws, r, rng) for r in held_out},
+            heldout_lpd={r.name: log_predictive_density(wide_model, wide_draws, r, rng) for r in held_out},
             records={r.name: predictive(wide_model, wide_draws, r, rng) for r in held_out},
             parameters={name: band(wide_draws[:, k]) for k, name in enumerate(wide_model.names)})
     if sbc is not None:

@@ -6,8 +6,12 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 
-from boomrisk.report.plots import save_figure, styled
+from boomrisk.calibration.model import PRIMARY_FORM, PRODUCTION, parameter_priors
+from boomrisk.calibration.output import comparison_table
+from boomrisk.report.plots import pascals, save_figure, styled
+from boomrisk.report.tables import cell_text, table_html
 
 __all__ = ["plot_posterior_corner", "plot_predictive", "plot_calibration", "calibration_page", "calibration_markdown",
            "CORNER_PARAMETERS",
@@ -126,10 +130,6 @@ def plot_calibration(calibration, figures):
     """The calibration's figures (:data:`CALIBRATION_FIGURES`) under ``figures``, from
     :func:`boomrisk.calibration.run.calibrate`'s result: the production posterior's corner plot over the priors,
     and the records' posterior predictive intervals."""
-    import pandas as pd
-
-    from boomrisk.calibration.model import PRIMARY_FORM, PRODUCTION, parameter_priors
-
     posterior = calibration.posteriors[PRIMARY_FORM, PRODUCTION, 1.0]
     draws = pd.DataFrame(posterior.draws, columns=posterior.names)
     priors = parameter_priors(calibration.records, PRIMARY_FORM)
@@ -143,10 +143,6 @@ def calibration_page(summary) -> str:
     """The calibration's HTML page for the report: the pane condition's posterior, each record's observed counts
     against the posterior predictive (held-out records marked), the model comparison with its prior-sensitivity
     row, and the SBC, each table with its method."""
-    import pandas as pd
-
-    from boomrisk.report.tables import table_html
-
     parameters = pd.DataFrame([
         {"parameter": name, "median": p["median"], "5%": p["q05"], "95%": p["q95"], "R-hat": p["rhat"],
          "ESS": p["ess"], "prior [uncertain]": p["prior"]}
@@ -158,15 +154,9 @@ def calibration_page(summary) -> str:
                                                                    else ""),
                          "count": label, "observed": p["observed"], "predicted median": p["median"],
                          "5%": p["q05"], "95%": p["q95"], "P(count <= observed)": p["p_at_most"]})
-    comparison = pd.DataFrame([
-        {"model form": e["form"], "description": e["description"], "ln evidence": e["log_evidence"],
-         "+-": e["log_evidence_error"], "held-out ln p (OKC, White Sands)": e["heldout_lpd_total"]}
-        for e in summary["model_comparison"]])
-    wide = summary["prior_sensitivity"]
-    comparison.loc[len(comparison)] = {"model form": f"{wide['form']}, priors x{wide['widen']:g} as wide",
-                                       "description": "prior sensitivity", "ln evidence": wide["log_evidence"],
-                                       "+-": wide["log_evidence_error"],
-                                       "held-out ln p (OKC, White Sands)": _total(wide.get("heldout_lpd"))}
+    comparison = comparison_table(summary).rename(columns={
+        "form": "model form", "ln_evidence": "ln evidence", "ln_evidence_error": "+-",
+        "heldout_lpd": "held-out ln p (OKC, White Sands)"})
     parts = [table_html(parameters, "Posterior (all records but the checks): 5%, 50%, 95% points",
                         "emcee ensembles; R-hat rank-normalised split across ensembles; ESS summed over ensembles. "
                         "Every prior is an assumption [uncertain], stated with its reason in config/field/records.yaml."),
@@ -190,8 +180,6 @@ def calibration_markdown(summary) -> str:
     """The calibration's results as Markdown (the docs' results section): the pane condition's posterior, the
     held-out predictions against the observed counts, the model comparison with its prior-sensitivity row, the
     posterior correlations of the pane condition and the observation model, the checks and the SBC."""
-    from boomrisk.report.tables import cell_text
-
     def row(cells):
         return "| " + " | ".join(cell_text(c) if not isinstance(c, str) else c for c in cells) + " |"
 
@@ -212,10 +200,9 @@ def calibration_markdown(summary) -> str:
     out += ["", "**Model comparison** (ln evidence by dynesty, two runs; held-out ln p of the two held-out "
                 f"records; the last row with every prior {wide['widen']:g} times as wide):", "",
             "| model form | ln evidence | +- | held-out ln p |", "|---|---:|---:|---:|"]
-    for e in summary["model_comparison"]:
-        out.append(row([e["form"], e["log_evidence"], e["log_evidence_error"], e["heldout_lpd_total"]]))
-    out.append(row([f"{wide['form']}, priors x{wide['widen']:g}", wide["log_evidence"], wide["log_evidence_error"],
-                    _total(wide.get("heldout_lpd"))]))
+    for e in comparison_table(summary).itertuples():
+        out.append(row([e.form if e.priors == "as stated" else f"{e.form}, priors {e.priors}", e.ln_evidence,
+                        e.ln_evidence_error, e.heldout_lpd]))
     out += ["", "**Prior sensitivity of the held-out predictions** (every prior twice as wide):", "",
             "| record | count | observed | median | 5% | 95% |", "|---|---|---:|---:|---:|---:|"]
     for name, labels in wide.get("records", {}).items():
@@ -257,8 +244,6 @@ def plot_calibrated_fragility(table, path, title):
     title : str
         The figure's title.
     """
-    from boomrisk.report.plots import pascals
-
     fig, ax = plt.subplots(figsize=(7.5, 4.6), layout="constrained")
     x = table["overpressure_psf"]
     ax.fill_between(x, table["calibrated_q05"], table["calibrated_q95"], color="C0", alpha=0.3,
@@ -276,8 +261,3 @@ def plot_calibrated_fragility(table, path, title):
     ax.set_title(title, fontsize=10)
     save_figure(fig, path)
     plt.close(fig)
-
-
-def _total(scores):
-    """The sum of held-out scores (None where there are none: no nested-sampling run)."""
-    return float(sum(scores.values())) if scores else None
